@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(ssdrag
+  VERSION 0.1.0
+  DESCRIPTION "Coarse-grid corrected solid-solid drag (Syamlal) for Euler-Euler solvers, with the DEM and calibration behind it"
+  LANGUAGES C CXX Fortran)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+option(BUILD_SHARED_LIBS "Build ssdrag libraries as shared objects" ON)
+option(SSDRAG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SSDRAG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SSDRAG_BUILD_DEM "Build the internal DEM (needs HDF5)" ON)
+option(SSDRAG_BUILD_CALIBRATE "Build the calibration tool (needs NLopt, HDF5)" ON)
+option(SSDRAG_NATIVE "Compile for the build machine's CPU (-march=native); off for portable binaries" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(SsdragWarnings)
+
+add_subdirectory(closure)
+if(SSDRAG_BUILD_DEM AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt")
+  add_subdirectory(dem)
+endif()
+if(SSDRAG_BUILD_CALIBRATE AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/calibrate/CMakeLists.txt")
+  add_subdirectory(calibrate)
+endif()
+
+if(SSDRAG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SSDRAG_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(SsdragInstall)

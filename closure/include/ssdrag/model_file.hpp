@@ -1,0 +1,47 @@
+#pragma once
+/// \file model_file.hpp
+/// \brief Correction-model files (TOML) and the built-in default model.
+///
+/// Format (every key is required unless marked optional; unknown keys are errors):
+/// \code{.toml}
+/// [model]
+/// form = "constant"                 # a registered correction form
+/// parameters = [1.0]                # one number per form parameter, in the form's order
+/// parameter_names = ["omega"]       # optional; if present must equal the form's names
+/// covariance = [[0.0]]              # optional; n x n, row-major rows
+/// [validity]                        # closed intervals [lo, hi]
+/// delta_star = [1.0, 6.0]
+/// ratio = [5.0, 15.0]
+/// alpha_s = [0.0, 0.6]
+/// [provenance]
+/// campaign = "paper-2020"
+/// software_version = "0.1.0"
+/// residual = 0.0
+/// created = "2026-12-13T00:00:00Z"  # optional
+/// note = "..."                      # optional
+/// runs = ["run_r5.h5 sha256:..."]   # optional
+/// \endcode
+/// Errors throw ModelFileError naming the file (or "<built-in default>") and the key.
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "ssdrag/correction.hpp"
+
+namespace ssdrag {
+
+/// Parses model-file text; `origin` names it in error messages.
+CorrectionModel parse_model(std::string_view toml_text, std::string_view origin);
+/// Reads and parses a model file.
+CorrectionModel load_model(const std::filesystem::path& path);
+/// The model-file text of a model (round-trips through parse_model).
+std::string format_model(const CorrectionModel& model);
+/// Writes a model file atomically (temporary file in the same directory, then rename).
+void save_model(const CorrectionModel& model, const std::filesystem::path& path);
+
+/// The model built into the library from data/models/default.toml (parsed once, thread-safe).
+const CorrectionModel& default_model();
+/// The text of the built-in default model file.
+std::string_view default_model_text();
+
+}  // namespace ssdrag

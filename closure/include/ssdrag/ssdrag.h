@@ -1,0 +1,84 @@
+/* ssdrag.h - the C API of the ssdrag closure library.
+ *
+ * Coarse-grid corrected Syamlal solid-solid drag for Euler-Euler solvers. Every function returns a status
+ * (0 = success, see SSDRAG_* below); results go out through pointers and are written only on success.
+ * ssdrag_last_error() gives the message of the calling thread's last failure. No C++ exception crosses
+ * this boundary. SI units: diameters and delta [m], densities [kg/m^3], slip = |u_b - u_s| [m/s],
+ * K [kg m^-3 s^-1] such that the force on the small phase per unit volume is K (u_b - u_s).
+ */
+#ifndef SSDRAG_H
+#define SSDRAG_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Status codes. */
+#define SSDRAG_OK 0
+#define SSDRAG_ERR_INVALID_ARGUMENT 1 /* NaN, negative or impossible input; null pointer */
+#define SSDRAG_ERR_OUT_OF_VALIDITY 2  /* outside the model's validity box in strict mode */
+#define SSDRAG_ERR_MODEL_FILE 3       /* model file missing, unreadable or malformed */
+#define SSDRAG_ERR_UNKNOWN_NAME 4     /* unknown correction form or g0 form */
+#define SSDRAG_ERR_INTERNAL 5         /* anything else (out of memory, a bug) */
+
+/* g0 forms (ssdrag_mixture.rdf); see radial_distribution.hpp for the formulas. */
+#define SSDRAG_RDF_LEBOWITZ 0
+#define SSDRAG_RDF_MANSOORI 1
+#define SSDRAG_RDF_CARNAHAN_STARLING 2
+
+/* Validity policies (ssdrag_model_set_policy). */
+#define SSDRAG_POLICY_CLAMP 0
+#define SSDRAG_POLICY_STRICT 1
+
+typedef struct ssdrag_mixture {
+  double d_s, d_b;     /* small and big particle diameters [m] */
+  double rho_s, rho_b; /* material densities [kg/m^3] */
+  double restitution;  /* e in [0, 1] */
+  double friction;     /* mu_f >= 0 */
+  int rdf;             /* g0 form: 0 = Lebowitz (the paper's), others as SSDRAG_RDF_* */
+  double max_packing;  /* limit on alpha_s + alpha_b inside g0, in (0, 1); 0 selects 0.64 */
+} ssdrag_mixture;      /* a zero-initialised struct plus the six numbers is valid */
+
+typedef struct ssdrag_model ssdrag_model;
+
+/* The version string, e.g. "0.1.0". */
+const char *ssdrag_version(void);
+
+/* Models: the built-in default (a new handle each call), or a TOML model file. Free with ssdrag_model_free. */
+int ssdrag_model_default(ssdrag_model **out);
+int ssdrag_model_load(const char *path, ssdrag_model **out);
+void ssdrag_model_free(ssdrag_model *model);
+/* SSDRAG_POLICY_CLAMP (default) or SSDRAG_POLICY_STRICT; a handle is not to be changed while in use. */
+int ssdrag_model_set_policy(ssdrag_model *model, int policy);
+/* The model's form name (valid while the model lives) and parameter count. */
+int ssdrag_model_form(const ssdrag_model *model, const char **name);
+/* Validity box: lo/hi of delta_star, ratio, alpha_s, in that order (6 numbers). */
+int ssdrag_model_validity(const ssdrag_model *model, double box[6]);
+
+const char *ssdrag_last_error(void); /* message of this thread's last failure ("" if none) */
+const char *ssdrag_strerror(int status);
+
+int ssdrag_g0(const ssdrag_mixture *mix, double alpha_s, double alpha_b, double *g0);
+int ssdrag_syamlal(const ssdrag_mixture *mix, double alpha_s, double alpha_b, double slip, double *K);
+int ssdrag_omega(const ssdrag_model *model, double delta_star, double ratio, double alpha_s, double *omega);
+/* As ssdrag_omega; *clamped is set to 1 when the point was moved into the validity box, else 0. */
+int ssdrag_omega_ex(const ssdrag_model *model, double delta_star, double ratio, double alpha_s, double *omega,
+                    int *clamped);
+int ssdrag_corrected(const ssdrag_model *model, const ssdrag_mixture *mix, double alpha_s, double alpha_b,
+                     double slip, double delta, double *K);
+int ssdrag_syamlal_n(const ssdrag_mixture *mix, size_t n, const double *alpha_s, const double *alpha_b,
+                     const double *slip, double *K);
+int ssdrag_corrected_n(const ssdrag_model *model, const ssdrag_mixture *mix, size_t n, const double *alpha_s,
+                       const double *alpha_b, const double *slip, const double *delta, double *K);
+/* As ssdrag_corrected_n; *n_clamped (may be NULL) receives the number of clamped cells. */
+int ssdrag_corrected_n_ex(const ssdrag_model *model, const ssdrag_mixture *mix, size_t n,
+                          const double *alpha_s, const double *alpha_b, const double *slip,
+                          const double *delta, double *K, size_t *n_clamped);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SSDRAG_H */

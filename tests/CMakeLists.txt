@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ssdrag_add_gtest(NAME SOURCES... [LIBS libs...]): one GoogleTest executable registered with CTest.
+function(ssdrag_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  ssdrag_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SSDRAG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(closure)
+add_subdirectory(fortran)
+add_subdirectory(consumer)
+if(TARGET ssdrag_dem AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt")
+  add_subdirectory(dem)
+endif()
+if(TARGET ssdrag_calibrate AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/calibrate/CMakeLists.txt")
+  add_subdirectory(calibrate)
+endif()
