@@ -16,8 +16,9 @@ double corrected_coefficient(const CorrectionModel& model, const Mixture& mix, d
                              double slip_m_s, double delta_m, bool* clamped = nullptr);
 
 /// \brief Batched K_cg over n cells (structure of arrays). No allocation, thread-safe, vectorised.
-/// Validates every cell first (InvalidArgument naming the index; OutOfValidity in strict mode); on error
-/// nothing is written. \return the number of cells whose point was clamped into the validity box.
+/// Validates every cell (InvalidArgument naming the index; OutOfValidity in strict mode). On error K is
+/// undefined (cells are validated and evaluated block by block in one pass, so earlier blocks may be written).
+/// \return the number of cells whose point was clamped into the validity box.
 std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
                                     const double* alpha_s, const double* alpha_b, const double* slip_m_s,
                                     const double* delta_m, double* K);

@@ -31,7 +31,8 @@ double g0(const Mixture& mix, double alpha_s, double alpha_b);
 double syamlal_coefficient(const Mixture& mix, double alpha_s, double alpha_b, double slip_m_s);
 
 /// \brief Batched K_sb over n cells (structure of arrays); no allocation, thread-safe.
-/// Validates every cell first; on a bad cell throws InvalidArgument naming its index and nothing is written.
+/// Validates every cell; on a bad cell throws InvalidArgument naming its index. K is then undefined (cells are
+/// validated and evaluated block by block, in one pass over memory, so earlier blocks may be written).
 void syamlal_coefficient_n(const Mixture& mix, std::size_t n, const double* alpha_s, const double* alpha_b,
                            const double* slip_m_s, double* K);
 

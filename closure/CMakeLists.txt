@@ -1,0 +1,54 @@
+# ssdrag::closure - corrected Syamlal solid-solid drag (C++ API, C API, Fortran module).
+find_package(tomlplusplus REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The default model file is compiled into the library.
+set(SSDRAG_DEFAULT_MODEL_FILE "${PROJECT_SOURCE_DIR}/data/models/default.toml" CACHE FILEPATH
+    "Correction model built into the closure library")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SSDRAG_DEFAULT_MODEL_FILE}")
+file(READ "${SSDRAG_DEFAULT_MODEL_FILE}" SSDRAG_DEFAULT_MODEL_TEXT)
+configure_file(src/default_model_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_model_text.cpp @ONLY)
+configure_file(include/ssdrag/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/ssdrag/version.hpp @ONLY)
+
+add_library(ssdrag_closure
+  src/mixture.cpp
+  src/radial_distribution.cpp
+  src/syamlal.cpp
+  src/correction.cpp
+  src/correction_forms.cpp
+  src/correction_registry.cpp
+  src/corrected.cpp
+  src/model_file.cpp
+  src/c_api.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_model_text.cpp)
+add_library(ssdrag::closure ALIAS ssdrag_closure)
+set_target_properties(ssdrag_closure PROPERTIES
+  OUTPUT_NAME ssdrag EXPORT_NAME closure
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(ssdrag_closure PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(ssdrag_closure PUBLIC cxx_std_20)
+target_link_libraries(ssdrag_closure PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus> $<BUILD_INTERFACE:Eigen3::Eigen>)
+ssdrag_set_warnings(ssdrag_closure)
+
+# Fortran 2008 module `ssdrag` over the C API.
+add_library(ssdrag_fortran fortran/ssdrag.f90)
+add_library(ssdrag::fortran ALIAS ssdrag_fortran)
+set_target_properties(ssdrag_fortran PROPERTIES
+  OUTPUT_NAME ssdrag_fortran EXPORT_NAME fortran
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fortran_modules)
+target_include_directories(ssdrag_fortran PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/fortran_modules>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ssdrag/fortran>)
+target_link_libraries(ssdrag_fortran PUBLIC ssdrag_closure)
+ssdrag_set_warnings(ssdrag_fortran)
+
+# Command-line front end: evaluates the closure (the main job until the DEM and calibration land).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(ssdrag-closure apps/closure_main.cpp)
+target_link_libraries(ssdrag-closure PRIVATE ssdrag::closure CLI11::CLI11)
+ssdrag_set_warnings(ssdrag-closure)

@@ -1,0 +1,122 @@
+// ssdrag-closure: evaluate the corrected Syamlal coefficient from the command line.
+//   ssdrag-closure table [--model FILE]         the paper's mixtures over a grid of alpha_s and cell sizes
+//   ssdrag-closure eval --alpha-s A --alpha-b B --slip U --delta D [mixture options] [--model FILE] [--strict]
+//   ssdrag-closure forms                        registered correction forms and their formulas
+//   ssdrag-closure model [--model FILE]         the model file in effect
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "ssdrag/ssdrag.hpp"
+
+namespace {
+
+ssdrag::CorrectionModel model_from(const std::string& path) {
+  return path.empty() ? ssdrag::default_model() : ssdrag::load_model(path);
+}
+
+void print_table(const ssdrag::CorrectionModel& model) {
+  std::printf("# ssdrag %s - corrected Syamlal solid-solid coefficient (Shah & Jalali 2020, eqs. 10, 12)\n",
+              ssdrag::version_string);
+  std::printf("# model: form '%s', campaign '%s'%s%s\n", std::string(model.form().name()).c_str(),
+              model.provenance().campaign.c_str(), model.provenance().note.empty() ? "" : " - ",
+              model.provenance().note.c_str());
+  std::printf("# mixture: glass, d_s = 0.5 mm, rho = 2500 kg/m^3, e = 0.95, mu_f = 0.15, g0 Lebowitz; "
+              "alpha_b = volume of one big sphere in a cube of edge Delta, slip 0.5 m/s\n");
+  std::printf("%5s %8s %8s %10s %10s %14s %8s %14s %7s\n", "r", "Delta*", "Delta[m]", "alpha_s", "alpha_b",
+              "K_sb[kg/m3s]", "omega", "K_cg[kg/m3s]", "clamped");
+  const double d_s = 5.0e-4;
+  for (double r : {5.0, 10.0, 15.0}) {
+    ssdrag::Mixture mix;
+    mix.d_s_m = d_s;
+    mix.d_b_m = r * d_s;
+    mix.rho_s_kg_m3 = mix.rho_b_kg_m3 = 2500.0;
+    mix.restitution = 0.95;
+    mix.friction = 0.15;
+    for (double delta_star : {1.0, 1.5, 2.0, 3.0}) {
+      const double delta = delta_star * (mix.d_s_m + mix.d_b_m);
+      const double v_big = 3.14159265358979323846 / 6.0 * mix.d_b_m * mix.d_b_m * mix.d_b_m;
+      const double alpha_b = v_big / (delta * delta * delta);
+      for (double alpha_s : {0.06, 0.10, 0.16}) {
+        const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, 0.5);
+        bool clamped = false;
+        const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, 0.5, delta, &clamped);
+        std::printf("%5.0f %8.2f %8.2e %10.4f %10.4f %14.6e %8.4f %14.6e %7s\n", r, delta_star, delta, alpha_s,
+                    alpha_b, K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ssdrag-closure: coarse-grid corrected Syamlal solid-solid drag"};
+  app.set_version_flag("--version", std::string(ssdrag::version_string));
+  app.require_subcommand(1);
+  std::string model_path;
+
+  auto* table = app.add_subcommand("table", "Print K_sb, omega and K_cg for the paper's mixtures");
+  table->add_option("--model", model_path, "Correction model file (TOML); default: the built-in model")
+      ->check(CLI::ExistingFile);
+
+  auto* eval = app.add_subcommand("eval", "Evaluate one cell");
+  ssdrag::Mixture mix;
+  mix.d_s_m = 5.0e-4;
+  mix.d_b_m = 2.5e-3;
+  mix.rho_s_kg_m3 = mix.rho_b_kg_m3 = 2500.0;
+  mix.restitution = 0.95;
+  mix.friction = 0.15;
+  double alpha_s = 0, alpha_b = 0, slip = 0, delta = 0;
+  std::string rdf = "lebowitz";
+  bool strict = false;
+  eval->add_option("--alpha-s", alpha_s, "Small-phase volume fraction")->required();
+  eval->add_option("--alpha-b", alpha_b, "Big-phase volume fraction")->required();
+  eval->add_option("--slip", slip, "|u_b - u_s| [m/s]")->required();
+  eval->add_option("--delta", delta, "Cell size [m]")->required();
+  eval->add_option("--d-s", mix.d_s_m, "Small diameter [m]")->capture_default_str();
+  eval->add_option("--d-b", mix.d_b_m, "Big diameter [m]")->capture_default_str();
+  eval->add_option("--rho-s", mix.rho_s_kg_m3, "Small density [kg/m^3]")->capture_default_str();
+  eval->add_option("--rho-b", mix.rho_b_kg_m3, "Big density [kg/m^3]")->capture_default_str();
+  eval->add_option("--restitution", mix.restitution, "e")->capture_default_str();
+  eval->add_option("--friction", mix.friction, "mu_f")->capture_default_str();
+  eval->add_option("--max-packing", mix.max_packing, "Limit on alpha_s + alpha_b in g0")->capture_default_str();
+  eval->add_option("--rdf", rdf, "g0 form: lebowitz, mansoori, carnahan_starling")->capture_default_str();
+  eval->add_flag("--strict", strict, "Error instead of clamping outside the model's validity box");
+  eval->add_option("--model", model_path, "Correction model file (TOML)")->check(CLI::ExistingFile);
+
+  auto* forms = app.add_subcommand("forms", "List the registered correction forms");
+  auto* model_cmd = app.add_subcommand("model", "Print the model file in effect");
+  model_cmd->add_option("--model", model_path, "Correction model file (TOML)")->check(CLI::ExistingFile);
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*table) {
+      print_table(model_from(model_path));
+    } else if (*eval) {
+      mix.rdf = ssdrag::radial_distribution_from_name(rdf);
+      ssdrag::CorrectionModel model = model_from(model_path);
+      if (strict) model.set_policy(ssdrag::ValidityPolicy::strict);
+      bool clamped = false;
+      const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, slip);
+      const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, slip, delta, &clamped);
+      std::printf("g0      = %.17g\nK_sb    = %.17g kg m^-3 s^-1\nomega   = %.17g\nK_cg    = %.17g kg m^-3 s^-1\n"
+                  "clamped = %s\n",
+                  ssdrag::g0(mix, alpha_s, alpha_b), K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no");
+    } else if (*forms) {
+      for (const ssdrag::CorrectionForm* f : ssdrag::correction_forms()) {
+        std::cout << f->name() << " (";
+        for (std::size_t i = 0; i < f->parameter_count(); ++i) std::cout << (i ? ", " : "") << f->parameter_names()[i];
+        std::cout << ")\n    " << f->formula() << "\n";
+      }
+    } else if (*model_cmd) {
+      std::cout << ssdrag::format_model(model_from(model_path));
+    }
+  } catch (const ssdrag::Error& e) {
+    std::cerr << "ssdrag-closure: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

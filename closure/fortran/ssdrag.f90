@@ -1,0 +1,285 @@
+!> Fortran 2008 interface to the ssdrag closure library (corrected Syamlal solid-solid drag).
+!>
+!> Thin wrappers over the C API (ssdrag.h). Every wrapper takes an optional `ierr`: when present it receives
+!> the status (SSDRAG_OK = 0 on success) and the caller handles errors; when absent, a failure stops the
+!> program with the library's message (error stop). ssdrag_last_error() returns the message of the
+!> calling thread's last failure. SI units throughout: diameters and delta [m], densities [kg/m^3],
+!> slip = |u_b - u_s| [m/s], K [kg m^-3 s^-1].
+module ssdrag
+  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_size_t, c_ptr, c_char, c_null_ptr, c_null_char, &
+                                         c_associated, c_f_pointer
+  use, intrinsic :: iso_fortran_env, only: error_unit
+  implicit none
+  private
+
+  public :: ssdrag_mixture, ssdrag_model_t
+  public :: ssdrag_model_default, ssdrag_model_load, ssdrag_model_free, ssdrag_model_set_policy
+  public :: ssdrag_g0, ssdrag_syamlal, ssdrag_omega, ssdrag_corrected
+  public :: ssdrag_syamlal_n, ssdrag_corrected_n
+  public :: ssdrag_last_error, ssdrag_strerror, ssdrag_version
+
+  integer(c_int), parameter, public :: SSDRAG_OK = 0
+  integer(c_int), parameter, public :: SSDRAG_ERR_INVALID_ARGUMENT = 1
+  integer(c_int), parameter, public :: SSDRAG_ERR_OUT_OF_VALIDITY = 2
+  integer(c_int), parameter, public :: SSDRAG_ERR_MODEL_FILE = 3
+  integer(c_int), parameter, public :: SSDRAG_ERR_UNKNOWN_NAME = 4
+  integer(c_int), parameter, public :: SSDRAG_ERR_INTERNAL = 5
+  integer(c_int), parameter, public :: SSDRAG_RDF_LEBOWITZ = 0
+  integer(c_int), parameter, public :: SSDRAG_RDF_MANSOORI = 1
+  integer(c_int), parameter, public :: SSDRAG_RDF_CARNAHAN_STARLING = 2
+  integer(c_int), parameter, public :: SSDRAG_POLICY_CLAMP = 0
+  integer(c_int), parameter, public :: SSDRAG_POLICY_STRICT = 1
+
+  !> Mirrors struct ssdrag_mixture. A default-initialised value plus the six numbers is valid.
+  type, bind(c) :: ssdrag_mixture
+    real(c_double) :: d_s = 0.0_c_double, d_b = 0.0_c_double          !< diameters [m]
+    real(c_double) :: rho_s = 0.0_c_double, rho_b = 0.0_c_double      !< densities [kg/m^3]
+    real(c_double) :: restitution = 0.0_c_double                      !< e in [0, 1]
+    real(c_double) :: friction = 0.0_c_double                         !< mu_f >= 0
+    integer(c_int) :: rdf = SSDRAG_RDF_LEBOWITZ                       !< g0 form
+    real(c_double) :: max_packing = 0.0_c_double                      !< 0 selects the default 0.64
+  end type ssdrag_mixture
+
+  !> A correction model handle; free it with ssdrag_model_free.
+  type :: ssdrag_model_t
+    type(c_ptr) :: ptr = c_null_ptr
+  end type ssdrag_model_t
+
+  interface
+    integer(c_int) function c_model_default(out) bind(c, name="ssdrag_model_default")
+      import :: c_int, c_ptr
+      type(c_ptr), intent(out) :: out
+    end function
+    integer(c_int) function c_model_load(path, out) bind(c, name="ssdrag_model_load")
+      import :: c_int, c_ptr, c_char
+      character(kind=c_char), intent(in) :: path(*)
+      type(c_ptr), intent(out) :: out
+    end function
+    subroutine c_model_free(model) bind(c, name="ssdrag_model_free")
+      import :: c_ptr
+      type(c_ptr), value :: model
+    end subroutine
+    integer(c_int) function c_model_set_policy(model, policy) bind(c, name="ssdrag_model_set_policy")
+      import :: c_int, c_ptr
+      type(c_ptr), value :: model
+      integer(c_int), value :: policy
+    end function
+    type(c_ptr) function c_last_error() bind(c, name="ssdrag_last_error")
+      import :: c_ptr
+    end function
+    type(c_ptr) function c_strerror(status) bind(c, name="ssdrag_strerror")
+      import :: c_ptr, c_int
+      integer(c_int), value :: status
+    end function
+    type(c_ptr) function c_version() bind(c, name="ssdrag_version")
+      import :: c_ptr
+    end function
+    integer(c_size_t) function c_strlen(s) bind(c, name="strlen")
+      import :: c_size_t, c_ptr
+      type(c_ptr), value :: s
+    end function
+    integer(c_int) function c_g0(mix, alpha_s, alpha_b, g0) bind(c, name="ssdrag_g0")
+      import :: c_int, c_double, ssdrag_mixture
+      type(ssdrag_mixture), intent(in) :: mix
+      real(c_double), value :: alpha_s, alpha_b
+      real(c_double), intent(out) :: g0
+    end function
+    integer(c_int) function c_syamlal(mix, alpha_s, alpha_b, slip, K) bind(c, name="ssdrag_syamlal")
+      import :: c_int, c_double, ssdrag_mixture
+      type(ssdrag_mixture), intent(in) :: mix
+      real(c_double), value :: alpha_s, alpha_b, slip
+      real(c_double), intent(out) :: K
+    end function
+    integer(c_int) function c_omega_ex(model, delta_star, ratio, alpha_s, omega, clamped) &
+        bind(c, name="ssdrag_omega_ex")
+      import :: c_int, c_double, c_ptr
+      type(c_ptr), value :: model
+      real(c_double), value :: delta_star, ratio, alpha_s
+      real(c_double), intent(out) :: omega
+      integer(c_int), intent(out) :: clamped
+    end function
+    integer(c_int) function c_corrected(model, mix, alpha_s, alpha_b, slip, delta, K) &
+        bind(c, name="ssdrag_corrected")
+      import :: c_int, c_double, c_ptr, ssdrag_mixture
+      type(c_ptr), value :: model
+      type(ssdrag_mixture), intent(in) :: mix
+      real(c_double), value :: alpha_s, alpha_b, slip, delta
+      real(c_double), intent(out) :: K
+    end function
+    integer(c_int) function c_syamlal_n(mix, n, alpha_s, alpha_b, slip, K) bind(c, name="ssdrag_syamlal_n")
+      import :: c_int, c_double, c_size_t, ssdrag_mixture
+      type(ssdrag_mixture), intent(in) :: mix
+      integer(c_size_t), value :: n
+      real(c_double), intent(in) :: alpha_s(*), alpha_b(*), slip(*)
+      real(c_double), intent(out) :: K(*)
+    end function
+    integer(c_int) function c_corrected_n_ex(model, mix, n, alpha_s, alpha_b, slip, delta, K, n_clamped) &
+        bind(c, name="ssdrag_corrected_n_ex")
+      import :: c_int, c_double, c_size_t, c_ptr, ssdrag_mixture
+      type(c_ptr), value :: model
+      type(ssdrag_mixture), intent(in) :: mix
+      integer(c_size_t), value :: n
+      real(c_double), intent(in) :: alpha_s(*), alpha_b(*), slip(*), delta(*)
+      real(c_double), intent(out) :: K(*)
+      integer(c_size_t), intent(out) :: n_clamped
+    end function
+  end interface
+
+contains
+
+  !> Copies a NUL-terminated C string into a Fortran string.
+  function from_c_string(p) result(s)
+    type(c_ptr), intent(in) :: p
+    character(len=:), allocatable :: s
+    character(kind=c_char), pointer :: chars(:)
+    integer :: i, n
+    if (.not. c_associated(p)) then
+      s = ""
+      return
+    end if
+    n = int(c_strlen(p))
+    call c_f_pointer(p, chars, [n])
+    allocate (character(len=n) :: s)
+    do i = 1, n
+      s(i:i) = chars(i)
+    end do
+  end function
+
+  !> Hands a status to the caller (ierr present) or stops with the library's message.
+  subroutine finish(status, ierr)
+    integer(c_int), intent(in) :: status
+    integer, intent(out), optional :: ierr
+    if (present(ierr)) then
+      ierr = int(status)
+    else if (status /= SSDRAG_OK) then
+      write (error_unit, '(a)') "ssdrag: " // from_c_string(c_last_error())
+      error stop 1
+    end if
+  end subroutine
+
+  function ssdrag_last_error() result(msg)
+    character(len=:), allocatable :: msg
+    msg = from_c_string(c_last_error())
+  end function
+
+  function ssdrag_strerror(status) result(msg)
+    integer, intent(in) :: status
+    character(len=:), allocatable :: msg
+    msg = from_c_string(c_strerror(int(status, c_int)))
+  end function
+
+  function ssdrag_version() result(v)
+    character(len=:), allocatable :: v
+    v = from_c_string(c_version())
+  end function
+
+  subroutine ssdrag_model_default(model, ierr)
+    type(ssdrag_model_t), intent(out) :: model
+    integer, intent(out), optional :: ierr
+    call finish(c_model_default(model%ptr), ierr)
+  end subroutine
+
+  subroutine ssdrag_model_load(path, model, ierr)
+    character(len=*), intent(in) :: path
+    type(ssdrag_model_t), intent(out) :: model
+    integer, intent(out), optional :: ierr
+    call finish(c_model_load(trim(path) // c_null_char, model%ptr), ierr)
+  end subroutine
+
+  subroutine ssdrag_model_free(model)
+    type(ssdrag_model_t), intent(inout) :: model
+    call c_model_free(model%ptr)
+    model%ptr = c_null_ptr
+  end subroutine
+
+  subroutine ssdrag_model_set_policy(model, policy, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    integer, intent(in) :: policy
+    integer, intent(out), optional :: ierr
+    call finish(c_model_set_policy(model%ptr, int(policy, c_int)), ierr)
+  end subroutine
+
+  !> Radial distribution function at contact g0 [-].
+  subroutine ssdrag_g0(mix, alpha_s, alpha_b, g0, ierr)
+    type(ssdrag_mixture), intent(in) :: mix
+    real(c_double), intent(in) :: alpha_s, alpha_b
+    real(c_double), intent(out) :: g0
+    integer, intent(out), optional :: ierr
+    call finish(c_g0(mix, alpha_s, alpha_b, g0), ierr)
+  end subroutine
+
+  !> Syamlal's K_sb [kg m^-3 s^-1] (Shah & Jalali 2020, eq. 10).
+  subroutine ssdrag_syamlal(mix, alpha_s, alpha_b, slip, K, ierr)
+    type(ssdrag_mixture), intent(in) :: mix
+    real(c_double), intent(in) :: alpha_s, alpha_b, slip
+    real(c_double), intent(out) :: K
+    integer, intent(out), optional :: ierr
+    call finish(c_syamlal(mix, alpha_s, alpha_b, slip, K), ierr)
+  end subroutine
+
+  !> Correction factor omega(delta_star, ratio, alpha_s); `clamped` is .true. when the point was moved
+  !> into the model's validity box.
+  subroutine ssdrag_omega(model, delta_star, ratio, alpha_s, omega, clamped, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    real(c_double), intent(in) :: delta_star, ratio, alpha_s
+    real(c_double), intent(out) :: omega
+    logical, intent(out), optional :: clamped
+    integer, intent(out), optional :: ierr
+    integer(c_int) :: c
+    call finish(c_omega_ex(model%ptr, delta_star, ratio, alpha_s, omega, c), ierr)
+    if (present(clamped)) clamped = c /= 0
+  end subroutine
+
+  !> Corrected coefficient K_cg = omega K_sb [kg m^-3 s^-1] for a cell of size delta [m].
+  subroutine ssdrag_corrected(model, mix, alpha_s, alpha_b, slip, delta, K, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    type(ssdrag_mixture), intent(in) :: mix
+    real(c_double), intent(in) :: alpha_s, alpha_b, slip, delta
+    real(c_double), intent(out) :: K
+    integer, intent(out), optional :: ierr
+    call finish(c_corrected(model%ptr, mix, alpha_s, alpha_b, slip, delta, K), ierr)
+  end subroutine
+
+  !> Batched K_sb over cells; all arrays of the same size.
+  subroutine ssdrag_syamlal_n(mix, alpha_s, alpha_b, slip, K, ierr)
+    type(ssdrag_mixture), intent(in) :: mix
+    real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:)
+    real(c_double), intent(out), contiguous :: K(:)
+    integer, intent(out), optional :: ierr
+    integer :: n
+    n = size(alpha_s)
+    if (size(alpha_b) /= n .or. size(slip) /= n .or. size(K) /= n) then
+      if (present(ierr)) then
+        ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
+        return
+      end if
+      error stop "ssdrag_syamlal_n: alpha_s, alpha_b, slip and K must have the same size"
+    end if
+    call finish(c_syamlal_n(mix, int(n, c_size_t), alpha_s, alpha_b, slip, K), ierr)
+  end subroutine
+
+  !> Batched K_cg over cells; all arrays of the same size. `n_clamped` receives the number of cells whose
+  !> point was clamped into the validity box.
+  subroutine ssdrag_corrected_n(model, mix, alpha_s, alpha_b, slip, delta, K, n_clamped, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    type(ssdrag_mixture), intent(in) :: mix
+    real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:), delta(:)
+    real(c_double), intent(out), contiguous :: K(:)
+    integer, intent(out), optional :: n_clamped
+    integer, intent(out), optional :: ierr
+    integer :: n
+    integer(c_size_t) :: c
+    n = size(alpha_s)
+    if (size(alpha_b) /= n .or. size(slip) /= n .or. size(delta) /= n .or. size(K) /= n) then
+      if (present(ierr)) then
+        ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
+        return
+      end if
+      error stop "ssdrag_corrected_n: alpha_s, alpha_b, slip, delta and K must have the same size"
+    end if
+    c = 0
+    call finish(c_corrected_n_ex(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, K, c), ierr)
+    if (present(n_clamped)) n_clamped = int(c)
+  end subroutine
+
+end module ssdrag

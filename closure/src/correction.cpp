@@ -1,0 +1,97 @@
+#include "ssdrag/correction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ssdrag/error.hpp"
+
+namespace ssdrag {
+
+void CorrectionForm::value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
+                             const double* alpha_s, double* omega) const {
+  for (std::size_t i = 0; i < n; ++i) omega[i] = value(theta, {delta_star[i], ratio, alpha_s[i]});
+}
+
+bool ValidityBox::contains(const CorrectionPoint& x) const {
+  return x.delta_star >= delta_star[0] && x.delta_star <= delta_star[1] && x.ratio >= ratio[0] &&
+         x.ratio <= ratio[1] && x.alpha_s >= alpha_s[0] && x.alpha_s <= alpha_s[1];
+}
+
+CorrectionPoint ValidityBox::clamp(const CorrectionPoint& x, bool* clamped) const {
+  const CorrectionPoint c{std::clamp(x.delta_star, delta_star[0], delta_star[1]),
+                          std::clamp(x.ratio, ratio[0], ratio[1]), std::clamp(x.alpha_s, alpha_s[0], alpha_s[1])};
+  if (clamped != nullptr) {
+    *clamped = c.delta_star != x.delta_star || c.ratio != x.ratio || c.alpha_s != x.alpha_s;
+  }
+  return c;
+}
+
+namespace {
+
+void check_interval(const char* name, const std::array<double, 2>& iv) {
+  if (!(iv[0] <= iv[1]) || std::isnan(iv[0]) || std::isnan(iv[1])) {
+    std::ostringstream msg;
+    msg << "validity box: " << name << " = [" << iv[0] << ", " << iv[1] << "] is not an interval (need lo <= hi)";
+    throw InvalidArgument(msg.str());
+  }
+}
+
+[[noreturn]] void reject_point(const char* what, double value, const char* range) {
+  std::ostringstream msg;
+  msg.precision(17);
+  msg << "correction factor: " << what << " = " << value << " is out of range; allowed: " << range;
+  throw InvalidArgument(msg.str());
+}
+
+}  // namespace
+
+CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double> theta, ValidityBox box,
+                                 Provenance provenance, std::vector<double> covariance)
+    : form_(&form),
+      theta_(std::move(theta)),
+      box_(box),
+      provenance_(std::move(provenance)),
+      covariance_(std::move(covariance)) {
+  const std::size_t k = form.parameter_count();
+  if (theta_.size() != k) {
+    throw InvalidArgument("correction model: form '" + std::string(form.name()) + "' takes " + std::to_string(k) +
+                          " parameters, got " + std::to_string(theta_.size()));
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    if (!std::isfinite(theta_[i])) {
+      throw InvalidArgument("correction model: parameter '" + std::string(form.parameter_names()[i]) +
+                            "' is not finite");
+    }
+  }
+  if (!covariance_.empty() && covariance_.size() != k * k) {
+    throw InvalidArgument("correction model: covariance has " + std::to_string(covariance_.size()) +
+                          " entries, form '" + std::string(form.name()) + "' needs " + std::to_string(k * k));
+  }
+  check_interval("delta_star", box_.delta_star);
+  check_interval("ratio", box_.ratio);
+  check_interval("alpha_s", box_.alpha_s);
+}
+
+double CorrectionModel::omega(const CorrectionPoint& x, bool* clamped) const {
+  if (!(x.delta_star > 0.0 && x.delta_star < 1.0e300)) reject_point("delta_star", x.delta_star, "finite, > 0");
+  if (!(x.ratio >= 1.0 && x.ratio < 1.0e300)) reject_point("ratio d_b/d_s", x.ratio, "finite, >= 1");
+  if (!(x.alpha_s >= 0.0 && x.alpha_s < 1.0)) reject_point("alpha_s", x.alpha_s, "[0, 1)");
+  bool moved = false;
+  const CorrectionPoint c = box_.clamp(x, &moved);
+  if (moved && policy_ == ValidityPolicy::strict) {
+    std::ostringstream msg;
+    msg.precision(17);
+    msg << "correction model '" << form_->name() << "' (strict): point outside its validity box:";
+    if (c.delta_star != x.delta_star)
+      msg << " delta_star = " << x.delta_star << " not in [" << box_.delta_star[0] << ", " << box_.delta_star[1] << "]";
+    if (c.ratio != x.ratio) msg << " ratio = " << x.ratio << " not in [" << box_.ratio[0] << ", " << box_.ratio[1] << "]";
+    if (c.alpha_s != x.alpha_s)
+      msg << " alpha_s = " << x.alpha_s << " not in [" << box_.alpha_s[0] << ", " << box_.alpha_s[1] << "]";
+    throw OutOfValidity(msg.str());
+  }
+  if (clamped != nullptr) *clamped = moved;
+  return form_->value(theta_, c);
+}
+
+}  // namespace ssdrag

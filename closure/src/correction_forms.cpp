@@ -1,0 +1,167 @@
+// The registered correction forms; formulas in correction_forms.hpp. Scalar paths use <cmath>; the batched
+// paths use Eigen's vectorised exp/log, which agree with <cmath> to a few ulp.
+#include "ssdrag/correction_forms.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace ssdrag::forms {
+namespace {
+
+using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
+using ConstArrayMap = Eigen::Map<const Eigen::ArrayXd>;
+
+inline Eigen::Index as_index(std::size_t n) { return static_cast<Eigen::Index>(n); }
+
+/// (a / alpha_ref)^(-b) and its log factor ln(a / alpha_ref).
+inline double log_alpha(double alpha_s) { return std::log(std::max(alpha_s, alpha_floor) / alpha_ref); }
+
+class Constant final : public CorrectionForm {
+ public:
+  std::string_view name() const override { return "constant"; }
+  std::string_view formula() const override { return "omega = omega"; }
+  std::span<const std::string_view> parameter_names() const override { return names_; }
+  std::span<const double> lower_bounds() const override { return lo_; }
+  std::span<const double> upper_bounds() const override { return hi_; }
+  std::span<const double> initial_guess() const override { return guess_; }
+  double value(std::span<const double> theta, const CorrectionPoint&) const override { return theta[0]; }
+  double value_and_gradient(std::span<const double> theta, const CorrectionPoint&,
+                            std::span<double> gradient) const override {
+    gradient[0] = 1.0;
+    return theta[0];
+  }
+  void value_n(std::span<const double> theta, double, std::size_t n, const double*, const double*,
+               double* omega) const override {
+    std::fill(omega, omega + n, theta[0]);
+  }
+
+ private:
+  static constexpr std::array<std::string_view, 1> names_{"omega"};
+  static constexpr std::array<double, 1> lo_{1.0e-3}, hi_{1.0e3}, guess_{1.0};
+};
+
+/// exp_plateau and power_plateau share everything but the approach to the plateau, P(D; shape).
+template <bool Exponential>
+class Plateau final : public CorrectionForm {
+ public:
+  std::string_view name() const override { return Exponential ? "exp_plateau" : "power_plateau"; }
+  std::string_view formula() const override {
+    return Exponential ? "omega = [omega_inf + (omega_1 - omega_inf) exp(-(D - 1)/lambda)] (r/10)^a_ratio "
+                         "(alpha_s/0.1)^(-b_alpha)"
+                       : "omega = [omega_inf + (omega_1 - omega_inf) D^(-n)] (r/10)^a_ratio (alpha_s/0.1)^(-b_alpha)";
+  }
+  std::span<const std::string_view> parameter_names() const override {
+    return Exponential ? std::span<const std::string_view>(exp_names_) : std::span<const std::string_view>(pow_names_);
+  }
+  std::span<const double> lower_bounds() const override { return lo_; }
+  std::span<const double> upper_bounds() const override { return Exponential ? std::span<const double>(hi_exp_) : std::span<const double>(hi_pow_); }
+  std::span<const double> initial_guess() const override { return guess_; }
+
+  double value(std::span<const double> theta, const CorrectionPoint& x) const override {
+    const double P = approach(theta[2], x.delta_star);
+    return (theta[1] + (theta[0] - theta[1]) * P) * std::pow(x.ratio / ratio_ref, theta[3]) *
+           std::exp(-theta[4] * log_alpha(x.alpha_s));
+  }
+
+  double value_and_gradient(std::span<const double> theta, const CorrectionPoint& x,
+                            std::span<double> gradient) const override {
+    const double w1 = theta[0], winf = theta[1], shape = theta[2];
+    const double P = approach(shape, x.delta_star);
+    const double lr = std::log(x.ratio / ratio_ref), la = log_alpha(x.alpha_s);
+    const double RA = std::exp(theta[3] * lr - theta[4] * la);
+    const double B = winf + (w1 - winf) * P;
+    // dP/dshape: exp: P (D - 1) / lambda^2; power: -ln(D) P
+    const double dP = Exponential ? P * (x.delta_star - 1.0) / (shape * shape) : -std::log(x.delta_star) * P;
+    const double omega = B * RA;
+    gradient[0] = P * RA;
+    gradient[1] = (1.0 - P) * RA;
+    gradient[2] = (w1 - winf) * dP * RA;
+    gradient[3] = omega * lr;
+    gradient[4] = -omega * la;
+    return omega;
+  }
+
+  void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
+               const double* alpha_s, double* omega) const override {
+    const ConstArrayMap D(delta_star, as_index(n)), A(alpha_s, as_index(n));
+    ArrayMap W(omega, as_index(n));
+    const double w1 = theta[0], winf = theta[1], shape = theta[2];
+    const double R = std::pow(ratio / ratio_ref, theta[3]);
+    if constexpr (Exponential) {
+      W = (winf + (w1 - winf) * ((D - 1.0) * (-1.0 / shape)).exp()) * R;
+    } else {
+      W = (winf + (w1 - winf) * (D.log() * -shape).exp()) * R;
+    }
+    if (theta[4] != 0.0) W *= ((A.max(alpha_floor) * (1.0 / alpha_ref)).log() * -theta[4]).exp();
+  }
+
+ private:
+  static double approach(double shape, double D) {
+    return Exponential ? std::exp(-(D - 1.0) / shape) : std::pow(D, -shape);
+  }
+  static constexpr std::array<std::string_view, 5> exp_names_{"omega_1", "omega_inf", "lambda", "a_ratio", "b_alpha"};
+  static constexpr std::array<std::string_view, 5> pow_names_{"omega_1", "omega_inf", "n", "a_ratio", "b_alpha"};
+  static constexpr std::array<double, 5> lo_{0.01, 0.01, 0.05, -3.0, -3.0};
+  static constexpr std::array<double, 5> hi_exp_{10.0, 10.0, 20.0, 3.0, 3.0};
+  static constexpr std::array<double, 5> hi_pow_{10.0, 10.0, 10.0, 3.0, 3.0};
+  static constexpr std::array<double, 5> guess_{1.0, 0.7, 1.0, 0.0, 0.0};
+};
+
+class Filtered final : public CorrectionForm {
+ public:
+  std::string_view name() const override { return "filtered"; }
+  std::string_view formula() const override {
+    return "omega = 1 - f(D) h, f = 1 - exp(-(D - 1)/lambda), h = 1/(1 + exp(-z)), "
+           "z = h_0 - a_ratio ln(r/10) + b_alpha ln(alpha_s/0.1)";
+  }
+  std::span<const std::string_view> parameter_names() const override { return names_; }
+  std::span<const double> lower_bounds() const override { return lo_; }
+  std::span<const double> upper_bounds() const override { return hi_; }
+  std::span<const double> initial_guess() const override { return guess_; }
+
+  double value(std::span<const double> theta, const CorrectionPoint& x) const override {
+    const double f = 1.0 - std::exp(-(x.delta_star - 1.0) / theta[1]);
+    const double z = theta[0] - theta[2] * std::log(x.ratio / ratio_ref) + theta[3] * log_alpha(x.alpha_s);
+    return 1.0 - f / (1.0 + std::exp(-z));
+  }
+
+  double value_and_gradient(std::span<const double> theta, const CorrectionPoint& x,
+                            std::span<double> gradient) const override {
+    const double lam = theta[1];
+    const double E = std::exp(-(x.delta_star - 1.0) / lam);
+    const double f = 1.0 - E;
+    const double lr = std::log(x.ratio / ratio_ref), la = log_alpha(x.alpha_s);
+    const double h = 1.0 / (1.0 + std::exp(-(theta[0] - theta[2] * lr + theta[3] * la)));
+    const double dh = h * (1.0 - h);  // dh/dz
+    gradient[0] = -f * dh;
+    gradient[1] = h * E * (x.delta_star - 1.0) / (lam * lam);  // -h df/dlambda
+    gradient[2] = f * dh * lr;
+    gradient[3] = -f * dh * la;
+    return 1.0 - f * h;
+  }
+
+  void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
+               const double* alpha_s, double* omega) const override {
+    const ConstArrayMap D(delta_star, as_index(n)), A(alpha_s, as_index(n));
+    ArrayMap W(omega, as_index(n));
+    const double z0 = theta[0] - theta[2] * std::log(ratio / ratio_ref);
+    W = 1.0 - (1.0 - ((D - 1.0) * (-1.0 / theta[1])).exp()) /
+                  (1.0 + (-(z0 + theta[3] * (A.max(alpha_floor) * (1.0 / alpha_ref)).log())).exp());
+  }
+
+ private:
+  static constexpr std::array<std::string_view, 4> names_{"h_0", "lambda", "a_ratio", "b_alpha"};
+  static constexpr std::array<double, 4> lo_{-10.0, 0.05, -5.0, -5.0}, hi_{10.0, 20.0, 5.0, 5.0},
+      guess_{-1.0, 1.0, 0.0, 0.0};
+};
+
+}  // namespace
+
+std::unique_ptr<CorrectionForm> make_constant() { return std::make_unique<Constant>(); }
+std::unique_ptr<CorrectionForm> make_exp_plateau() { return std::make_unique<Plateau<true>>(); }
+std::unique_ptr<CorrectionForm> make_power_plateau() { return std::make_unique<Plateau<false>>(); }
+std::unique_ptr<CorrectionForm> make_filtered() { return std::make_unique<Filtered>(); }
+
+}  // namespace ssdrag::forms

@@ -1,0 +1,261 @@
+#include "ssdrag/model_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "ssdrag/correction_registry.hpp"
+#include "ssdrag/error.hpp"
+#include "ssdrag/version.hpp"
+
+namespace ssdrag {
+namespace {
+
+/// Reads one model file; every error names the origin and the dotted key.
+class Reader {
+ public:
+  explicit Reader(std::string_view origin) : origin_(origin) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw ModelFileError(origin_ + ": key '" + key + "': " + what);
+  }
+
+  const toml::table& table(const toml::table& parent, const std::string& key) const {
+    const toml::node* n = parent.get(key);
+    if (n == nullptr) fail(key, "missing section [" + key + "]");
+    if (!n->is_table()) fail(key, "must be a table");
+    return *n->as_table();
+  }
+
+  void only_keys(const toml::table& t, const std::string& section, std::initializer_list<std::string_view> allowed) const {
+    const std::set<std::string_view> ok(allowed);
+    for (const auto& [k, v] : t) {
+      if (!ok.contains(k.str())) {
+        std::string list;
+        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(section.empty() ? std::string(k.str()) : section + "." + std::string(k.str()),
+             "unknown key; allowed here: " + list);
+      }
+    }
+  }
+
+  static double number(const toml::node& n, bool* ok) {
+    if (auto d = n.value_exact<double>()) { *ok = true; return *d; }
+    if (auto i = n.value_exact<int64_t>()) { *ok = true; return static_cast<double>(*i); }
+    *ok = false;
+    return 0.0;
+  }
+
+  double number(const toml::table& t, const std::string& section, const std::string& key) const {
+    const std::string full = section + "." + key;
+    const toml::node* n = t.get(key);
+    if (n == nullptr) fail(full, "missing");
+    bool ok = false;
+    const double v = number(*n, &ok);
+    if (!ok) fail(full, "must be a number");
+    return v;
+  }
+
+  std::string string(const toml::table& t, const std::string& section, const std::string& key, bool required) const {
+    const std::string full = section + "." + key;
+    const toml::node* n = t.get(key);
+    if (n == nullptr) {
+      if (required) fail(full, "missing");
+      return {};
+    }
+    if (!n->is_string()) fail(full, "must be a string");
+    return std::string(*n->value<std::string>());
+  }
+
+  std::vector<double> numbers(const toml::node& n, const std::string& full) const {
+    const toml::array* a = n.as_array();
+    if (a == nullptr) fail(full, "must be an array of numbers");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      bool ok = false;
+      out.push_back(number(*a->get(i), &ok));
+      if (!ok) fail(full, "entry " + std::to_string(i) + " is not a number");
+    }
+    return out;
+  }
+
+  std::array<double, 2> interval(const toml::table& t, const std::string& key) const {
+    const std::string full = "validity." + key;
+    const toml::node* n = t.get(key);
+    if (n == nullptr) fail(full, "missing");
+    const std::vector<double> v = numbers(*n, full);
+    if (v.size() != 2) fail(full, "must be [lo, hi], got " + std::to_string(v.size()) + " numbers");
+    if (!(v[0] <= v[1])) fail(full, "must be [lo, hi] with lo <= hi");
+    return {v[0], v[1]};
+  }
+
+ private:
+  std::string origin_;
+};
+
+}  // namespace
+
+CorrectionModel parse_model(std::string_view toml_text, std::string_view origin) {
+  const Reader r(origin);
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, std::string(origin));
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << origin << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: "
+        << e.description();
+    throw ModelFileError(msg.str());
+  }
+  r.only_keys(root, "", {"model", "validity", "provenance"});
+
+  const toml::table& model = r.table(root, "model");
+  r.only_keys(model, "model", {"form", "parameters", "parameter_names", "covariance"});
+  const std::string form_name = r.string(model, "model", "form", true);
+  const CorrectionForm* form = nullptr;
+  try {
+    form = &correction_form(form_name);
+  } catch (const UnknownName& e) {
+    r.fail("model.form", e.what());
+  }
+  const toml::node* pnode = model.get("parameters");
+  if (pnode == nullptr) r.fail("model.parameters", "missing");
+  std::vector<double> theta = r.numbers(*pnode, "model.parameters");
+  if (theta.size() != form->parameter_count()) {
+    r.fail("model.parameters", "form '" + form_name + "' takes " + std::to_string(form->parameter_count()) +
+                                   " parameters, got " + std::to_string(theta.size()));
+  }
+  if (const toml::node* names = model.get("parameter_names")) {
+    const toml::array* a = names->as_array();
+    if (a == nullptr) r.fail("model.parameter_names", "must be an array of strings");
+    if (a->size() != form->parameter_count())
+      r.fail("model.parameter_names", "must list the form's " + std::to_string(form->parameter_count()) + " names");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const auto s = a->get(i)->value<std::string>();
+      if (!s || *s != form->parameter_names()[i])
+        r.fail("model.parameter_names", "entry " + std::to_string(i) + " must be '" +
+                                            std::string(form->parameter_names()[i]) + "'");
+    }
+  }
+  std::vector<double> covariance;
+  if (const toml::node* cov = model.get("covariance")) {
+    const toml::array* rows = cov->as_array();
+    const std::size_t k = form->parameter_count();
+    if (rows == nullptr || rows->size() != k) r.fail("model.covariance", "must be " + std::to_string(k) + " rows");
+    for (std::size_t i = 0; i < k; ++i) {
+      const std::vector<double> row = r.numbers(*rows->get(i), "model.covariance");
+      if (row.size() != k) r.fail("model.covariance", "row " + std::to_string(i) + " must have " + std::to_string(k) + " numbers");
+      covariance.insert(covariance.end(), row.begin(), row.end());
+    }
+  }
+
+  const toml::table& val = r.table(root, "validity");
+  r.only_keys(val, "validity", {"delta_star", "ratio", "alpha_s"});
+  ValidityBox box;
+  box.delta_star = r.interval(val, "delta_star");
+  box.ratio = r.interval(val, "ratio");
+  box.alpha_s = r.interval(val, "alpha_s");
+
+  const toml::table& prov = r.table(root, "provenance");
+  r.only_keys(prov, "provenance", {"campaign", "software_version", "residual", "created", "note", "runs"});
+  Provenance p;
+  p.campaign = r.string(prov, "provenance", "campaign", true);
+  p.software_version = r.string(prov, "provenance", "software_version", true);
+  p.residual = r.number(prov, "provenance", "residual");
+  p.created = r.string(prov, "provenance", "created", false);
+  p.note = r.string(prov, "provenance", "note", false);
+  if (const toml::node* runs = prov.get("runs")) {
+    const toml::array* a = runs->as_array();
+    if (a == nullptr) r.fail("provenance.runs", "must be an array of strings");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const auto s = a->get(i)->value<std::string>();
+      if (!s) r.fail("provenance.runs", "entry " + std::to_string(i) + " is not a string");
+      p.runs.push_back(*s);
+    }
+  }
+  try {
+    return CorrectionModel(*form, std::move(theta), box, std::move(p), std::move(covariance));
+  } catch (const InvalidArgument& e) {
+    throw ModelFileError(std::string(origin) + ": " + e.what());
+  }
+}
+
+CorrectionModel load_model(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelFileError(path.string() + ": cannot open model file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_model(text.str(), path.string());
+}
+
+std::string format_model(const CorrectionModel& model) {
+  const CorrectionForm& form = model.form();
+  toml::array params, names;
+  for (double v : model.parameters()) params.push_back(v);
+  for (auto n : form.parameter_names()) names.push_back(std::string(n));
+  toml::table m{{"form", std::string(form.name())}, {"parameters", params}, {"parameter_names", names}};
+  if (!model.covariance().empty()) {
+    const std::size_t k = form.parameter_count();
+    toml::array rows;
+    for (std::size_t i = 0; i < k; ++i) {
+      toml::array row;
+      for (std::size_t j = 0; j < k; ++j) row.push_back(model.covariance()[i * k + j]);
+      rows.push_back(row);
+    }
+    m.insert("covariance", rows);
+  }
+  const ValidityBox& b = model.validity();
+  toml::table v{{"delta_star", toml::array{b.delta_star[0], b.delta_star[1]}},
+                {"ratio", toml::array{b.ratio[0], b.ratio[1]}},
+                {"alpha_s", toml::array{b.alpha_s[0], b.alpha_s[1]}}};
+  const Provenance& p = model.provenance();
+  toml::table pr{{"campaign", p.campaign}, {"software_version", p.software_version}, {"residual", p.residual}};
+  if (!p.created.empty()) pr.insert("created", p.created);
+  if (!p.note.empty()) pr.insert("note", p.note);
+  if (!p.runs.empty()) {
+    toml::array runs;
+    for (const auto& s : p.runs) runs.push_back(s);
+    pr.insert("runs", runs);
+  }
+  std::ostringstream out;
+  out << "# ssdrag correction model (written by ssdrag " << version_string << ")\n";
+  out << "# formula: " << form.formula() << "\n\n";
+  out << toml::table{{"model", m}} << "\n\n" << toml::table{{"validity", v}} << "\n\n"
+      << toml::table{{"provenance", pr}} << "\n";
+  return out.str();
+}
+
+void save_model(const CorrectionModel& model, const std::filesystem::path& path) {
+  const std::string text = format_model(model);
+  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw ModelFileError(path.string() + ": cannot write (temporary " + tmp.string() + ")");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw ModelFileError(path.string() + ": write failed");
+    }
+  }
+  if (const int fd = ::open(tmp.c_str(), O_RDONLY); fd >= 0) {  // durable before it becomes visible
+    ::fsync(fd);
+    ::close(fd);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw ModelFileError(path.string() + ": cannot rename temporary file into place: " + ec.message());
+  }
+}
+
+const CorrectionModel& default_model() {
+  static const CorrectionModel model = parse_model(default_model_text(), "<built-in default model>");
+  return model;
+}
+
+}  // namespace ssdrag

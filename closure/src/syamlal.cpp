@@ -1,0 +1,75 @@
+#include "ssdrag/syamlal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "detail/syamlal_kernel.hpp"
+#include "ssdrag/error.hpp"
+
+namespace ssdrag {
+
+double syamlal_prefactor(const Mixture& mix) {
+  validate(mix);
+  constexpr double pi = std::numbers::pi;
+  const double d_sum = mix.d_s_m + mix.d_b_m;
+  const double ds3 = mix.d_s_m * mix.d_s_m * mix.d_s_m, db3 = mix.d_b_m * mix.d_b_m * mix.d_b_m;
+  // eq. (10) without alpha_s alpha_b g0 |u_b - u_s|
+  return 3.0 * (1.0 + mix.restitution) * (pi / 2.0 + mix.friction * pi * pi / 8.0) * mix.rho_s_kg_m3 *
+         mix.rho_b_kg_m3 * d_sum * d_sum / (2.0 * pi * (mix.rho_s_kg_m3 * ds3 + mix.rho_b_kg_m3 * db3));
+}
+
+namespace detail {
+MixtureConstants mixture_constants(const Mixture& mix) {
+  return {syamlal_prefactor(mix), 1.0 / mix.d_s_m, 1.0 / mix.d_b_m, mix.d_s_m * mix.d_b_m / (mix.d_s_m + mix.d_b_m),
+          mix.max_packing};
+}
+}  // namespace detail
+
+void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t index) {
+  std::ostringstream msg;
+  msg.precision(17);
+  msg << "cell " << index << ": ";
+  if (!(alpha_s >= 0.0 && alpha_s < 1.0)) {
+    msg << "alpha_s = " << alpha_s << " is out of range; allowed: [0, 1)";
+  } else if (!(alpha_b >= 0.0 && alpha_b < 1.0)) {
+    msg << "alpha_b = " << alpha_b << " is out of range; allowed: [0, 1)";
+  } else if (!(alpha_s + alpha_b < 1.0)) {
+    msg << "alpha_s + alpha_b = " << alpha_s + alpha_b << " leaves no void; allowed: alpha_s + alpha_b < 1";
+  } else if (!(slip_m_s >= 0.0 && slip_m_s < 1.0e300)) {
+    msg << "slip |u_b - u_s| = " << slip_m_s << " m/s is out of range; allowed: finite, >= 0";
+  } else {
+    return;
+  }
+  throw InvalidArgument(msg.str());
+}
+
+double g0(const Mixture& mix, double alpha_s, double alpha_b) {
+  validate(mix);
+  validate_cell(alpha_s, alpha_b, 0.0, 0);
+  return g0_unchecked(mix.rdf, alpha_s, alpha_b, mix.d_s_m, mix.d_b_m, mix.max_packing);
+}
+
+double syamlal_coefficient(const Mixture& mix, double alpha_s, double alpha_b, double slip_m_s) {
+  double K = 0.0;
+  syamlal_coefficient_n(mix, 1, &alpha_s, &alpha_b, &slip_m_s, &K);
+  return K;
+}
+
+void syamlal_coefficient_n(const Mixture& mix, std::size_t n, const double* alpha_s, const double* alpha_b,
+                           const double* slip_m_s, double* K) {
+  const detail::MixtureConstants m = detail::mixture_constants(mix);
+  if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || K == nullptr)) {
+    throw InvalidArgument("syamlal_coefficient_n: null array pointer with n > 0");
+  }
+  // Validate a block while it is in L1, then evaluate it: one pass over memory.
+  for (std::size_t start = 0; start < n; start += detail::kBlock) {
+    const std::size_t len = std::min(detail::kBlock, n - start);
+    const std::size_t bad = detail::first_bad_cell(len, alpha_s + start, alpha_b + start, slip_m_s + start);
+    if (bad < len) validate_cell(alpha_s[start + bad], alpha_b[start + bad], slip_m_s[start + bad], start + bad);
+    detail::syamlal_block(mix.rdf, m, len, alpha_s + start, alpha_b + start, slip_m_s + start, K + start);
+  }
+}
+
+}  // namespace ssdrag

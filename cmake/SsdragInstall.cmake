@@ -1,0 +1,26 @@
+# Install rules: libraries, headers, Fortran module, CMake package (find_package(ssdrag CONFIG)) and ssdrag.pc.
+include(CMakePackageConfigHelpers)
+
+install(TARGETS ssdrag_closure ssdrag_fortran EXPORT ssdragTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS ssdrag-closure RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/closure/include/ssdrag DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/closure/include/ssdrag/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ssdrag)
+install(DIRECTORY ${PROJECT_BINARY_DIR}/closure/fortran_modules/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ssdrag/fortran
+        FILES_MATCHING PATTERN "*.mod")
+install(FILES ${PROJECT_SOURCE_DIR}/data/models/default.toml DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/models)
+
+set(SSDRAG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ssdrag)
+install(EXPORT ssdragTargets NAMESPACE ssdrag:: DESTINATION ${SSDRAG_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ssdragConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ssdragConfig.cmake INSTALL_DESTINATION ${SSDRAG_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ssdragConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ssdragConfig.cmake ${PROJECT_BINARY_DIR}/ssdragConfigVersion.cmake
+        DESTINATION ${SSDRAG_CMAKE_DIR})
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag.pc.in ${PROJECT_BINARY_DIR}/ssdrag.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
