@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "dem/setup.hpp"
@@ -77,6 +78,11 @@ class Simulation {
   /// Copies of the current state.
   [[nodiscard]] ParticleState particles() const;
   [[nodiscard]] EngineState state() const;
+
+  /// Pairs of ids (first < second) in contact at the last force evaluation, sorted (diagnostics, tests).
+  [[nodiscard]] std::vector<std::pair<std::uint64_t, std::uint64_t>> contact_pairs() const;
+  /// Number of neighbour-list builds so far (diagnostics).
+  [[nodiscard]] std::uint64_t neighbor_builds() const;
 
   /// Hertz contact duration [s] of two spheres of the given materials and diameters at approach speed v
   /// (Johnson 1985: t_c = 2.868 (m*^2 / (R* Y*^2 v))^(1/5); a fixed particle keeps its mass in m*, as in
