@@ -22,5 +22,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/ssdragConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/ssdragConfig.cmake ${PROJECT_BINARY_DIR}/ssdragConfigVersion.cmake
         DESTINATION ${SSDRAG_CMAKE_DIR})
 
+# Relocatable: the prefix is found from the .pc file's own location, so `cmake --install --prefix X` works.
+file(RELATIVE_PATH SSDRAG_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" SSDRAG_PC_TO_PREFIX "${SSDRAG_PC_TO_PREFIX}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag.pc.in ${PROJECT_BINARY_DIR}/ssdrag.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

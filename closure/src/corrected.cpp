@@ -12,7 +12,7 @@ namespace {
 
 [[noreturn]] void reject_delta(double delta_m, std::size_t index) {
   std::ostringstream msg;
-  msg.precision(17);
+  msg.precision(15);
   msg << "cell " << index << ": delta = " << delta_m << " m is out of range; allowed: finite, > 0";
   throw InvalidArgument(msg.str());
 }
@@ -21,7 +21,7 @@ namespace {
                                  double alpha_s) {
   const ValidityBox& b = model.validity();
   std::ostringstream msg;
-  msg.precision(17);
+  msg.precision(15);
   msg << "cell " << index << ": correction model '" << model.form().name()
       << "' (strict): point outside its validity box: delta_star = " << delta_star << " (box [" << b.delta_star[0]
       << ", " << b.delta_star[1] << "]), ratio = " << ratio << " (box [" << b.ratio[0] << ", " << b.ratio[1]

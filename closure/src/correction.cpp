@@ -39,7 +39,7 @@ void check_interval(const char* name, const std::array<double, 2>& iv) {
 
 [[noreturn]] void reject_point(const char* what, double value, const char* range) {
   std::ostringstream msg;
-  msg.precision(17);
+  msg.precision(15);
   msg << "correction factor: " << what << " = " << value << " is out of range; allowed: " << range;
   throw InvalidArgument(msg.str());
 }
@@ -81,7 +81,7 @@ double CorrectionModel::omega(const CorrectionPoint& x, bool* clamped) const {
   const CorrectionPoint c = box_.clamp(x, &moved);
   if (moved && policy_ == ValidityPolicy::strict) {
     std::ostringstream msg;
-    msg.precision(17);
+    msg.precision(15);
     msg << "correction model '" << form_->name() << "' (strict): point outside its validity box:";
     if (c.delta_star != x.delta_star)
       msg << " delta_star = " << x.delta_star << " not in [" << box_.delta_star[0] << ", " << box_.delta_star[1] << "]";

@@ -11,7 +11,7 @@ namespace {
 
 [[noreturn]] void reject(const char* field, double value, const char* range) {
   std::ostringstream msg;
-  msg.precision(17);
+  msg.precision(15);
   msg << "mixture: " << field << " = " << value << " is out of range; allowed: " << range;
   throw InvalidArgument(msg.str());
 }

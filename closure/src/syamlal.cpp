@@ -29,7 +29,7 @@ MixtureConstants mixture_constants(const Mixture& mix) {
 
 void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t index) {
   std::ostringstream msg;
-  msg.precision(17);
+  msg.precision(15);
   msg << "cell " << index << ": ";
   if (!(alpha_s >= 0.0 && alpha_s < 1.0)) {
     msg << "alpha_s = " << alpha_s << " is out of range; allowed: [0, 1)";

@@ -1,0 +1,27 @@
+ssdrag_add_gtest(test_closure
+  SOURCES test_radial_distribution.cpp test_syamlal.cpp test_correction_forms.cpp test_corrected.cpp
+          test_model_file.cpp test_c_api.cpp
+  LIBS ssdrag::closure)
+target_compile_definitions(test_closure PRIVATE SSDRAG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                               SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}")
+
+# The C API header is plain C: a C program uses it (and runs a smoke check).
+add_executable(test_c_header c_api_smoke.c)
+target_link_libraries(test_c_header PRIVATE ssdrag::closure)
+set_target_properties(test_c_header PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON LINKER_LANGUAGE CXX)
+ssdrag_set_warnings(test_c_header)
+add_test(NAME closure.c_header_smoke COMMAND test_c_header)
+
+# Every public header compiles on its own.
+file(GLOB _public_headers RELATIVE ${PROJECT_SOURCE_DIR}/closure/include ${PROJECT_SOURCE_DIR}/closure/include/ssdrag/*.hpp)
+set(_tus "")
+foreach(h IN LISTS _public_headers)
+  string(MAKE_C_IDENTIFIER "${h}" id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_${id}.cpp)
+  file(WRITE ${tu}.in "#include <${h}>\n#include <${h}>\nint header_${id}_dummy() { return 0; }\n")
+  configure_file(${tu}.in ${tu} COPYONLY)
+  list(APPEND _tus ${tu})
+endforeach()
+add_library(test_closure_headers OBJECT ${_tus})
+target_link_libraries(test_closure_headers PRIVATE ssdrag::closure)
+ssdrag_set_warnings(test_closure_headers)

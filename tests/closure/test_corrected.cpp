@@ -1,0 +1,167 @@
+// K_cg = omega K_sb: composition, validity policies (clamp / strict / clamped reporting), batched path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "ssdrag/corrected.hpp"
+#include "ssdrag/correction_registry.hpp"
+#include "ssdrag/error.hpp"
+#include "ssdrag/model_file.hpp"
+#include "ssdrag/syamlal.hpp"
+
+namespace ssdrag {
+namespace {
+
+Mixture paper(double ratio) {
+  Mixture m;
+  m.d_s_m = 5e-4;
+  m.d_b_m = ratio * 5e-4;
+  m.rho_s_kg_m3 = m.rho_b_kg_m3 = 2500.0;
+  m.restitution = 0.95;
+  m.friction = 0.15;
+  return m;
+}
+
+CorrectionModel plateau_model() {
+  ValidityBox box;
+  box.delta_star = {1.0, 3.0};
+  box.ratio = {5.0, 15.0};
+  box.alpha_s = {0.05, 0.2};
+  return CorrectionModel(correction_form("exp_plateau"), {1.2, 0.7, 0.8, 0.3, 0.2}, box);
+}
+
+TEST(Corrected, IsOmegaTimesSyamlal) {
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(15.0);
+  const double delta = 2.0 * (m.d_s_m + m.d_b_m);  // Delta* = 2
+  bool clamped = true;
+  const double K = corrected_coefficient(model, m, 0.16, 0.05, 0.5, delta, &clamped);
+  EXPECT_FALSE(clamped);
+  // omega(2, 15, 0.16) = 0.86688395809087651088 (hand value, test_correction_forms.cpp)
+  EXPECT_NEAR(K, 0.866883958090876510883 * syamlal_coefficient(m, 0.16, 0.05, 0.5), 1e-13 * K);
+  EXPECT_NEAR(K / syamlal_coefficient(m, 0.16, 0.05, 0.5), model.omega({2.0, 15.0, 0.16}), 1e-14);
+}
+
+TEST(Corrected, DefaultModelIsPlainSyamlal) {
+  const Mixture m = paper(10.0);
+  for (double delta : {1e-4, 5.5e-3, 1.0}) {
+    EXPECT_EQ(corrected_coefficient(default_model(), m, 0.1, 0.2, 0.3, delta), syamlal_coefficient(m, 0.1, 0.2, 0.3));
+  }
+}
+
+TEST(Corrected, ClampsToTheBoxEdgeByDefaultAndSaysSo) {
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(15.0);
+  const double d_sum = m.d_s_m + m.d_b_m;
+  bool clamped = false;
+  const double K_out = corrected_coefficient(model, m, 0.16, 0.05, 0.5, 10.0 * d_sum, &clamped);  // Delta* = 10 > 3
+  EXPECT_TRUE(clamped);
+  EXPECT_NEAR(K_out / syamlal_coefficient(m, 0.16, 0.05, 0.5), model.omega({3.0, 15.0, 0.16}), 1e-14);
+  bool c2 = false;
+  EXPECT_EQ(model.omega({10.0, 15.0, 0.16}, &c2), model.omega({3.0, 15.0, 0.16}));
+  EXPECT_TRUE(c2);
+  // ratio 20 > 15 and alpha_s 0.01 < 0.05 clamp too
+  EXPECT_EQ(model.omega({2.0, 20.0, 0.01}, &c2), model.omega({2.0, 15.0, 0.05}));
+  EXPECT_TRUE(c2);
+}
+
+TEST(Corrected, StrictModeReportsTheCoordinate) {
+  CorrectionModel model = plateau_model();
+  model.set_policy(ValidityPolicy::strict);
+  const Mixture m = paper(15.0);
+  try {
+    (void)model.omega({2.0, 15.0, 0.3});
+    FAIL();
+  } catch (const OutOfValidity& e) {
+    EXPECT_NE(std::string(e.what()).find("alpha_s = 0.3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)corrected_coefficient(model, m, 0.16, 0.05, 0.5, 1e-2 * (m.d_s_m + m.d_b_m)), OutOfValidity);
+  EXPECT_NO_THROW((void)corrected_coefficient(model, m, 0.16, 0.05, 0.5, 2.0 * (m.d_s_m + m.d_b_m)));
+  // a cell with K = 0 evaluates no omega, so it is never out of validity
+  EXPECT_EQ(corrected_coefficient(model, m, 0.0, 0.05, 0.5, 1e-9), 0.0);
+  EXPECT_THROW((void)corrected_coefficient(model, paper(20.0), 0.16, 0.05, 0.5, 4.0 * 5.25e-3), OutOfValidity);
+}
+
+TEST(Corrected, ZeroExactlyForEmptyPhaseOrNoSlip) {
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(5.0);
+  EXPECT_EQ(corrected_coefficient(model, m, 0.0, 0.1, 0.5, 3e-3), 0.0);
+  EXPECT_EQ(corrected_coefficient(model, m, 0.1, 0.0, 0.5, 3e-3), 0.0);
+  EXPECT_EQ(corrected_coefficient(model, m, 0.1, 0.1, 0.0, 3e-3), 0.0);
+}
+
+TEST(Corrected, RejectsBadInput) {
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(5.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)corrected_coefficient(model, m, 0.1, 0.1, 0.5, 0.0), InvalidArgument);
+  EXPECT_THROW((void)corrected_coefficient(model, m, 0.1, 0.1, 0.5, -1.0), InvalidArgument);
+  EXPECT_THROW((void)corrected_coefficient(model, m, 0.1, 0.1, 0.5, nan), InvalidArgument);
+  EXPECT_THROW((void)corrected_coefficient(model, m, nan, 0.1, 0.5, 3e-3), InvalidArgument);
+  EXPECT_THROW((void)model.omega({nan, 10.0, 0.1}), InvalidArgument);
+  EXPECT_THROW((void)model.omega({2.0, 0.5, 0.1}), InvalidArgument);
+  Mixture swapped = m;
+  std::swap(swapped.d_s_m, swapped.d_b_m);
+  EXPECT_THROW((void)corrected_coefficient(model, swapped, 0.1, 0.1, 0.5, 3e-3), InvalidArgument);
+}
+
+TEST(Corrected, BatchedMatchesScalarAndCountsClamps) {
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(10.0);
+  const double d_sum = m.d_s_m + m.d_b_m;
+  const std::size_t n = 2000;
+  std::vector<double> as(n), ab(n), slip(n), delta(n), K(n);
+  std::size_t expect_clamped = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    as[i] = 0.25 * static_cast<double>(i % 101) / 100.0;           // some below 0.05, some above 0.2
+    ab[i] = 0.3 * static_cast<double>((i * 7) % 53) / 53.0;
+    slip[i] = 0.2 * static_cast<double>(i % 5);
+    delta[i] = d_sum * (0.5 + 4.0 * static_cast<double>(i % 89) / 89.0);  // Delta* in [0.5, 4.5)
+    const double D = delta[i] / d_sum;
+    const bool active = as[i] > 0 && ab[i] > 0 && slip[i] > 0;
+    if (active && (D < 1.0 || D > 3.0 || as[i] < 0.05 || as[i] > 0.2)) ++expect_clamped;
+  }
+  const std::size_t clamped = corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data());
+  EXPECT_EQ(clamped, expect_clamped);
+  EXPECT_GT(clamped, 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double Ks = corrected_coefficient(model, m, as[i], ab[i], slip[i], delta[i]);
+    EXPECT_NEAR(K[i], Ks, 4e-15 * Ks) << i;  // vectorised exp/log vs the scalar tail: a few ulp
+    const double ref = syamlal_coefficient(m, as[i], ab[i], slip[i]) *
+                       (K[i] == 0.0 ? 0.0 : model.omega({delta[i] / d_sum, 10.0, as[i]}));
+    EXPECT_NEAR(K[i], ref, 1e-14 * std::abs(ref) + 1e-300) << i;
+  }
+  delta[1700] = -1.0;
+  try {
+    (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data());
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("cell 1700"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Corrected, ConcurrentCallsAgree) {
+  // Thread safety: many threads evaluating the same model give the same bits.
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(10.0);
+  const std::size_t n = 4096;
+  std::vector<double> as(n, 0.12), ab(n, 0.05), slip(n, 0.4), delta(n);
+  for (std::size_t i = 0; i < n; ++i) delta[i] = 5.5e-3 * (1.0 + static_cast<double>(i) / static_cast<double>(n));
+  std::vector<double> ref(n);
+  (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), ref.data());
+  std::vector<std::vector<double>> out(4, std::vector<double>(n));
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < out.size(); ++t)
+    threads.emplace_back([&, t] {
+      for (int rep = 0; rep < 20; ++rep)
+        (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), out[t].data());
+    });
+  for (auto& th : threads) th.join();
+  for (const auto& o : out) EXPECT_EQ(o, ref);
+}
+
+}  // namespace
+}  // namespace ssdrag

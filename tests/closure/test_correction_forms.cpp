@@ -1,0 +1,111 @@
+// Correction forms: values worked out by hand (30-digit arithmetic of the formulas in correction_forms.hpp),
+// analytic gradients against central differences, batched against scalar, the registry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "ssdrag/correction_forms.hpp"
+#include "ssdrag/correction_registry.hpp"
+#include "ssdrag/error.hpp"
+
+namespace ssdrag {
+namespace {
+
+TEST(CorrectionForms, RegistryHasTheDocumentedForms) {
+  std::vector<std::string> names;
+  for (const CorrectionForm* f : correction_forms()) names.emplace_back(f->name());
+  EXPECT_EQ(names, (std::vector<std::string>{"constant", "exp_plateau", "power_plateau", "filtered"}));
+  for (const CorrectionForm* f : correction_forms()) {
+    EXPECT_EQ(f->lower_bounds().size(), f->parameter_count());
+    EXPECT_EQ(f->upper_bounds().size(), f->parameter_count());
+    EXPECT_EQ(f->initial_guess().size(), f->parameter_count());
+    for (std::size_t i = 0; i < f->parameter_count(); ++i) {
+      EXPECT_LT(f->lower_bounds()[i], f->upper_bounds()[i]);
+      EXPECT_GE(f->initial_guess()[i], f->lower_bounds()[i]);
+      EXPECT_LE(f->initial_guess()[i], f->upper_bounds()[i]);
+    }
+  }
+  try {
+    (void)correction_form("exp-plateau");
+    FAIL();
+  } catch (const UnknownName& e) {
+    EXPECT_NE(std::string(e.what()).find("valid forms are: constant, exp_plateau, power_plateau, filtered"),
+              std::string::npos);
+  }
+}
+
+TEST(CorrectionForms, HandValues) {
+  const CorrectionPoint x{2.0, 15.0, 0.16};
+  const std::vector<double> plateau{1.2, 0.7, 0.8, 0.3, 0.2};
+  // (0.7 + 0.5 e^-1.25) 1.5^0.3 1.6^-0.2
+  EXPECT_NEAR(correction_form("exp_plateau").value(plateau, x), 0.866883958090876510883018479735, 1e-14);
+  // (0.7 + 0.5 * 2^-0.8) 1.5^0.3 1.6^-0.2
+  EXPECT_NEAR(correction_form("power_plateau").value(plateau, x), 1.01483946729934261853413852852, 1e-14);
+  // 1 - (1 - e^-1.25) / (1 + exp(-(-0.5 - 0.4 ln 1.5 + 0.6 ln 1.6)))
+  const std::vector<double> filtered{-0.5, 0.8, 0.4, 0.6};
+  EXPECT_NEAR(correction_form("filtered").value(filtered, x), 0.710262047310917273914740322057, 1e-14);
+  EXPECT_EQ(correction_form("constant").value(std::vector<double>{0.37}, x), 0.37);
+}
+
+TEST(CorrectionForms, ShapesTheFormsPromise) {
+  // exp_plateau / power_plateau: omega_1 at D = 1 at the reference point; -> omega_inf for large D
+  const std::vector<double> p{1.0, 0.6, 0.7, 0.4, 0.3};
+  for (const char* name : {"exp_plateau", "power_plateau"}) {
+    const CorrectionForm& f = correction_form(name);
+    EXPECT_NEAR(f.value(p, {1.0, forms::ratio_ref, forms::alpha_ref}), 1.0, 1e-15) << name;
+    EXPECT_NEAR(f.value(p, {1e6, forms::ratio_ref, forms::alpha_ref}), 0.6, 1e-3) << name;
+    EXPECT_GT(f.value(p, {2.0, 15.0, 0.1}), f.value(p, {2.0, 5.0, 0.1})) << name;   // grows with r
+    EXPECT_LT(f.value(p, {2.0, 10.0, 0.2}), f.value(p, {2.0, 10.0, 0.05})) << name;  // falls with alpha_s
+  }
+  // filtered: exactly 1 at D = 1, bounded in (0, 1] for D >= 1
+  const CorrectionForm& f = correction_form("filtered");
+  const std::vector<double> q{0.0, 1.0, 0.5, 0.5};
+  EXPECT_EQ(f.value(q, {1.0, 7.0, 0.2}), 1.0);
+  for (double D : {1.5, 3.0, 100.0}) {
+    const double w = f.value(q, {D, 7.0, 0.2});
+    EXPECT_GT(w, 0.0);
+    EXPECT_LT(w, 1.0);
+  }
+}
+
+TEST(CorrectionForms, AnalyticGradientMatchesCentralDifferences) {
+  const std::vector<CorrectionPoint> points{{1.0, 5.0, 0.16}, {1.7, 10.0, 0.1}, {3.2, 15.0, 0.06}, {6.0, 7.5, 0.3}};
+  for (const CorrectionForm* f : correction_forms()) {
+    std::vector<double> theta(f->initial_guess().begin(), f->initial_guess().end());
+    for (std::size_t k = 0; k < theta.size(); ++k) theta[k] = 0.6 * theta[k] + 0.4 * f->upper_bounds()[k] * 0.3 + 0.01 * static_cast<double>(k);
+    for (const CorrectionPoint& x : points) {
+      std::vector<double> grad(theta.size());
+      const double v = f->value_and_gradient(theta, x, grad);
+      EXPECT_NEAR(v, f->value(theta, x), 1e-14 * std::abs(v)) << f->name();
+      for (std::size_t k = 0; k < theta.size(); ++k) {
+        const double h = 1e-6 * std::max(1.0, std::abs(theta[k]));
+        std::vector<double> tp = theta, tm = theta;
+        tp[k] += h;
+        tm[k] -= h;
+        const double fd = (f->value(tp, x) - f->value(tm, x)) / (2 * h);
+        EXPECT_NEAR(grad[k], fd, 1e-7 * std::max(1.0, std::abs(fd)))
+            << f->name() << " d/d" << f->parameter_names()[k] << " at D=" << x.delta_star;
+      }
+    }
+  }
+}
+
+TEST(CorrectionForms, BatchedAgreesWithScalar) {
+  const std::size_t n = 777;
+  std::vector<double> D(n), a(n), w(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    D[i] = 1.0 + 5.0 * static_cast<double>(i) / static_cast<double>(n);
+    a[i] = 0.01 + 0.4 * static_cast<double>((i * 37) % n) / static_cast<double>(n);
+  }
+  for (const CorrectionForm* f : correction_forms()) {
+    std::vector<double> theta(f->initial_guess().begin(), f->initial_guess().end());
+    for (std::size_t k = 0; k < theta.size(); ++k) theta[k] += 0.1 * static_cast<double>(k + 1) * (k % 2 ? -1 : 1);
+    f->value_n(theta, 12.0, n, D.data(), a.data(), w.data());
+    for (std::size_t i = 0; i < n; ++i)
+      ASSERT_NEAR(w[i], f->value(theta, {D[i], 12.0, a[i]}), 4e-15 * std::abs(w[i])) << f->name() << " i=" << i;
+  }
+}
+
+}  // namespace
+}  // namespace ssdrag

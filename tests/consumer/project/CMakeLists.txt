@@ -1,0 +1,10 @@
+# An outside project that uses an installed ssdrag, as a CFD code would.
+cmake_minimum_required(VERSION 3.25)
+project(ssdrag_consumer LANGUAGES C CXX Fortran)
+find_package(ssdrag CONFIG REQUIRED)
+add_executable(consumer_cpp consumer.cpp)
+target_link_libraries(consumer_cpp PRIVATE ssdrag::closure)
+add_executable(consumer_c consumer.c)
+target_link_libraries(consumer_c PRIVATE ssdrag::closure)
+add_executable(consumer_fortran consumer.f90)
+target_link_libraries(consumer_fortran PRIVATE ssdrag::fortran)

@@ -1,0 +1,19 @@
+program consumer_fortran
+  use, intrinsic :: iso_c_binding, only: c_double
+  use ssdrag
+  implicit none
+  type(ssdrag_mixture) :: mix
+  type(ssdrag_model_t) :: model
+  real(c_double) :: K
+  mix%d_s = 5.0e-4_c_double
+  mix%d_b = 2.5e-3_c_double
+  mix%rho_s = 2500.0_c_double
+  mix%rho_b = 2500.0_c_double
+  mix%restitution = 0.95_c_double
+  mix%friction = 0.15_c_double
+  call ssdrag_model_default(model)
+  call ssdrag_corrected(model, mix, 0.16_c_double, 0.05_c_double, 0.5_c_double, 3.0e-3_c_double, K)
+  call ssdrag_model_free(model)
+  print '(a,es20.12)', 'consumer_fortran: K_cg = ', K
+  if (abs(K - 18186.4446388702_c_double) > 1.0e-6_c_double) error stop 1
+end program consumer_fortran
