@@ -1,0 +1,50 @@
+#pragma once
+/// \file calibration.hpp
+/// \brief The whole calibration: fit every requested form, cross-validate, bootstrap, rank, and turn the
+/// best fit into the closure's CorrectionModel (with validity box and provenance).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibrate/bootstrap.hpp"
+#include "calibrate/dataset.hpp"
+#include "calibrate/fit.hpp"
+#include "calibrate/fit_spec.hpp"
+#include "calibrate/selection.hpp"
+#include "ssdrag/correction.hpp"
+
+namespace ssdrag::calibrate {
+
+struct FormOutcome {
+  FitResult fit;
+  CvResult cv_run;
+  CvResult cv_ratio;
+  BootstrapResult bootstrap;
+  double score = 0.0;     ///< the ranking criterion's value (lower is better)
+  double delta_aic = 0.0; ///< AIC minus the smallest AIC
+};
+
+struct Calibration {
+  std::vector<FormOutcome> ranked;  ///< best first
+  RankBy rank_by = RankBy::aic;
+  std::string rank_note;            ///< e.g. that cv_run was asked for but not available and AIC was used
+  [[nodiscard]] const FormOutcome& best() const { return ranked.front(); }
+};
+
+/// Fits spec.forms (every registered form when empty) to `data`. Throws FitError (e.g. too few points for a
+/// form's parameters, naming the form), SpecError for an unknown form (listing the valid names).
+/// A cv_* criterion that is not available for every form (one run or one ratio only) falls back to AIC.
+Calibration calibrate(const Dataset& data, const FitSpec& spec);
+
+/// The closure model of one outcome: parameters, covariance, validity box = range of the data, provenance
+/// (campaign, version, UTC date, residual = weighted RMS, runs with case hashes, a note with the CV errors,
+/// algorithms and ranking).
+CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, const FitSpec& spec,
+                           const std::string& rank_summary = {});
+
+/// The software version compiled in (the project version).
+std::string software_version();
+/// Current UTC time, ISO 8601 ("2026-12-13T05:00:00Z").
+std::string utc_now();
+
+}  // namespace ssdrag::calibrate

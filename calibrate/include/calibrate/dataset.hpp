@@ -1,0 +1,70 @@
+#pragma once
+/// \file dataset.hpp
+/// \brief Calibration data: one point per (run, CV edge) with steady windows, after the exclusion rules.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibrate/run_file.hpp"
+#include "ssdrag/correction.hpp"
+
+namespace ssdrag::calibrate {
+
+/// One measured omega.
+struct DataPoint {
+  std::size_t run = 0;     ///< index into Dataset::runs
+  std::size_t edge = 0;    ///< CV edge index in the run file
+  CorrectionPoint x;       ///< Delta*, r, <alpha_s>
+  double omega = 0.0;      ///< steady-period mean omega (/summary/omega_mean)
+  double sem = 0.0;        ///< its standard error (/summary/omega_sem), > 0
+  std::vector<double> window_omega;  ///< the steady windows' omega, in time order (for the block bootstrap)
+};
+
+/// Rules that remove runs or points before fitting. Every removal is recorded as an Exclusion.
+struct ExclusionRules {
+  std::vector<std::string> runs;          ///< exclude runs whose path contains any of these substrings
+  std::vector<double> ratios;             ///< exclude runs with r within 1e-6 (relative) of any of these
+  std::optional<double> delta_star_min;   ///< exclude points with Delta* below
+  std::optional<double> delta_star_max;   ///< ... above
+  std::optional<double> alpha_s_min;      ///< exclude points with <alpha_s> below
+  std::optional<double> alpha_s_max;      ///< ... above
+  std::optional<double> max_relative_sem; ///< exclude points with sem / omega above
+  std::size_t min_steady_windows = 2;     ///< a run with fewer steady windows is an error, not an exclusion
+  bool require_same_materials = true;     ///< runs with different material descriptions are an error
+};
+
+/// A run or point removed by a rule.
+struct Exclusion {
+  std::string run;                 ///< run file
+  std::optional<std::size_t> edge; ///< empty when the whole run was excluded
+  double delta_star = 0.0;         ///< the point's Delta* (0 for a whole run)
+  std::string reason;              ///< the rule, with the value that triggered it
+};
+
+struct Dataset {
+  std::vector<RunData> runs;
+  std::vector<DataPoint> points;
+  std::vector<Exclusion> exclusions;
+
+  /// "file (edge k, Delta* = x)" for messages.
+  [[nodiscard]] std::string describe(const DataPoint& p) const;
+  /// Distinct size ratios of the points, ascending (equal within 1e-6 relative).
+  [[nodiscard]] std::vector<double> ratios() const;
+  /// The validity box: the range of the points' Delta*, r and <alpha_s>.
+  [[nodiscard]] ValidityBox range() const;
+};
+
+/// Builds the points from runs: applies the rules (recording each exclusion), then checks what is left.
+/// Throws DataError naming the file and point for: a run without `min_steady_windows` steady windows; runs
+/// whose materials differ when `require_same_materials`; NaN, infinite or non-positive omega or sem; a
+/// non-finite steady window value; <alpha_s> outside [0, 1); no points left.
+Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules);
+
+/// read_run_file() on each path, then build_dataset().
+Dataset load_dataset(const std::vector<std::string>& paths, const ExclusionRules& rules);
+
+/// Equal size ratios (relative 1e-6).
+bool same_ratio(double a, double b);
+
+}  // namespace ssdrag::calibrate

@@ -1,0 +1,51 @@
+#pragma once
+/// \file report.hpp
+/// \brief The calibration report: CSV tables, a Markdown summary, and PNG + SVG figures drawn by
+/// calibrate/report/plot_report.py (Debian's /usr/bin/python3 with matplotlib).
+///
+/// Files in the report directory:
+///   summary.md      ranking (AIC, AICc, BIC, CV), parameters with Jacobian and bootstrap sigmas, CV folds,
+///                   NLopt stages, exclusions, runs
+///   points.csv      one row per data point, with each form's prediction and normalised residual
+///   curves.csv      per form and size ratio: omega on a Delta* grid with its band (bootstrap quantiles, or the
+///                   delta method from the covariance when there is no bootstrap). Along a curve <alpha_s> is
+///                   interpolated linearly in Delta* between that ratio's points (averaged over its runs), so
+///                   the curve passes through the conditions the data were taken at.
+///   forms.csv       the ranking
+///   omega_vs_delta.{png,svg}  omega_vs_alpha.{png,svg}  residuals.{png,svg}  parity.{png,svg}
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibrate/calibration.hpp"
+#include "ssdrag/correction.hpp"
+
+namespace ssdrag::calibrate {
+
+struct ReportOptions {
+  bool figures = true;     ///< run the plotting script
+  std::string python;      ///< interpreter; empty: $SSDRAG_PYTHON, else /usr/bin/python3
+  std::string script;      ///< plotting script; empty: $SSDRAG_REPORT_SCRIPT, else installed, else source tree
+  std::string model_file;  ///< the model file written, mentioned in the summary
+  std::size_t grid = 60;   ///< curve points per ratio
+};
+
+struct ReportStatus {
+  std::vector<std::string> files;  ///< files written
+  bool figures_ok = false;
+  std::string figures_message;     ///< the plotting command and, on failure, why
+};
+
+/// Writes the report of `cal` on `data` into `directory` (created). Throws DataError if a file cannot be
+/// written; a failing plotting script is reported in the status (the tables and summary are still written).
+ReportStatus write_report(const std::filesystem::path& directory, const Dataset& data, const Calibration& cal,
+                          const FitSpec& spec, const ReportOptions& options);
+
+/// A Calibration holding one model evaluated on `data` (no refit; bands from its covariance), for
+/// `ssdrag-calibrate report MODEL.toml RUN.h5...`.
+Calibration evaluate_model(const CorrectionModel& model, const Dataset& data);
+
+/// The ranking as a text table (also printed by the command line).
+std::string ranking_table(const Calibration& cal);
+
+}  // namespace ssdrag::calibrate

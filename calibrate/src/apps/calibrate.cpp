@@ -1,0 +1,251 @@
+/// \file calibrate.cpp
+/// \brief ssdrag-calibrate: fit omega(Delta*, r, alpha_s) to DEM run files and write the closure's model file.
+///
+///   ssdrag-calibrate fit RUN.h5... [--form NAME]... -o MODEL.toml [--report DIR] [--seed N] [--spec FIT.toml]
+///   ssdrag-calibrate report MODEL.toml RUN.h5... --out DIR
+///   ssdrag-calibrate synthetic -o DIR [--form NAME] [--param V]... [--noise X] [--seed N] ...
+///   ssdrag-calibrate forms
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "calibrate/calibration.hpp"
+#include "calibrate/dataset.hpp"
+#include "calibrate/error.hpp"
+#include "calibrate/fit_spec.hpp"
+#include "calibrate/report.hpp"
+#include "calibrate/synthetic.hpp"
+#include "ssdrag/correction_registry.hpp"
+#include "ssdrag/error.hpp"
+#include "ssdrag/model_file.hpp"
+
+namespace cal = ssdrag::calibrate;
+
+namespace {
+
+struct ExcludeFlags {
+  std::vector<std::string> runs;
+  std::vector<double> ratios;
+  std::optional<double> dmin, dmax, amin, amax, max_rel_sem;
+  std::optional<std::size_t> min_windows;
+  bool allow_mixed = false;
+};
+
+void add_exclude_flags(CLI::App* app, ExcludeFlags& x) {
+  app->add_option("--exclude-run", x.runs, "exclude runs whose path contains this text (repeatable)");
+  app->add_option("--exclude-ratio", x.ratios, "exclude runs with this size ratio (repeatable)");
+  app->add_option("--delta-min", x.dmin, "exclude points with Delta* below");
+  app->add_option("--delta-max", x.dmax, "exclude points with Delta* above");
+  app->add_option("--alpha-min", x.amin, "exclude points with <alpha_s> below");
+  app->add_option("--alpha-max", x.amax, "exclude points with <alpha_s> above");
+  app->add_option("--max-rel-sem", x.max_rel_sem, "exclude points with sem/omega above");
+  app->add_option("--min-steady-windows", x.min_windows, "steady windows a run needs (default 2)");
+  app->add_flag("--allow-mixed-materials", x.allow_mixed, "accept runs with different materials");
+}
+
+void apply(const ExcludeFlags& x, cal::ExclusionRules& r) {
+  r.runs.insert(r.runs.end(), x.runs.begin(), x.runs.end());
+  r.ratios.insert(r.ratios.end(), x.ratios.begin(), x.ratios.end());
+  if (x.dmin) r.delta_star_min = x.dmin;
+  if (x.dmax) r.delta_star_max = x.dmax;
+  if (x.amin) r.alpha_s_min = x.amin;
+  if (x.amax) r.alpha_s_max = x.amax;
+  if (x.max_rel_sem) r.max_relative_sem = x.max_rel_sem;
+  if (x.min_windows) r.min_steady_windows = *x.min_windows;
+  if (x.allow_mixed) r.require_same_materials = false;
+}
+
+void print_exclusions(const cal::Dataset& data) {
+  std::cout << data.points.size() << " points from " << data.runs.size() << " runs";
+  if (data.exclusions.empty()) {
+    std::cout << ", no exclusions\n";
+    return;
+  }
+  std::cout << ", " << data.exclusions.size() << " exclusions:\n";
+  for (const auto& e : data.exclusions) {
+    std::cout << "  excluded " << e.run;
+    if (e.edge) std::cout << " edge " << *e.edge << " (Delta* = " << e.delta_star << ")";
+    std::cout << ": " << e.reason << "\n";
+  }
+}
+
+void print_fit(const cal::FormOutcome& o) {
+  const auto& f = o.fit;
+  std::cout << "form " << f.name() << ": chi2 = " << f.chi2 << " (n = " << f.n << ", p = " << f.p
+            << ", reduced " << f.reduced_chi2 << "), AIC " << f.aic << ", BIC " << f.bic << ", " << f.evaluations
+            << " evaluations\n";
+  for (std::size_t k = 0; k < f.p; ++k) {
+    std::cout << "  " << std::setw(10) << f.form->parameter_names()[k] << " = " << std::setw(12) << f.theta[k]
+              << " +- " << f.sigma[k];
+    if (o.bootstrap.theta.size() >= 2) std::cout << " (bootstrap +- " << o.bootstrap.sigma[k] << ")";
+    if (f.at_bound[k]) std::cout << "  [at bound]";
+    std::cout << "\n";
+  }
+  for (const auto& s : f.stages) {
+    std::cout << "  " << s.stage << ": " << s.algorithm << " -> " << s.termination << ", " << s.evaluations
+              << " evals, chi2 " << s.chi2 << "\n";
+  }
+  if (!f.covariance_note.empty()) std::cout << "  note: " << f.covariance_note << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ssdrag-calibrate: fit the coarse-grid correction omega(Delta*, r, alpha_s) of Syamlal's solid-solid "
+               "drag to DEM run files and write the closure's model file"};
+  app.require_subcommand(1);
+
+  // fit
+  auto* fit = app.add_subcommand("fit", "fit forms to run files and write the best model");
+  std::vector<std::string> runs;
+  std::vector<std::string> forms;
+  std::string out_model, report_dir, spec_file, rank_by;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::size_t> starts, replicates;
+  std::optional<std::string> global_algo, local_algo;
+  bool no_cv = false, no_figures = false, no_scale = false, quiet = false;
+  ExcludeFlags xf;
+  fit->add_option("runs", runs, "run files (HDF5, issue-4 layout)")->required()->check(CLI::ExistingFile);
+  fit->add_option("--form", forms, "form to fit (repeatable; default: every registered form)");
+  fit->add_option("-o,--output", out_model, "model file to write (the best form)")->required();
+  fit->add_option("--report", report_dir, "write the report (figures, summary.md) into this directory");
+  fit->add_option("--spec", spec_file, "fit spec (TOML); command-line options override it")->check(CLI::ExistingFile);
+  fit->add_option("--seed", seed, "random seed (starts, bootstrap)");
+  fit->add_option("--starts", starts, "local starts per form");
+  fit->add_option("--bootstrap", replicates, "block-bootstrap replicates (0: none)");
+  fit->add_option("--global", global_algo, "NLopt global algorithm (GN_DIRECT_L, GN_MLSL_LDS, none)");
+  fit->add_option("--local", local_algo, "NLopt local algorithm (LD_SLSQP, LD_LBFGS, LN_BOBYQA)");
+  fit->add_option("--rank-by", rank_by, "aic, aicc, bic, cv_run, cv_ratio");
+  fit->add_flag("--no-cv", no_cv, "skip cross-validation");
+  fit->add_flag("--no-scale-covariance", no_scale, "take the sems as exact (do not scale by reduced chi2)");
+  fit->add_flag("--no-figures", no_figures, "report tables and summary only");
+  fit->add_flag("-q,--quiet", quiet, "print only the ranking");
+  add_exclude_flags(fit, xf);
+
+  // report
+  auto* rep = app.add_subcommand("report", "report of an existing model file on run files (no refit)");
+  std::string rep_model, rep_out;
+  std::vector<std::string> rep_runs;
+  ExcludeFlags rxf;
+  rep->add_option("model", rep_model, "model file")->required()->check(CLI::ExistingFile);
+  rep->add_option("runs", rep_runs, "run files")->required()->check(CLI::ExistingFile);
+  rep->add_option("--out", rep_out, "report directory")->required();
+  rep->add_flag("--no-figures", no_figures, "tables and summary only");
+  add_exclude_flags(rep, rxf);
+
+  // synthetic
+  auto* syn = app.add_subcommand("synthetic", "write synthetic run files drawn from a known form");
+  cal::SyntheticSpec ss;
+  std::string syn_dir;
+  syn->add_option("-o,--output", syn_dir, "directory for the run files")->required();
+  syn->add_option("--form", ss.form, "form to draw from")->capture_default_str();
+  syn->add_option("--param", ss.theta, "parameters of the form, in order (default: its initial guess)");
+  syn->add_option("--ratios", ss.ratios, "size ratios")->capture_default_str();
+  syn->add_option("--stream-fraction", ss.stream_fraction, "stream solid fraction per ratio");
+  syn->add_option("--delta", ss.delta_star, "CV edges in units of d_s + d_b");
+  syn->add_option("--replicates", ss.replicates, "runs per ratio")->capture_default_str();
+  syn->add_option("--windows", ss.windows, "windows per run")->capture_default_str();
+  syn->add_option("--transient", ss.transient_windows, "transient windows at the start")->capture_default_str();
+  syn->add_option("--noise", ss.relative_noise, "relative noise of one window's omega")->capture_default_str();
+  syn->add_option("--phi", ss.phi, "lag-one correlation of window noise")->capture_default_str();
+  syn->add_option("--seed", ss.seed, "seed")->capture_default_str();
+  syn->add_flag("--exact-sem", ss.exact_sem, "store the exact sem instead of the block-averaging estimate");
+
+  auto* lst = app.add_subcommand("forms", "list the registered correction forms");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (lst->parsed()) {
+      for (const auto* f : ssdrag::correction_forms()) {
+        std::cout << f->name() << " (" << f->parameter_count() << " parameters:";
+        for (auto n : f->parameter_names()) std::cout << " " << n;
+        std::cout << ")\n  " << f->formula() << "\n";
+      }
+      return 0;
+    }
+    if (syn->parsed()) {
+      const auto paths = cal::write_synthetic_runs(ss, syn_dir);
+      for (const auto& p : paths) std::cout << p << "\n";
+      return 0;
+    }
+    if (rep->parsed()) {
+      cal::FitSpec spec;
+      apply(rxf, spec.exclude);
+      const ssdrag::CorrectionModel model = ssdrag::load_model(rep_model);
+      const cal::Dataset data = cal::load_dataset(rep_runs, spec.exclude);
+      print_exclusions(data);
+      const cal::Calibration c = cal::evaluate_model(model, data);
+      cal::ReportOptions ro;
+      ro.figures = !no_figures;
+      ro.model_file = rep_model;
+      const auto st = cal::write_report(rep_out, data, c, spec, ro);
+      std::cout << cal::ranking_table(c);
+      std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
+      return st.figures_ok || no_figures ? 0 : 3;
+    }
+    // fit
+    cal::FitSpec spec;
+    if (!spec_file.empty()) cal::load_fit_spec(spec_file, spec);
+    if (!forms.empty()) spec.forms = forms;
+    if (seed) spec.fit.seed = spec.bootstrap.seed = *seed;
+    if (starts) spec.fit.starts = *starts;
+    if (replicates) spec.bootstrap.replicates = *replicates;
+    if (global_algo) spec.fit.global_algorithm = *global_algo;
+    if (local_algo) spec.fit.local_algorithm = *local_algo;
+    if (!rank_by.empty()) spec.rank_by = cal::rank_by_from_string(rank_by);
+    if (no_cv) spec.cross_validation = false;
+    if (no_scale) spec.fit.scale_covariance = false;
+    apply(xf, spec.exclude);
+
+    const cal::Dataset data = cal::load_dataset(runs, spec.exclude);
+    print_exclusions(data);
+    const cal::Calibration c = cal::calibrate(data, spec);
+    if (!quiet) {
+      for (const auto& o : c.ranked) print_fit(o);
+    }
+    std::cout << cal::ranking_table(c);
+    if (!c.rank_note.empty()) std::cout << c.rank_note << "\n";
+    std::ostringstream ranks;
+    ranks << "ranked by " << cal::to_string(c.rank_by) << ":";
+    for (const auto& o : c.ranked) ranks << " " << o.fit.name();
+    const ssdrag::CorrectionModel model = cal::make_model(c.best(), data, spec, ranks.str());
+    ssdrag::save_model(model, out_model);
+    std::cout << "wrote " << out_model << " (form " << c.best().fit.name() << ")\n";
+    if (!report_dir.empty()) {
+      cal::ReportOptions ro;
+      ro.figures = !no_figures;
+      ro.model_file = out_model;
+      const auto st = cal::write_report(report_dir, data, c, spec, ro);
+      std::cout << "report written to " << report_dir << "\n";
+      if (!st.figures_ok && !no_figures) {
+        std::cerr << "warning: figures failed: " << st.figures_message << "\n";
+        return 3;
+      }
+    }
+    return 0;
+  } catch (const cal::DataError& e) {
+    std::cerr << "ssdrag-calibrate: data error: " << e.what() << "\n";
+    return 2;
+  } catch (const cal::SpecError& e) {
+    std::cerr << "ssdrag-calibrate: spec error: " << e.what() << "\n";
+    return 2;
+  } catch (const cal::FitError& e) {
+    std::cerr << "ssdrag-calibrate: fit error: " << e.what() << "\n";
+    return 2;
+  } catch (const ssdrag::Error& e) {
+    std::cerr << "ssdrag-calibrate: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ssdrag-calibrate: unexpected error: " << e.what() << "\n";
+    return 1;
+  }
+}

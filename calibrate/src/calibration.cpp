@@ -1,0 +1,116 @@
+#include "calibrate/calibration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <sstream>
+
+#include "calibrate/error.hpp"
+#include "ssdrag/correction_registry.hpp"
+#include "ssdrag/error.hpp"
+
+#ifndef SSDRAG_CALIBRATE_VERSION
+#define SSDRAG_CALIBRATE_VERSION "unknown"
+#endif
+
+namespace ssdrag::calibrate {
+
+std::string software_version() { return SSDRAG_CALIBRATE_VERSION; }
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+Calibration calibrate(const Dataset& data, const FitSpec& spec) {
+  std::vector<const CorrectionForm*> forms;
+  if (spec.forms.empty()) {
+    for (const CorrectionForm* f : correction_forms()) forms.push_back(f);
+  } else {
+    for (const std::string& name : spec.forms) {
+      try {
+        const CorrectionForm* f = &correction_form(name);
+        if (std::find(forms.begin(), forms.end(), f) == forms.end()) forms.push_back(f);
+      } catch (const ssdrag::UnknownName& e) {
+        throw SpecError(e.what());
+      }
+    }
+  }
+  const std::vector<Observation> obs = observations_of(data.points);
+  Calibration cal;
+  cal.rank_by = spec.rank_by;
+  for (const CorrectionForm* f : forms) {
+    FormOutcome out;
+    const FitOptions opt = spec.options_for(f->name());
+    out.fit = fit_form(*f, obs, opt);
+    if (spec.cross_validation) {
+      out.cv_run = cross_validate(*f, data, opt, CvGrouping::run, &out.fit);
+      out.cv_ratio = cross_validate(*f, data, opt, CvGrouping::ratio, &out.fit);
+    }
+    BootstrapOptions bo = spec.bootstrap;
+    out.bootstrap = block_bootstrap(data, out.fit, opt, bo);
+    cal.ranked.push_back(std::move(out));
+  }
+  double min_aic = std::numeric_limits<double>::infinity();
+  for (const auto& o : cal.ranked) min_aic = std::min(min_aic, o.fit.aic);
+  bool cv_ok = true;
+  for (const auto& o : cal.ranked) {
+    if (cal.rank_by == RankBy::cv_run && !o.cv_run.available) cv_ok = false;
+    if (cal.rank_by == RankBy::cv_ratio && !o.cv_ratio.available) cv_ok = false;
+  }
+  if (!cv_ok) {
+    cal.rank_note = to_string(cal.rank_by) + " was asked for but cross-validation is not available for every form "
+                    "(needs two or more runs/ratios); ranked by aic instead";
+    cal.rank_by = RankBy::aic;
+  }
+  for (auto& o : cal.ranked) {
+    o.delta_aic = o.fit.aic - min_aic;
+    switch (cal.rank_by) {
+      case RankBy::aic: o.score = o.fit.aic; break;
+      case RankBy::aicc: o.score = o.fit.aicc; break;
+      case RankBy::bic: o.score = o.fit.bic; break;
+      case RankBy::cv_run: o.score = o.cv_run.weighted_rms; break;
+      case RankBy::cv_ratio: o.score = o.cv_ratio.weighted_rms; break;
+    }
+  }
+  std::stable_sort(cal.ranked.begin(), cal.ranked.end(),
+                   [](const FormOutcome& a, const FormOutcome& b) { return a.score < b.score; });
+  return cal;
+}
+
+CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, const FitSpec& spec,
+                           const std::string& rank_summary) {
+  Provenance prov;
+  prov.campaign = spec.campaign;
+  prov.software_version = software_version();
+  prov.created = utc_now();
+  prov.residual = outcome.fit.weighted_rms;
+  for (const RunData& r : data.runs) prov.runs.push_back(r.path + " " + r.case_hash);
+  std::ostringstream note;
+  note.precision(4);
+  note << "ssdrag-calibrate fit of form " << outcome.fit.name() << " on " << outcome.fit.n << " points from "
+       << data.runs.size() << " runs; chi2 = " << outcome.fit.chi2 << ", reduced chi2 = " << outcome.fit.reduced_chi2
+       << ", AIC = " << outcome.fit.aic << ", BIC = " << outcome.fit.bic;
+  if (outcome.cv_run.available) note << "; CV leave-one-run-out weighted RMS = " << outcome.cv_run.weighted_rms
+                                     << " (RMS " << outcome.cv_run.rms << ")";
+  if (outcome.cv_ratio.available) note << "; CV leave-one-ratio-out weighted RMS = " << outcome.cv_ratio.weighted_rms
+                                       << " (RMS " << outcome.cv_ratio.rms << ")";
+  note << "; covariance = (J^T J)^-1" << (spec.fit.scale_covariance ? " x reduced chi2" : " (sems as exact)");
+  if (!outcome.fit.covariance_ok) note << " [" << outcome.fit.covariance_note << "]";
+  note << "; NLopt " << spec.fit.global_algorithm << " then " << spec.fit.local_algorithm << " from "
+       << spec.fit.starts << " starts, seed " << spec.fit.seed;
+  if (!data.exclusions.empty()) note << "; " << data.exclusions.size() << " exclusions";
+  if (!rank_summary.empty()) note << "; " << rank_summary;
+  if (!spec.note.empty()) note << "; " << spec.note;
+  prov.note = note.str();
+  ValidityBox box = data.range();
+  return CorrectionModel(*outcome.fit.form, outcome.fit.theta, box, prov, outcome.fit.covariance);
+}
+
+}  // namespace ssdrag::calibrate

@@ -1,0 +1,313 @@
+#include "calibrate/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "calibrate/error.hpp"
+
+namespace ssdrag::calibrate {
+namespace {
+
+std::string fmt(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream os;
+  os << std::setprecision(prec) << v;
+  return os.str();
+}
+
+std::ofstream open_out(const std::filesystem::path& p) {
+  std::ofstream out(p);
+  if (!out) throw DataError("cannot write report file " + p.string());
+  out << std::setprecision(10);
+  return out;
+}
+
+/// Mean <alpha_s> at each distinct Delta* of one ratio, sorted by Delta*.
+std::vector<std::pair<double, double>> alpha_profile(const Dataset& data, double ratio) {
+  std::map<double, std::pair<double, int>> acc;
+  for (const DataPoint& p : data.points) {
+    if (!same_ratio(p.x.ratio, ratio)) continue;
+    auto& a = acc[p.x.delta_star];
+    a.first += p.x.alpha_s;
+    a.second += 1;
+  }
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [d, a] : acc) out.push_back({d, a.first / a.second});
+  return out;
+}
+
+double interpolate(const std::vector<std::pair<double, double>>& prof, double d) {
+  if (prof.size() == 1 || d <= prof.front().first) return prof.front().second;
+  if (d >= prof.back().first) return prof.back().second;
+  for (std::size_t i = 1; i < prof.size(); ++i) {
+    if (d <= prof[i].first) {
+      const double t = (d - prof[i - 1].first) / (prof[i].first - prof[i - 1].first);
+      return prof[i - 1].second * (1.0 - t) + prof[i].second * t;
+    }
+  }
+  return prof.back().second;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out.push_back(c);
+  }
+  return out + "'";
+}
+
+std::string find_script(const ReportOptions& options) {
+  if (!options.script.empty()) return options.script;
+  if (const char* env = std::getenv("SSDRAG_REPORT_SCRIPT")) return env;
+#ifdef SSDRAG_REPORT_SCRIPT_INSTALLED
+  if (std::filesystem::exists(SSDRAG_REPORT_SCRIPT_INSTALLED)) return SSDRAG_REPORT_SCRIPT_INSTALLED;
+#endif
+#ifdef SSDRAG_REPORT_SCRIPT_SOURCE
+  return SSDRAG_REPORT_SCRIPT_SOURCE;
+#else
+  return "plot_report.py";
+#endif
+}
+
+std::string criterion_name(RankBy r) {
+  switch (r) {
+    case RankBy::aic: return "AIC";
+    case RankBy::aicc: return "AICc";
+    case RankBy::bic: return "BIC";
+    case RankBy::cv_run: return "leave-one-run-out CV weighted RMS";
+    case RankBy::cv_ratio: return "leave-one-ratio-out CV weighted RMS";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string ranking_table(const Calibration& cal) {
+  std::ostringstream os;
+  os << "| rank | form | p | chi2 | chi2/dof | AIC | dAIC | AICc | BIC | CV run (w-RMS) | CV ratio (w-RMS) |\n"
+     << "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t i = 0; i < cal.ranked.size(); ++i) {
+    const FormOutcome& o = cal.ranked[i];
+    os << "| " << i + 1 << " | " << o.fit.name() << " | " << o.fit.p << " | " << fmt(o.fit.chi2) << " | "
+       << fmt(o.fit.reduced_chi2) << " | " << fmt(o.fit.aic) << " | " << fmt(o.delta_aic) << " | " << fmt(o.fit.aicc)
+       << " | " << fmt(o.fit.bic) << " | " << (o.cv_run.available ? fmt(o.cv_run.weighted_rms) : "n/a") << " | "
+       << (o.cv_ratio.available ? fmt(o.cv_ratio.weighted_rms) : "n/a") << " |\n";
+  }
+  return os.str();
+}
+
+Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
+  const std::vector<Observation> obs = observations_of(data.points);
+  FormOutcome o;
+  FitResult& f = o.fit;
+  f.form = &model.form();
+  f.theta.assign(model.parameters().begin(), model.parameters().end());
+  f.lower.assign(f.form->lower_bounds().begin(), f.form->lower_bounds().end());
+  f.upper.assign(f.form->upper_bounds().begin(), f.form->upper_bounds().end());
+  f.n = obs.size();
+  f.p = f.form->parameter_count();
+  f.chi2 = chi_square(*f.form, obs, f.theta);
+  const auto nd = static_cast<double>(f.n), pd = static_cast<double>(f.p);
+  f.reduced_chi2 = f.n > f.p ? f.chi2 / (nd - pd) : std::nan("");
+  f.weighted_rms = std::sqrt(f.chi2 / nd);
+  double sq = 0.0;
+  for (const Observation& x : obs) sq += std::pow(f.omega(x.x) - x.omega, 2);
+  f.rms = std::sqrt(sq / nd);
+  f.aic = f.chi2 + 2.0 * pd;
+  f.aicc = (nd - pd - 1.0 > 0.0) ? f.aic + 2.0 * pd * (pd + 1.0) / (nd - pd - 1.0) : f.aic;
+  f.bic = f.chi2 + pd * std::log(nd);
+  f.covariance.assign(model.covariance().begin(), model.covariance().end());
+  f.sigma.assign(f.p, std::nan(""));
+  if (f.covariance.size() == f.p * f.p) {
+    for (std::size_t k = 0; k < f.p; ++k) f.sigma[k] = std::sqrt(std::max(0.0, f.covariance[k * f.p + k]));
+  }
+  f.at_bound.assign(f.p, false);
+  f.covariance_note = "model file evaluated without refitting";
+  Calibration cal;
+  cal.rank_note = "one model evaluated from its file (no fit)";
+  cal.ranked.push_back(std::move(o));
+  return cal;
+}
+
+ReportStatus write_report(const std::filesystem::path& directory, const Dataset& data, const Calibration& cal,
+                          const FitSpec& spec, const ReportOptions& options) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) throw DataError("cannot create report directory " + directory.string() + ": " + ec.message());
+  ReportStatus status;
+  const std::vector<double> ratios = data.ratios();
+
+  {  // points.csv
+    auto out = open_out(directory / "points.csv");
+    out << "run,edge,ratio,delta_star,alpha_s,omega,sem,windows";
+    for (const auto& o : cal.ranked) out << ",pred_" << o.fit.name() << ",z_" << o.fit.name();
+    out << "\n";
+    for (const DataPoint& p : data.points) {
+      out << '"' << data.runs[p.run].path << "\"," << p.edge << "," << p.x.ratio << "," << p.x.delta_star << ","
+          << p.x.alpha_s << "," << p.omega << "," << p.sem << "," << p.window_omega.size();
+      for (const auto& o : cal.ranked) {
+        const double w = o.fit.omega(p.x);
+        out << "," << w << "," << (p.omega - w) / p.sem;
+      }
+      out << "\n";
+    }
+    status.files.push_back((directory / "points.csv").string());
+  }
+  {  // curves.csv
+    auto out = open_out(directory / "curves.csv");
+    out << "form,ratio,delta_star,alpha_s,omega,lo,hi,band\n";
+    for (const auto& o : cal.ranked) {
+      for (double r : ratios) {
+        const auto prof = alpha_profile(data, r);
+        const double d0 = prof.front().first, d1 = prof.back().first;
+        std::vector<CorrectionPoint> xs;
+        const std::size_t g = std::max<std::size_t>(options.grid, 2);
+        for (std::size_t i = 0; i < g; ++i) {
+          const double d = (d1 > d0) ? d0 + (d1 - d0) * static_cast<double>(i) / static_cast<double>(g - 1) : d0;
+          xs.push_back({d, r, interpolate(prof, d)});
+          if (!(d1 > d0)) break;
+        }
+        const bool boot = o.bootstrap.theta.size() >= 2;
+        const std::vector<Band> band = boot ? omega_band(o.fit, o.bootstrap, xs)
+                                            : omega_band_delta(*o.fit.form, o.fit.theta, o.fit.covariance, xs,
+                                                               spec.bootstrap.level);
+        for (std::size_t i = 0; i < xs.size(); ++i) {
+          out << o.fit.name() << "," << r << "," << xs[i].delta_star << "," << xs[i].alpha_s << ","
+              << o.fit.omega(xs[i]) << "," << band[i].lo << "," << band[i].hi << ","
+              << (boot ? "bootstrap" : "delta-method") << "\n";
+        }
+      }
+    }
+    status.files.push_back((directory / "curves.csv").string());
+  }
+  {  // forms.csv
+    auto out = open_out(directory / "forms.csv");
+    out << "rank,form,p,chi2,reduced_chi2,aic,aicc,bic,cv_run_wrms,cv_ratio_wrms\n";
+    for (std::size_t i = 0; i < cal.ranked.size(); ++i) {
+      const auto& o = cal.ranked[i];
+      out << i + 1 << "," << o.fit.name() << "," << o.fit.p << "," << o.fit.chi2 << "," << o.fit.reduced_chi2 << ","
+          << o.fit.aic << "," << o.fit.aicc << "," << o.fit.bic << ","
+          << (o.cv_run.available ? o.cv_run.weighted_rms : std::nan("")) << ","
+          << (o.cv_ratio.available ? o.cv_ratio.weighted_rms : std::nan("")) << "\n";
+    }
+    status.files.push_back((directory / "forms.csv").string());
+  }
+
+  // Figures first, so the summary can say whether they exist.
+  if (options.figures) {
+    std::string python = options.python;
+    if (python.empty()) {
+      const char* env = std::getenv("SSDRAG_PYTHON");
+      python = env != nullptr ? env : "/usr/bin/python3";
+    }
+    const std::string script = find_script(options);
+    const std::string cmd = shell_quote(python) + " " + shell_quote(script) + " " + shell_quote(directory.string()) +
+                            " > " + shell_quote((directory / "plot.log").string()) + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    status.figures_ok = (rc == 0);
+    status.figures_message = "ran: " + cmd + (rc == 0 ? "" : " -> failed (exit " + std::to_string(rc) + "), see plot.log");
+    if (status.figures_ok) {
+      for (const char* f : {"omega_vs_delta", "omega_vs_alpha", "residuals", "parity"}) {
+        for (const char* ext : {".png", ".svg"}) status.files.push_back((directory / (std::string(f) + ext)).string());
+      }
+    }
+  }
+
+  {  // summary.md
+    auto md = open_out(directory / "summary.md");
+    md << std::setprecision(5);
+    md << "# ssdrag-calibrate report\n\n"
+       << "Created " << utc_now() << " by ssdrag-calibrate " << software_version() << ".";
+    if (!options.model_file.empty()) md << " Model written: `" << options.model_file << "` (form `"
+                                        << cal.best().fit.name() << "`).";
+    md << "\n\n## Data\n\n" << data.points.size() << " points from " << data.runs.size() << " runs; size ratios:";
+    for (double r : ratios) md << " " << fmt(r);
+    const ValidityBox box = data.range();
+    md << ". Range (validity box): Delta* [" << fmt(box.delta_star[0]) << ", " << fmt(box.delta_star[1]) << "], r ["
+       << fmt(box.ratio[0]) << ", " << fmt(box.ratio[1]) << "], <alpha_s> [" << fmt(box.alpha_s[0]) << ", "
+       << fmt(box.alpha_s[1]) << "].\n\n| run | case hash | d_s [m] | d_b [m] | r | diameters from | points |\n"
+       << "|---|---|---:|---:|---:|---|---:|\n";
+    for (std::size_t r = 0; r < data.runs.size(); ++r) {
+      std::size_t np = 0;
+      for (const auto& p : data.points) np += (p.run == r) ? 1 : 0;
+      const RunData& run = data.runs[r];
+      md << "| `" << run.path << "` | `" << run.case_hash.substr(0, 19) << "…` | " << fmt(run.d_small_m) << " | "
+         << fmt(run.d_big_m) << " | " << fmt(run.ratio()) << " | " << run.metadata_source << " | " << np << " |\n";
+    }
+    md << "\n### Exclusions\n\n";
+    if (data.exclusions.empty()) md << "None.\n";
+    for (const Exclusion& e : data.exclusions) {
+      md << "- `" << e.run << "`";
+      if (e.edge) md << " edge " << *e.edge << " (Delta* = " << fmt(e.delta_star) << ")";
+      md << ": " << e.reason << "\n";
+    }
+    md << "\n## Ranking\n\nRanked by " << criterion_name(cal.rank_by) << " (lower is better). ";
+    if (!cal.rank_note.empty()) md << cal.rank_note << ". ";
+    md << "AIC = chi2 + 2p and BIC = chi2 + p ln n with chi2 the weighted sum of squares (weights 1/sem^2); "
+          "CV scores are the weighted RMS of (omega_pred - omega)/sem over held-out points.\n\n"
+       << ranking_table(cal);
+    for (const auto& o : cal.ranked) {
+      const FitResult& f = o.fit;
+      md << "\n## Form `" << f.name() << "`\n\n`" << f.form->formula() << "`\n\n"
+         << "| parameter | value | sigma (Jacobian" << (spec.fit.scale_covariance ? ", x reduced chi2" : "") << ") | "
+         << "sigma (bootstrap) | bounds |\n|---|---:|---:|---:|---|\n";
+      for (std::size_t k = 0; k < f.p; ++k) {
+        md << "| " << f.form->parameter_names()[k] << " | " << fmt(f.theta[k], 6) << " | "
+           << (k < f.sigma.size() ? fmt(f.sigma[k]) : "n/a") << " | "
+           << (k < o.bootstrap.sigma.size() && o.bootstrap.theta.size() >= 2 ? fmt(o.bootstrap.sigma[k]) : "n/a")
+           << " | [" << fmt(f.lower[k]) << ", " << fmt(f.upper[k]) << "]" << (f.at_bound[k] ? " **at bound**" : "")
+           << " |\n";
+      }
+      md << "\nchi2 = " << fmt(f.chi2) << " for n = " << f.n << ", p = " << f.p << " (reduced " << fmt(f.reduced_chi2)
+         << "); weighted RMS " << fmt(f.weighted_rms) << ", RMS " << fmt(f.rms) << ".";
+      if (!f.covariance_note.empty()) md << " Note: " << f.covariance_note << ".";
+      if (!o.bootstrap.theta.empty()) {
+        md << " Block bootstrap: " << o.bootstrap.theta.size() << " replicates (" << o.bootstrap.failed
+           << " failed), block length " << o.bootstrap.block_length << " windows, band level " << o.bootstrap.level
+           << ".";
+      }
+      md << "\n";
+      if (!f.stages.empty()) {
+        md << "\nNLopt: " << f.evaluations << " evaluations in all.\n\n| stage | algorithm | termination | evaluations | chi2 |\n"
+           << "|---|---|---|---:|---:|\n";
+        for (const auto& s : f.stages) {
+          md << "| " << s.stage << " | " << s.algorithm << " | " << s.termination << " | " << s.evaluations << " | "
+             << fmt(s.chi2, 8) << " |\n";
+        }
+      }
+      for (const CvResult* cv : {&o.cv_run, &o.cv_ratio}) {
+        if (cv->folds.empty()) continue;
+        md << "\n" << to_string(cv->grouping) << " cross-validation: weighted RMS "
+           << (cv->available ? fmt(cv->weighted_rms) : "n/a") << ", RMS " << (cv->available ? fmt(cv->rms) : "n/a")
+           << "\n\n| held out | n test | n train | weighted RMS | RMS | note |\n|---|---:|---:|---:|---:|---|\n";
+        for (const auto& fold : cv->folds) {
+          md << "| `" << fold.held_out << "` | " << fold.n_test << " | " << fold.n_train << " | "
+             << (fold.skipped ? "skipped" : fmt(fold.weighted_rms)) << " | " << (fold.skipped ? "" : fmt(fold.rms))
+             << " | " << fold.note << " |\n";
+        }
+      }
+    }
+    md << "\n## Figures\n\n";
+    if (status.figures_ok) {
+      md << "![omega vs Delta*](omega_vs_delta.png)\n\n![omega vs alpha_s](omega_vs_alpha.png)\n\n"
+         << "![residuals](residuals.png)\n\n![parity](parity.png)\n\n"
+         << "Curves: <alpha_s> along each curve is interpolated between that ratio's points; bands are "
+         << (cal.best().bootstrap.theta.size() >= 2 ? "block-bootstrap quantiles" : "delta-method intervals from the covariance")
+         << ".\n";
+    } else if (options.figures) {
+      md << "Figures could not be drawn: " << status.figures_message << "\n";
+    } else {
+      md << "Figures not requested.\n";
+    }
+    status.files.push_back((directory / "summary.md").string());
+  }
+  return status;
+}
+
+}  // namespace ssdrag::calibrate
