@@ -1,6 +1,7 @@
 # ssdrag::dem - the internal DEM. Sources are listed by part, each part in its own file:
 #   engine.cmake  particles, contact models, neighbour search, integration, Simulation   -> SSDRAG_DEM_ENGINE_SOURCES
 #   io.cmake      case files, stream generation, HDF5 run files, checkpoints, progress   -> SSDRAG_DEM_IO_SOURCES
+#   averaging.cmake  control volumes, time windows, DEM vs Syamlal, omega per window -> SSDRAG_DEM_AVERAGING_SOURCES
 #   apps.cmake    the ssdrag-dem command-line program
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -8,10 +9,12 @@ find_package(tomlplusplus REQUIRED)
 
 set(SSDRAG_DEM_ENGINE_SOURCES "")
 set(SSDRAG_DEM_IO_SOURCES "")
+set(SSDRAG_DEM_AVERAGING_SOURCES "")
 include(${CMAKE_CURRENT_SOURCE_DIR}/engine.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/averaging.cmake OPTIONAL)
 
-add_library(ssdrag_dem STATIC ${SSDRAG_DEM_ENGINE_SOURCES} ${SSDRAG_DEM_IO_SOURCES})
+add_library(ssdrag_dem STATIC ${SSDRAG_DEM_ENGINE_SOURCES} ${SSDRAG_DEM_IO_SOURCES} ${SSDRAG_DEM_AVERAGING_SOURCES})
 add_library(ssdrag::dem ALIAS ssdrag_dem)
 target_include_directories(ssdrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssdrag_dem PUBLIC ssdrag::closure OpenMP::OpenMP_CXX

@@ -1,4 +1,5 @@
 # DEM tests, by part (see dem/CMakeLists.txt): engine.cmake (contact, neighbour, integrate, invariants)
-# and io.cmake (case files, run files, checkpoints, command line).
+# io.cmake (case files, run files, checkpoints, command line) and averaging.cmake (issue 4).
 include(${CMAKE_CURRENT_SOURCE_DIR}/engine.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/averaging.cmake OPTIONAL)
