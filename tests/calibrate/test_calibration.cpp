@@ -1,0 +1,227 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "calibrate/calibration.hpp"
+#include "calibrate/error.hpp"
+#include "calibrate/fit_spec.hpp"
+#include "calibrate/report.hpp"
+#include "helpers.hpp"
+#include "ssdrag/model_file.hpp"
+
+using namespace ssdrag::calibrate;
+namespace fs = std::filesystem;
+
+namespace {
+
+FitSpec quick_spec() {
+  FitSpec s;
+  s.bootstrap.replicates = 40;
+  return s;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+}  // namespace
+
+// The model file written from a fit loads in the closure and gives the fit's omega at every data point.
+TEST(Calibration, ModelFileRoundTripsThroughTheClosure) {
+  const auto dir = test::scratch("model_roundtrip");
+  const auto paths = write_synthetic_runs(test::filtered_spec(31), dir.string());
+  const Dataset data = load_dataset(paths, {});
+  FitSpec spec = quick_spec();
+  const Calibration cal = calibrate(data, spec);
+  ASSERT_EQ(cal.ranked.size(), 4u);  // every registered form
+  EXPECT_EQ(cal.best().fit.name(), "filtered");
+  for (std::size_t i = 1; i < cal.ranked.size(); ++i) EXPECT_LE(cal.ranked[i - 1].score, cal.ranked[i].score);
+  for (const FormOutcome& o : cal.ranked) {
+    const ssdrag::CorrectionModel model = make_model(o, data, spec);
+    const fs::path file = dir / (o.fit.name() + ".toml");
+    ssdrag::save_model(model, file);
+    const ssdrag::CorrectionModel back = ssdrag::load_model(file);
+    EXPECT_EQ(back.form().name(), o.fit.name());
+    ASSERT_EQ(back.covariance().size(), o.fit.p * o.fit.p);
+    for (const DataPoint& p : data.points) {
+      bool clamped = true;
+      const double w = back.omega(p.x, &clamped);
+      EXPECT_FALSE(clamped) << data.describe(p);
+      EXPECT_NEAR(w, o.fit.omega(p.x), 1e-13 * std::abs(w)) << o.fit.name() << " at " << data.describe(p);
+    }
+    EXPECT_EQ(back.provenance().runs.size(), data.runs.size());
+    EXPECT_NE(back.provenance().runs.front().find("sha256:"), std::string::npos);
+    EXPECT_NEAR(back.provenance().residual, o.fit.weighted_rms, 1e-12);
+    EXPECT_NE(back.provenance().note.find("leave-one-ratio-out"), std::string::npos);
+    EXPECT_DOUBLE_EQ(back.validity().delta_star[0], 1.0);
+    EXPECT_DOUBLE_EQ(back.validity().delta_star[1], 5.0);
+    EXPECT_DOUBLE_EQ(back.validity().ratio[0], 5.0);
+    EXPECT_DOUBLE_EQ(back.validity().ratio[1], 15.0);
+  }
+}
+
+TEST(Calibration, CrossValidationFoldsAndRanking) {
+  const Dataset data = build_dataset(make_synthetic_runs(test::filtered_spec(32)), {});
+  FitSpec spec = quick_spec();
+  spec.forms = {"constant", "filtered"};
+  spec.rank_by = RankBy::cv_ratio;
+  const Calibration cal = calibrate(data, spec);
+  ASSERT_EQ(cal.ranked.size(), 2u);
+  EXPECT_EQ(cal.rank_by, RankBy::cv_ratio);
+  EXPECT_EQ(cal.best().fit.name(), "filtered");
+  const FormOutcome& f = cal.best();
+  EXPECT_EQ(f.cv_run.folds.size(), 6u);
+  EXPECT_EQ(f.cv_ratio.folds.size(), 3u);
+  EXPECT_TRUE(f.cv_ratio.available);
+  EXPECT_EQ(f.cv_ratio.n_predicted, data.points.size());
+  EXPECT_LT(f.cv_run.weighted_rms, cal.ranked[1].cv_run.weighted_rms);
+
+  // One ratio only: leave-one-ratio-out is unavailable and the ranking falls back to AIC.
+  ExclusionRules only10;
+  only10.ratios = {5.0, 15.0};
+  const Dataset d10 = build_dataset(make_synthetic_runs(test::filtered_spec(32)), only10);
+  spec.forms = {"constant"};
+  const Calibration c10 = calibrate(d10, spec);
+  EXPECT_FALSE(c10.best().cv_ratio.available);
+  EXPECT_EQ(c10.rank_by, RankBy::aic);
+  EXPECT_FALSE(c10.rank_note.empty());
+}
+
+TEST(Calibration, UnknownFormListsTheValidOnes) {
+  const Dataset data = build_dataset(make_synthetic_runs(test::filtered_spec(33)), {});
+  FitSpec spec = quick_spec();
+  spec.forms = {"filtred"};
+  try {
+    (void)calibrate(data, spec);
+    FAIL();
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("filtered"), std::string::npos);
+  }
+}
+
+TEST(FitSpecFile, ParsesAndRejectsUnknownKeys) {
+  FitSpec s;
+  parse_fit_spec(R"(
+[fit]
+forms = ["filtered", "constant"]
+seed = 5
+starts = 3
+global = "GN_MLSL_LDS"
+local = "LD_LBFGS"
+rank_by = "bic"
+scale_covariance = false
+[fit.bounds.filtered]
+lambda = [0.1, 5.0]
+[bootstrap]
+replicates = 10
+level = 0.9
+[exclude]
+ratios = [15.0]
+delta_star_min = 1.1
+require_same_materials = false
+[provenance]
+campaign = "test"
+)",
+                 "spec.toml", s);
+  EXPECT_EQ(s.forms, (std::vector<std::string>{"filtered", "constant"}));
+  EXPECT_EQ(s.fit.seed, 5u);
+  EXPECT_EQ(s.bootstrap.seed, 5u);
+  EXPECT_EQ(s.fit.global_algorithm, "GN_MLSL_LDS");
+  EXPECT_EQ(s.rank_by, RankBy::bic);
+  EXPECT_FALSE(s.fit.scale_covariance);
+  EXPECT_EQ(s.options_for("filtered").bounds.size(), 1u);
+  EXPECT_TRUE(s.options_for("constant").bounds.empty());
+  EXPECT_EQ(s.bootstrap.replicates, 10u);
+  EXPECT_DOUBLE_EQ(*s.exclude.delta_star_min, 1.1);
+  EXPECT_FALSE(s.exclude.require_same_materials);
+  EXPECT_EQ(s.campaign, "test");
+  try {
+    parse_fit_spec("[exclude]\ndelta_min = 1.0\n", "bad.toml", s);
+    FAIL();
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("exclude.delta_min"), std::string::npos);
+  }
+  EXPECT_THROW(parse_fit_spec("[fit]\nseed = \"x\"\n", "bad.toml", s), SpecError);
+  EXPECT_THROW(parse_fit_spec("[fit]\nrank_by = \"best\"\n", "bad.toml", s), SpecError);
+  EXPECT_THROW(parse_fit_spec("[fit\n", "bad.toml", s), SpecError);
+}
+
+TEST(Report, TablesAndSummaryWithoutFigures) {
+  const auto dir = test::scratch("report");
+  const Dataset data = build_dataset(make_synthetic_runs(test::filtered_spec(34)), {});
+  FitSpec spec = quick_spec();
+  spec.forms = {"filtered", "power_plateau"};
+  const Calibration cal = calibrate(data, spec);
+  ReportOptions ro;
+  ro.figures = false;
+  const ReportStatus st = write_report(dir, data, cal, spec, ro);
+  for (const char* f : {"points.csv", "curves.csv", "forms.csv", "summary.md"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const std::string md = slurp(dir / "summary.md");
+  EXPECT_NE(md.find("## Ranking"), std::string::npos);
+  EXPECT_NE(md.find("leave-one-ratio-out cross-validation"), std::string::npos);
+  EXPECT_NE(md.find("GN_DIRECT_L"), std::string::npos);
+  EXPECT_NE(md.find("| 1 | filtered |"), std::string::npos);
+  // The band of the curves brackets the curve.
+  std::ifstream curves(dir / "curves.csv");
+  std::string line;
+  std::getline(curves, line);
+  std::size_t rows = 0;
+  while (std::getline(curves, line)) {
+    std::stringstream ss(line);
+    std::string form, cell;
+    std::getline(ss, form, ',');
+    std::vector<double> v;
+    while (std::getline(ss, cell, ',')) {
+      if (cell == "bootstrap" || cell == "delta-method") break;
+      v.push_back(std::stod(cell));
+    }
+    ASSERT_EQ(v.size(), 6u);
+    EXPECT_LE(v[4], v[3] + 1e-12);
+    EXPECT_GE(v[5], v[3] - 1e-12);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2u * 3u * 60u);
+}
+
+// The command line end to end: synthetic runs, fit, model file, report with figures (when Debian's Python
+// with matplotlib is there), and a bad input's exit code and message.
+TEST(CommandLine, SyntheticFitReportAndBadInput) {
+  const auto dir = test::scratch("cli");
+  const std::string exe = SSDRAG_CALIBRATE_EXE;
+  const std::string runs = (dir / "runs").string();
+  ASSERT_EQ(std::system((exe + " synthetic -o " + runs + " --form filtered --param -0.5 1.5 0.8 0.5 --seed 3 > " +
+                         (dir / "syn.log").string())
+                            .c_str()),
+            0);
+  const bool figures = fs::exists("/usr/bin/python3") &&
+                       std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
+  const std::string model = (dir / "model.toml").string();
+  const std::string cmd = exe + " fit " + runs + "/synthetic_r5_0.h5 " + runs + "/synthetic_r10_0.h5 " + runs +
+                          "/synthetic_r15_0.h5 --form filtered --form constant --bootstrap 30 -o " + model +
+                          " --report " + (dir / "report").string() + (figures ? "" : " --no-figures") + " > " +
+                          (dir / "fit.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "fit.log");
+  const ssdrag::CorrectionModel m = ssdrag::load_model(model);
+  EXPECT_EQ(m.form().name(), "filtered");
+  EXPECT_NE(slurp(dir / "fit.log").find("GN_DIRECT_L"), std::string::npos);
+  if (figures) {
+    for (const char* f : {"omega_vs_delta.png", "omega_vs_delta.svg", "omega_vs_alpha.png", "residuals.svg",
+                          "parity.png"}) {
+      EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
+    }
+  }
+  // Too few points for the form: exit code 2 and a message naming the form.
+  const std::string bad = exe + " fit " + runs + "/synthetic_r5_0.h5 --delta-max 1.3 --form filtered -o " +
+                          (dir / "bad.toml").string() + " > " + (dir / "bad.log").string() + " 2>&1";
+  const int rc = std::system(bad.c_str());
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+  EXPECT_NE(slurp(dir / "bad.log").find("form 'filtered' has 4 parameters"), std::string::npos) << slurp(dir / "bad.log");
+  EXPECT_FALSE(fs::exists(dir / "bad.toml"));
+}

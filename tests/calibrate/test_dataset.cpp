@@ -1,0 +1,117 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "calibrate/dataset.hpp"
+#include "calibrate/error.hpp"
+#include "calibrate/fit.hpp"
+#include "helpers.hpp"
+#include "ssdrag/correction_registry.hpp"
+
+using namespace ssdrag::calibrate;
+
+namespace {
+
+std::vector<RunData> runs() { return make_synthetic_runs(test::filtered_spec(5)); }
+
+/// Expects build_dataset to throw DataError whose message contains every fragment.
+void expect_data_error(std::vector<RunData> r, const ExclusionRules& rules, std::initializer_list<const char*> parts) {
+  try {
+    (void)build_dataset(std::move(r), rules);
+    ADD_FAILURE() << "expected DataError";
+  } catch (const DataError& e) {
+    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(Dataset, OnePointPerRunAndEdge) {
+  const Dataset d = build_dataset(runs(), {});
+  EXPECT_EQ(d.runs.size(), 6u);
+  EXPECT_EQ(d.points.size(), 6u * 8u);
+  EXPECT_TRUE(d.exclusions.empty());
+  EXPECT_EQ(d.ratios(), (std::vector<double>{5.0, 10.0, 15.0}));
+  const auto& p = d.points[3];
+  EXPECT_EQ(p.window_omega.size(), 34u);  // 40 windows, 6 transient
+  EXPECT_DOUBLE_EQ(p.x.delta_star, 2.0);
+  const auto box = d.range();
+  EXPECT_DOUBLE_EQ(box.delta_star[0], 1.0);
+  EXPECT_DOUBLE_EQ(box.delta_star[1], 5.0);
+  EXPECT_DOUBLE_EQ(box.ratio[1], 15.0);
+}
+
+TEST(Dataset, EveryExclusionIsReported) {
+  ExclusionRules rules;
+  rules.ratios = {15.0};
+  rules.runs = {"r10_1"};
+  rules.delta_star_max = 4.5;
+  const Dataset d = build_dataset(runs(), rules);
+  // 6 runs - 2 (r = 15) - 1 (r10_1) = 3 runs; each loses the Delta* = 5 edge.
+  EXPECT_EQ(d.runs.size(), 3u);
+  EXPECT_EQ(d.points.size(), 3u * 7u);
+  EXPECT_EQ(d.exclusions.size(), 3u + 3u);
+  std::size_t whole = 0;
+  for (const auto& e : d.exclusions) {
+    EXPECT_FALSE(e.reason.empty());
+    if (!e.edge) ++whole;
+    else EXPECT_DOUBLE_EQ(e.delta_star, 5.0);
+  }
+  EXPECT_EQ(whole, 3u);
+}
+
+TEST(Dataset, NoSteadyWindowsIsAnError) {
+  auto r = runs();
+  std::fill(r[2].steady.begin(), r[2].steady.end(), 0);
+  expect_data_error(r, {}, {"synthetic_r10_0.h5", "steady windows"});
+}
+
+TEST(Dataset, NanOrNonPositiveOmegaIsAnErrorNamingThePoint) {
+  auto r = runs();
+  r[1].omega_mean[2] = std::nan("");
+  expect_data_error(r, {}, {"synthetic_r5_1.h5", "edge 2", "Delta* = 1.5", "omega_mean"});
+  r = runs();
+  r[0].omega_mean[4] = -0.1;
+  expect_data_error(r, {}, {"synthetic_r5_0.h5", "edge 4", "omega_mean"});
+  r = runs();
+  r[0].omega_sem[0] = 0.0;
+  expect_data_error(r, {}, {"synthetic_r5_0.h5", "edge 0", "omega_sem"});
+  r = runs();
+  r[3].omega[10 * r[3].edges() + 1] = std::nan("");  // a steady window
+  expect_data_error(r, {}, {"synthetic_r10_1.h5", "edge 1", "steady window 10"});
+  // An excluded bad point is not an error.
+  r = runs();
+  r[0].omega_mean[7] = std::nan("");
+  ExclusionRules rules;
+  rules.delta_star_max = 4.5;
+  EXPECT_NO_THROW((void)build_dataset(r, rules));
+}
+
+TEST(Dataset, MismatchedMaterialsWhenForbidden) {
+  auto r = runs();
+  r[4].materials = "steel";
+  expect_data_error(r, {}, {"different materials", "synthetic_r15_0.h5", "steel"});
+  ExclusionRules rules;
+  rules.require_same_materials = false;
+  EXPECT_NO_THROW((void)build_dataset(r, rules));
+}
+
+TEST(Dataset, TooFewPointsForTheParameters) {
+  ExclusionRules rules;
+  rules.ratios = {5.0, 15.0};
+  rules.runs = {"r10_1"};
+  rules.delta_star_max = 1.6;  // 3 points left
+  const Dataset d = build_dataset(runs(), rules);
+  ASSERT_EQ(d.points.size(), 3u);
+  const auto obs = observations_of(d.points);
+  try {
+    (void)fit_form(ssdrag::correction_form("filtered"), obs, {});
+    FAIL() << "expected FitError";
+  } catch (const FitError& e) {
+    EXPECT_NE(std::string(e.what()).find("filtered"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("4 parameters"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("3 data points"), std::string::npos);
+  }
+  EXPECT_NO_THROW((void)fit_form(ssdrag::correction_form("constant"), obs, {}));
+}

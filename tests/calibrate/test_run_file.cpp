@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <fstream>
+
+#include "calibrate/error.hpp"
+#include "calibrate/run_file.hpp"
+#include "helpers.hpp"
+
+using namespace ssdrag::calibrate;
+
+namespace {
+
+RunData one_run() {
+  SyntheticSpec s = test::filtered_spec(3);
+  s.ratios = {10.0};
+  s.replicates = 1;
+  return make_synthetic_runs(s).front();
+}
+
+void add_case_group(const std::string& path, double ds, double db) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t g = H5Gcreate2(f, "/case", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  for (auto [name, v] : {std::pair{"d_s", ds}, std::pair{"d_b", db}}) {
+    const hid_t a = H5Acreate2(g, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &v);
+    H5Aclose(a);
+  }
+  H5Sclose(sp);
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+void delete_link(const std::string& path, const char* name) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5Ldelete(f, name, H5P_DEFAULT);
+  H5Fclose(f);
+}
+
+}  // namespace
+
+TEST(RunFile, RoundTripThroughCaseText) {
+  const auto dir = test::scratch("roundtrip");
+  const RunData run = one_run();
+  const std::string path = (dir / "run.h5").string();
+  RunWriteOptions opt;
+  opt.diameter_attributes = false;
+  write_run_file(run, path, opt);
+  const RunData back = read_run_file(path);
+  EXPECT_NE(back.metadata_source.find("case TOML"), std::string::npos);
+  EXPECT_DOUBLE_EQ(back.d_small_m, run.d_small_m);
+  EXPECT_DOUBLE_EQ(back.d_big_m, run.d_big_m);
+  EXPECT_DOUBLE_EQ(back.ratio(), 10.0);
+  EXPECT_EQ(back.edge_m, run.edge_m);
+  EXPECT_EQ(back.steady, run.steady);
+  EXPECT_EQ(back.omega, run.omega);
+  EXPECT_EQ(back.alpha_s, run.alpha_s);
+  EXPECT_EQ(back.omega_mean, run.omega_mean);
+  EXPECT_EQ(back.omega_sem, run.omega_sem);
+  EXPECT_EQ(back.alpha_s_mean, run.alpha_s_mean);
+  EXPECT_EQ(back.case_text, run.case_text);
+  EXPECT_EQ(back.case_hash, run.case_hash);
+  EXPECT_NE(back.materials.find("glass"), std::string::npos);
+  EXPECT_NE(back.materials.find("density"), std::string::npos);
+}
+
+TEST(RunFile, DiametersFromRootAttributes) {
+  const auto dir = test::scratch("rootattr");
+  RunData run = one_run();
+  run.case_text.clear();
+  const std::string path = (dir / "run.h5").string();
+  write_run_file(run, path);
+  const RunData back = read_run_file(path);
+  EXPECT_NE(back.metadata_source.find("root attributes"), std::string::npos);
+  EXPECT_DOUBLE_EQ(back.ratio(), 10.0);
+  // No case text: the hash is the file's.
+  EXPECT_EQ(back.case_hash.rfind("sha256:", 0), 0u);
+  EXPECT_EQ(back.case_hash.size(), 7u + 64u);
+}
+
+TEST(RunFile, DiametersFromCaseGroup) {
+  const auto dir = test::scratch("casegroup");
+  RunData run = one_run();
+  run.case_text.clear();
+  const std::string path = (dir / "run.h5").string();
+  RunWriteOptions opt;
+  opt.diameter_attributes = false;
+  write_run_file(run, path, opt);
+  add_case_group(path, 1.0e-3, 5.0e-3);
+  const RunData back = read_run_file(path);
+  EXPECT_NE(back.metadata_source.find("/case"), std::string::npos);
+  EXPECT_DOUBLE_EQ(back.ratio(), 5.0);
+  EXPECT_DOUBLE_EQ(back.delta_star(0), back.edge_m[0] / 6.0e-3);
+}
+
+TEST(RunFile, ErrorsNameTheFileAndWhatIsMissing) {
+  const auto dir = test::scratch("errors");
+  RunData run = one_run();
+  run.case_text.clear();
+  const std::string nodiam = (dir / "nodiam.h5").string();
+  RunWriteOptions opt;
+  opt.diameter_attributes = false;
+  write_run_file(run, nodiam, opt);
+  try {
+    (void)read_run_file(nodiam);
+    FAIL() << "expected DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("nodiam.h5"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("diameters"), std::string::npos);
+  }
+  const std::string nosummary = (dir / "nosummary.h5").string();
+  write_run_file(one_run(), nosummary);
+  delete_link(nosummary, "/summary/omega_sem");
+  try {
+    (void)read_run_file(nosummary);
+    FAIL() << "expected DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("nosummary.h5"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/summary/omega_sem"), std::string::npos);
+  }
+  const std::string text = (dir / "text.h5").string();
+  std::ofstream(text) << "not hdf5";
+  EXPECT_THROW((void)read_run_file(text), DataError);
+  EXPECT_THROW((void)read_run_file(dir / "missing.h5"), DataError);
+}
