@@ -1,0 +1,128 @@
+/// \file dem_main.cpp
+/// \brief `ssdrag-dem`: run and check DEM case files (see dem/README.md, "Command line").
+///
+/// Exit codes: 0 success; 1 run-time failure (I/O, engine); 2 bad command line or case file;
+/// 75 stopped by --stop-after-steps (tests of --resume).
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include "dem/case/build_case.hpp"
+#include "dem/case/case_error.hpp"
+#include "dem/case/case_file.hpp"
+#include "dem/io/run_driver.hpp"
+#include "dem/io/run_reader.hpp"
+
+namespace {
+
+constexpr int exit_runtime = 1;
+constexpr int exit_case = 2;
+constexpr int exit_stopped = 75;
+
+int report_error(const std::exception& e, int code) {
+  std::fprintf(stderr, "ssdrag-dem: error: %s\n", e.what());
+  return code;
+}
+
+int info(const std::string& path) {
+  const ssdrag::dem::io::RunReader r(path);
+  std::printf("%s\n  software: %s\n  created: %s\n  case file: %s\n", path.c_str(),
+              r.string_attribute("/", "software_version").c_str(), r.string_attribute("/", "created").c_str(),
+              r.string_attribute("/", "case_file").c_str());
+  for (const std::string& ds : r.datasets("/")) {
+    std::string shape;
+    for (const std::size_t d : r.dims(ds)) shape += (shape.empty() ? "" : " x ") + std::to_string(d);
+    std::printf("  %-40s [%s]\n", ds.c_str(), shape.empty() ? "scalar" : shape.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ssdrag-dem: the internal DEM of ssdrag (stream of small spheres past fixed big ones)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", ssdrag::dem::io::software_version());
+
+  ssdrag::dem::io::RunOptions run_opts;
+  run_opts.threads = omp_get_max_threads();
+  std::string progress = "auto";
+  bool quiet = false;
+  std::uint64_t checkpoint_every = 0;
+  CLI::App* run = app.add_subcommand("run", "run a case file and write the run file (HDF5) and its XDMF file");
+  run->add_option("case", run_opts.case_path, "case file (TOML)")->required();
+  run->add_option("-o,--output", run_opts.output_path, "run file to write (HDF5), e.g. run.h5")->required();
+  run->add_option("--threads", run_opts.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores); results "
+                                                 "are bit-identical for a fixed count")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--resume", run_opts.resume, "continue an interrupted run from its last checkpoint");
+  run->add_option("--checkpoint-every", checkpoint_every, "steps between checkpoints (overrides output.checkpoint_every)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--progress", progress, "progress display: auto (a redrawn line on a terminal, periodic lines "
+                                          "otherwise), tty, plain, none")
+      ->check(CLI::IsMember({"auto", "tty", "plain", "none"}));
+  run->add_flag("-q,--quiet", quiet, "no case summary, no progress");
+  run->add_option("--stop-after-steps", run_opts.stop_after_steps,
+                  "testing: stop as if killed after this many steps (exit code 75)")
+      ->group("");  // hidden
+
+  std::string check_case;
+  int check_threads = 1;
+  CLI::App* check = app.add_subcommand("check", "validate a case file and print particle count, contact time, "
+                                                "time-step check and memory estimate");
+  check->add_option("case", check_case, "case file (TOML)")->required();
+  check->add_option("--threads", check_threads, "threads (only recorded)")->check(CLI::Range(1, 1024));
+
+  std::string info_path;
+  CLI::App* info_cmd = app.add_subcommand("info", "list the contents of a run file");
+  info_cmd->add_option("run", info_path, "run file (HDF5)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);  // 0 for --help/--version, non-zero otherwise
+  }
+
+  try {
+    if (*check) {
+      const ssdrag::dem::CaseSpec c = ssdrag::dem::load_case(check_case);
+      const ssdrag::dem::TimeStepCheck t = ssdrag::dem::check_time_step(c);
+      if (!t.ok) throw ssdrag::dem::CaseError(t.message);
+      const ssdrag::dem::BuiltCase b = ssdrag::dem::build_case(c, check_threads);
+      ssdrag::dem::io::print_case_summary(stdout, c, b);
+      std::printf("ok\n");
+      return 0;
+    }
+    if (*info_cmd) return info(info_path);
+    if (*run) {
+      if (checkpoint_every > 0) run_opts.checkpoint_every = checkpoint_every;
+      using ssdrag::dem::io::ProgressMode;
+      run_opts.progress = progress == "tty"     ? ProgressMode::terminal
+                          : progress == "plain" ? ProgressMode::plain
+                          : progress == "none"  ? ProgressMode::none
+                                                : ProgressMode::automatic;
+      if (quiet) {
+        run_opts.log = nullptr;
+        run_opts.progress = ProgressMode::none;
+      }
+      const auto rep = ssdrag::dem::io::run_case(run_opts);
+      if (rep.result == ssdrag::dem::io::RunResult::stopped) {
+        std::fprintf(stderr, "ssdrag-dem: stopped after step %llu as asked (--stop-after-steps); continue with --resume\n",
+                     static_cast<unsigned long long>(rep.last_step));
+        std::fflush(stdout);
+        std::_Exit(exit_stopped);  // like a kill: no further cleanup
+      }
+      return 0;
+    }
+  } catch (const ssdrag::dem::CaseError& e) {
+    return report_error(e, exit_case);
+  } catch (const ssdrag::InvalidArgument& e) {
+    return report_error(e, exit_case);
+  } catch (const std::exception& e) {
+    return report_error(e, exit_runtime);
+  }
+  return 0;
+}

@@ -1,0 +1,76 @@
+#pragma once
+/// \file h5.hpp
+/// \brief The one thin layer between the HDF5 C API and C++ (internal: HDF5 stays a private dependency).
+/// Every failing call becomes a RunFileError naming the operation and the object.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+#include "dem/case/case_error.hpp"
+
+namespace ssdrag::dem::io::h5 {
+
+/// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(hid_t id) : id_(id) {}
+  ~Handle() { reset(); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) { reset(); id_ = o.id_; o.id_ = -1; }
+    return *this;
+  }
+  [[nodiscard]] hid_t get() const { return id_; }
+  operator hid_t() const { return id_; }  // NOLINT: handles are passed straight to the C API
+  void reset();
+
+ private:
+  hid_t id_ = -1;
+};
+
+/// Silences HDF5's own error printing (errors are reported through exceptions).
+void quiet();
+
+/// Throws RunFileError("cannot WHAT") if id < 0; returns a Handle otherwise.
+Handle check(hid_t id, const std::string& what);
+void check(herr_t status, const std::string& what);
+
+Handle create_file(const std::string& path);
+Handle open_file(const std::string& path, bool writable);
+Handle create_group(hid_t loc, const std::string& name);
+
+void attr_string(hid_t loc, const std::string& name, const std::string& value);
+void attr_double(hid_t loc, const std::string& name, double value);
+void attr_u64(hid_t loc, const std::string& name, std::uint64_t value);
+void attr_i64(hid_t loc, const std::string& name, std::int64_t value);
+
+/// A whole dataset of `type` (a native type such as H5T_NATIVE_DOUBLE) with shape `dims`, optionally
+/// chunked and compressed (deflate with shuffle) when large, with a `units` attribute if given.
+void write_dataset(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
+                   const void* data, const std::string& units = "", bool compress = true);
+/// A scalar dataset.
+void write_scalar(hid_t loc, const std::string& name, hid_t type, const void* value, const std::string& units = "");
+
+/// A dataset that grows along its first dimension: chunked, unlimited, deflate-compressed; rows are appended.
+class Appendable {
+ public:
+  Appendable(hid_t loc, const std::string& name, hid_t type, std::vector<hsize_t> row_dims, hsize_t chunk_rows,
+             const std::string& units);
+  /// Appends `rows` rows from `data` (rows x prod(row_dims) values of the dataset's type).
+  void append(const void* data, hsize_t rows);
+  [[nodiscard]] hid_t id() const { return ds_.get(); }
+
+ private:
+  Handle ds_;
+  hid_t type_;
+  std::vector<hsize_t> row_dims_;
+  hsize_t rows_ = 0;
+  std::string name_;
+};
+
+}  // namespace ssdrag::dem::io::h5

@@ -1,0 +1,222 @@
+/// \file run_driver.cpp
+/// \brief The run loop: build the case, start or resume, step, record, checkpoint, finish the run file.
+#include "dem/io/run_driver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "dem/case/case_error.hpp"
+#include "dem/case/case_file.hpp"
+#include "dem/io/bytes.hpp"
+#include "dem/io/checkpoint.hpp"
+#include "dem/io/run_writer.hpp"
+#include "dem/simulation.hpp"
+
+#if __has_include("ssdrag/version.hpp")
+#include "ssdrag/version.hpp"
+#define SSDRAG_DEM_HAVE_VERSION_HPP 1
+#endif
+
+namespace ssdrag::dem::io {
+
+std::string software_version() {
+#if defined(SSDRAG_DEM_HAVE_VERSION_HPP)
+  return std::string("ssdrag ") + std::string(ssdrag::version_string);
+#elif defined(SSDRAG_DEM_VERSION)
+  return std::string("ssdrag ") + SSDRAG_DEM_VERSION;
+#else
+  return "ssdrag (unknown version)";
+#endif
+}
+
+namespace {
+
+std::string g(double v, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+std::string vec(const Vec3& v) {
+  std::string s(1, '[');
+  s += g(v.x);
+  s += ", ";
+  s += g(v.y);
+  s += ", ";
+  s += g(v.z);
+  s += ']';
+  return s;
+}
+
+}  // namespace
+
+void print_case_summary(std::FILE* out, const CaseSpec& c, const BuiltCase& b) {
+  if (out == nullptr) return;
+  const std::size_t n = b.setup.particles.size();
+  std::fprintf(out, "case %s\n", c.file.c_str());
+  std::fprintf(out, "  particles: %zu (fixed %zu, explicit %zu, stream %llu)\n", n, b.fixed_ids.size(),
+               c.particles.size(), static_cast<unsigned long long>(b.stream_count));
+  if (c.stream) {
+    const Vec3 e = b.stream_hi_m - b.stream_lo_m;
+    std::fprintf(out, "  stream: box %s x %s x %s m from z = %s m, target solid fraction %s, achieved %.6f (seed %llu)\n",
+                 g(e.x).c_str(), g(e.y).c_str(), g(e.z).c_str(), g(b.stream_lo_m.z).c_str(),
+                 g(c.stream->solid_fraction).c_str(), b.stream_achieved_fraction,
+                 static_cast<unsigned long long>(c.stream->seed));
+  }
+  const TimeStepCheck& t = b.time_step;
+  std::fprintf(out, "  contact time: %s s (Hertz, %s at the largest expected impact speed %s m/s)\n",
+               g(t.contact_time_s).c_str(), t.pair.c_str(), g(t.impact_speed_m_s).c_str());
+  std::fprintf(out, "  time step: %s s = contact time / %.1f (limit %s s = %s of the contact time): %s\n",
+               g(c.time.step_s).c_str(), t.contact_time_s / c.time.step_s, g(t.allowed_step_s).c_str(),
+               g(c.time.dt_fraction).c_str(), t.ok ? "ok" : "TOO LARGE");
+  const std::uint64_t samples = (b.steps + c.output.force_every - 1) / c.output.force_every;
+  std::fprintf(out, "  steps: %llu (end %s s), force samples %llu (every %llu steps), snapshots %zu\n",
+               static_cast<unsigned long long>(b.steps), g(c.time.end_s).c_str(),
+               static_cast<unsigned long long>(samples), static_cast<unsigned long long>(c.output.force_every),
+               b.snapshot_steps.size());
+  if (b.setup.bounds.hi.x < 1e299) {
+    std::fprintf(out, "  removal box: %s .. %s m\n", vec(b.setup.bounds.lo).c_str(), vec(b.setup.bounds.hi).c_str());
+  } else {
+    std::fprintf(out, "  removal box: none (unbounded)\n");
+  }
+  const double snapshot_bytes = static_cast<double>(n) * 81.0 * static_cast<double>(b.snapshot_steps.size());
+  const double force_bytes = static_cast<double>(samples) * 8.0 * static_cast<double>(1 + 4 * b.fixed_ids.size());
+  std::fprintf(out, "  memory estimate: ~%.0f MiB; run file ~%.0f MiB before compression\n",
+               estimate_memory_bytes(n) / (1024.0 * 1024.0), (snapshot_bytes + force_bytes) / (1024.0 * 1024.0));
+}
+
+RunReport run_case(const RunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const CaseSpec c = load_case(o.case_path);
+  const BuiltCase b = build_case(c, o.threads);
+  print_case_summary(o.log, c, b);
+
+  const RunPaths paths = RunPaths::for_output(o.output_path);
+  const std::size_t k = b.fixed_ids.size();
+  RunWriter writer(paths, k, c.output.force_every);
+  const std::uint64_t checkpoint_every = o.checkpoint_every.value_or(c.output.checkpoint_every);
+  const std::uint64_t case_hash = fnv1a64(c.text);
+
+  std::optional<Simulation> sim;
+  std::string created = utc_now_iso8601();
+  bool resumed = false;
+  std::vector<std::pair<std::string, std::vector<std::byte>>> sections;
+  if (o.resume && std::filesystem::exists(paths.checkpoint)) {
+    Checkpoint ck = read_checkpoint(paths.checkpoint);
+    if (ck.case_hash != case_hash) {
+      throw RunFileError(paths.checkpoint + ": this checkpoint belongs to a different case text than " + c.file +
+                         " (the case file changed since the run started); run without --resume to start over");
+    }
+    if (ck.threads != o.threads && o.log != nullptr) {
+      std::fprintf(o.log, "note: the run was started with %d threads and resumes with %d: the results will not be "
+                          "bit-identical to an uninterrupted run\n", ck.threads, o.threads);
+    }
+    writer.resume(ck.writer);
+    sim.emplace(b.setup, ck.engine);
+    created = ck.created_utc;
+    sections = std::move(ck.sections);
+    resumed = true;
+    if (o.log != nullptr) {
+      std::fprintf(o.log, "resuming from step %llu (t = %s s)\n", static_cast<unsigned long long>(sim->step_count()),
+                   g(sim->time_s(), 6).c_str());
+    }
+  } else {
+    if (o.log != nullptr && std::filesystem::exists(paths.checkpoint)) {
+      std::fprintf(o.log, "note: discarding the checkpoint of an earlier interrupted run in %s (use --resume to "
+                          "continue it)\n", paths.spool_dir.c_str());
+    } else if (o.log != nullptr && o.resume) {
+      std::fprintf(o.log, "note: no checkpoint in %s: starting from the beginning\n", paths.spool_dir.c_str());
+    }
+    writer.start_fresh();
+    sim.emplace(b.setup);
+  }
+
+  RunReport report;
+  report.first_step = sim->step_count();
+  report.particles = b.setup.particles.size();
+  const auto checkpoint = [&]() {
+    writer.sync();
+    Checkpoint ck;
+    ck.case_hash = case_hash;
+    ck.threads = o.threads;
+    ck.created_utc = created;
+    ck.engine = sim->state();
+    ck.writer = writer.position();
+    ck.sections = sections;
+    write_checkpoint(paths.checkpoint, ck);
+  };
+
+  std::size_t next_snapshot = static_cast<std::size_t>(writer.position().snapshots);
+  const auto snapshots_due = [&](std::uint64_t step) {
+    while (next_snapshot < b.snapshot_steps.size() && b.snapshot_steps[next_snapshot] == step) {
+      writer.write_snapshot(step, sim->time_s(), sim->particles());
+      ++next_snapshot;
+    }
+  };
+  if (!resumed) {
+    snapshots_due(0);
+    checkpoint();
+  }
+
+  Progress progress(report.first_step, b.steps, o.progress, o.progress_out);
+  std::vector<Vec3> force(k);
+  std::vector<std::size_t> contacts(k);
+  for (std::uint64_t s = sim->step_count() + 1; s <= b.steps; ++s) {
+    sim->step();
+    for (std::size_t j = 0; j < k; ++j) {
+      force[j] = sim->fixed_force_N(j);
+      contacts[j] = sim->fixed_contacts(j);
+    }
+    writer.add_step(sim->time_s(), force, contacts);
+    snapshots_due(s);
+    if (s == b.steps) writer.flush_interval(sim->time_s());
+    if (s % checkpoint_every == 0 || s == b.steps) checkpoint();
+    progress.update(s, sim->time_s());
+    if (o.stop_after_steps != 0 && s == o.stop_after_steps && s != b.steps) {
+      writer.abandon_as_if_killed();
+      report.result = RunResult::stopped;
+      report.last_step = s;
+      report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      return report;
+    }
+  }
+  progress.finish(sim->step_count(), sim->time_s());
+
+  RunMetadata meta;
+  meta.software_version = software_version();
+  meta.case_text = c.text;
+  meta.case_file = c.file;
+  meta.created_utc = created;
+  meta.threads = o.threads;
+  meta.time_step_s = c.time.step_s;
+  meta.steps = b.steps;
+  meta.force_every = c.output.force_every;
+  meta.fixed_names = b.fixed_names;
+  meta.fixed_ids = b.fixed_ids;
+  meta.initial_count = b.setup.particles.size();
+  meta.stream_count = b.stream_count;
+  meta.stream_target_fraction = b.stream_target_fraction;
+  meta.stream_achieved_fraction = b.stream_achieved_fraction;
+  RunTotals totals;
+  totals.removed = sim->removed_count();
+  totals.removed_momentum_kg_m_s = sim->removed_momentum_kg_m_s();
+  totals.final_count = sim->particle_count();
+  try {
+    writer.finalize(meta, totals);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(paths.partial, ec);
+    throw;
+  }
+  report.last_step = sim->step_count();
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (o.log != nullptr) {
+    std::fprintf(o.log, "wrote %s and %s: %llu steps in %.2f s wall, %llu particles removed\n", paths.output.c_str(),
+                 paths.xdmf.c_str(), static_cast<unsigned long long>(report.last_step - report.first_step),
+                 report.wall_s, static_cast<unsigned long long>(totals.removed));
+  }
+  return report;
+}
+
+}  // namespace ssdrag::dem::io
