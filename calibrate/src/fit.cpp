@@ -306,6 +306,14 @@ void compute_covariance(FitResult& res, std::span<const Observation> data, bool 
                              "' is not determined by the data (pseudo-inverse used, its variance is not meaningful)";
     }
   }
+  std::vector<std::size_t> undetermined;
+  for (Eigen::Index k = 0; k < pi; ++k) {
+    if (!(ev(k) > cutoff)) {
+      Eigen::Index big = 0;
+      eig.eigenvectors().col(k).cwiseAbs().maxCoeff(&big);
+      undetermined.push_back(static_cast<std::size_t>(big));
+    }
+  }
   const Eigen::MatrixXd C0 = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
   const double s2 = scale ? res.reduced_chi2 : 1.0;
   const Eigen::MatrixXd C = s2 * C0;
@@ -317,6 +325,8 @@ void compute_covariance(FitResult& res, std::span<const Observation> data, bool 
     }
     res.sigma[static_cast<std::size_t>(a)] = std::sqrt(std::max(0.0, C(a, a)));
   }
+  // The pseudo-inverse gives an undetermined parameter a variance it does not have: report it as unknown.
+  for (std::size_t k : undetermined) res.sigma[k] = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = 0; k < p; ++k) {
     if (res.at_bound.size() == p && res.at_bound[k]) {
       if (!res.covariance_note.empty()) res.covariance_note += "; ";

@@ -130,7 +130,7 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   f.at_bound.assign(f.p, false);
   f.covariance_note = "model file evaluated without refitting";
   Calibration cal;
-  cal.rank_note = "one model evaluated from its file (no fit)";
+  cal.rank_note = "One model evaluated from its file, without refitting";
   cal.ranked.push_back(std::move(o));
   return cal;
 }
@@ -224,7 +224,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     md << std::setprecision(5);
     md << "# ssdrag-calibrate report\n\n"
        << "Created " << utc_now() << " by ssdrag-calibrate " << software_version() << ".";
-    if (!options.model_file.empty()) md << " Model written: `" << options.model_file << "` (form `"
+    if (!options.model_file.empty()) md << " Model file: `" << options.model_file << "` (form `"
                                         << cal.best().fit.name() << "`).";
     md << "\n\n## Data\n\n" << data.points.size() << " points from " << data.runs.size() << " runs; size ratios:";
     for (double r : ratios) md << " " << fmt(r);

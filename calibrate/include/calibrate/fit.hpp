@@ -60,7 +60,7 @@ struct FitResult {
   std::vector<double> theta;       ///< best parameters
   std::vector<double> lower, upper;  ///< bounds used
   std::vector<double> covariance;  ///< p x p row-major
-  std::vector<double> sigma;       ///< sqrt of the covariance diagonal
+  std::vector<double> sigma;       ///< sqrt of the covariance diagonal (NaN for a parameter the data do not determine)
   std::vector<bool> at_bound;      ///< parameter within 1e-6 of the bound range of a bound
   bool covariance_ok = true;
   std::string covariance_note;
