@@ -1,10 +1,10 @@
 #include "dem/simulation.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <unordered_map>
 
@@ -22,11 +22,10 @@ namespace ssdrag::dem {
 namespace detail {
 namespace {  // validation helpers
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(std::numeric_limits<double>::max_digits10);
-  s << v;
-  return s.str();
+std::string fmt(double v) {  // shortest representation that reads back to v
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& rule) {
