@@ -134,16 +134,30 @@ Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules) {
         continue;
       }
       const std::string where = point_name(run, e);
-      if (!std::isfinite(dstar) || !(dstar > 0.0)) throw DataError(where + ": Delta* must be positive and finite");
-      if (!std::isfinite(omega) || !(omega > 0.0)) {
-        throw DataError(where + ": /summary/omega_mean = " + number(omega) + " is not a positive finite number");
+      std::string invalid;
+      if (!std::isfinite(dstar) || !(dstar > 0.0)) {
+        invalid = where + ": Delta* must be positive and finite";
+      } else if (!std::isfinite(omega) || !(omega > 0.0)) {
+        invalid = where + ": /summary/omega_mean = " + number(omega) + " is not a positive finite number";
+      } else if (!std::isfinite(sem) || !(sem > 0.0)) {
+        invalid = where + ": /summary/omega_sem = " + number(sem) +
+                  " is not a positive finite number (the fit weights are 1/sem^2)";
+      } else if (!std::isfinite(alpha) || alpha < 0.0 || alpha >= 1.0) {
+        invalid = where + ": /summary/alpha_s_mean = " + number(alpha) + " is outside [0, 1)";
+      } else {
+        for (std::size_t w : steady) {
+          const double v = run.omega[w * run.edges() + e];
+          if (!std::isfinite(v)) {
+            invalid = where + ": steady window " + std::to_string(w) + " has omega = " + number(v) +
+                      " (/averaging/omega)";
+            break;
+          }
+        }
       }
-      if (!std::isfinite(sem) || !(sem > 0.0)) {
-        throw DataError(where + ": /summary/omega_sem = " + number(sem) +
-                        " is not a positive finite number (the fit weights are 1/sem^2)");
-      }
-      if (!std::isfinite(alpha) || alpha < 0.0 || alpha >= 1.0) {
-        throw DataError(where + ": /summary/alpha_s_mean = " + number(alpha) + " is outside [0, 1)");
+      if (!invalid.empty()) {
+        if (!rules.skip_invalid_points) throw DataError(invalid);
+        exclude("invalid point (skip_invalid_points): " + invalid);
+        continue;
       }
       DataPoint p;
       p.run = ri;
@@ -152,14 +166,7 @@ Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules) {
       p.omega = omega;
       p.sem = sem;
       p.window_omega.reserve(steady.size());
-      for (std::size_t w : steady) {
-        const double v = run.omega[w * run.edges() + e];
-        if (!std::isfinite(v)) {
-          throw DataError(where + ": steady window " + std::to_string(w) + " has omega = " + number(v) +
-                          " (/averaging/omega)");
-        }
-        p.window_omega.push_back(v);
-      }
+      for (std::size_t w : steady) p.window_omega.push_back(run.omega[w * run.edges() + e]);
       ds.points.push_back(std::move(p));
     }
   }

@@ -217,6 +217,17 @@ TEST(CommandLine, SyntheticFitReportAndBadInput) {
       EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
     }
   }
+  // A fit spec through the command line: its exclusions are applied and printed.
+  const fs::path spec = dir / "fit.toml";
+  std::ofstream(spec) << "[fit]\nforms = [\"constant\"]\ncross_validation = false\n[bootstrap]\nreplicates = 0\n"
+                         "[exclude]\nratios = [15.0]\n";
+  const std::string with_spec = exe + " fit " + runs + "/synthetic_r5_0.h5 " + runs + "/synthetic_r15_0.h5 --spec " +
+                                spec.string() + " -o " + (dir / "spec_model.toml").string() + " > " +
+                                (dir / "spec.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(with_spec.c_str()), 0) << slurp(dir / "spec.log");
+  EXPECT_NE(slurp(dir / "spec.log").find("run excluded by size ratio r = 15"), std::string::npos) << slurp(dir / "spec.log");
+  EXPECT_EQ(ssdrag::load_model(dir / "spec_model.toml").form().name(), "constant");
+
   // Too few points for the form: exit code 2 and a message naming the form.
   const std::string bad = exe + " fit " + runs + "/synthetic_r5_0.h5 --delta-max 1.3 --form filtered -o " +
                           (dir / "bad.toml").string() + " > " + (dir / "bad.log").string() + " 2>&1";

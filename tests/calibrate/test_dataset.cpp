@@ -86,6 +86,16 @@ TEST(Dataset, NanOrNonPositiveOmegaIsAnErrorNamingThePoint) {
   ExclusionRules rules;
   rules.delta_star_max = 4.5;
   EXPECT_NO_THROW((void)build_dataset(r, rules));
+  // skip_invalid_points turns the error into a reported exclusion.
+  r = runs();
+  r[1].omega_mean[2] = std::nan("");
+  ExclusionRules skip;
+  skip.skip_invalid_points = true;
+  const Dataset d = build_dataset(r, skip);
+  EXPECT_EQ(d.points.size(), 6u * 8u - 1u);
+  ASSERT_EQ(d.exclusions.size(), 1u);
+  EXPECT_NE(d.exclusions[0].reason.find("omega_mean"), std::string::npos);
+  EXPECT_EQ(*d.exclusions[0].edge, 2u);
 }
 
 TEST(Dataset, MismatchedMaterialsWhenForbidden) {

@@ -32,6 +32,9 @@ struct ExclusionRules {
   std::optional<double> max_relative_sem; ///< exclude points with sem / omega above
   std::size_t min_steady_windows = 2;     ///< a run with fewer steady windows is an error, not an exclusion
   bool require_same_materials = true;     ///< runs with different material descriptions are an error
+  /// Turn the point errors (NaN or non-positive omega or sem, non-finite steady window, alpha_s outside
+  /// [0, 1)) into exclusions with the same message. Off by default: bad data stop the fit.
+  bool skip_invalid_points = false;
 };
 
 /// A run or point removed by a rule.

@@ -27,6 +27,7 @@
 /// max_relative_sem = 0.5
 /// min_steady_windows = 2
 /// require_same_materials = true
+/// skip_invalid_points = false           # true: bad points become exclusions instead of errors
 /// [provenance]
 /// campaign = "paper-cases-2026"
 /// note = "..."

@@ -33,6 +33,7 @@ struct ExcludeFlags {
   std::optional<double> dmin, dmax, amin, amax, max_rel_sem;
   std::optional<std::size_t> min_windows;
   bool allow_mixed = false;
+  bool skip_invalid = false;
 };
 
 void add_exclude_flags(CLI::App* app, ExcludeFlags& x) {
@@ -45,6 +46,8 @@ void add_exclude_flags(CLI::App* app, ExcludeFlags& x) {
   app->add_option("--max-rel-sem", x.max_rel_sem, "exclude points with sem/omega above");
   app->add_option("--min-steady-windows", x.min_windows, "steady windows a run needs (default 2)");
   app->add_flag("--allow-mixed-materials", x.allow_mixed, "accept runs with different materials");
+  app->add_flag("--skip-invalid-points", x.skip_invalid,
+                "exclude (and report) points with NaN or non-positive omega/sem instead of stopping");
 }
 
 void apply(const ExcludeFlags& x, cal::ExclusionRules& r) {
@@ -57,6 +60,7 @@ void apply(const ExcludeFlags& x, cal::ExclusionRules& r) {
   if (x.max_rel_sem) r.max_relative_sem = x.max_rel_sem;
   if (x.min_windows) r.min_steady_windows = *x.min_windows;
   if (x.allow_mixed) r.require_same_materials = false;
+  if (x.skip_invalid) r.skip_invalid_points = true;
 }
 
 void print_exclusions(const cal::Dataset& data) {
