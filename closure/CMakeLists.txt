@@ -1,6 +1,5 @@
 # ssdrag::closure - corrected Syamlal solid-solid drag (C++ API, C API, Fortran module).
 find_package(tomlplusplus REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # The default model file is compiled into the library.
 set(SSDRAG_DEFAULT_MODEL_FILE "${PROJECT_SOURCE_DIR}/data/models/default.toml" CACHE FILEPATH
@@ -16,6 +15,7 @@ add_library(ssdrag_closure
   src/syamlal.cpp
   src/correction.cpp
   src/correction_forms.cpp
+  src/correction_kernels.cpp
   src/correction_registry.cpp
   src/corrected.cpp
   src/model_file.cpp
@@ -31,8 +31,13 @@ target_include_directories(ssdrag_closure PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(ssdrag_closure PUBLIC cxx_std_20)
-target_link_libraries(ssdrag_closure PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus> $<BUILD_INTERFACE:Eigen3::Eigen>)
+target_link_libraries(ssdrag_closure PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
 ssdrag_set_warnings(ssdrag_closure)
+# No code here relies on floating-point exception flags; without this GCC will not if-convert (and so not
+# vectorise) the masked selects of the batched kernels. Results are unchanged: no reassociation is allowed.
+# -fopenmp-simd: honour `#pragma omp simd` (reductions over 0/1 flags) without linking an OpenMP runtime.
+# -ffp-contract=off: the AVX-512, AVX2 and baseline versions of a kernel give the same bits (no FMA contraction).
+target_compile_options(ssdrag_closure PRIVATE -fno-trapping-math -fopenmp-simd -ffp-contract=off)
 
 # Fortran 2008 module `ssdrag` over the C API.
 add_library(ssdrag_fortran fortran/ssdrag.f90)

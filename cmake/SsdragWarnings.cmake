@@ -5,6 +5,7 @@ function(ssdrag_set_warnings target)
     $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic>
     $<$<COMPILE_LANGUAGE:Fortran>:-Wall -Wextra -std=f2008 -Wno-compare-reals>)
   if(SSDRAG_NATIVE)
-    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+    # GCC 12 reports false -Wmaybe-uninitialized inside its own AVX-512 intrinsics as Eigen uses them.
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-march=native -Wno-maybe-uninitialized>)
   endif()
 endfunction()

@@ -39,7 +39,7 @@ double corrected_coefficient(const CorrectionModel& model, const Mixture& mix, d
   return K;
 }
 
-std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
                                     const double* alpha_s, const double* alpha_b, const double* slip_m_s,
                                     const double* delta_m, double* K) {
   const detail::MixtureConstants m = detail::mixture_constants(mix);  // validates the mixture
@@ -71,28 +71,36 @@ std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture&
     const double* ab = alpha_b + start;
     const double* sl = slip_m_s + start;
     const double* dl = delta_m + start;
-    double* Kb = K + start;
 
-    const std::size_t bad = detail::first_bad_cell(len, as, ab, sl);
-    if (bad < len) validate_cell(as[bad], ab[bad], sl[bad], start + bad);
-    bool delta_ok = true;
-    for (std::size_t i = 0; i < len; ++i) delta_ok &= dl[i] > 0.0 && dl[i] < 1.0e300;
-    if (!delta_ok) {
-      for (std::size_t i = 0; i < len; ++i)
-        if (!(dl[i] > 0.0 && dl[i] < 1.0e300)) reject_delta(dl[i], start + i);
-    }
-
-    // Delta* = Delta / (d_s + d_b), clamped into the box; a cell with K = 0 does not count as clamped.
-    std::size_t clamped = 0;
+    // One fused pass: validate, form Delta* = Delta / (d_s + d_b), clamp into the box. A cell with K = 0
+    // evaluates no omega, so it never counts as clamped. Flags are 0.0/1.0 doubles and the counts are sums
+    // of them (exact in any order, so the simd reduction may reorder them): GCC vectorises this form, not
+    // the bool one.
+    double n_bad = 0.0, n_clamped = 0.0;
+    const double ratio_moved_d = ratio_moved ? 1.0 : 0.0;
+#pragma omp simd reduction(+ : n_bad, n_clamped)
     for (std::size_t i = 0; i < len; ++i) {
-      const double d = dl[i] * inv_d_sum;
-      const double dc = std::clamp(d, ds_lo, ds_hi);
-      const double ac = std::clamp(as[i], as_lo, as_hi);
-      const bool active = as[i] > 0.0 && ab[i] > 0.0 && sl[i] > 0.0;
-      const bool moved = dc != d || ac != as[i] || ratio_moved;
-      clamped += static_cast<std::size_t>(active && moved);
+      const double a = as[i], b = ab[i], u = sl[i], dd = dl[i];
+      const double ok = (a >= 0.0 ? 1.0 : 0.0) * (b >= 0.0 ? 1.0 : 0.0) * (a + b < 1.0 ? 1.0 : 0.0) *
+                        (u >= 0.0 ? 1.0 : 0.0) * (u < 1.0e300 ? 1.0 : 0.0) * (dd > 0.0 ? 1.0 : 0.0) *
+                        (dd < 1.0e300 ? 1.0 : 0.0);
+      const double d = dd * inv_d_sum;
+      const double dc = d < ds_lo ? ds_lo : (d > ds_hi ? ds_hi : d);
+      const double ac = a < as_lo ? as_lo : (a > as_hi ? as_hi : a);
+      const double active = (a > 0.0 ? 1.0 : 0.0) * (b > 0.0 ? 1.0 : 0.0) * (u > 0.0 ? 1.0 : 0.0);
+      const double moved = (dc != d ? 1.0 : 0.0) + (ac != a ? 1.0 : 0.0) + ratio_moved_d;
+      n_bad += 1.0 - ok;
+      n_clamped += active * (moved > 0.0 ? 1.0 : 0.0);
       dstar[i] = dc;
       as_c[i] = ac;
+    }
+    const bool all_ok = n_bad == 0.0;
+    const auto clamped = static_cast<std::size_t>(n_clamped);
+    if (!all_ok) {
+      for (std::size_t i = 0; i < len; ++i) {
+        validate_cell(as[i], ab[i], sl[i], start + i);
+        if (!(dl[i] > 0.0 && dl[i] < 1.0e300)) reject_delta(dl[i], start + i);
+      }
     }
     if (strict && clamped > 0) {
       for (std::size_t i = 0; i < len; ++i) {
@@ -104,11 +112,7 @@ std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture&
     clamped_total += clamped;
 
     model.form().value_n(model.parameters(), ratio_c, len, dstar, as_c, omega);
-    detail::syamlal_block(mix.rdf, m, len, as, ab, sl, Kb);
-    for (std::size_t i = 0; i < len; ++i) {
-      const bool active = as[i] > 0.0 && ab[i] > 0.0 && sl[i] > 0.0;
-      Kb[i] = active ? omega[i] * Kb[i] : 0.0;  // K_cg = omega K_sb; exactly 0 for an empty or slip-free cell
-    }
+    detail::corrected_block(mix.rdf, m, len, as, ab, sl, omega, K + start);  // K_cg = omega K_sb
   }
   return clamped_total;
 }

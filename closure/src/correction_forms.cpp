@@ -1,19 +1,15 @@
 // The registered correction forms; formulas in correction_forms.hpp. Scalar paths use <cmath>; the batched
-// paths use Eigen's vectorised exp/log, which agree with <cmath> to a few ulp.
+// paths (detail/correction_kernels.hpp) use vectorisable exp/log that agree with <cmath> to 2 ulp.
 #include "ssdrag/correction_forms.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "detail/correction_kernels.hpp"
+
 namespace ssdrag::forms {
 namespace {
-
-using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
-using ConstArrayMap = Eigen::Map<const Eigen::ArrayXd>;
-
-inline Eigen::Index as_index(std::size_t n) { return static_cast<Eigen::Index>(n); }
 
 /// (a / alpha_ref)^(-b) and its log factor ln(a / alpha_ref).
 inline double log_alpha(double alpha_s) { return std::log(std::max(alpha_s, alpha_floor) / alpha_ref); }
@@ -85,16 +81,8 @@ class Plateau final : public CorrectionForm {
 
   void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
                const double* alpha_s, double* omega) const override {
-    const ConstArrayMap D(delta_star, as_index(n)), A(alpha_s, as_index(n));
-    ArrayMap W(omega, as_index(n));
-    const double w1 = theta[0], winf = theta[1], shape = theta[2];
-    const double R = std::pow(ratio / ratio_ref, theta[3]);
-    if constexpr (Exponential) {
-      W = (winf + (w1 - winf) * ((D - 1.0) * (-1.0 / shape)).exp()) * R;
-    } else {
-      W = (winf + (w1 - winf) * (D.log() * -shape).exp()) * R;
-    }
-    if (theta[4] != 0.0) W *= ((A.max(alpha_floor) * (1.0 / alpha_ref)).log() * -theta[4]).exp();
+    detail::plateau_n(Exponential, theta[0], theta[1], theta[2], std::pow(ratio / ratio_ref, theta[3]), theta[4],
+                      n, delta_star, alpha_s, omega);
   }
 
  private:
@@ -144,11 +132,8 @@ class Filtered final : public CorrectionForm {
 
   void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
                const double* alpha_s, double* omega) const override {
-    const ConstArrayMap D(delta_star, as_index(n)), A(alpha_s, as_index(n));
-    ArrayMap W(omega, as_index(n));
-    const double z0 = theta[0] - theta[2] * std::log(ratio / ratio_ref);
-    W = 1.0 - (1.0 - ((D - 1.0) * (-1.0 / theta[1])).exp()) /
-                  (1.0 + (-(z0 + theta[3] * (A.max(alpha_floor) * (1.0 / alpha_ref)).log())).exp());
+    detail::filtered_n(theta[0] - theta[2] * std::log(ratio / ratio_ref), theta[1], theta[3], n, delta_star, alpha_s,
+                       omega);
   }
 
  private:

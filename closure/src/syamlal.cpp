@@ -57,7 +57,7 @@ double syamlal_coefficient(const Mixture& mix, double alpha_s, double alpha_b, d
   return K;
 }
 
-void syamlal_coefficient_n(const Mixture& mix, std::size_t n, const double* alpha_s, const double* alpha_b,
+SSDRAG_MULTIVERSION void syamlal_coefficient_n(const Mixture& mix, std::size_t n, const double* alpha_s, const double* alpha_b,
                            const double* slip_m_s, double* K) {
   const detail::MixtureConstants m = detail::mixture_constants(mix);
   if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || K == nullptr)) {

@@ -1,9 +1,10 @@
 ssdrag_add_gtest(test_closure
   SOURCES test_radial_distribution.cpp test_syamlal.cpp test_correction_forms.cpp test_corrected.cpp
-          test_model_file.cpp test_c_api.cpp
+          test_model_file.cpp test_c_api.cpp test_fast_math.cpp
   LIBS ssdrag::closure)
-target_compile_definitions(test_closure PRIVATE SSDRAG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                               SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}")
+target_compile_definitions(test_closure PRIVATE SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}")
+# test_fast_math.cpp tests an internal header of the library
+target_include_directories(test_closure PRIVATE ${PROJECT_SOURCE_DIR}/closure/src)
 
 # The C API header is plain C: a C program uses it (and runs a smoke check).
 add_executable(test_c_header c_api_smoke.c)

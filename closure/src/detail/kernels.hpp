@@ -5,27 +5,24 @@
 
 namespace ssdrag::detail {
 
-/// Fractions scaled onto the packing limit (the packing policy of radial_distribution.hpp).
-struct CappedFractions {
-  double alpha_s, alpha_b, solids;
-};
-
-inline CappedFractions cap_to_packing(double alpha_s, double alpha_b, double max_packing) {
-  const double solids = alpha_s + alpha_b;
-  const double scale = solids > max_packing ? max_packing / solids : 1.0;
-  return {alpha_s * scale, alpha_b * scale, solids * scale};
-}
-
 /// g0 of form R at (alpha_s, alpha_b); inv_d_s = 1/d_s, inv_d_b = 1/d_b [1/m], d_sb = d_s d_b/(d_s+d_b) [m].
+///
+/// Packing policy: the fractions are scaled by c = S_c / S with S = alpha_s + alpha_b, S_c = min(S, S_max), so
+/// alpha_g = 1 - S_c and d_sb xi_c / alpha_g = d_sb xi S_c / (S alpha_g). Both 1/alpha_g and S_c/(S alpha_g)
+/// come from one division t = 1/(S alpha_g) (divisions dominate this kernel's cost); S is floored at 1e-200
+/// so an empty cell gives g0 = 1 (xi = 0 there, so the floor changes nothing else).
 template <RadialDistribution R>
 inline double g0_kernel(double alpha_s, double alpha_b, double inv_d_s, double inv_d_b, double d_sb,
                         double max_packing) {
-  const CappedFractions c = cap_to_packing(alpha_s, alpha_b, max_packing);
-  const double inv_gas = 1.0 / (1.0 - c.solids);  // 1 / alpha_g
+  const double solids = alpha_s + alpha_b;
+  const double solids_c = solids < max_packing ? solids : max_packing;
+  const double solids_f = solids > 1.0e-200 ? solids : 1.0e-200;
+  const double t = 1.0 / (solids_f * (1.0 - solids_c));
+  const double inv_gas = solids_f * t;  // 1 / alpha_g
   if constexpr (R == RadialDistribution::carnahan_starling) {
-    return (1.0 - 0.5 * c.solids) * inv_gas * inv_gas * inv_gas;
+    return (1.0 - 0.5 * solids_c) * inv_gas * inv_gas * inv_gas;
   } else {
-    const double y = d_sb * (c.alpha_s * inv_d_s + c.alpha_b * inv_d_b) * inv_gas;  // d_sb xi / alpha_g
+    const double y = d_sb * (alpha_s * inv_d_s + alpha_b * inv_d_b) * solids_c * t;  // d_sb xi_c / alpha_g
     if constexpr (R == RadialDistribution::lebowitz) {
       return inv_gas * (1.0 + 3.0 * y);
     } else {  // mansoori

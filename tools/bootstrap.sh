@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Fresh Debian 12 machine -> installed dependencies -> Release build -> the main job or the test suite.
+#   bash tools/bootstrap.sh main   install, build, run the main job (tools/main_job.sh)
+#   bash tools/bootstrap.sh test   install, build, run the whole CTest suite
+# Environment: SSDRAG_BUILD_DIR (default build), SSDRAG_JOBS (default: all cores).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:-}
+case "$mode" in
+  main|test) ;;
+  *) echo "usage: bash tools/bootstrap.sh main|test" >&2; exit 2 ;;
+esac
+
+# Debian 12 packages only (see README.md "Dependencies").
+packages=(g++ gfortran cmake ninja-build pkgconf
+          libeigen3-dev libnlopt-cxx-dev libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev
+          libgtest-dev libgmock-dev libbenchmark-dev
+          python3 python3-matplotlib python3-h5py)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "bootstrap: installing ${missing[*]}"
+  sudo_cmd=(); [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+build=${SSDRAG_BUILD_DIR:-build}
+jobs=${SSDRAG_JOBS:-$(nproc)}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$jobs"
+
+if [ "$mode" = main ]; then
+  exec bash tools/main_job.sh "$build"
+else
+  exec ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600
+fi
