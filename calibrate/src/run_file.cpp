@@ -328,6 +328,18 @@ RunData read_run_file(const std::filesystem::path& path) {
 
   run.edge_m = read_required(f, run.path, kEdge, 1).values;
   const std::size_t m = run.edge_m.size();
+  // Issue 4 stores L in metres; a file that stores it in units of d_s + d_b says so in its units attribute.
+  bool edge_in_sum_of_diameters = false;
+  {
+    Handle dset(H5Dopen2(f, kEdge, H5P_DEFAULT), H5Dclose);
+    if (auto units = read_string_attribute(dset.get(), "units")) {
+      if (*units == "1" || *units == "d_s+d_b" || *units == "d_s + d_b" || *units == "(d_s+d_b)") {
+        edge_in_sum_of_diameters = true;
+      } else if (*units != "m") {
+        throw DataError(run.path + ": " + kEdge + " has units '" + *units + "'; expected 'm' or 'd_s+d_b'");
+      }
+    }
+  }
   const Array steady = read_required(f, run.path, kSteady, 1);
   const std::size_t w = steady.values.size();
   run.steady.reserve(w);
@@ -359,6 +371,20 @@ RunData read_run_file(const std::filesystem::path& path) {
     *dest = std::move(a.values);
   }
   read_metadata(f, run);
+  const double sum = run.d_small_m + run.d_big_m;
+  if (edge_in_sum_of_diameters) {
+    for (double& l : run.edge_m) l *= sum;
+  }
+  for (std::size_t e = 0; e < m; ++e) {
+    const double dstar = run.edge_m[e] / sum;
+    if (!(dstar > 0.1 && dstar <= 100.0)) {
+      std::ostringstream os;
+      os << run.path << ": CV edge " << e << " is L = " << run.edge_m[e] << " m, Delta* = L/(d_s+d_b) = " << dstar
+         << ", implausible; check the units of " << kEdge << " (metres expected) and the diameters (from "
+         << run.metadata_source << ")";
+      throw DataError(os.str());
+    }
+  }
   return run;
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cstring>
 #include <fstream>
 
 #include "calibrate/error.hpp"
@@ -40,7 +41,44 @@ void delete_link(const std::string& path, const char* name) {
   H5Fclose(f);
 }
 
+void set_edge_units(const std::string& path, const char* units) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t d = H5Dopen2(f, "/averaging/edge", H5P_DEFAULT);
+  H5Adelete(d, "units");
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, std::strlen(units) + 1);
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(d, "units", t, sp, H5P_DEFAULT, H5P_DEFAULT);  // fixed-length string this time
+  H5Awrite(a, t, units);
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+
 }  // namespace
+
+TEST(RunFile, EdgeUnits) {
+  const auto dir = test::scratch("edge_units");
+  RunData run = one_run();
+  const std::vector<double> dstar{1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0};
+  run.edge_m = dstar;  // stored as Delta*, as a writer in units of d_s + d_b would
+  const std::string path = (dir / "run.h5").string();
+  write_run_file(run, path);
+  try {
+    (void)read_run_file(path);  // units say "m": Delta* = 1 m / 5.5 mm is implausible
+    FAIL() << "expected DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("implausible"), std::string::npos) << e.what();
+  }
+  set_edge_units(path, "d_s+d_b");
+  const RunData back = read_run_file(path);
+  for (std::size_t e = 0; e < dstar.size(); ++e) EXPECT_NEAR(back.delta_star(e), dstar[e], 1e-12);
+  set_edge_units(path, "mm");
+  EXPECT_THROW((void)read_run_file(path), DataError);
+}
 
 TEST(RunFile, RoundTripThroughCaseText) {
   const auto dir = test::scratch("roundtrip");

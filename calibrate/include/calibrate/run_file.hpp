@@ -4,7 +4,9 @@
 /// layout for synthetic runs (tests, and trying the tool before any DEM output exists).
 ///
 /// Datasets read (shapes: w windows, m CV edges):
-///   /averaging/edge [m] (CV edge L, metres)        /averaging/steady [w] (0/1, any integer or float type)
+///   /averaging/edge [m] (CV edge L, metres; or in units of d_s + d_b when its `units` attribute is
+///                    "1" or "d_s+d_b"; Delta* outside (0.1, 100] is an error pointing at the units)
+///   /averaging/steady [w] (0/1, any integer or float type)
 ///   /averaging/omega [w,m]                          /averaging/alpha_s [w,m] (optional)
 ///   /averaging/t_start, /averaging/t_end [w] (optional)
 ///   /summary/omega_mean [m], /summary/omega_sem [m], /summary/alpha_s_mean [m]
