@@ -11,6 +11,7 @@
 #include "dem/contact/contact_model.hpp"
 #include "dem/contact/effective.hpp"
 #include "dem/contact/history.hpp"
+#include "dem/detail/parallel.hpp"
 #include "dem/detail/validate.hpp"
 #include "dem/integrate/velocity_verlet.hpp"
 #include "dem/neighbor/verlet_list.hpp"
@@ -186,7 +187,7 @@ struct Simulation::Impl {
     const auto& second = list.second();
     auto& spring = history.spring();
     const int nt = setup.threads;
-#pragma omp parallel for schedule(static) num_threads(nt)
+#pragma omp parallel for schedule(static) num_threads(nt) if (detail::go_parallel(nt, np))
     for (std::size_t q = 0; q < np; ++q) {
       const std::uint32_t i = first[q], j = second[q];
       const contact::SphereState si{p.position(i), p.velocity(i), p.angular_velocity(i), p.radius_m[i]};
@@ -209,7 +210,7 @@ struct Simulation::Impl {
     const auto& off = list.inc_offset();
     const auto& ip = list.inc_pair();
     const auto& is = list.inc_side();
-#pragma omp parallel for schedule(static) num_threads(nt)
+#pragma omp parallel for schedule(static) num_threads(nt) if (detail::go_parallel(nt, n))
     for (std::size_t k = 0; k < n; ++k) {
       double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
       for (std::uint32_t e = off[k]; e < off[k + 1]; ++e) {

@@ -14,3 +14,16 @@ ssdrag_add_gtest(test_dem_engine
           ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_determinism.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_headers.cpp
   LIBS ssdrag::dem)
+
+# The two-thread tests: on a shared, oversubscribed machine (parallel builds, ctest -j) OpenMP threads that
+# spin at barriers make them ~10x slower; a passive wait policy keeps the test time bounded. Results do not
+# depend on it. Applied after GoogleTest discovery has added the tests.
+set(_ssdrag_dem_mt_tests
+  Determinism.OneAndTwoThreadsBitIdentical Determinism.ResumeFromStateIsBitIdentical
+  EngineNeighbours.ContactsEqualBruteForceEveryStep VerletList.BuildEqualsBruteForceWithinSkinIncludingBigParticles
+  VerletList.NeverMissesAContactBetweenRebuilds Invariants.ImpulseOnFixedEqualsMomentumLostBySmallParticles)
+set(_ssdrag_dem_env_file ${CMAKE_CURRENT_BINARY_DIR}/dem_engine_test_env.cmake)
+list(JOIN _ssdrag_dem_mt_tests " " _ssdrag_dem_mt_names)
+file(WRITE ${_ssdrag_dem_env_file}
+  "set_tests_properties(${_ssdrag_dem_mt_names} PROPERTIES ENVIRONMENT_MODIFICATION \"OMP_WAIT_POLICY=set:PASSIVE\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_ssdrag_dem_env_file})

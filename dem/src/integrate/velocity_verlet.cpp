@@ -2,11 +2,13 @@
 
 #include <algorithm>
 
+#include "dem/detail/parallel.hpp"
+
 namespace ssdrag::dem::integrate {
 
 void half_kick(Particles& p, double half_dt_s, const Vec3& g, int threads) {
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1))
+#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1)) if (detail::go_parallel(threads, n))
   for (std::size_t i = 0; i < n; ++i) {
     if (p.fixed[i] != 0) continue;
     const double im = p.inv_mass_kg[i];
@@ -22,7 +24,7 @@ void half_kick(Particles& p, double half_dt_s, const Vec3& g, int threads) {
 
 void drift(Particles& p, double dt_s, int threads) {
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1))
+#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1)) if (detail::go_parallel(threads, n))
   for (std::size_t i = 0; i < n; ++i) {
     if (p.fixed[i] != 0) continue;
     p.x[i] += dt_s * p.vx[i];

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "dem/contact/history.hpp"
+#include "dem/detail/parallel.hpp"
 
 namespace ssdrag::dem::neighbor {
 
@@ -36,7 +37,7 @@ void VerletList::build(const Particles& p, int threads) {
   per_thread_.resize(static_cast<std::size_t>(nt));
   for (auto& v : per_thread_) v.clear();
   const std::size_t ns = small_.size();
-#pragma omp parallel num_threads(nt)
+#pragma omp parallel num_threads(nt) if (detail::go_parallel(nt, ns))
   {
     std::vector<std::uint64_t>& out = per_thread_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
@@ -110,7 +111,8 @@ bool VerletList::needs_rebuild(const Particles& p, int threads) const {
   const std::size_t n = p.size();
   if (ref_x_.size() != n) return true;
   double max2 = 0.0;
-#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1)) reduction(max : max2)
+#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1)) reduction(max : max2) \
+    if (detail::go_parallel(threads, n))
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = p.x[i] - ref_x_[i], dy = p.y[i] - ref_y_[i], dz = p.z[i] - ref_z_[i];
     max2 = std::max(max2, dx * dx + dy * dy + dz * dz);

@@ -10,13 +10,14 @@
 namespace ssdrag::dem::test {
 namespace {
 
+// Enough particles (and pairs) that the parallel loops really run on two threads (detail/parallel.hpp).
 SimulationSetup stream_like(int threads) {
   const double d = 5.0e-4;
-  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
-  s.particles = cloud(250, d, {-2.5e-3, -2.5e-3, 2.6e-3}, {2.5e-3, 2.5e-3, 7e-3}, {0, 0, -2.0}, 0.1, 10, 4);
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 5.0e-7);
+  s.particles = cloud(2600, d, {-6e-3, -6e-3, 2.55e-3}, {6e-3, 6e-3, 1.2e-2}, {0, 0, -2.0}, 0.15, 10, 4);
   s.particles.push_back(particle(1, 10 * d, {0, 0, 0}, {}, true));
-  s.bounds.lo = {-4e-3, -4e-3, -3.0e-3};
-  s.bounds.hi = {4e-3, 4e-3, 1e-2};
+  s.bounds.lo = {-5.9e-3, -5.9e-3, -3.0e-3};  // cuts the cloud's edges: particles are removed early on
+  s.bounds.hi = {5.9e-3, 5.9e-3, 2e-2};
   s.threads = threads;
   return s;
 }
@@ -42,11 +43,11 @@ void expect_identical(const Simulation& a, const Simulation& b) {
 TEST(Determinism, OneAndTwoThreadsBitIdentical) {
   Simulation one(stream_like(1)), two(stream_like(2));
   std::size_t contacts = 0;
-  for (int k = 0; k < 12000; ++k) {
+  for (int k = 0; k < 2000; ++k) {
     one.step();
     two.step();
     contacts += one.fixed_contacts(0);
-    if (k % 3000 == 2999) expect_identical(one, two);
+    if (k % 500 == 499) expect_identical(one, two);
   }
   expect_identical(one, two);
   EXPECT_GT(contacts, 100u);
@@ -58,7 +59,7 @@ TEST(Determinism, ResumeFromStateIsBitIdentical) {
     const SimulationSetup setup = stream_like(threads);
     Simulation full(setup);
     Simulation first(setup);
-    const int n1 = 4321, n2 = 7000;
+    const int n1 = 777, n2 = 1200;
     for (int k = 0; k < n1; ++k) { full.step(); first.step(); }
     const EngineState st = first.state();
     EXPECT_FALSE(st.history.empty()) << "the checkpoint should cut through open contacts";
@@ -72,7 +73,7 @@ TEST(Determinism, ResumeFromStateIsBitIdentical) {
     EXPECT_GT(full.removed_count(), 0u);
     // A second checkpoint of the resumed run resumes identically as well.
     Simulation again(setup, resumed.state());
-    for (int k = 0; k < 500; ++k) { full.step(); again.step(); }
+    for (int k = 0; k < 300; ++k) { full.step(); again.step(); }
     expect_identical(full, again);
   }
 }
