@@ -1,0 +1,160 @@
+/// \file overlap.cpp
+/// \brief Sphere-box overlap volume (see overlap.hpp for the method).
+#include "dem/averaging/overlap.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace ssdrag::dem::averaging {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+/// H(x) = int_0^x sqrt(rho^2 - t^2) dt for x in [-rho, rho] (x is clamped).
+double chord_integral(double x, double rho) {
+  x = std::clamp(x, -rho, rho);
+  const double s = std::sqrt(std::max(0.0, rho * rho - x * x));
+  return 0.5 * (x * s + rho * rho * std::asin(x / rho));
+}
+
+/// Area of the disc of radius rho (centre at the origin) inside {x <= a, y <= b}: the integral over
+/// x <= a of the length of the vertical chord [-h, h], h = sqrt(rho^2 - x^2), that lies below y = b.
+/// That length is 2h where h < b (b >= 0), 0 where h < -b (b < 0), and b + h where |b| <= h.
+double quadrant_area(double a, double b, double rho) {
+  if (rho <= 0.0 || a <= -rho || b <= -rho) return 0.0;
+  const double amax = std::min(a, rho);
+  if (b >= rho) return 2.0 * (chord_integral(amax, rho) - chord_integral(-rho, rho));
+  const double xb = std::sqrt(std::max(0.0, rho * rho - b * b));  // where h = |b|
+  double area = 0.0;
+  const auto outer = [&](double lo, double hi) {
+    if (b < 0.0 || hi <= lo) return 0.0;
+    return 2.0 * (chord_integral(hi, rho) - chord_integral(lo, rho));
+  };
+  const auto inner = [&](double lo, double hi) {
+    if (hi <= lo) return 0.0;
+    return b * (hi - lo) + chord_integral(hi, rho) - chord_integral(lo, rho);
+  };
+  area += outer(-rho, std::min(amax, -xb));
+  area += inner(-xb, std::min(amax, xb));
+  area += outer(xb, amax);
+  return area;
+}
+
+/// Volume of a spherical cap of height h in [0, 2R].
+double cap_volume(double h, double radius) {
+  h = std::clamp(h, 0.0, 2.0 * radius);
+  return pi * h * h * (3.0 * radius - h) / 3.0;
+}
+
+/// Gauss-Legendre nodes and weights on [0, 1], computed once by Newton's method on P_n.
+template <int N>
+struct GaussLegendre {
+  std::array<double, N> t{}, w{};
+  GaussLegendre() {
+    for (int i = 0; i < N; ++i) {
+      double x = std::cos(pi * (i + 0.75) / (N + 0.5));
+      double dp = 1.0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1.0, p1 = x;
+        for (int k = 2; k <= N; ++k) {
+          const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = N * (x * p1 - p0) / (x * x - 1.0);
+        const double dx = p1 / dp;
+        x -= dx;
+        if (std::abs(dx) < 1e-16) break;
+      }
+      const auto k = static_cast<std::size_t>(i);
+      t[k] = 0.5 * (1.0 - x);
+      w[k] = 1.0 / ((1.0 - x * x) * dp * dp);  // = (2 / ((1 - x^2) P'^2)) / 2 on [0, 1]
+    }
+  }
+};
+
+constexpr int kNodes = 16;
+const GaussLegendre<kNodes>& rule() {
+  static const GaussLegendre<kNodes> r;
+  return r;
+}
+
+}  // namespace
+
+double sphere_volume(double radius_m) { return 4.0 / 3.0 * pi * radius_m * radius_m * radius_m; }
+
+double disc_rectangle_area(double rho, double x0, double x1, double y0, double y1) {
+  if (rho <= 0.0) return 0.0;
+  x0 = std::max(x0, -rho);
+  y0 = std::max(y0, -rho);
+  x1 = std::min(x1, rho);
+  y1 = std::min(y1, rho);
+  if (x1 <= x0 || y1 <= y0) return 0.0;
+  if (x0 <= -rho && y0 <= -rho && x1 >= rho && y1 >= rho) return pi * rho * rho;
+  const double a = quadrant_area(x1, y1, rho) - quadrant_area(x0, y1, rho) - quadrant_area(x1, y0, rho) +
+                   quadrant_area(x0, y0, rho);
+  return std::clamp(a, 0.0, pi * rho * rho);
+}
+
+double sphere_box_volume(const Vec3& c, double R, const Box& box) {
+  if (!(R > 0.0)) return 0.0;
+  // Box relative to the sphere centre.
+  const std::array<double, 3> lo{box.lo.x - c.x, box.lo.y - c.y, box.lo.z - c.z};
+  const std::array<double, 3> hi{box.hi.x - c.x, box.hi.y - c.y, box.hi.z - c.z};
+  int cut_axes = 0;
+  int cut_axis = -1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (lo[a] >= R || hi[a] <= -R || hi[a] <= lo[a]) return 0.0;  // disjoint slabs
+    if (lo[a] > -R || hi[a] < R) {
+      ++cut_axes;
+      cut_axis = static_cast<int>(a);
+    }
+  }
+  const double full = sphere_volume(R);
+  if (cut_axes == 0) return full;
+  if (cut_axes == 1) {
+    // Only the two planes of one axis cut the sphere: the sphere minus one or two disjoint caps.
+    const auto a = static_cast<std::size_t>(cut_axis);
+    double v = full;
+    if (lo[a] > -R) v -= cap_volume(lo[a] + R, R);
+    if (hi[a] < R) v -= cap_volume(R - hi[a], R);
+    return std::clamp(v, 0.0, full);
+  }
+  // General case: integrate the exact slice area over z, split where the slice is not smooth.
+  const double z0 = std::max(lo[2], -R), z1 = std::min(hi[2], R);
+  std::array<double, 2 + 2 * 8> br{};
+  std::size_t nb = 0;
+  br[nb++] = z0;
+  br[nb++] = z1;
+  const std::array<double, 8> squares{lo[0] * lo[0], hi[0] * hi[0], lo[1] * lo[1], hi[1] * hi[1],
+                                      lo[0] * lo[0] + lo[1] * lo[1], lo[0] * lo[0] + hi[1] * hi[1],
+                                      hi[0] * hi[0] + lo[1] * lo[1], hi[0] * hi[0] + hi[1] * hi[1]};
+  for (const double s : squares) {
+    if (s >= R * R) continue;
+    const double z = std::sqrt(R * R - s);
+    if (z > z0 && z < z1) br[nb++] = z;
+    if (-z > z0 && -z < z1) br[nb++] = -z;
+  }
+  std::sort(br.begin(), br.begin() + static_cast<std::ptrdiff_t>(nb));
+  const auto& gl = rule();
+  double v = 0.0;
+  for (std::size_t k = 0; k + 1 < nb; ++k) {
+    const double za = br[k], zb = br[k + 1];
+    const double len = zb - za;
+    if (len <= 0.0) continue;
+    double piece = 0.0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(kNodes); ++i) {
+      // z = za + len (3t^2 - 2t^3): dz = 6 t (1 - t) len dt, smooths (z - z_k)^(3/2) at both ends.
+      const double t = gl.t[i];
+      const double z = za + len * t * t * (3.0 - 2.0 * t);
+      const double rho = std::sqrt(std::max(0.0, R * R - z * z));
+      piece += gl.w[i] * 6.0 * t * (1.0 - t) * disc_rectangle_area(rho, lo[0], hi[0], lo[1], hi[1]);
+    }
+    v += piece * len;
+  }
+  return std::clamp(v, 0.0, full);
+}
+
+}  // namespace ssdrag::dem::averaging
