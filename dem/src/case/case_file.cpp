@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -71,6 +73,14 @@ std::string type_name(const toml::node& n) {
 std::string show(const toml::node& n) {
   std::ostringstream s;
   if (n.is_table()) return "{...}";
+  if (auto f = n.as_floating_point()) {  // shortest form that reads back as written, e.g. 0.7, not 0.69999999999999996
+    char buf[40];
+    for (int digits = 6; digits <= 17; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, f->get());
+      if (std::strtod(buf, nullptr) == f->get()) break;
+    }
+    return buf;
+  }
   n.visit([&s](auto&& v) { s << v; });
   std::string out = s.str();
   if (out.size() > 60) out = out.substr(0, 57) + "...";
@@ -428,7 +438,10 @@ void parse_time(const Section& top, CaseSpec& c) {
 void parse_averaging(const Section& top, CaseSpec& c) {
   const toml::table* t = top.table("averaging");
   if (t == nullptr) return;
-  Section s(top.context(), *t, "averaging", {"window", "edges"});
+  // window and edges are checked here; the other keys belong to the averaging (dem/averaging/options.hpp),
+  // which reads and checks them itself from the case text.
+  Section s(top.context(), *t, "averaging",
+            {"window", "edges", "sample_every", "normalization", "steady_tolerance", "steady_trim", "block_min"});
   AveragingSpec a;
   a.window_s = s.number_or("window", a.window_s, positive, "s");
   if (const toml::node* e = s.find("edges")) {

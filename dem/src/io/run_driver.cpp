@@ -2,6 +2,7 @@
 /// \brief The run loop: build the case, start or resume, step, record, checkpoint, finish the run file.
 #include "dem/io/run_driver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -116,6 +117,14 @@ RunReport run_case(const RunOptions& o) {
     sim.emplace(b.setup, ck.engine);
     created = ck.created_utc;
     sections = std::move(ck.sections);
+    for (RunObserver* obs : o.observers) {
+      const auto it = std::find_if(sections.begin(), sections.end(), [&](const auto& sec) { return sec.first == obs->name(); });
+      if (it == sections.end()) {
+        throw RunFileError(paths.checkpoint + ": holds no state of '" + obs->name() + "'; run without --resume to start over");
+      }
+      obs->restore(it->second);
+      sections.erase(it);  // written afresh from the observer at every checkpoint
+    }
     resumed = true;
     if (o.log != nullptr) {
       std::fprintf(o.log, "resuming from step %llu (t = %s s)\n", static_cast<unsigned long long>(sim->step_count()),
@@ -144,6 +153,7 @@ RunReport run_case(const RunOptions& o) {
     ck.engine = sim->state();
     ck.writer = writer.position();
     ck.sections = sections;
+    for (const RunObserver* obs : o.observers) ck.sections.emplace_back(obs->name(), obs->save());
     write_checkpoint(paths.checkpoint, ck);
   };
 
@@ -155,6 +165,7 @@ RunReport run_case(const RunOptions& o) {
     }
   };
   if (!resumed) {
+    for (RunObserver* obs : o.observers) obs->start(c, b, *sim);
     snapshots_due(0);
     checkpoint();
   }
@@ -169,6 +180,7 @@ RunReport run_case(const RunOptions& o) {
       contacts[j] = sim->fixed_contacts(j);
     }
     writer.add_step(sim->time_s(), force, contacts);
+    for (RunObserver* obs : o.observers) obs->after_step(s, *sim);
     snapshots_due(s);
     if (s == b.steps) writer.flush_interval(sim->time_s());
     if (s % checkpoint_every == 0 || s == b.steps) checkpoint();
@@ -203,7 +215,9 @@ RunReport run_case(const RunOptions& o) {
   totals.removed_momentum_kg_m_s = sim->removed_momentum_kg_m_s();
   totals.final_count = sim->particle_count();
   try {
-    writer.finalize(meta, totals);
+    writer.finalize(meta, totals, [&o](std::int64_t file) {
+      for (RunObserver* obs : o.observers) obs->write(file);
+    });
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(paths.partial, ec);

@@ -7,12 +7,32 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_spec.hpp"
 #include "dem/io/progress.hpp"
+#include "dem/simulation.hpp"
 
 namespace ssdrag::dem::io {
+
+/// Something that follows a run step by step and writes its results into the same run file (the on-the-fly
+/// averaging of issue 4). Its state goes into every checkpoint under name(), so a resumed run continues it.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  /// Checkpoint section name (unique among the observers).
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// Called once before the first step of a fresh run (not on resume: restore() is called instead).
+  virtual void start(const CaseSpec& c, const BuiltCase& b, const Simulation& sim) = 0;
+  /// Called after every step, after the run writer has recorded the step.
+  virtual void after_step(std::uint64_t step, const Simulation& sim) = 0;
+  /// State for a checkpoint, and its restoration on resume.
+  [[nodiscard]] virtual std::vector<std::byte> save() const = 0;
+  virtual void restore(const std::vector<std::byte>& state) = 0;
+  /// Writes its datasets into the run file (an open HDF5 file id, hid_t) before it is closed.
+  virtual void write(std::int64_t h5_file) = 0;
+};
 
 struct RunOptions {
   std::string case_path;
@@ -27,6 +47,8 @@ struct RunOptions {
   ProgressMode progress = ProgressMode::automatic;
   std::FILE* log = stdout;          ///< case summary and notes (nullptr: silent)
   std::FILE* progress_out = stderr;
+  /// Followers of the run (not owned); see RunObserver.
+  std::vector<RunObserver*> observers;
 };
 
 enum class RunResult { completed, stopped };

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "dem/case/case_error.hpp"
+
 namespace ssdrag::dem::io {
 
 class RunReader {

@@ -1,0 +1,170 @@
+/// \file test_cli.cpp
+/// \brief The `ssdrag-dem` program: every case-file error path exits non-zero naming the key and the file and
+/// leaves no run file behind; check; run; --stop-after-steps + --resume; a real SIGKILL mid-run and resume.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../case/case_text.hpp"
+#include "dem/io/run_reader.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ssdrag::dem::test::example_case;
+using ssdrag::dem::test::read_text;
+using ssdrag::dem::test::replace;
+using ssdrag::dem::test::ScratchDir;
+
+const std::string exe = SSDRAG_DEM_EXE;
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const ScratchDir& dir, const std::string& args) {
+  const std::string log = dir.file("log.txt");
+  const std::string cmd = "'" + exe + "' " + args + " > '" + log + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = read_text(log);
+  return r;
+}
+
+void expect_no_run_files(const ScratchDir& dir, const std::string& out) {
+  EXPECT_FALSE(fs::exists(dir.file(out)));
+  EXPECT_FALSE(fs::exists(dir.file(out + ".partial")));
+  EXPECT_FALSE(fs::exists(dir.file(out + ".spool")));
+  EXPECT_FALSE(fs::exists(dir.file(fs::path(out).replace_extension(".xmf").string())));
+}
+
+struct BadCase {
+  const char* name;
+  std::string text;
+  const char* key;  // what the message must name
+};
+
+TEST(Cli, EveryCaseErrorPathExitsNonZeroNamingKeyAndFileAndLeavesNoRunFile) {
+  const std::string ok = example_case();
+  const BadCase cases[] = {
+      {"missing_section", replace(ok, "[time]\nstep = 2.5e-7\nend = 1.0e-3\n", ""), "[time]"},
+      {"wrong_type", replace(ok, "gap = 2.5e-4", "gap = \"small\""), "stream.gap"},
+      {"unknown_key", replace(ok, "friction = 0.15", "frictoin = 0.15"), "contact.frictoin"},
+      {"negative_diameter", replace(ok, "diameter = 5.0e-4", "diameter = -5.0e-4"), "stream.diameter"},
+      {"unreachable_fraction", replace(ok, "solid_fraction = 0.16", "solid_fraction = 0.6"), "stream.solid_fraction"},
+      {"dt_too_large", replace(ok, "step = 2.5e-7", "step = 2.0e-6"), "time.step"},
+  };
+  for (const BadCase& c : cases) {
+    const ScratchDir dir;
+    const std::string file = dir.write(std::string(c.name) + ".toml", c.text);
+    const Result r = run(dir, "run '" + file + "' -o '" + dir.file("out.h5") + "' --threads 1");
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(c.key), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(std::string(c.name) + ".toml"), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find("ssdrag-dem: error:"), std::string::npos) << r.output;
+    expect_no_run_files(dir, "out.h5");
+    const Result chk = run(dir, "check '" + file + "'");
+    EXPECT_EQ(chk.code, 2) << c.name << ": " << chk.output;
+    EXPECT_NE(chk.output.find(c.key), std::string::npos) << c.name << ": " << chk.output;
+  }
+}
+
+TEST(Cli, MissingCaseFileAndBadUsage) {
+  const ScratchDir dir;
+  const Result r = run(dir, "run /nonexistent.toml -o '" + dir.file("out.h5") + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent.toml"), std::string::npos) << r.output;
+  expect_no_run_files(dir, "out.h5");
+  EXPECT_NE(run(dir, "run").code, 0);
+  EXPECT_NE(run(dir, "frobnicate").code, 0);
+  EXPECT_EQ(run(dir, "--help").code, 0);
+}
+
+TEST(Cli, CheckPrintsCountsContactTimeAndMemory) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  const Result r = run(dir, "check '" + file + "'");
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (const char* s : {"particles:", "achieved", "contact time:", "time step:", "memory estimate:", "ok"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+  }
+}
+
+TEST(Cli, RunStopResumeAndInfo) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  const Result a = run(dir, "run '" + file + "' -o '" + dir.file("a.h5") + "' --threads 1 --progress plain");
+  ASSERT_EQ(a.code, 0) << a.output;
+  EXPECT_NE(a.output.find("100.0 %"), std::string::npos) << a.output;
+  EXPECT_TRUE(fs::exists(dir.file("a.xmf")));
+
+  const std::string b = "run '" + file + "' -o '" + dir.file("b.h5") + "' --threads 1 -q --checkpoint-every 300";
+  const Result stopped = run(dir, b + " --stop-after-steps 1000");
+  EXPECT_EQ(stopped.code, 75) << stopped.output;
+  EXPECT_FALSE(fs::exists(dir.file("b.h5")));
+  const Result resumed = run(dir, b + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+
+  const ssdrag::dem::io::RunReader ra(dir.file("a.h5")), rb(dir.file("b.h5"));
+  ASSERT_EQ(ra.datasets(), rb.datasets());
+  for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+
+  const Result info = run(dir, "info '" + dir.file("a.h5") + "'");
+  EXPECT_EQ(info.code, 0) << info.output;
+  EXPECT_NE(info.output.find("/force/big"), std::string::npos) << info.output;
+}
+
+TEST(Cli, KilledMidRunAndResumedGivesTheSameDatasets) {
+  const ScratchDir dir;
+  std::string text = replace(example_case(), "end = 1.0e-3", "end = 4.0e-3");
+  text = replace(text, "snapshot_times = [0.0, 5.0e-4, 1.0e-3]", "snapshot_times = [0.0, 1.0e-3, 2.5e-3, 4.0e-3]");
+  const std::string file = dir.write("long.toml", text);
+  const std::string ref_args = "run '" + file + "' -o '" + dir.file("ref.h5") + "' --threads 1 -q";
+  ASSERT_EQ(run(dir, ref_args).code, 0);
+
+  const std::string out = dir.file("killed.h5");
+  const std::string ck = out + ".spool/checkpoint.bin";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(exe.c_str(), exe.c_str(), "run", file.c_str(), "-o", out.c_str(), "--threads", "1", "-q",
+          "--checkpoint-every", "700", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it some time after its first checkpoint appeared (mid-run on any reasonable machine).
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(ck) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const bool was_killed = WIFSIGNALED(status);
+  std::printf("  the run was %s\n", was_killed ? "killed mid-run" : "finished before the kill");
+  if (was_killed) {
+    EXPECT_FALSE(fs::exists(out)) << "a killed run must leave no run file";
+  }
+  const Result resumed = run(dir, "run '" + file + "' -o '" + out + "' --threads 1 --checkpoint-every 700 --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  if (was_killed) {
+    EXPECT_NE(resumed.output.find("resuming from step"), std::string::npos) << resumed.output;
+  }
+
+  const ssdrag::dem::io::RunReader ra(dir.file("ref.h5")), rb(out);
+  ASSERT_EQ(ra.datasets(), rb.datasets());
+  for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+}
+
+}  // namespace
