@@ -57,7 +57,7 @@ def main(out_dir):
         pts = [p for p in points if num(p, "ratio") == r]
         ax.errorbar([num(p, "delta_star") for p in pts], [num(p, "omega") for p in pts],
                     yerr=[num(p, "sem") for p in pts], fmt="o", color=colours[r], ms=4, capsize=2,
-                    label=f"DEM, r = {r:g}")
+                    label=f"data, r = {r:g}")
         for k, form in enumerate(forms):
             cs = [c for c in curves if c["form"] == form and num(c, "ratio") == r]
             if not cs:
@@ -81,7 +81,7 @@ def main(out_dir):
         pts = [p for p in points if num(p, "ratio") == r]
         ax.errorbar([num(p, "alpha_s") for p in pts], [num(p, "omega") for p in pts],
                     yerr=[num(p, "sem") for p in pts], fmt="o", color=colours[r], ms=4, capsize=2,
-                    label=f"DEM, r = {r:g}")
+                    label=f"data, r = {r:g}")
         ax.plot([num(p, "alpha_s") for p in pts], [num(p, f"pred_{best}") for p in pts], "x", color=colours[r],
                 ms=6, label=f"{best}, r = {r:g}")
     ax.set_xlabel(r"$\langle\alpha_s\rangle$ in the CV")
@@ -116,7 +116,7 @@ def main(out_dir):
         lo, hi = min(lo, *w, *f), max(hi, *w, *f)
     pad = 0.05 * (hi - lo if hi > lo else 1.0)
     ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k-", lw=0.8)
-    ax.set_xlabel(r"$\omega$ (DEM)")
+    ax.set_xlabel(r"$\omega$ (data)")
     ax.set_ylabel(rf"$\omega$ ({best})")
     ax.set_aspect("equal")
     ax.legend(fontsize=7)

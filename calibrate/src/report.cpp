@@ -65,6 +65,13 @@ std::string shell_quote(const std::string& s) {
 std::string find_script(const ReportOptions& options) {
   if (!options.script.empty()) return options.script;
   if (const char* env = std::getenv("SSDRAG_REPORT_SCRIPT")) return env;
+  // Installed layout: <prefix>/bin/ssdrag-calibrate and <prefix>/share/ssdrag/plot_report.py.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path beside = exe.parent_path().parent_path() / "share" / "ssdrag" / "plot_report.py";
+    if (std::filesystem::exists(beside, ec)) return beside.string();
+  }
 #ifdef SSDRAG_REPORT_SCRIPT_INSTALLED
   if (std::filesystem::exists(SSDRAG_REPORT_SCRIPT_INSTALLED)) return SSDRAG_REPORT_SCRIPT_INSTALLED;
 #endif
@@ -299,7 +306,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
          << "![residuals](residuals.png)\n\n![parity](parity.png)\n\n"
          << "Curves: <alpha_s> along each curve is interpolated between that ratio's points; bands are "
          << (cal.best().bootstrap.theta.size() >= 2 ? "block-bootstrap quantiles" : "delta-method intervals from the covariance")
-         << ".\n";
+         << ".\n\nDrawn by: `" << status.figures_message.substr(5) << "`\n";
     } else if (options.figures) {
       md << "Figures could not be drawn: " << status.figures_message << "\n";
     } else {

@@ -25,7 +25,9 @@ namespace ssdrag::calibrate {
 struct ReportOptions {
   bool figures = true;     ///< run the plotting script
   std::string python;      ///< interpreter; empty: $SSDRAG_PYTHON, else /usr/bin/python3
-  std::string script;      ///< plotting script; empty: $SSDRAG_REPORT_SCRIPT, else installed, else source tree
+  /// Plotting script; empty: $SSDRAG_REPORT_SCRIPT, else <exe>/../share/ssdrag/plot_report.py, else the
+  /// configured install path, else the source tree's calibrate/report/plot_report.py.
+  std::string script;
   std::string model_file;  ///< the model file written, mentioned in the summary
   std::size_t grid = 60;   ///< curve points per ratio
 };
