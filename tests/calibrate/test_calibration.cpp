@@ -190,6 +190,25 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   EXPECT_EQ(rows, 2u * 3u * 60u);
 }
 
+// `report` on a model file: the model evaluated on the data has the fit's chi2, and delta-method bands.
+TEST(Report, EvaluateModelFromItsFile) {
+  const auto dir = test::scratch("evaluate_model");
+  const Dataset data = build_dataset(make_synthetic_runs(test::filtered_spec(35)), {});
+  FitSpec spec = quick_spec();
+  spec.forms = {"filtered"};
+  spec.bootstrap.replicates = 0;
+  const Calibration cal = calibrate(data, spec);
+  ssdrag::save_model(make_model(cal.best(), data, spec), dir / "m.toml");
+  const Calibration ev = evaluate_model(ssdrag::load_model(dir / "m.toml"), data);
+  ASSERT_EQ(ev.ranked.size(), 1u);
+  EXPECT_NEAR(ev.best().fit.chi2, cal.best().fit.chi2, 1e-9 * cal.best().fit.chi2);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(ev.best().fit.sigma[k], cal.best().fit.sigma[k], 1e-12);
+  ReportOptions ro;
+  ro.figures = false;
+  (void)write_report(dir / "rep", data, ev, spec, ro);
+  EXPECT_NE(slurp(dir / "rep" / "curves.csv").find("delta-method"), std::string::npos);
+}
+
 // The command line end to end: synthetic runs, fit, model file, report with figures (when Debian's Python
 // with matplotlib is there), and a bad input's exit code and message.
 TEST(CommandLine, SyntheticFitReportAndBadInput) {
