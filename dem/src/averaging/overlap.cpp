@@ -75,7 +75,7 @@ struct GaussLegendre {
   }
 };
 
-constexpr int kNodes = 16;
+constexpr int kNodes = 24;  // 16 leaves ~1e-10 near a corner crossing, 24 ~1e-14
 const GaussLegendre<kNodes>& rule() {
   static const GaussLegendre<kNodes> r;
   return r;

@@ -1,1 +1,190 @@
+// Sphere-box overlap volumes against independent integration (midpoint quadrature of z-chords, Monte Carlo),
+// exact caps and partitions; alpha_s of a lattice with a known solids fraction.
 #include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "dem/averaging/control_volumes.hpp"
+#include "dem/averaging/overlap.hpp"
+
+namespace av = ssdrag::dem::averaging;
+using ssdrag::dem::Vec3;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+/// Independent reference: midpoint rule in (x, y) over the box, exact z-chord of the sphere clipped to the box.
+double chord_quadrature(const Vec3& c, double R, const av::Box& b, int n) {
+  const double x0 = std::max(b.lo.x, c.x - R), x1 = std::min(b.hi.x, c.x + R);
+  const double y0 = std::max(b.lo.y, c.y - R), y1 = std::min(b.hi.y, c.y + R);
+  if (x1 <= x0 || y1 <= y0) return 0.0;
+  const double hx = (x1 - x0) / n, hy = (y1 - y0) / n;
+  double v = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = x0 + (i + 0.5) * hx - c.x;
+    for (int j = 0; j < n; ++j) {
+      const double y = y0 + (j + 0.5) * hy - c.y;
+      const double q = R * R - x * x - y * y;
+      if (q <= 0.0) continue;
+      const double h = std::sqrt(q);
+      const double lo = std::max(b.lo.z, c.z - h), hi = std::min(b.hi.z, c.z + h);
+      if (hi > lo) v += hi - lo;
+    }
+  }
+  return v * hx * hy;
+}
+
+/// Independent reference: Monte Carlo over the sphere's bounding cube. Returns the estimate and its sigma.
+std::pair<double, double> monte_carlo(const Vec3& c, double R, const av::Box& b, int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-R, R);
+  int hit = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = u(rng), y = u(rng), z = u(rng);
+    if (x * x + y * y + z * z > R * R) continue;
+    const double px = c.x + x, py = c.y + y, pz = c.z + z;
+    if (px >= b.lo.x && px <= b.hi.x && py >= b.lo.y && py <= b.hi.y && pz >= b.lo.z && pz <= b.hi.z) ++hit;
+  }
+  const double cube = 8.0 * R * R * R;
+  const double p = static_cast<double>(hit) / n;
+  return {p * cube, std::sqrt(p * (1.0 - p) / n) * cube};
+}
+
+const av::Box unit_box{{-1.0, -1.0, -1.0}, {1.0, 1.0, 1.0}};
+
+}  // namespace
+
+TEST(Overlap, InsideAndOutsideAreExact) {
+  const double R = 0.3;
+  EXPECT_DOUBLE_EQ(av::sphere_box_volume({0.1, -0.2, 0.3}, R, unit_box), 4.0 / 3.0 * pi * R * R * R);
+  EXPECT_EQ(av::sphere_box_volume({1.31, 0.0, 0.0}, R, unit_box), 0.0);
+  EXPECT_EQ(av::sphere_box_volume({1.25, 1.25, 0.0}, R, unit_box), 0.0);  // near an edge, outside: distance 0.354
+  EXPECT_EQ(av::sphere_box_volume({1.2, 1.2, 1.2}, R, unit_box), 0.0);    // near a corner, outside
+}
+
+TEST(Overlap, FaceCutIsASphericalCap) {
+  const double R = 0.3;
+  for (const double d : {-0.29, -0.2, -0.05, 0.0, 0.1, 0.25}) {
+    // Sphere centre at x = 1 + d: the part inside x <= 1 is a cap of height R - d.
+    const double h = R - d;
+    const double cap = pi * h * h * (3.0 * R - h) / 3.0;
+    EXPECT_NEAR(av::sphere_box_volume({1.0 + d, 0.2, -0.1}, R, unit_box), cap, 1e-15) << d;
+    EXPECT_NEAR(chord_quadrature({1.0 + d, 0.2, -0.1}, R, unit_box, 1500), cap, 2e-5 * cap) << d;
+  }
+}
+
+TEST(Overlap, QuarterAndEighthSpheresAreExact) {
+  const double R = 0.7;
+  const double full = 4.0 / 3.0 * pi * R * R * R;
+  const av::Box quarter{{0.0, 0.0, -5.0}, {5.0, 5.0, 5.0}};
+  const av::Box eighth{{0.0, 0.0, 0.0}, {5.0, 5.0, 5.0}};
+  EXPECT_NEAR(av::sphere_box_volume({0, 0, 0}, R, quarter), full / 4.0, 1e-13 * full);
+  EXPECT_NEAR(av::sphere_box_volume({0, 0, 0}, R, eighth), full / 8.0, 1e-13 * full);
+}
+
+TEST(Overlap, PartitionsAddUpToTheWholeSphere) {
+  // Eight boxes meeting at an arbitrary point inside the sphere partition it: the volumes must add up.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double R = 1.0;
+    const Vec3 p{u(rng), u(rng), u(rng)};
+    double sum = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      const av::Box b{{(k & 1) ? p.x : -3.0, (k & 2) ? p.y : -3.0, (k & 4) ? p.z : -3.0},
+                      {(k & 1) ? 3.0 : p.x, (k & 2) ? 3.0 : p.y, (k & 4) ? 3.0 : p.z}};
+      sum += av::sphere_box_volume({0, 0, 0}, R, b);
+    }
+    EXPECT_NEAR(sum, 4.0 / 3.0 * pi, 1e-12) << trial;
+  }
+}
+
+TEST(Overlap, EdgesAndCornersAgreeWithIndependentQuadrature) {
+  const double R = 0.3;
+  const double full = 4.0 / 3.0 * pi * R * R * R;
+  const std::vector<Vec3> centres{
+      {1.0, 1.0, 0.0},     {0.9, 1.1, 0.3},   {1.15, 0.85, -0.5},  // edges
+      {1.0, 1.0, 1.0},     {0.8, 0.9, 0.95},  {1.1, 1.1, 1.05},    // corners
+      {-0.95, 0.85, -1.1}, {0.75, 0.75, 0.75},                     // corners, mostly inside / across
+  };
+  double worst = 0.0;
+  for (const Vec3& c : centres) {
+    const double v = av::sphere_box_volume(c, R, unit_box);
+    const double q = chord_quadrature(c, R, unit_box, 3000);
+    worst = std::max(worst, std::abs(v - q) / full);
+    EXPECT_NEAR(v, q, 1e-5 * full) << c.x << " " << c.y << " " << c.z;
+  }
+  RecordProperty("worst_relative_error_vs_quadrature", std::to_string(worst));
+}
+
+TEST(Overlap, RandomSpheresAgreeWithMonteCarlo) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.4, 1.4), ur(0.05, 0.6);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3 c{u(rng), u(rng), u(rng)};
+    const double R = ur(rng);
+    const double v = av::sphere_box_volume(c, R, unit_box);
+    const auto [mc, sigma] = monte_carlo(c, R, unit_box, 200000, static_cast<unsigned>(trial));
+    EXPECT_NEAR(v, mc, 5.0 * sigma + 1e-12) << trial;
+  }
+}
+
+TEST(Overlap, QuadraturePathIsConverged) {
+  // Splitting the box into two along z must give the same total as the whole box (different break points).
+  const double R = 0.4;
+  for (const Vec3& c : {Vec3{0.9, 0.85, 0.1}, Vec3{0.7, 1.1, 0.75}, Vec3{1.2, 0.7, -0.8}}) {
+    for (const double zc : {-0.3, 0.05, 0.2}) {
+      const double cut = c.z + zc;
+      if (cut <= -1.0 || cut >= 1.0) continue;
+      const av::Box lower{unit_box.lo, {1.0, 1.0, cut}}, upper{{-1.0, -1.0, cut}, unit_box.hi};
+      const double whole = av::sphere_box_volume(c, R, unit_box);
+      EXPECT_NEAR(av::sphere_box_volume(c, R, lower) + av::sphere_box_volume(c, R, upper), whole, 1e-13) << zc;
+    }
+  }
+}
+
+TEST(Overlap, DiscRectangleArea) {
+  const double rho = 1.0;
+  EXPECT_NEAR(av::disc_rectangle_area(rho, -2, 2, -2, 2), pi, 1e-15);
+  EXPECT_NEAR(av::disc_rectangle_area(rho, 0, 2, 0, 2), pi / 4, 1e-15);
+  EXPECT_NEAR(av::disc_rectangle_area(rho, 0.5, 2, -2, 2), std::acos(0.5) - 0.5 * std::sqrt(0.75), 1e-15);
+  // A small square wholly inside the disc.
+  EXPECT_NEAR(av::disc_rectangle_area(rho, -0.2, 0.3, 0.1, 0.4), 0.5 * 0.3, 1e-15);
+}
+
+TEST(ControlVolumes, LatticeGivesItsKnownSolidFraction) {
+  // Simple cubic lattice, spacing a, diameter d: any cube whose edge is a multiple of a holds exactly the
+  // lattice fraction pi d^3 / (6 a^3), wherever it is placed (the fraction is periodic with period a).
+  const double a = 1.0e-3, d = 0.8e-3;
+  const double expected = pi * d * d * d / (6.0 * a * a * a);
+  const Vec3 centre{0.123e-3, -0.377e-3, 0.291e-3};
+  const av::ControlVolumes cvs(centre, {2.0 * a, 3.0 * a, 5.0 * a});
+  std::vector<Vec3> pos, vel;
+  std::vector<double> diam, rho;
+  std::vector<std::uint8_t> fixed;
+  for (int i = -5; i <= 5; ++i) {
+    for (int j = -5; j <= 5; ++j) {
+      for (int k = -5; k <= 5; ++k) {
+        pos.push_back({i * a, j * a, k * a});
+        vel.push_back({0.0, 0.0, -0.5});
+        diam.push_back(d);
+        rho.push_back(2500.0);
+        fixed.push_back(0);
+      }
+    }
+  }
+  std::vector<double> out(cvs.size() * av::sample_fields, 0.0);
+  cvs.accumulate(pos, vel, diam, rho, fixed, out);
+  for (std::size_t j = 0; j < cvs.size(); ++j) {
+    const double L = cvs.edges_m()[j];
+    const double* o = out.data() + j * av::sample_fields;
+    EXPECT_NEAR(o[av::volume_s] / (L * L * L), expected, 1e-11) << j;
+    EXPECT_NEAR(o[av::pz_s] / o[av::mass_s], -0.5, 1e-14);
+    EXPECT_EQ(o[av::volume_b], 0.0);
+  }
+}

@@ -10,7 +10,7 @@
 /// to a rectangle corner; the z range is split there, and each smooth piece is integrated by Gauss-Legendre
 /// after a cubic change of variable that removes the (z - z_k)^(3/2) behaviour at the break points. Spheres
 /// entirely inside or outside, and spheres cut by one face only (a spherical cap, pi h^2 (3R - h) / 3), are
-/// exact closed forms. Relative error of the quadrature path < 1e-11 (tests/dem/averaging/test_overlap.cpp).
+/// exact closed forms. Error of the quadrature path below 1e-13 of the sphere volume (tests/dem/averaging/test_overlap.cpp).
 #include "dem/vec3.hpp"
 
 namespace ssdrag::dem::averaging {
@@ -35,8 +35,8 @@ struct Box {
 /// \param centre_m sphere centre [m]
 /// \param radius_m sphere radius [m], >= 0
 /// \param box axis-aligned box with lo <= hi componentwise
-/// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; otherwise within a
-/// relative 1e-11 of the exact value.
+/// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; otherwise within
+/// 1e-13 x 4/3 pi R^3 of the exact value.
 [[nodiscard]] double sphere_box_volume(const Vec3& centre_m, double radius_m, const Box& box);
 
 /// Volume of a sphere [m^3], 4/3 pi R^3.
