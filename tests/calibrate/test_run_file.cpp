@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <sstream>
 #include <fstream>
 
 #include "calibrate/error.hpp"
@@ -163,4 +166,31 @@ TEST(RunFile, ErrorsNameTheFileAndWhatIsMissing) {
   std::ofstream(text) << "not hdf5";
   EXPECT_THROW((void)read_run_file(text), DataError);
   EXPECT_THROW((void)read_run_file(dir / "missing.h5"), DataError);
+}
+
+// The paper's case files from data/cases (issue 3's format) give r and the materials; runs of the three
+// ratios have the same materials, so they can be fitted together.
+TEST(RunFile, MetadataFromThePaperCaseFiles) {
+  const char* src = std::getenv("SSDRAG_SOURCE_DIR");
+  if (src == nullptr || !std::filesystem::exists(std::filesystem::path(src) / "data/cases/paper_db10.toml")) {
+    GTEST_SKIP() << "data/cases not found";
+  }
+  const auto dir = test::scratch("paper_cases");
+  std::string materials;
+  for (auto [name, ratio] : {std::pair{"paper_db5", 5.0}, std::pair{"paper_db10", 10.0}, std::pair{"paper_db15", 15.0}}) {
+    std::ifstream in(std::filesystem::path(src) / "data/cases" / (std::string(name) + ".toml"));
+    std::ostringstream text;
+    text << in.rdbuf();
+    RunData run = one_run();
+    run.case_text = text.str();
+    const std::string path = (dir / (std::string(name) + ".h5")).string();
+    RunWriteOptions opt;
+    opt.diameter_attributes = false;
+    write_run_file(run, path, opt);
+    const RunData back = read_run_file(path);
+    EXPECT_NEAR(back.ratio(), ratio, 1e-9) << name;
+    EXPECT_NE(back.materials.find("glass"), std::string::npos);
+    if (materials.empty()) materials = back.materials;
+    EXPECT_EQ(back.materials, materials) << name;
+  }
 }
