@@ -19,3 +19,17 @@ if(TARGET ssdrag-dem)
   target_compile_definitions(test_dem_cli PRIVATE SSDRAG_DEM_EXE="$<TARGET_FILE:ssdrag-dem>")
   add_dependencies(test_dem_cli ssdrag-dem)
 endif()
+
+# Every public header of the I/O part compiles on its own (STYLE.md section 6): one translation unit per header.
+file(GLOB _ssdrag_dem_io_headers RELATIVE ${PROJECT_SOURCE_DIR}/dem/include
+     ${PROJECT_SOURCE_DIR}/dem/include/dem/case/*.hpp ${PROJECT_SOURCE_DIR}/dem/include/dem/io/*.hpp)
+set(_ssdrag_dem_io_header_tus "")
+foreach(_h IN LISTS _ssdrag_dem_io_headers)
+  string(MAKE_C_IDENTIFIER "${_h}" _id)
+  set(_tu ${CMAKE_CURRENT_BINARY_DIR}/io_headers/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_tu} CONTENT "#include \"${_h}\"\n#include \"${_h}\"\n")
+  list(APPEND _ssdrag_dem_io_header_tus ${_tu})
+endforeach()
+add_library(test_dem_io_headers OBJECT ${_ssdrag_dem_io_header_tus})
+target_link_libraries(test_dem_io_headers PRIVATE ssdrag::dem)
+ssdrag_set_warnings(test_dem_io_headers)

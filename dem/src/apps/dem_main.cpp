@@ -15,6 +15,7 @@
 #include "dem/case/case_file.hpp"
 #include "dem/io/run_driver.hpp"
 #include "dem/io/run_reader.hpp"
+#include "dem/simulation.hpp"
 
 namespace {
 
@@ -93,7 +94,8 @@ int main(int argc, char** argv) {
       if (!t.ok) throw ssdrag::dem::CaseError(t.message);
       const ssdrag::dem::BuiltCase b = ssdrag::dem::build_case(c, check_threads);
       ssdrag::dem::io::print_case_summary(stdout, c, b);
-      std::printf("ok\n");
+      const ssdrag::dem::Simulation sim(b.setup);  // the engine's own checks of the setup
+      std::printf("ok: the engine accepts the setup (%zu particles)\n", sim.particle_count());
       return 0;
     }
     if (*info_cmd) return info(info_path);

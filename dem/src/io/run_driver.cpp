@@ -113,8 +113,8 @@ RunReport run_case(const RunOptions& o) {
       std::fprintf(o.log, "note: the run was started with %d threads and resumes with %d: the results will not be "
                           "bit-identical to an uninterrupted run\n", ck.threads, o.threads);
     }
-    writer.resume(ck.writer);
     sim.emplace(b.setup, ck.engine);
+    writer.resume(ck.writer);
     created = ck.created_utc;
     sections = std::move(ck.sections);
     for (RunObserver* obs : o.observers) {
@@ -137,8 +137,8 @@ RunReport run_case(const RunOptions& o) {
     } else if (o.log != nullptr && o.resume) {
       std::fprintf(o.log, "note: no checkpoint in %s: starting from the beginning\n", paths.spool_dir.c_str());
     }
+    sim.emplace(b.setup);  // the engine's own checks come before any file is created
     writer.start_fresh();
-    sim.emplace(b.setup);
   }
 
   RunReport report;
