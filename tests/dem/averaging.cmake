@@ -3,4 +3,5 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 ssdrag_add_gtest(test_dem_averaging
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_overlap.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_windows.cpp
-  LIBS ssdrag::dem)
+          ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_run_file.cpp
+  LIBS ssdrag::dem hdf5::hdf5)

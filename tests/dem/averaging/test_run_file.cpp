@@ -1,0 +1,111 @@
+// The averaging in the run file: layout, consistency with the stored per-step force, recomputation from
+// /cv_samples and from snapshots, atomic replacement.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "dem/averaging/run_file.hpp"
+#include "dem/case/case_error.hpp"
+#include "synthetic_file.hpp"
+
+namespace av = ssdrag::dem::averaging;
+namespace sy = synthetic;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("ssdrag-avg-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+}  // namespace
+
+TEST(RunFile, LayoutAndConsistencyWithStoredForce) {
+  const std::string path = temp_path("layout.h5");
+  const av::Results r = sy::write_run_file(path);
+  const auto omega = sy::h5_read(path, "/averaging/omega");
+  ASSERT_EQ(omega.size(), r.omega.size());
+  for (std::size_t k = 0; k < omega.size(); ++k) {
+    if (std::isnan(r.omega[k])) EXPECT_TRUE(std::isnan(omega[k])); else EXPECT_EQ(omega[k], r.omega[k]);
+  }
+  EXPECT_EQ(sy::h5_read(path, "/averaging/edge").size(), 2u);
+  EXPECT_EQ(sy::h5_read(path, "/averaging/F_sy").size(), 10u * 2u * 3u);
+  EXPECT_EQ(sy::h5_read(path, "/averaging/steady").size(), 10u);
+  EXPECT_EQ(sy::h5_read(path, "/summary/omega_mean").size(), 2u);
+  EXPECT_EQ(sy::h5_read(path, "/summary/delta_star"), (std::vector<double>{1.0, 2.0}));
+  // The stored window means equal the means of the stored per-step force over the window's steps.
+  const auto big = sy::h5_read(path, "/force/big");
+  const auto fdem = sy::h5_read(path, "/averaging/F_dem");
+  const auto edge = sy::h5_read(path, "/averaging/edge");
+  for (std::size_t w = 0; w < 10; ++w) {
+    double fz = 0.0;
+    for (std::size_t s = w * 1000; s < (w + 1) * 1000; ++s) fz += big[3 * s + 2];
+    fz /= 1000.0;
+    for (std::size_t j = 0; j < 2; ++j) {
+      const double V = edge[j] * edge[j] * edge[j];
+      EXPECT_NEAR(fdem[(w * 2 + j) * 3 + 2], fz / V, 1e-12 * std::abs(fz / V));
+    }
+  }
+  fs::remove(path);
+}
+
+TEST(RunFile, RecomputeFromSamplesReproducesTheOnTheFlyResult) {
+  const std::string path = temp_path("recompute.h5");
+  const av::Results r = sy::write_run_file(path);
+  const av::RecomputeReport rep = av::recompute_from_run_file(path, {});
+  EXPECT_EQ(rep.source, "cv_samples");
+  ASSERT_EQ(rep.results.omega.size(), r.omega.size());
+  for (std::size_t k = 0; k < r.omega.size(); ++k) {
+    if (std::isnan(r.omega[k])) continue;
+    EXPECT_NEAR(rep.results.omega[k], r.omega[k], 1e-12 * r.omega[k]);
+  }
+  EXPECT_EQ(rep.results.steady, r.steady);
+  EXPECT_FALSE(fs::exists(path + ".averaging-tmp"));
+  // Other windows: 2 ms gives 5 windows, written in place.
+  av::RecomputeOptions o;
+  o.window_s = 2e-3;
+  const av::RecomputeReport rep2 = av::recompute_from_run_file(path, o);
+  EXPECT_EQ(rep2.results.windows, 5u);
+  EXPECT_EQ(sy::h5_read(path, "/averaging/omega").size(), 10u);
+  // Thinned samples (every 200 steps) leave this stationary field unchanged.
+  o = {};
+  o.sample_every = 200;
+  const av::RecomputeReport rep3 = av::recompute_from_run_file(path, o);
+  EXPECT_EQ(rep3.results.samples[3], 5u);
+  o.sample_every = 150;
+  EXPECT_THROW((void)av::recompute_from_run_file(path, o), ssdrag::InvalidArgument);
+  fs::remove(path);
+}
+
+TEST(RunFile, RecomputeFromSnapshotsWithOtherEdgesToAnotherFile) {
+  const std::string path = temp_path("snap.h5");
+  const std::string out = temp_path("snap-out.h5");
+  const av::Results r = sy::write_run_file(path, {4500, 5500});
+  av::RecomputeOptions o;
+  o.edges = std::vector<double>{1.0, 1.5};
+  o.output = out;
+  const av::RecomputeReport rep = av::recompute_from_run_file(path, o);
+  EXPECT_EQ(rep.source, "snapshots");
+  EXPECT_EQ(rep.samples, 2u);
+  EXPECT_FALSE(rep.notes.empty());  // few snapshots for 10 windows
+  EXPECT_NEAR(rep.results.alpha_s[4 * 2 + 0], r.alpha_s[4 * 2 + 0], 1e-15);
+  EXPECT_NEAR(rep.results.omega[5 * 2 + 0], r.omega[5 * 2 + 0], 1e-12 * r.omega[5 * 2 + 0]);
+  EXPECT_TRUE(std::isnan(rep.results.alpha_s[3 * 2]));  // no snapshot in window 3
+  EXPECT_EQ(sy::h5_read(path, "/averaging/edge").size(), 2u);
+  EXPECT_NEAR(sy::h5_read(out, "/averaging/edge_rel")[1], 1.5, 1e-15);
+  // Asking for samples of edges that were not sampled fails and leaves both files as they were.
+  o.source = av::SampleSource::samples;
+  EXPECT_THROW((void)av::recompute_from_run_file(path, o), ssdrag::dem::RunFileError);
+  EXPECT_FALSE(fs::exists(out + ".averaging-tmp"));
+  fs::remove(path);
+  fs::remove(out);
+}
+
+TEST(RunFile, MissingFileIsAnError) {
+  EXPECT_THROW((void)av::recompute_from_run_file(temp_path("does-not-exist.h5"), {}), ssdrag::dem::RunFileError);
+}
