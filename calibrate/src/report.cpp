@@ -206,6 +206,21 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     status.files.push_back((directory / "forms.csv").string());
   }
 
+  {  // parameters.csv
+    auto out = open_out(directory / "parameters.csv");
+    out << "form,parameter,value,sigma_jacobian,sigma_bootstrap,lower,upper,at_bound\n";
+    for (const auto& o : cal.ranked) {
+      const FitResult& f = o.fit;
+      for (std::size_t k = 0; k < f.p; ++k) {
+        out << f.name() << "," << f.form->parameter_names()[k] << "," << f.theta[k] << ","
+            << (k < f.sigma.size() ? f.sigma[k] : std::nan("")) << ","
+            << (o.bootstrap.theta.size() >= 2 ? o.bootstrap.sigma[k] : std::nan("")) << "," << f.lower[k] << ","
+            << f.upper[k] << "," << (f.at_bound[k] ? 1 : 0) << "\n";
+      }
+    }
+    status.files.push_back((directory / "parameters.csv").string());
+  }
+
   // Figures first, so the summary can say whether they exist.
   if (options.figures) {
     std::string python = options.python;

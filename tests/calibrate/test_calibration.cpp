@@ -223,12 +223,15 @@ TEST(CommandLine, SyntheticFitReportAndBadInput) {
                        std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
   const std::string model = (dir / "model.toml").string();
   const std::string cmd = exe + " fit " + runs + "/synthetic_r5_0.h5 " + runs + "/synthetic_r10_0.h5 " + runs +
-                          "/synthetic_r15_0.h5 --form filtered --form constant --bootstrap 30 -o " + model +
+                          "/synthetic_r15_0.h5 --form filtered --form constant --bootstrap 30 -o " + model + " --models-dir " +
+                          (dir / "models").string() +
                           " --report " + (dir / "report").string() + (figures ? "" : " --no-figures") + " > " +
                           (dir / "fit.log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "fit.log");
   const ssdrag::CorrectionModel m = ssdrag::load_model(model);
   EXPECT_EQ(m.form().name(), "filtered");
+  EXPECT_EQ(ssdrag::load_model(dir / "models" / "constant.toml").form().name(), "constant");
+  EXPECT_TRUE(fs::exists(dir / "report" / "parameters.csv"));
   EXPECT_NE(slurp(dir / "fit.log").find("GN_DIRECT_L"), std::string::npos);
   if (figures) {
     for (const char* f : {"omega_vs_delta.png", "omega_vs_delta.svg", "omega_vs_alpha.png", "residuals.svg",

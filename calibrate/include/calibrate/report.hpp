@@ -12,6 +12,7 @@
 ///                   interpolated linearly in Delta* between that ratio's points (averaged over its runs), so
 ///                   the curve passes through the conditions the data were taken at.
 ///   forms.csv       the ranking
+///   parameters.csv  every form's parameters with Jacobian and bootstrap sigmas, bounds, at-bound flag
 ///   omega_vs_delta.{png,svg}  omega_vs_alpha.{png,svg}  residuals.{png,svg}  parity.{png,svg}
 #include <filesystem>
 #include <string>

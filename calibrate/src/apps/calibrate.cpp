@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
   auto* fit = app.add_subcommand("fit", "fit forms to run files and write the best model");
   std::vector<std::string> runs;
   std::vector<std::string> forms;
-  std::string out_model, report_dir, spec_file, rank_by;
+  std::string out_model, report_dir, spec_file, rank_by, models_dir;
   std::optional<std::uint64_t> seed;
   std::optional<std::size_t> starts, replicates;
   std::optional<std::string> global_algo, local_algo;
@@ -117,6 +118,7 @@ int main(int argc, char** argv) {
   fit->add_option("--form", forms, "form to fit (repeatable; default: every registered form)");
   fit->add_option("-o,--output", out_model, "model file to write (the best form)")->required();
   fit->add_option("--report", report_dir, "write the report (figures, summary.md) into this directory");
+  fit->add_option("--models-dir", models_dir, "also write every fitted form's model file here as <form>.toml");
   fit->add_option("--spec", spec_file, "fit spec (TOML); command-line options override it")->check(CLI::ExistingFile);
   fit->add_option("--seed", seed, "random seed (starts, bootstrap)");
   fit->add_option("--starts", starts, "local starts per form");
@@ -224,6 +226,14 @@ int main(int argc, char** argv) {
     const ssdrag::CorrectionModel model = cal::make_model(c.best(), data, spec, ranks.str());
     ssdrag::save_model(model, out_model);
     std::cout << "wrote " << out_model << " (form " << c.best().fit.name() << ")\n";
+    if (!models_dir.empty()) {
+      std::filesystem::create_directories(models_dir);
+      for (const auto& o : c.ranked) {
+        const auto path = std::filesystem::path(models_dir) / (o.fit.name() + ".toml");
+        ssdrag::save_model(cal::make_model(o, data, spec, ranks.str()), path);
+        std::cout << "wrote " << path.string() << "\n";
+      }
+    }
     if (!report_dir.empty()) {
       cal::ReportOptions ro;
       ro.figures = !no_figures;
