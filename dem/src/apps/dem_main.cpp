@@ -5,11 +5,13 @@
 /// 75 stopped by --stop-after-steps (tests of --resume).
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include "averaging_observer.hpp"
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_error.hpp"
 #include "dem/case/case_file.hpp"
@@ -66,6 +68,8 @@ int main(int argc, char** argv) {
                                           "otherwise), tty, plain, none")
       ->check(CLI::IsMember({"auto", "tty", "plain", "none"}));
   run->add_flag("-q,--quiet", quiet, "no case summary, no progress");
+  bool no_averaging = false;
+  run->add_flag("--no-averaging", no_averaging, "skip the on-the-fly averaging even if the case has [averaging]");
   run->add_option("--stop-after-steps", run_opts.stop_after_steps,
                   "testing: stop as if killed after this many steps (exit code 75)")
       ->group("");  // hidden
@@ -110,6 +114,11 @@ int main(int argc, char** argv) {
         run_opts.log = nullptr;
         run_opts.progress = ProgressMode::none;
       }
+      // The averaging (issue 4) follows the run when the case asks for it; its options are checked here,
+      // before any file is created.
+      std::optional<ssdrag::dem::apps::AveragingObserver> averaging;
+      if (!no_averaging) averaging = ssdrag::dem::apps::AveragingObserver::for_case(ssdrag::dem::load_case(run_opts.case_path));
+      if (averaging) run_opts.observers.push_back(&*averaging);
       const auto rep = ssdrag::dem::io::run_case(run_opts);
       if (rep.result == ssdrag::dem::io::RunResult::stopped) {
         std::fprintf(stderr, "ssdrag-dem: stopped after step %llu as asked (--stop-after-steps); continue with --resume\n",

@@ -1,0 +1,21 @@
+/// \file averaging_observer.cpp
+/// \brief The averaging as a run observer (see averaging_observer.hpp).
+#include "averaging_observer.hpp"
+
+#include "dem/averaging/options.hpp"
+
+namespace ssdrag::dem::apps {
+
+std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c) {
+  std::optional<averaging::Config> cfg = averaging::config_from_case(c);
+  if (!cfg) return std::nullopt;
+  return AveragingObserver(std::move(*cfg));
+}
+
+void AveragingObserver::after_step(std::uint64_t step, const Simulation& sim) {
+  // config_from_case needs [big]: it is the first fixed particle (build_case's order).
+  averager_.add_step(step, sim.fixed_force_N(0), sim.fixed_contacts(0));
+  if (averager_.sample_due(step)) averager_.add_sample(step, sim.particles());
+}
+
+}  // namespace ssdrag::dem::apps
