@@ -159,12 +159,19 @@ Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules) {
         exclude("invalid point (skip_invalid_points): " + invalid);
         continue;
       }
+      double sem_used = sem;
+      if (rules.sem_floor_relative && sem < *rules.sem_floor_relative * omega) {
+        sem_used = *rules.sem_floor_relative * omega;
+        ds.adjustments.push_back({run.path, e, dstar,
+                                  "sem raised from " + number(sem) + " to " + number(sem_used) +
+                                      " (sem_floor_relative = " + number(*rules.sem_floor_relative) + ")"});
+      }
       DataPoint p;
       p.run = ri;
       p.edge = e;
       p.x = {dstar, ratio, alpha};
       p.omega = omega;
-      p.sem = sem;
+      p.sem = sem_used;
       p.window_omega.reserve(steady.size());
       for (std::size_t w : steady) p.window_omega.push_back(run.omega[w * run.edges() + e]);
       ds.points.push_back(std::move(p));

@@ -141,7 +141,7 @@ void parse_fit_spec(std::string_view toml_text, std::string_view origin, FitSpec
   if (const auto* x = root["exclude"].as_table()) {
     rd.check_keys(*x, "exclude",
                   {"runs", "ratios", "delta_star_min", "delta_star_max", "alpha_s_min", "alpha_s_max",
-                   "max_relative_sem", "min_steady_windows", "require_same_materials", "skip_invalid_points"});
+                   "max_relative_sem", "min_steady_windows", "require_same_materials", "skip_invalid_points", "sem_floor_relative"});
     ExclusionRules& e = spec.exclude;
     if (const auto* n = x->get("runs")) e.runs = rd.texts(*n, "exclude.runs");
     if (const auto* n = x->get("ratios")) e.ratios = rd.numbers(*n, "exclude.ratios");
@@ -151,6 +151,10 @@ void parse_fit_spec(std::string_view toml_text, std::string_view origin, FitSpec
     if (const auto* n = x->get("alpha_s_max")) e.alpha_s_max = rd.number(*n, "exclude.alpha_s_max");
     if (const auto* n = x->get("max_relative_sem")) e.max_relative_sem = rd.number(*n, "exclude.max_relative_sem");
     if (const auto* n = x->get("min_steady_windows")) e.min_steady_windows = rd.count(*n, "exclude.min_steady_windows");
+    if (const auto* n = x->get("sem_floor_relative")) {
+      e.sem_floor_relative = rd.number(*n, "exclude.sem_floor_relative");
+      if (!(*e.sem_floor_relative >= 0.0)) rd.fail("exclude.sem_floor_relative", "must be >= 0");
+    }
     if (const auto* n = x->get("skip_invalid_points")) e.skip_invalid_points = rd.boolean(*n, "exclude.skip_invalid_points");
     if (const auto* n = x->get("require_same_materials")) {
       e.require_same_materials = rd.boolean(*n, "exclude.require_same_materials");

@@ -269,6 +269,12 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       if (e.edge) md << " edge " << *e.edge << " (Delta* = " << fmt(e.delta_star) << ")";
       md << ": " << e.reason << "\n";
     }
+    if (!data.adjustments.empty()) {
+      md << "\n### Adjustments\n\n";
+      for (const Exclusion& a : data.adjustments) {
+        md << "- `" << a.run << "` edge " << *a.edge << " (Delta* = " << fmt(a.delta_star) << "): " << a.reason << "\n";
+      }
+    }
     md << "\n## Ranking\n\nRanked by " << criterion_name(cal.rank_by) << " (lower is better). ";
     if (!cal.rank_note.empty()) md << cal.rank_note << ". ";
     md << "AIC = chi2 + 2p and BIC = chi2 + p ln n with chi2 the weighted sum of squares (weights 1/sem^2); "

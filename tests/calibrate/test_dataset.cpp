@@ -98,6 +98,18 @@ TEST(Dataset, NanOrNonPositiveOmegaIsAnErrorNamingThePoint) {
   EXPECT_EQ(*d.exclusions[0].edge, 2u);
 }
 
+TEST(Dataset, SemFloorRaisesAndReports) {
+  auto r = runs();
+  r[0].omega_sem[3] = 1e-6;
+  ExclusionRules rules;
+  rules.sem_floor_relative = 0.001;
+  const Dataset d = build_dataset(r, rules);
+  ASSERT_EQ(d.adjustments.size(), 1u);
+  EXPECT_EQ(*d.adjustments[0].edge, 3u);
+  EXPECT_DOUBLE_EQ(d.points[3].sem, 0.001 * d.points[3].omega);
+  EXPECT_EQ(d.points.size(), 48u);
+}
+
 TEST(Dataset, MismatchedMaterialsWhenForbidden) {
   auto r = runs();
   r[4].materials = "steel";

@@ -30,6 +30,9 @@ struct ExclusionRules {
   std::optional<double> alpha_s_min;      ///< exclude points with <alpha_s> below
   std::optional<double> alpha_s_max;      ///< ... above
   std::optional<double> max_relative_sem; ///< exclude points with sem / omega above
+  /// Raise each sem to at least this fraction of its omega (guards against a block-averaging sem that came
+  /// out tiny from few blocks and would dominate the weights); every raise is recorded. Off when empty.
+  std::optional<double> sem_floor_relative;
   std::size_t min_steady_windows = 2;     ///< a run with fewer steady windows is an error, not an exclusion
   bool require_same_materials = true;     ///< runs with different material descriptions are an error
   /// Turn the point errors (NaN or non-positive omega or sem, non-finite steady window, alpha_s outside
@@ -49,6 +52,7 @@ struct Dataset {
   std::vector<RunData> runs;
   std::vector<DataPoint> points;
   std::vector<Exclusion> exclusions;
+  std::vector<Exclusion> adjustments;  ///< points kept but changed (sem raised to the floor), with the reason
 
   /// "file (edge k, Delta* = x)" for messages.
   [[nodiscard]] std::string describe(const DataPoint& p) const;

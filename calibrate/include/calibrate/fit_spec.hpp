@@ -28,6 +28,7 @@
 /// min_steady_windows = 2
 /// require_same_materials = true
 /// skip_invalid_points = false           # true: bad points become exclusions instead of errors
+/// sem_floor_relative = 0.01             # optional: sem >= 0.01 omega (each raise is reported)
 /// [provenance]
 /// campaign = "paper-cases-2026"
 /// note = "..."

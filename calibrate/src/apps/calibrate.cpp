@@ -31,7 +31,7 @@ namespace {
 struct ExcludeFlags {
   std::vector<std::string> runs;
   std::vector<double> ratios;
-  std::optional<double> dmin, dmax, amin, amax, max_rel_sem;
+  std::optional<double> dmin, dmax, amin, amax, max_rel_sem, sem_floor;
   std::optional<std::size_t> min_windows;
   bool allow_mixed = false;
   bool skip_invalid = false;
@@ -46,6 +46,7 @@ void add_exclude_flags(CLI::App* app, ExcludeFlags& x) {
   app->add_option("--alpha-max", x.amax, "exclude points with <alpha_s> above");
   app->add_option("--max-rel-sem", x.max_rel_sem, "exclude points with sem/omega above");
   app->add_option("--min-steady-windows", x.min_windows, "steady windows a run needs (default 2)");
+  app->add_option("--sem-floor", x.sem_floor, "raise each sem to at least this fraction of its omega");
   app->add_flag("--allow-mixed-materials", x.allow_mixed, "accept runs with different materials");
   app->add_flag("--skip-invalid-points", x.skip_invalid,
                 "exclude (and report) points with NaN or non-positive omega/sem instead of stopping");
@@ -60,11 +61,16 @@ void apply(const ExcludeFlags& x, cal::ExclusionRules& r) {
   if (x.amax) r.alpha_s_max = x.amax;
   if (x.max_rel_sem) r.max_relative_sem = x.max_rel_sem;
   if (x.min_windows) r.min_steady_windows = *x.min_windows;
+  if (x.sem_floor) r.sem_floor_relative = x.sem_floor;
   if (x.allow_mixed) r.require_same_materials = false;
   if (x.skip_invalid) r.skip_invalid_points = true;
 }
 
 void print_exclusions(const cal::Dataset& data) {
+  for (const auto& a : data.adjustments) {
+    std::cout << "  adjusted " << a.run << " edge " << *a.edge << " (Delta* = " << a.delta_star << "): " << a.reason
+              << "\n";
+  }
   std::cout << data.points.size() << " points from " << data.runs.size() << " runs";
   if (data.exclusions.empty()) {
     std::cout << ", no exclusions\n";
