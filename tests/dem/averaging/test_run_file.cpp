@@ -17,11 +17,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+fs::path temp_dir() { return fs::temp_directory_path() / ("ssdrag-avg-" + std::to_string(::getpid())); }
+
 std::string temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ssdrag-avg-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  fs::create_directories(temp_dir());
+  return (temp_dir() / name).string();
 }
+
+/// Removes this process's temporary directory at the end.
+class RemoveTempDir : public testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(temp_dir(), ec);
+  }
+};
+[[maybe_unused]] testing::Environment* const remove_temp_dir = testing::AddGlobalTestEnvironment(new RemoveTempDir);
 
 }  // namespace
 

@@ -39,7 +39,7 @@ struct Options {
   ForceNormalization normalization = ForceNormalization::volume;  ///< `normalization`
   /// `steady_tolerance`: a window is a steady candidate when alpha_s of the largest CV is within this
   /// fraction of its plateau value (median of the windows above half its maximum).
-  double steady_tolerance = 0.2;
+  double steady_tolerance = 0.1;
   std::uint64_t steady_trim = 1;       ///< `steady_trim`: windows dropped at each end of the longest candidate run
   std::uint64_t block_min = 4;         ///< `block_min`: fewest blocks a block-averaging level may have (>= 2)
 };
