@@ -85,6 +85,8 @@ struct FitResult {
 std::vector<Observation> observations_of(const std::vector<DataPoint>& points);
 
 /// Fits `form` to `data`. `extra_starts` are tried as local starts too (e.g. a previous optimum).
+/// Deterministic for given data and options. Not to be called from several threads at once when the global
+/// algorithm uses NLopt's random generator (MLSL): nlopt_srand() seeds process-wide state.
 /// Throws FitError when data.size() <= parameter count, when a bound override names an unknown parameter
 /// or lies outside the form's bounds, or when no local start returns a finite chi^2.
 FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data, const FitOptions& options,
