@@ -16,7 +16,8 @@ if(TARGET ssdrag-dem)
   ssdrag_add_gtest(test_dem_cli
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/test_cli.cpp
     LIBS ssdrag::dem)
-  target_compile_definitions(test_dem_cli PRIVATE SSDRAG_DEM_EXE="$<TARGET_FILE:ssdrag-dem>")
+  target_compile_definitions(test_dem_cli PRIVATE SSDRAG_DEM_EXE="$<TARGET_FILE:ssdrag-dem>"
+                                                 SSDRAG_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_dem_cli ssdrag-dem)
 endif()
 

@@ -2,7 +2,10 @@
 /// \brief `ssdrag-dem`: run and check DEM case files (see dem/README.md, "Command line").
 ///
 /// Exit codes: 0 success; 1 run-time failure (I/O, engine); 2 bad command line or case file;
-/// 75 stopped by --stop-after-steps (tests of --resume).
+/// 75 stopped by --stop-after-steps (tests of --resume); 130 interrupted by SIGINT/SIGTERM after writing a
+/// checkpoint.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <optional>
@@ -21,6 +24,10 @@
 
 namespace {
 
+std::atomic<bool> interrupted{false};
+extern "C" void on_signal(int) { interrupted.store(true); }
+
+constexpr int exit_interrupted = 130;
 constexpr int exit_runtime = 1;
 constexpr int exit_case = 2;
 constexpr int exit_stopped = 75;
@@ -119,7 +126,17 @@ int main(int argc, char** argv) {
       std::optional<ssdrag::dem::apps::AveragingObserver> averaging;
       if (!no_averaging) averaging = ssdrag::dem::apps::AveragingObserver::for_case(ssdrag::dem::load_case(run_opts.case_path));
       if (averaging) run_opts.observers.push_back(&*averaging);
+      // Ctrl-C / SIGTERM: finish the step, write a checkpoint, exit; --resume continues.
+      static_assert(std::atomic<bool>::is_always_lock_free);
+      run_opts.interrupt = &interrupted;
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
       const auto rep = ssdrag::dem::io::run_case(run_opts);
+      if (rep.result == ssdrag::dem::io::RunResult::interrupted) {
+        std::fprintf(stderr, "ssdrag-dem: interrupted after step %llu; a checkpoint was written: continue with --resume\n",
+                     static_cast<unsigned long long>(rep.last_step));
+        return exit_interrupted;
+      }
       if (rep.result == ssdrag::dem::io::RunResult::stopped) {
         std::fprintf(stderr, "ssdrag-dem: stopped after step %llu as asked (--stop-after-steps); continue with --resume\n",
                      static_cast<unsigned long long>(rep.last_step));

@@ -185,6 +185,14 @@ RunReport run_case(const RunOptions& o) {
     if (s == b.steps) writer.flush_interval(sim->time_s());
     if (s % checkpoint_every == 0 || s == b.steps) checkpoint();
     progress.update(s, sim->time_s());
+    if (o.interrupt != nullptr && o.interrupt->load() && s != b.steps) {
+      if (s % checkpoint_every != 0) checkpoint();
+      progress.finish(s, sim->time_s());
+      report.result = RunResult::interrupted;
+      report.last_step = s;
+      report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      return report;
+    }
     if (o.stop_after_steps != 0 && s == o.stop_after_steps && s != b.steps) {
       writer.abandon_as_if_killed();
       report.result = RunResult::stopped;

@@ -125,46 +125,79 @@ TEST(Cli, RunStopResumeAndInfo) {
   EXPECT_NE(info.output.find("/force/big"), std::string::npos) << info.output;
 }
 
-TEST(Cli, KilledMidRunAndResumedGivesTheSameDatasets) {
+/// Starts a 16000-step run, sends `sig` some time after its first checkpoint appeared, resumes it and compares
+/// with an uninterrupted run. Returns how the first process ended (for the caller's checks).
+int interrupt_and_resume(int sig) {
   const ScratchDir dir;
   std::string text = replace(example_case(), "end = 1.0e-3", "end = 4.0e-3");
   text = replace(text, "snapshot_times = [0.0, 5.0e-4, 1.0e-3]", "snapshot_times = [0.0, 1.0e-3, 2.5e-3, 4.0e-3]");
   const std::string file = dir.write("long.toml", text);
   const std::string ref_args = "run '" + file + "' -o '" + dir.file("ref.h5") + "' --threads 1 -q";
-  ASSERT_EQ(run(dir, ref_args).code, 0);
+  EXPECT_EQ(run(dir, ref_args).code, 0);
 
   const std::string out = dir.file("killed.h5");
   const std::string ck = out + ".spool/checkpoint.bin";
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     execl(exe.c_str(), exe.c_str(), "run", file.c_str(), "-o", out.c_str(), "--threads", "1", "-q",
           "--checkpoint-every", "700", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Kill it some time after its first checkpoint appeared (mid-run on any reasonable machine).
+  EXPECT_GE(pid, 0);
+  // Signal it some time after its first checkpoint appeared (mid-run on any reasonable machine).
   const auto t0 = std::chrono::steady_clock::now();
   while (!fs::exists(ck) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(40));
-  kill(pid, SIGKILL);
+  kill(pid, sig);
   int status = 0;
   waitpid(pid, &status, 0);
-  const bool was_killed = WIFSIGNALED(status);
-  std::printf("  the run was %s\n", was_killed ? "killed mid-run" : "finished before the kill");
-  if (was_killed) {
-    EXPECT_FALSE(fs::exists(out)) << "a killed run must leave no run file";
+  const bool finished = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  std::printf("  the run was %s\n", finished ? "finished before the signal" : "stopped mid-run");
+  if (!finished) {
+    EXPECT_FALSE(fs::exists(out)) << "an interrupted run must leave no run file";
   }
   const Result resumed = run(dir, "run '" + file + "' -o '" + out + "' --threads 1 --checkpoint-every 700 --resume");
-  ASSERT_EQ(resumed.code, 0) << resumed.output;
-  if (was_killed) {
+  EXPECT_EQ(resumed.code, 0) << resumed.output;
+  if (!finished) {
     EXPECT_NE(resumed.output.find("resuming from step"), std::string::npos) << resumed.output;
   }
-
   const ssdrag::dem::io::RunReader ra(dir.file("ref.h5")), rb(out);
-  ASSERT_EQ(ra.datasets(), rb.datasets());
+  EXPECT_EQ(ra.datasets(), rb.datasets());
   for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+  return status;
+}
+
+TEST(Cli, KilledMidRunAndResumedGivesTheSameDatasets) {
+  const int status = interrupt_and_resume(SIGKILL);
+  if (!WIFEXITED(status)) {
+    EXPECT_EQ(WTERMSIG(status), SIGKILL);
+  }
+}
+
+TEST(Cli, SigtermWritesACheckpointAndExits130) {
+  const int status = interrupt_and_resume(SIGTERM);
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    EXPECT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+  }
+}
+
+TEST(Cli, SmallDataCasesRunInSeconds) {
+  const ScratchDir dir;
+  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
+  const std::string src = env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+  for (const char* c : {"small_db5", "small_db15_narrow", "impact_two_spheres"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = run(dir, std::string("run '") + src + "/data/cases/" + c + ".toml' -o '" + dir.file(std::string(c) + ".h5") +
+                                  "' --threads 1 -q");
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.code, 0) << c << ": " << r.output;
+    EXPECT_TRUE(fs::exists(dir.file(std::string(c) + ".h5"))) << c;
+    EXPECT_LT(s, 30.0) << c;
+    std::printf("  %s: %.2f s\n", c, s);
+  }
 }
 
 }  // namespace

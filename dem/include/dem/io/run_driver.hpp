@@ -3,6 +3,7 @@
 /// \brief One DEM run from a case file to a run file: the loop behind `ssdrag-dem run`, with checkpoints,
 /// resume and progress. Library code: never exits; errors are exceptions (CaseError, RunFileError,
 /// ssdrag::InvalidArgument from the engine).
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -47,11 +48,16 @@ struct RunOptions {
   ProgressMode progress = ProgressMode::automatic;
   std::FILE* log = stdout;          ///< case summary and notes (nullptr: silent)
   std::FILE* progress_out = stderr;
+  /// Set (e.g. by a SIGINT/SIGTERM handler) to stop cleanly: a checkpoint is written after the current step
+  /// and run_case returns RunResult::interrupted. nullptr: never.
+  const std::atomic<bool>* interrupt = nullptr;
   /// Followers of the run (not owned); see RunObserver.
   std::vector<RunObserver*> observers;
 };
 
-enum class RunResult { completed, stopped };
+/// completed: the run file is written; stopped: --stop-after-steps (as if killed); interrupted: `interrupt` was
+/// set, a checkpoint was written, continue with resume.
+enum class RunResult { completed, stopped, interrupted };
 
 struct RunReport {
   RunResult result = RunResult::completed;
