@@ -5,4 +5,5 @@ ssdrag_add_gtest(test_dem_averaging
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_windows.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_run_file.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_stream.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_plot.cpp
   LIBS ssdrag::dem hdf5::hdf5)

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -212,6 +213,8 @@ TEST(Stream, SmallRealCase) {
   stored_window_values_agree_with_the_stored_per_step_force(r);
   sample_interval_changes_omega_by_much_less_than_its_error(r);
   recomputation_reproduces_the_on_the_fly_result(r);
+  // SSDRAG_KEEP_STREAM_RUN=PATH keeps the run file (for plots: tools/plot_run.py PATH -o DIR).
+  if (const char* keep = std::getenv("SSDRAG_KEEP_STREAM_RUN")) fs::copy_file(r.path, keep, fs::copy_options::overwrite_existing);
   std::error_code ec;
   fs::remove_all(fs::path(r.path).parent_path(), ec);
 }
