@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "../engine/test_support.hpp"
 
@@ -73,15 +74,53 @@ double energy_error(double dt) {
 }
 
 TEST(Invariants, ElasticFrictionlessEnergyConservedAndErrorShrinksWithDt) {
-  const double err_coarse = energy_error(1.0e-6);
+  // The cloud's collision sequence itself changes with dt (many-body, chaotic), so the error is compared
+  // over a factor 16 in dt: ~11, ~40 and ~80 steps per contact time at 1 m/s.
+  const double err_coarse = energy_error(2.0e-6);
   const double err_mid = energy_error(5.0e-7);
-  const double err_fine = energy_error(2.5e-7);
-  std::printf("[invariants] e = 1, mu = 0: relative KE change %.3e (dt 1e-6), %.3e (5e-7), %.3e (2.5e-7)\n",
+  const double err_fine = energy_error(1.25e-7);
+  std::printf("[invariants] cloud, e = 1, mu = 0: relative KE change %.3e (dt 2e-6), %.3e (5e-7), %.3e (1.25e-7)\n",
               err_coarse, err_mid, err_fine);
-  EXPECT_LT(std::fabs(err_coarse), 1e-2);
-  EXPECT_LT(std::fabs(err_fine), 1e-3);
-  EXPECT_LT(std::fabs(err_fine), std::fabs(err_coarse));
-  EXPECT_LT(std::fabs(err_fine), std::fabs(err_mid) + 1e-12);
+  EXPECT_LT(std::fabs(err_coarse), 3e-3);
+  EXPECT_LT(std::fabs(err_mid), 0.25 * std::fabs(err_coarse));
+  EXPECT_LT(std::fabs(err_fine), 0.25 * std::fabs(err_mid));
+  EXPECT_LT(std::fabs(err_fine), 1e-5);
+}
+
+// RMS energy error of independent binary impacts (random impact parameter and contact phase) on the fixed
+// big sphere: a clean convergence measurement, free of the cloud's chaotic collision sequence.
+double binary_rms_energy_error(double dt) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double sum = 0.0;
+  const int n = 20;
+  for (int t = 0; t < n; ++t) {
+    SimulationSetup s = one_material(glass_table1(), 1.0, 0.0, dt);
+    const double rb = 0.5 * kDb, rs = 0.5 * kDs;
+    const double b = 0.8 * rb * u(rng), gap = 1e-5 * u(rng);
+    const double z = std::sqrt((rb + rs) * (rb + rs) - b * b) + gap;
+    s.particles = {particle(1, kDs, {b, 0, z}, {0, 0, -1.0}), particle(2, kDb, {0, 0, 0}, {}, true)};
+    Simulation sim(s);
+    const double e0 = kinetic_energy(sim.particles());
+    bool touched = false;
+    for (int k = 0; k < 200000; ++k) {
+      sim.step();
+      if (sim.fixed_contacts(0) > 0) touched = true;
+      else if (touched) break;
+    }
+    EXPECT_TRUE(touched);
+    const double err = (kinetic_energy(sim.particles()) - e0) / e0;
+    sum += err * err;
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(Invariants, BinaryImpactEnergyErrorConvergesFasterThanFirstOrder) {
+  const double coarse = binary_rms_energy_error(1.0e-6), fine = binary_rms_energy_error(2.5e-7);
+  std::printf("[invariants] binary impacts, e = 1, mu = 0: RMS relative KE error %.3e (dt 1e-6), %.3e (2.5e-7)\n",
+              coarse, fine);
+  EXPECT_LT(coarse, 1e-2);
+  EXPECT_LT(fine, coarse / 10.0);  // dt / 4: at least ~dt^1.7; measured ~dt^2.7
 }
 
 }  // namespace
