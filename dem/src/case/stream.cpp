@@ -89,7 +89,12 @@ StreamResult place_stream(const StreamBox& box, const std::vector<Obstacle>& obs
     }
   }
 
-  CellGrid grid(box.lo_m, box.hi_m, d);
+  // Cells of edge >= d (so 27 cells hold every possible neighbour), but never many more cells than spheres, so
+  // that a large, sparse box does not allocate a huge grid.
+  const Vec3 extent = box.hi_m - box.lo_m;
+  const double max_cells = 8.0 * static_cast<double>(res.requested_count) + 4096.0;
+  const double cell = std::max(d, std::cbrt(extent.x * extent.y * extent.z / max_cells));
+  CellGrid grid(box.lo_m, box.hi_m, cell);
   std::mt19937_64 rng(box.seed);
   const double d2 = d * d;
   res.centres_m.reserve(static_cast<std::size_t>(res.requested_count));

@@ -112,6 +112,18 @@ TEST(Stream, UnreachableFractionIsReportedNotThrown) {
   expect_valid(box, r);
 }
 
+TEST(Stream, SparseLargeBoxNeedsNoHugeGrid) {
+  StreamBox box;
+  box.lo_m = {0.0, 0.0, 0.0};
+  box.hi_m = {1.0, 1.0, 1.0};  // 8e9 cells of edge d would be 32 GB
+  box.diameter_m = 5.0e-4;
+  box.solid_fraction = 1e-7;
+  const StreamResult r = place_stream(box);
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.centres_m.size(), 1528U);
+  expect_valid(box, r);
+}
+
 TEST(Stream, PaperStreamCountAndSpeed) {
   StreamBox box;
   box.lo_m = {-0.01, -0.01, 6.25e-3};
