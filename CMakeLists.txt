@@ -23,6 +23,11 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(SsdragWarnings)
 
+# Installed programs and libraries find libssdrag relative to themselves, wherever the prefix is.
+if(NOT DEFINED CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
+endif()
+
 add_subdirectory(closure)
 if(SSDRAG_BUILD_DEM AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt")
   add_subdirectory(dem)

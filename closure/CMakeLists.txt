@@ -44,7 +44,6 @@ add_library(ssdrag_fortran fortran/ssdrag.f90)
 add_library(ssdrag::fortran ALIAS ssdrag_fortran)
 set_target_properties(ssdrag_fortran PROPERTIES
   OUTPUT_NAME ssdrag_fortran EXPORT_NAME fortran
-  INSTALL_RPATH "$ORIGIN"
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fortran_modules)
 target_include_directories(ssdrag_fortran PUBLIC

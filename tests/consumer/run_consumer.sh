@@ -19,4 +19,7 @@ libdir=$(pkg-config --variable=libdir ssdrag)
 "$cc" -std=c99 -Wall -Werror "$project/consumer.c" $(pkg-config --cflags --libs ssdrag) -Wl,-rpath,"$libdir" -lm \
   -o "$work/consumer_pkgconfig"
 "$work/consumer_pkgconfig"
-echo "consumer: find_package and pkg-config builds ran"
+# installed programs find the library through their runtime path, without LD_LIBRARY_PATH
+env -u LD_LIBRARY_PATH "$prefix/bin/ssdrag-closure" eval --alpha-s 0.16 --alpha-b 0.05 --slip 0.5 --delta 3e-3 > "$work/eval.txt"
+grep -q "K_cg" "$work/eval.txt"
+echo "consumer: find_package and pkg-config builds ran; installed ssdrag-closure runs"
