@@ -106,7 +106,12 @@ TEST(Engine, RemovalCountsParticlesAndMomentum) {
   const double m = sphere_mass(2500.0, 5e-4);
   EXPECT_DOUBLE_EQ(sim.removed_momentum_kg_m_s().z, -m * 1.0);
   EXPECT_DOUBLE_EQ(sim.removed_momentum_kg_m_s().x, m * 0.5);
-  EXPECT_EQ(sim.particles().id[0], 3u);
+  const ParticleState ps = sim.particles();
+  EXPECT_EQ(ps.id[0], 3u);
+  EXPECT_EQ(ps.diameter_m[0], 5e-4);
+  EXPECT_EQ(ps.density_kg_m3[0], 2500.0);
+  EXPECT_EQ(ps.material[0], 0u);
+  EXPECT_EQ(ps.fixed[0], 0u);
 }
 
 }  // namespace
