@@ -10,11 +10,13 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include "averaging_observer.hpp"
+#include "dem/averaging/run_file.hpp"
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_error.hpp"
 #include "dem/case/case_file.hpp"
@@ -88,6 +90,28 @@ int main(int argc, char** argv) {
   check->add_option("case", check_case, "case file (TOML)")->required();
   check->add_option("--threads", check_threads, "threads (only recorded)")->check(CLI::Range(1, 1024));
 
+  // ssdrag-dem average: the averaging of issue 4 recomputed from a finished run file (docs/averaging.md).
+  std::string avg_path, avg_out, avg_norm, avg_source = "auto";
+  double avg_window = 0.0, avg_tol = 0.0;
+  std::vector<double> avg_edges;
+  std::uint64_t avg_sample_every = 0, avg_trim = 0, avg_block_min = 0;
+  CLI::App* average = app.add_subcommand("average", "recompute the averaging (control volumes, windows, omega) from "
+                                                    "a run file without rerunning the DEM");
+  average->add_option("run", avg_path, "run file (HDF5)")->required();
+  CLI::Option* o_window = average->add_option("--window", avg_window, "time window D_t [s]")->check(CLI::PositiveNumber);
+  CLI::Option* o_edges = average->add_option("--edges", avg_edges, "CV edges in units of d_s + d_b, e.g. 1,1.5,2")
+                             ->delimiter(',');
+  CLI::Option* o_every = average->add_option("--sample-every", avg_sample_every, "steps between CV samples")
+                             ->check(CLI::PositiveNumber);
+  CLI::Option* o_norm = average->add_option("--normalization", avg_norm, "force normalisation: volume or contacts")
+                            ->check(CLI::IsMember({"volume", "contacts"}));
+  CLI::Option* o_tol = average->add_option("--steady-tolerance", avg_tol, "steady-period tolerance")->check(CLI::PositiveNumber);
+  CLI::Option* o_trim = average->add_option("--steady-trim", avg_trim, "windows dropped at each end of the steady run");
+  CLI::Option* o_block = average->add_option("--block-min", avg_block_min, "fewest blocks in block averaging (>= 2)");
+  average->add_option("--source", avg_source, "CV fields from: auto, samples (/cv_samples), snapshots")
+      ->check(CLI::IsMember({"auto", "samples", "snapshots"}));
+  average->add_option("-o,--output", avg_out, "write a copy with the new averaging here instead of in place");
+
   std::string info_path;
   CLI::App* info_cmd = app.add_subcommand("info", "list the contents of a run file");
   info_cmd->add_option("run", info_path, "run file (HDF5)")->required();
@@ -110,6 +134,34 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*info_cmd) return info(info_path);
+    if (*average) {
+      namespace av = ssdrag::dem::averaging;
+      av::RecomputeOptions ro;
+      if (*o_window) ro.window_s = avg_window;
+      if (*o_edges) ro.edges = avg_edges;
+      if (*o_every) ro.sample_every = avg_sample_every;
+      if (*o_norm) ro.normalization = av::parse_normalization(avg_norm);
+      if (*o_tol) ro.steady_tolerance = avg_tol;
+      if (*o_trim) ro.steady_trim = avg_trim;
+      if (*o_block) ro.block_min = avg_block_min;
+      ro.source = avg_source == "samples"     ? av::SampleSource::samples
+                  : avg_source == "snapshots" ? av::SampleSource::snapshots
+                                              : av::SampleSource::automatic;
+      ro.output = avg_out;
+      const av::RecomputeReport rep = av::recompute_from_run_file(avg_path, ro);
+      const av::Results& r = rep.results;
+      std::printf("%s: %zu windows of %llu steps, %llu CV samples from %s\n", avg_out.empty() ? avg_path.c_str() : avg_out.c_str(),
+                  r.windows, static_cast<unsigned long long>(r.window_steps), static_cast<unsigned long long>(rep.samples),
+                  rep.source.c_str());
+      std::printf("  %-10s %-8s %-22s %s\n", "L/(ds+db)", "steady", "omega (steady mean)", "<alpha_s>");
+      for (std::size_t m = 0; m < r.cvs; ++m) {
+        std::printf("  %-10.3g %-8llu %9.4g +- %-9.3g %.4g\n", r.edge_rel[m],
+                    static_cast<unsigned long long>(r.steady_windows[m]), r.omega_mean[m], r.omega_sem[m],
+                    r.alpha_s_mean[m]);
+      }
+      for (const std::string& n : rep.notes) std::printf("  note: %s\n", n.c_str());
+      return 0;
+    }
     if (*run) {
       if (checkpoint_every > 0) run_opts.checkpoint_every = checkpoint_every;
       using ssdrag::dem::io::ProgressMode;

@@ -120,6 +120,13 @@ TEST(Cli, RunStopResumeAndInfo) {
   ASSERT_EQ(ra.datasets(), rb.datasets());
   for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
 
+  // The averaging ran on the fly (the case has [averaging]) and can be recomputed with another window.
+  EXPECT_TRUE(ra.has("/averaging/omega"));
+  const Result avg = run(dir, "average '" + dir.file("a.h5") + "' --window 5e-4 -o '" + dir.file("avg.h5") + "'");
+  EXPECT_EQ(avg.code, 0) << avg.output;
+  EXPECT_NE(avg.output.find("windows of 2000 steps"), std::string::npos) << avg.output;
+  EXPECT_EQ(ssdrag::dem::io::RunReader(dir.file("avg.h5")).dims("/averaging/omega")[0], 2U);
+
   const Result info = run(dir, "info '" + dir.file("a.h5") + "'");
   EXPECT_EQ(info.code, 0) << info.output;
   EXPECT_NE(info.output.find("/force/big"), std::string::npos) << info.output;
