@@ -15,6 +15,27 @@ ssdrag_add_gtest(test_dem_engine
           ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_headers.cpp
   LIBS ssdrag::dem)
 
+# Every public engine header compiles on its own: one generated translation unit per header, built with the
+# suite (a compile failure fails the build).
+set(_ssdrag_dem_engine_headers
+  particles.hpp simulation.hpp setup.hpp vec3.hpp
+  contact/geometry.hpp contact/normal_hertz.hpp contact/damping_restitution.hpp contact/tangential_mindlin.hpp
+  contact/effective.hpp contact/history.hpp contact/contact_model.hpp
+  neighbor/cell_list.hpp neighbor/verlet_list.hpp integrate/velocity_verlet.hpp
+  detail/parallel.hpp detail/validate.hpp)
+set(_ssdrag_dem_header_tus "")
+foreach(_h IN LISTS _ssdrag_dem_engine_headers)
+  string(MAKE_C_IDENTIFIER "${_h}" _id)
+  set(_tu ${CMAKE_CURRENT_BINARY_DIR}/engine_headers/header_${_id}.cpp)
+  if(NOT EXISTS ${_tu})
+    file(WRITE ${_tu} "#include \"dem/${_h}\"\n#include \"dem/${_h}\"  // include guard\n")
+  endif()
+  list(APPEND _ssdrag_dem_header_tus ${_tu})
+endforeach()
+add_library(test_dem_engine_headers OBJECT ${_ssdrag_dem_header_tus})
+target_link_libraries(test_dem_engine_headers PRIVATE ssdrag::dem)
+ssdrag_set_warnings(test_dem_engine_headers)
+
 # The two-thread tests: on a shared, oversubscribed machine (parallel builds, ctest -j) OpenMP threads that
 # spin at barriers make them ~10x slower; a passive wait policy keeps the test time bounded. Results do not
 # depend on it. Applied after GoogleTest discovery has added the tests.
