@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);  // 0 for --help/--version, non-zero otherwise
+    const int code = app.exit(e);  // prints the help, the version or the error
+    return code == 0 ? 0 : exit_case;
   }
 
   try {
@@ -130,6 +131,8 @@ int main(int argc, char** argv) {
       const ssdrag::dem::BuiltCase b = ssdrag::dem::build_case(c, check_threads);
       ssdrag::dem::io::print_case_summary(stdout, c, b);
       const ssdrag::dem::Simulation sim(b.setup);  // the engine's own checks of the setup
+      const auto averaging = ssdrag::dem::apps::AveragingObserver::for_case(c);  // and the averaging's options
+      if (averaging) std::printf("  averaging: on the fly during the run (see [averaging])\n");
       std::printf("ok: the engine accepts the setup (%zu particles)\n", sim.particle_count());
       return 0;
     }

@@ -86,8 +86,8 @@ TEST(Cli, MissingCaseFileAndBadUsage) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent.toml"), std::string::npos) << r.output;
   expect_no_run_files(dir, "out.h5");
-  EXPECT_NE(run(dir, "run").code, 0);
-  EXPECT_NE(run(dir, "frobnicate").code, 0);
+  EXPECT_EQ(run(dir, "run").code, 2);
+  EXPECT_EQ(run(dir, "frobnicate").code, 2);
   EXPECT_EQ(run(dir, "--help").code, 0);
 }
 
