@@ -379,14 +379,11 @@ Simulation::Simulation(const SimulationSetup& setup, const EngineState& state)
     const auto it = std::lower_bound(keys.begin(), keys.end(), contact::pair_key(i, j));
     if (it == keys.end() || *it != contact::pair_key(i, j))
       bad("history entry (" + std::to_string(h.id_a) + ", " + std::to_string(h.id_b) + ") is not a contact");
-    m.history.spring()[static_cast<std::size_t>(it - keys.begin())] = h.spring_m;
-  }
-  // Touch flags of the last evaluation follow from the positions it was made at (the current ones).
-  for (std::size_t q = 0; q < keys.size(); ++q) {
-    const std::uint32_t i = m.list.first()[q], j = m.list.second()[q];
-    const double dx = m.p.x[i] - m.p.x[j], dy = m.p.y[i] - m.p.y[j], dz = m.p.z[i] - m.p.z[j];
-    const double rs = m.p.radius_m[i] + m.p.radius_m[j];
-    m.touch[q] = (dx * dx + dy * dy + dz * dz < rs * rs) ? 1 : 0;
+    const auto q = static_cast<std::size_t>(it - keys.begin());
+    m.history.spring()[q] = h.spring_m;
+    // state() lists exactly the pairs touching at the last evaluation, so the touch flags (and with them
+    // fixed_contacts(), contact_pairs()) are restored exactly, without re-deciding contact geometrically.
+    m.touch[q] = 1;
   }
   m.count_fixed_contacts();
 }

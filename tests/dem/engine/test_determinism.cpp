@@ -35,6 +35,7 @@ void expect_identical(const Simulation& a, const Simulation& b) {
   }
   ASSERT_TRUE(same_bits(a.fixed_force_N(0), b.fixed_force_N(0)));
   ASSERT_EQ(a.fixed_contacts(0), b.fixed_contacts(0));
+  ASSERT_EQ(a.contact_pairs(), b.contact_pairs());
   ASSERT_EQ(a.removed_count(), b.removed_count());
   ASSERT_TRUE(same_bits(a.removed_momentum_kg_m_s(), b.removed_momentum_kg_m_s()));
   ASSERT_EQ(a.step_count(), b.step_count());
