@@ -153,6 +153,54 @@ TEST(ChungOoi, Test1ElasticNormalImpactLimestone) {
   elastic_identical({"limestone", 2500.0, 2.0e10, 0.25}, 3.68e-4, 54.2e-6);
 }
 
+// --- Test 2: sphere on a rigid plane (emulated: a fixed sphere 10^4 times larger and 10^15 times stiffer) ---
+// Checks the recorded force on the fixed particle too: its maximum against Hertz's F_max.
+void rigid_plane(const Material& mat, double expect_overlap, double expect_force, double expect_tc) {
+  const double radius = 0.10, v = 0.2, big = 1000.0;
+  const Material plane{"rigid", mat.density_kg_m3, 1.0e25, 0.3};
+  SimulationSetup s;
+  s.materials = {mat, plane};
+  s.pair_contact = {PairContact{1.0, 0.0}, PairContact{1.0, 0.0}, PairContact{1.0, 0.0}};
+  s.time_step_s = 2.0e-7;
+  s.particles = {particle(1, 2 * radius, {0, 0, big + radius + 1e-7}, {0, 0, -v}, false, 0),
+                 particle(2, 2 * big, {0, 0, 0}, {}, true, 1)};
+  Simulation sim(s);
+  double f_max = 0.0, overlap_max = 0.0;
+  std::uint64_t steps_in_contact = 0;
+  bool touched = false;
+  for (int k = 0; k < 20000; ++k) {
+    sim.step();
+    if (sim.fixed_contacts(0) == 0) {
+      if (touched) break;
+      continue;
+    }
+    touched = true;
+    ++steps_in_contact;
+    f_max = std::max(f_max, -sim.fixed_force_N(0).z);  // the plane is pushed down
+    const ParticleState p = sim.particles();
+    overlap_max = std::max(overlap_max, radius + big - norm(p.position_m[0] - p.position_m[1]));
+  }
+  const double m = sphere_mass(mat.density_kg_m3, 2 * radius);
+  const double y = 1.0 / ((1 - mat.poisson_ratio * mat.poisson_ratio) / mat.youngs_modulus_Pa);
+  const double r_eff = radius * big / (radius + big);
+  const double dmax = hertz_max_overlap(m, r_eff, y, v);
+  const double fmax = 4.0 / 3.0 * y * std::sqrt(r_eff) * std::pow(dmax, 1.5);
+  const double tc = hertz_contact_time(m, r_eff, y, v);
+  const double tc_steps = static_cast<double>(steps_in_contact) * s.time_step_s;
+  std::printf("[chung-ooi 2] %s: max overlap err %.3e, max force on the fixed particle %.5g N (Hertz %.5g, err %.3e), "
+              "contact time (steps) err %.3e\n",
+              mat.name.c_str(), rel(overlap_max, dmax), f_max, fmax, rel(f_max, fmax), rel(tc_steps, tc));
+  EXPECT_LT(rel(overlap_max, dmax), 0.01);
+  EXPECT_LT(rel(f_max, fmax), 0.01);
+  EXPECT_LT(rel(tc_steps, tc), 0.01);
+  EXPECT_NEAR(dmax, expect_overlap, 0.006 * expect_overlap);  // chung-ooi.md table
+  EXPECT_NEAR(fmax, expect_force, 0.006 * expect_force);
+  EXPECT_NEAR(tc, expect_tc, 0.006 * expect_tc);
+}
+
+TEST(ChungOoi, Test2SphereOnRigidPlaneAlAlloy) { rigid_plane({"al_alloy", 2699.0, 7.0e10, 0.30}, 4.97e-5, 11.37e3, 0.732e-3); }
+TEST(ChungOoi, Test2SphereOnRigidPlaneMgAlloy) { rigid_plane({"mg_alloy", 1800.0, 4.0e10, 0.35}, 5.21e-5, 7.23e3, 0.767e-3); }
+
 // --- Test 3: normal impact on a "plane" (a fixed sphere 400x larger) at several e -----------------------
 TEST(ChungOoi, Test3RestitutionAgainstFixedSphere) {
   const Material alox{"alumina", 4000.0, 3.8e11, 0.23};
