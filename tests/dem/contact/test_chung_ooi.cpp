@@ -117,6 +117,45 @@ double ode_restitution(double m_dyn, double m_damp, double r_eff, double y, doub
   return ode_impact(m_dyn, m_damp, r_eff, y, e_set, v_in).restitution;
 }
 
+/// Oblique impact of a sphere on a flat fixed surface under the model's contact law (eqs. 3-9 with the
+/// LIGGGHTS spring rules: Coulomb test on the spring force, reset to the limit while sliding, damping only
+/// while sticking, lever R - delta/2), integrated independently with symplectic Euler at 1/400000 of the
+/// contact time. Returns the rebound tangential velocity and spin. The sphere moves in x, spins about y.
+struct OdeOblique {
+  double vt_out = 0.0, w_out = 0.0, vn_out = 0.0;
+};
+OdeOblique ode_oblique(double m, double m_damp, double radius, double r_eff, double y, double g, double e_set,
+                       double mu, double vn_in, double vt_in) {
+  const double l = std::log(e_set);
+  const double beta = l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
+  const double inertia = 0.4 * m * radius * radius;
+  const double h = hertz_contact_time(m, r_eff, y, vn_in) / 400000.0;
+  double x = 0.0, u = vn_in, vt = vt_in, w = 0.0, xi = 0.0;
+  for (int k = 0; k < 8000000; ++k) {
+    x += h * u;
+    if (k > 10 && x <= 0.0) break;
+    const double a = std::sqrt(r_eff * x);
+    const double kn = 4.0 / 3.0 * y * a, kt = 8.0 * g * a;
+    const double gn = -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * y * a * m_damp);
+    const double gt = -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(kt * m_damp);
+    const double fn = kn * x + gn * u;  // v_n = -u
+    const double lever = radius - 0.5 * x;
+    const double vrel = vt - lever * w;  // contact-point slip velocity
+    xi += h * vrel;
+    double ft;
+    if (kt * std::fabs(xi) > mu * std::fabs(fn)) {
+      ft = -std::copysign(mu * std::fabs(fn), xi);
+      xi = -ft / kt;
+    } else {
+      ft = -kt * xi - gt * vrel;
+    }
+    u -= h * fn / m;
+    vt += h * ft / m;
+    w -= h * lever * ft / inertia;  // torque -lever (n x F_t), n = e_z, F_t along e_x
+  }
+  return {vt, w, -u};
+}
+
 // --- Test 1: elastic normal impact of two identical spheres -------------------------------------------
 void elastic_identical(const Material& mat, double expect_overlap, double expect_tc) {
   const double radius = 0.010, v = 10.0;
@@ -261,6 +300,16 @@ TEST(ChungOoi, Test4ObliqueImpactSlidingAndSticking) {
       EXPECT_LT(w, w_theory);
     }
     EXPECT_NEAR(jn / vn - 1.0, e, 0.03);
+    // Every regime, sticking included: the engine against the finely integrated contact law.
+    const double m = sphere_mass(alox.density_kg_m3, 2 * radius), mb = sphere_mass(alox.density_kg_m3, 2 * big);
+    const double g_eff = 1.0 / (4.0 * (2.0 - alox.poisson_ratio) * (1.0 + alox.poisson_ratio) / alox.youngs_modulus_Pa);
+    const OdeOblique ode = ode_oblique(m, m * mb / (m + mb), radius, radius * big / (radius + big),
+                                       y_eff(alox, alox), g_eff, e, mu, vn, vt);
+    std::printf("[chung-ooi 4] %4.0f deg: contact law integrated finely: v_t,out %.5f m/s, w %.3f rad/s "
+                "(engine - fine: %.2e m/s, %.2e rad/s)\n",
+                angle_deg, ode.vt_out, ode.w_out, r.v_out[0].x - ode.vt_out, w - ode.w_out);
+    EXPECT_NEAR(r.v_out[0].x, ode.vt_out, 1e-4 * speed);                    // measured <= 7.7e-5 m/s
+    EXPECT_NEAR(w, ode.w_out, 1e-4 * 2.5 * mu * 2.0 * speed / radius);       // measured <= 0.018 rad/s
   }
 }
 
