@@ -373,7 +373,9 @@ TEST(ChungOoi, Test8SphereOnLargerFixedSphereKeepsFixedMassInMeff) {
       // On top of that, LIGGGHTS applies the Coulomb test to the spring force only and adds the tangential
       // damping in the sticking branch; early in the contact (tiny k_t, damping-dominated F_n) that branch
       // is taken while the surfaces slip, and |F_t| exceeds mu |F_n| for a few steps. With e = 0.98 (test 4)
-      // both effects vanish; here they are bounded, and the spin still follows the tangential impulse.
+      // both effects vanish; here they are bounded, and the spin still follows the tangential impulse. (On a
+      // flat surface the excess is reproduced exactly by the finely integrated contact law: see
+      // DampedObliqueImpactFollowsTheContactLaw.)
       const OdeImpact ode = ode_impact(m, m_eff, r_eff, y, e, vn);
       const double jn = r.v_out[0].z + vn;
       const double dvt = vt - r.v_out[0].x;
@@ -385,6 +387,45 @@ TEST(ChungOoi, Test8SphereOnLargerFixedSphereKeepsFixedMassInMeff) {
       EXPECT_GT(dvt / (mu * jn), ode.abs_ratio * 0.99);
       EXPECT_LT(dvt / (mu * jn), 1.25);
     }
+  }
+}
+
+}  // namespace
+}  // namespace ssdrag::dem::test
+
+namespace ssdrag::dem::test {
+namespace {
+
+// Strong damping (e = 0.5, mu = 0.4, Al alloy on a nylon "plane"): the Coulomb test on |F_n| and on the
+// spring force alone (LIGGGHTS) make the tangential impulse exceed mu times the normal impulse; the engine
+// follows the contact law integrated finely at every angle.
+TEST(ChungOoi, DampedObliqueImpactFollowsTheContactLaw) {
+  const Material al{"al_alloy", 2699.0, 7.0e10, 0.30};
+  const Material nylon{"nylon", 1000.0, 2.5e9, 0.40};
+  const double rs = 0.010, rb = 1.0, speed = 0.5, mu = 0.4, e = 0.5;
+  for (const double angle_deg : {10.0, 45.0, 80.0}) {
+    const double th = angle_deg * std::numbers::pi / 180.0;
+    const double vt = speed * std::sin(th), vn = speed * std::cos(th);
+    SimulationSetup s;
+    s.materials = {al, nylon};
+    s.pair_contact = {PairContact{e, mu}, PairContact{e, mu}, PairContact{e, mu}};
+    s.time_step_s = 2e-8;
+    s.particles = {particle(1, 2 * rs, {0, 0, rb + rs + 1e-8}, {vt, 0, -vn}, false, 0),
+                   particle(2, 2 * rb, {0, 0, 0}, {}, true, 1)};
+    const ImpactResult r = run_impact(s, 400000);
+    ASSERT_TRUE(r.separated);
+    const double m = sphere_mass(al.density_kg_m3, 2 * rs), mb = sphere_mass(nylon.density_kg_m3, 2 * rb);
+    const double g = 1.0 / (2 * (2 - al.poisson_ratio) * (1 + al.poisson_ratio) / al.youngs_modulus_Pa +
+                            2 * (2 - nylon.poisson_ratio) * (1 + nylon.poisson_ratio) / nylon.youngs_modulus_Pa);
+    const OdeOblique ode = ode_oblique(m, m * mb / (m + mb), rs, rs * rb / (rs + rb), y_eff(al, nylon), g, e, mu, vn, vt);
+    const double dvn = r.v_out[0].z + vn;
+    std::printf("[damped oblique] %4.0f deg: dvt / (mu dvn) = %.4f; v_t,out %.6f (fine %.6f), w %.4f (fine %.4f), "
+                "v_n,out %.6f (fine %.6f)\n",
+                angle_deg, (vt - r.v_out[0].x) / (mu * dvn), r.v_out[0].x, ode.vt_out, r.w_out[0].y, ode.w_out,
+                r.v_out[0].z, ode.vn_out);
+    EXPECT_NEAR(r.v_out[0].x, ode.vt_out, 2e-4 * speed);
+    EXPECT_NEAR(r.w_out[0].y, ode.w_out, 2e-4 * speed / rs);
+    EXPECT_NEAR(r.v_out[0].z, ode.vn_out, 2e-4 * speed);
   }
 }
 
