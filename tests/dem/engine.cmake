@@ -41,6 +41,7 @@ ssdrag_set_warnings(test_dem_engine_headers)
 # depend on it. Applied after GoogleTest discovery has added the tests.
 set(_ssdrag_dem_mt_tests
   Determinism.OneAndTwoThreadsBitIdentical Determinism.ResumeFromStateIsBitIdentical
+  Determinism.ResumeWithAnotherThreadCountIsBitIdentical
   EngineNeighbours.ContactsEqualBruteForceEveryStep VerletList.BuildEqualsBruteForceWithinSkinIncludingBigParticles
   VerletList.NeverMissesAContactBetweenRebuilds Invariants.ImpulseOnFixedEqualsMomentumLostBySmallParticles)
 set(_ssdrag_dem_env_file ${CMAKE_CURRENT_BINARY_DIR}/dem_engine_test_env.cmake)

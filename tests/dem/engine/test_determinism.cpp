@@ -79,6 +79,19 @@ TEST(Determinism, ResumeFromStateIsBitIdentical) {
   }
 }
 
+// Stronger than required: nothing is accumulated across threads, so even a resume with another thread count
+// continues bit for bit.
+TEST(Determinism, ResumeWithAnotherThreadCountIsBitIdentical) {
+  Simulation full(stream_like(1));
+  for (int k = 0; k < 600; ++k) full.step();
+  Simulation resumed(stream_like(2), full.state());
+  for (int k = 0; k < 600; ++k) {
+    full.step();
+    resumed.step();
+  }
+  expect_identical(full, resumed);
+}
+
 TEST(Engine, BodyAccelerationOnFreeParticlesOnly) {
   SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 1e-5);
   s.particles = {particle(1, 5e-4, {0, 0, 0.1}), particle(2, 5e-4, {0, 0, 0}, {}, true)};
