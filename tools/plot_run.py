@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """Figures of one ssdrag run file in the manner of Shah & Jalali (2020), Powder Technol. 363, section 3.
 
-    /usr/bin/python3 tools/plot_run.py RUN.h5 -o DIR [--dt 1e-3,5e-3,1e-2] [--formats png,svg]
+    /usr/bin/python3 tools/plot_run.py RUN.h5 [MORE.h5 ...] -o DIR [--dt 1e-3,5e-3,1e-2] [--formats png,svg]
 
 Writes into DIR:
   fig3_force          instantaneous force on the big particle along the stream, and its mean over
                       consecutive windows of several lengths D_t (paper Fig. 3a, 3b)
   fig4_transfer       <F_DEM> and <F_Sy> per window against time, one panel per CV (Fig. 4)
   fig5_omega          omega per window against time, one line per CV size, steady windows shaded (Fig. 5)
-  fig6_steady_omega   steady-period mean omega +- its standard error against the CV size (Fig. 6)
+  fig6_steady_omega   steady-period mean omega +- its standard error against the CV size, one line per run
+                      file given (the paper's Fig. 6 overlays the size ratios)
   fig9_alpha_s        <alpha_s> in the CV per window against time, one line per CV size (Fig. 9)
 
 Needs h5py and matplotlib (Debian: python3-h5py, python3-matplotlib). The layout read here is described in
@@ -154,17 +155,25 @@ def fig5(av, outdir, formats):
     save(fig, outdir, "fig5_omega", formats)
 
 
-def fig6(f, outdir, formats):
-    if "summary/omega_mean" not in f:
-        return False
-    x = read(f, "summary/delta_star")
-    if x is None:
-        x = np.arange(len(f["summary/omega_mean"]))
-    y = f["summary/omega_mean"][()]
-    e = read(f, "summary/omega_sem", np.zeros_like(y))
-    r = f["summary"].attrs.get("ratio", f.attrs.get("ratio", np.nan))
+def fig6(paths, outdir, formats):
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=f"$d_b/d_s$ = {float(r):g}")
+    drawn = 0
+    for path in paths:
+        with h5py.File(path, "r") as f:
+            if "summary/omega_mean" not in f:
+                continue
+            y = f["summary/omega_mean"][()]
+            x = read(f, "summary/delta_star")
+            if x is None:
+                x = np.arange(len(y))
+            e = read(f, "summary/omega_sem", np.zeros_like(y))
+            r = f["summary"].attrs.get("ratio", f.attrs.get("ratio", np.nan))
+            label = f"$d_b/d_s$ = {float(r):g}" + (f" ({os.path.basename(path)})" if len(paths) > 1 else "")
+            ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=label)
+            drawn += 1
+    if drawn == 0:
+        plt.close(fig)
+        return False
     ax.set_xlabel(r"CV edge / $(d_s + d_b)$")
     ax.set_ylabel(r"steady $\omega$")
     ax.legend()
@@ -188,6 +197,7 @@ def fig9(av, outdir, formats):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("run", help="run file (HDF5)")
+    p.add_argument("more", nargs="*", help="further run files, added to Fig. 6 only")
     p.add_argument("-o", "--output", default=".", help="directory for the figures (created)")
     p.add_argument("--dt", default="1e-3,5e-3,1e-2", help="window lengths D_t [s] of Fig. 3b, comma separated")
     p.add_argument("--formats", default="png,svg", help="file formats, comma separated")
@@ -207,8 +217,8 @@ def main(argv=None):
             made += ["fig4_transfer", "fig5_omega", "fig9_alpha_s"]
         else:
             sys.stderr.write("plot_run.py: no /averaging in the run file: only Fig. 3 (run `ssdrag-dem average`)\n")
-        if fig6(f, a.output, formats):
-            made.append("fig6_steady_omega")
+    if fig6([a.run] + a.more, a.output, formats):
+        made.append("fig6_steady_omega")
     for m in made:
         print(os.path.join(a.output, m + "." + formats[0]))
     return 0 if made else 1
