@@ -2,6 +2,7 @@
 #   engine.cmake  particles, contact models, neighbour search, integration, Simulation   -> SSDRAG_DEM_ENGINE_SOURCES
 #   io.cmake      case files, stream generation, HDF5 run files, checkpoints, progress   -> SSDRAG_DEM_IO_SOURCES
 #   averaging.cmake  control volumes, time windows, DEM vs Syamlal, omega per window -> SSDRAG_DEM_AVERAGING_SOURCES
+#   fast.cmake    the fast path of issue 6 (free flight, block-moving stream) -> SSDRAG_DEM_FAST_SOURCES
 #   apps.cmake    the ssdrag-dem command-line program
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -10,11 +11,14 @@ find_package(tomlplusplus REQUIRED)
 set(SSDRAG_DEM_ENGINE_SOURCES "")
 set(SSDRAG_DEM_IO_SOURCES "")
 set(SSDRAG_DEM_AVERAGING_SOURCES "")
+set(SSDRAG_DEM_FAST_SOURCES "")
 include(${CMAKE_CURRENT_SOURCE_DIR}/engine.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/averaging.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fast.cmake OPTIONAL)
 
-add_library(ssdrag_dem STATIC ${SSDRAG_DEM_ENGINE_SOURCES} ${SSDRAG_DEM_IO_SOURCES} ${SSDRAG_DEM_AVERAGING_SOURCES})
+add_library(ssdrag_dem STATIC ${SSDRAG_DEM_ENGINE_SOURCES} ${SSDRAG_DEM_IO_SOURCES} ${SSDRAG_DEM_AVERAGING_SOURCES}
+            ${SSDRAG_DEM_FAST_SOURCES})
 add_library(ssdrag::dem ALIAS ssdrag_dem)
 target_include_directories(ssdrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssdrag_dem PUBLIC ssdrag::closure OpenMP::OpenMP_CXX

@@ -3,3 +3,4 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/engine.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/averaging.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fast.cmake OPTIONAL)
