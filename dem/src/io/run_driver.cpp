@@ -110,7 +110,7 @@ RunReport run_case(const RunOptions& o) {
                          " (the case file changed since the run started); run without --resume to start over");
     }
     if (ck.threads != o.threads && o.log != nullptr) {
-      std::fprintf(o.log, "note: the run was started with %d threads and resumes with %d: the results will not be "
+      std::fprintf(o.log, "note: the run was started with %d threads and resumes with %d: the results are not guaranteed to be "
                           "bit-identical to an uninterrupted run\n", ck.threads, o.threads);
     }
     sim.emplace(b.setup, ck.engine);
