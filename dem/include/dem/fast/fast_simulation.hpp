@@ -1,0 +1,89 @@
+#pragma once
+/// \file fast_simulation.hpp
+/// \brief The fast path of the DEM engine (issue 6): the same physics as Simulation, bit for bit, at a
+/// fraction of the cost for dilute streams.
+///
+/// Idea. Free flight with F = 0 and no body force is x += dt v each step, nothing else. Most particles of a
+/// dilute stream are in free flight for most of the run, and most of them move with one common velocity v0
+/// ("cruisers"): two cruisers never approach each other (up to rounding, bounded below). So:
+///  - cruisers are binned once in a grid in the frame moving with v0 and then left alone: their positions
+///    are brought up to date lazily ("catch-up"), with the same n additions x += dt v that n reference steps
+///    do (bit-identical, done many particles at a time in a vectorised loop);
+///  - every other particle ("non-cruiser": the fixed ones, scattered ones, any other velocity) is tracked
+///    explicitly; at an epoch build every pair with at least one non-cruiser within R_i + R_j + skin (in the
+///    co-moving frame) is listed, and only the particles of listed pairs, plus those about to leave the
+///    bounds, are stepped ("active"); everything else is lazy;
+///  - the epoch ends (rebuild) when an active particle has moved skin/2 - margin in the co-moving frame,
+///    when a lazy non-cruiser could have (deadline from its constant speed), when a cruiser's velocity has
+///    changed (it then becomes a non-cruiser before its next force evaluation), or after kMaxEpochSteps.
+/// Contacts use the reference contact kernels (contact/contact_model.hpp), kicks and drifts the reference
+/// integrator (integrate/velocity_verlet.hpp), forces are summed per particle in the reference order
+/// (ascending partner index), springs follow the reference rule (kept while touching, zero otherwise), so
+/// every number equals the reference engine's (the tests compare bit for bit).
+///
+/// Rounding bound. A cruiser's co-moving position drifts by rounding only, at most 2^-52 L per axis and step
+/// (L: largest coordinate). Cruiser pairs closer than `margin` at the grid build are made non-cruisers, and
+/// the grid is rebuilt long before the accumulated bound reaches margin/4, so no cruiser pair can touch
+/// unseen. With a body force (gravity) nothing is in free flight: every particle is active (no speed-up).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "dem/setup.hpp"
+#include "dem/simulation.hpp"
+#include "dem/vec3.hpp"
+
+namespace ssdrag::dem::fast {
+
+/// Counters of the fast path (diagnostics, benchmarks).
+struct FastStats {
+  std::uint64_t epochs = 0;          ///< epoch builds (pair-list rebuilds)
+  std::uint64_t regrids = 0;         ///< co-moving grid builds
+  std::uint64_t active_steps = 0;    ///< sum over steps of the number of active particles
+  std::uint64_t pair_steps = 0;      ///< sum over steps of the number of listed pairs
+  std::uint64_t caught_up_steps = 0; ///< particle-steps advanced lazily (catch-up additions)
+  std::size_t cruisers = 0;          ///< cruisers now
+  std::size_t non_cruisers = 0;      ///< non-cruisers now (alive)
+};
+
+class FastSimulation {
+ public:
+  /// Validates the setup exactly as Simulation does and computes the initial forces.
+  explicit FastSimulation(const SimulationSetup& setup);
+  /// Resumes from a state written by FastSimulation::state() or Simulation::state() (same setup).
+  FastSimulation(const SimulationSetup& setup, const EngineState& state);
+  ~FastSimulation();
+  FastSimulation(FastSimulation&&) noexcept;
+  FastSimulation& operator=(FastSimulation&&) noexcept;
+
+  /// One velocity-Verlet step.
+  void step();
+  /// n steps.
+  void advance(std::uint64_t n);
+
+  [[nodiscard]] std::uint64_t step_count() const;
+  [[nodiscard]] double time_s() const;
+  [[nodiscard]] std::size_t particle_count() const;
+  [[nodiscard]] std::size_t fixed_count() const;
+  [[nodiscard]] Vec3 fixed_force_N(std::size_t k) const;
+  [[nodiscard]] std::size_t fixed_contacts(std::size_t k) const;
+  [[nodiscard]] std::uint64_t removed_count() const;
+  [[nodiscard]] Vec3 removed_momentum_kg_m_s() const;
+
+  /// Copies of the current state, in the reference engine's internal order (setup order without the removed
+  /// particles), so they compare directly with Simulation's. Brings lazy particles up to date (no effect
+  /// on the results).
+  [[nodiscard]] ParticleState particles() const;
+  [[nodiscard]] EngineState state() const;
+  [[nodiscard]] std::vector<std::pair<std::uint64_t, std::uint64_t>> contact_pairs() const;
+  [[nodiscard]] std::uint64_t neighbor_builds() const;
+  [[nodiscard]] FastStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ssdrag::dem::fast

@@ -1,0 +1,936 @@
+#include "dem/fast/fast_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+#include "dem/contact/contact_model.hpp"
+#include "dem/contact/effective.hpp"
+#include "dem/contact/history.hpp"
+#include "dem/detail/validate.hpp"
+#include "dem/integrate/velocity_verlet.hpp"
+#include "dem/particles.hpp"
+#include "ssdrag/error.hpp"
+
+namespace ssdrag::dem::fast {
+
+namespace {
+
+using Model = contact::HertzMindlin;
+using contact::pair_key;
+
+/// Skin of the epoch pair list as a fraction of the smallest diameter (a cost trade-off only: a larger skin
+/// lists more pairs, a smaller one rebuilds more often; the contact set never depends on it).
+constexpr double kSkinPerMinDiameter = 0.5;
+/// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
+constexpr double kMarginPerMinDiameter = 2.0e-6;
+/// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
+constexpr std::uint64_t kMaxEpochSteps = 1000;
+/// Lanes of the catch-up kernel (independent addition chains kept in flight).
+constexpr int kLanes = 16;
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+// The reference engine's mass formula, verbatim in effect (the same operations in the same order).
+double sphere_mass(double density, double radius) {
+  return density * (4.0 / 3.0) * std::numbers::pi * radius * radius * radius;
+}
+
+double skin_for(const SimulationSetup& s) {
+  double d_min = 0.0;
+  for (const auto& p : s.particles) d_min = (d_min == 0.0) ? p.diameter_m : std::min(d_min, p.diameter_m);
+  return d_min > 0.0 ? d_min : 1.0;
+}
+
+bool equal(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+template <class A>
+void gather(const A& src, A& dst, const std::vector<std::uint32_t>& idx) {
+  dst.resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) dst[k] = src[idx[k]];
+}
+
+}  // namespace
+
+struct FastSimulation::Impl {
+  SimulationSetup setup;
+  std::size_t n_materials = 0;
+  std::vector<contact::PairParameters> pair_table;
+  double dt = 0.0, skin = 0.0, margin = 0.0;
+  bool lazy_ok = true;  ///< false with a body force: nothing is in free flight
+  Vec3 v0{};            ///< the cruisers' common velocity
+
+  // All particles in setup (resume: state) order; never compacted. Entries of active particles are stale
+  // between epoch builds (the active copy `act` is authoritative).
+  Particles p;
+  std::vector<std::uint8_t> alive, cruiser, forced;
+  std::vector<std::uint64_t> tp;     ///< step at which p's position of a lazy particle is valid
+  std::vector<std::uint32_t> slot;   ///< index in act, or kNone
+  std::vector<std::uint32_t> fixed_index;
+  std::vector<std::uint32_t> nc;     ///< non-cruisers (may hold removed ones until the next build)
+
+  // Co-moving grid of the cruisers.
+  double qlo[3] = {0, 0, 0};
+  double h = 1.0;
+  std::int64_t gdim[3] = {1, 1, 1};
+  std::vector<std::uint32_t> cell_start, cell_items;
+  std::vector<double> qx, qy, qz;
+  std::uint64_t grid_step = 0;
+  double grid_L = 0.0;
+  double r_cruiser_max = 0.0;
+  std::vector<std::uint32_t> exit_order;
+  std::vector<std::uint64_t> exit_est;
+  std::size_t exit_cursor = 0;
+
+  // Active particles of the epoch.
+  Particles act;
+  std::vector<std::uint32_t> act_idx;
+  std::vector<double> refx, refy, refz;
+  std::uint64_t epoch_step = 0, deadline = 0;
+
+  // Pair list (keys of setup indices, i < j; local indices into act).
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> pa, pb;
+  std::vector<Vec3> spring;
+  std::vector<std::uint8_t> touch;
+  std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
+  std::vector<std::uint32_t> inc_off, inc_pair;
+  std::vector<std::uint8_t> inc_side;
+  std::vector<std::uint32_t> fixed_contacts;
+
+  std::uint64_t step = 0;
+  std::uint64_t removed = 0;
+  Vec3 removed_momentum{};
+  std::uint64_t builds = 0;
+  FastStats st;
+
+  // Scratch.
+  std::vector<std::uint32_t> scratch, new_act, old_to_new, new_forced;
+  std::size_t n_alive = 0;
+  std::vector<std::uint8_t> keep, mark;
+  std::vector<std::uint64_t> new_keys, nc_cell_key;
+  std::vector<std::uint32_t> nc_cell_idx;
+  std::vector<Vec3> new_spring;
+
+  explicit Impl(const SimulationSetup& s) : setup(s) {
+    detail::validate_setup(s);
+    n_materials = s.materials.size();
+    pair_table = contact::make_pair_table(s.materials, s.pair_contact);
+    dt = s.time_step_s;
+    const double d_min = skin_for(s);
+    skin = kSkinPerMinDiameter * d_min;
+    margin = kMarginPerMinDiameter * d_min;
+    lazy_ok = equal(s.body_acceleration_m_s2, Vec3{});
+  }
+
+  void set_particle(std::size_t k, std::uint64_t id, std::size_t material, double diameter, bool fixed) {
+    const double r = 0.5 * diameter;
+    const double m = sphere_mass(setup.materials[material].density_kg_m3, r);
+    p.id[k] = id;
+    p.material[k] = static_cast<std::uint32_t>(material);
+    p.fixed[k] = fixed ? 1 : 0;
+    p.radius_m[k] = r;
+    p.mass_kg[k] = m;
+    p.inv_mass_kg[k] = fixed ? 0.0 : 1.0 / m;
+    p.inv_inertia_kg_m2[k] = fixed ? 0.0 : 1.0 / (0.4 * m * r * r);
+  }
+
+  void init_flags(std::size_t n) {
+    alive.assign(n, 1);
+    n_alive = n;
+    cruiser.assign(n, 0);
+    forced.assign(n, 0);
+    tp.assign(n, step);
+    slot.assign(n, kNone);
+    exit_est.assign(n, 0);
+    qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
+    if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
+  }
+
+  /// v0: the most common velocity among free particles at rest-free force (ties: the smallest in
+  /// lexicographic order, deterministic).
+  void choose_v0() {
+    v0 = Vec3{};
+    if (!lazy_ok) return;
+    std::map<std::tuple<double, double, double>, std::size_t> count;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.fixed[i] != 0 || p.fx[i] != 0.0 || p.fy[i] != 0.0 || p.fz[i] != 0.0) continue;
+      ++count[{p.vx[i] + 0.0, p.vy[i] + 0.0, p.vz[i] + 0.0}];
+    }
+    std::size_t best = 0;
+    for (const auto& [v, c] : count) {
+      if (c > best) { best = c; v0 = {std::get<0>(v), std::get<1>(v), std::get<2>(v)}; }
+    }
+  }
+
+  // ---------------------------------------------------------------- lazy advance (catch-up)
+
+  /// Brings lazy particles ids[0..m) (m <= kLanes) to step s with the reference's arithmetic: the zero-force
+  /// kicks (v += 0, w += 0: only turns -0 into +0) and s - tp additions x += dt v per axis.
+  void catch_up_chunk(const std::uint32_t* ids, int m, std::uint64_t s) {
+    alignas(64) double c[3][kLanes], inc[3][kLanes];
+    std::uint64_t n[kLanes];
+    std::uint64_t nmin = std::numeric_limits<std::uint64_t>::max();
+    bool any_nonzero[3] = {false, false, false};
+    for (int l = 0; l < kLanes; ++l) {
+      if (l < m) {
+        const std::uint32_t i = ids[l];
+        // A free particle's kick with F = 0 and g = 0: v += h (0 * (1/m) + 0) = v + 0.
+        p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
+        p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
+        c[0][l] = p.x[i]; c[1][l] = p.y[i]; c[2][l] = p.z[i];
+        inc[0][l] = dt * p.vx[i]; inc[1][l] = dt * p.vy[i]; inc[2][l] = dt * p.vz[i];
+        n[l] = s - tp[i];
+        nmin = std::min(nmin, n[l]);
+      } else {
+        c[0][l] = c[1][l] = c[2][l] = 0.0;
+        inc[0][l] = inc[1][l] = inc[2][l] = 0.0;
+        n[l] = 0;
+      }
+      for (int a = 0; a < 3; ++a) any_nonzero[a] = any_nonzero[a] || inc[a][l] != 0.0;
+    }
+    for (int l = m; l < kLanes; ++l) n[l] = nmin;
+    for (int a = 0; a < 3; ++a) {
+      double* ca = c[a];
+      const double* ia = inc[a];
+      if (!any_nonzero[a]) {
+        // x + 0 repeated equals x + 0 once (only -0 becomes +0); any n >= 1 gives the same result.
+        for (int l = 0; l < kLanes; ++l) if (n[l] > 0) ca[l] += ia[l];
+        continue;
+      }
+      for (std::uint64_t k = 0; k < nmin; ++k) {
+#pragma omp simd
+        for (int l = 0; l < kLanes; ++l) ca[l] += ia[l];
+      }
+      for (int l = 0; l < m; ++l) {
+        double v = ca[l];
+        for (std::uint64_t k = nmin; k < n[l]; ++k) v += ia[l];
+        ca[l] = v;
+      }
+    }
+    for (int l = 0; l < m; ++l) {
+      const std::uint32_t i = ids[l];
+      p.x[i] = c[0][l]; p.y[i] = c[1][l]; p.z[i] = c[2][l];
+      tp[i] = s;
+    }
+  }
+
+  /// Catches up every lazy particle in `list` (active ones are skipped) to step s.
+  void catch_up(const std::vector<std::uint32_t>& list, std::uint64_t s) {
+    scratch.clear();
+    for (const std::uint32_t i : list) {
+      if (alive[i] != 0 && slot[i] == kNone && tp[i] < s) scratch.push_back(i);
+    }
+    if (scratch.empty()) return;
+    std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return tp[a] != tp[b] ? tp[a] < tp[b] : a < b;
+    });
+    std::uint64_t total = 0;
+    for (const std::uint32_t i : scratch) total += s - tp[i];
+    st.caught_up_steps += total;
+    const auto chunks = static_cast<std::int64_t>((scratch.size() + kLanes - 1) / kLanes);
+    const int nt = setup.threads;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(nt) if (nt > 1 && chunks >= 16)
+    for (std::int64_t c = 0; c < chunks; ++c) {
+      const auto first = static_cast<std::size_t>(c) * kLanes;
+      const int m = static_cast<int>(std::min<std::size_t>(kLanes, scratch.size() - first));
+      catch_up_chunk(scratch.data() + first, m, s);
+    }
+  }
+
+  // ---------------------------------------------------------------- co-moving grid
+
+  [[nodiscard]] double rounding_bound(std::uint64_t s) const {
+    const auto k = static_cast<double>(s - grid_step);
+    const double L = grid_L + norm(v0) * dt * k;
+    return k * std::ldexp(L, -52) * std::sqrt(3.0);
+  }
+
+  std::int64_t cell_of(double q, int a) const {
+    return static_cast<std::int64_t>(std::floor((q - qlo[a]) / h));
+  }
+
+  template <class F>
+  void for_cruisers_near(double x, double y, double z, double cut, F&& f) const {
+    if (cell_items.empty()) return;
+    const double q[3] = {x, y, z};
+    std::int64_t lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max<std::int64_t>(0, cell_of(q[a] - cut, a));
+      hi[a] = std::min<std::int64_t>(gdim[a] - 1, cell_of(q[a] + cut, a));
+      if (lo[a] > hi[a]) return;
+    }
+    for (std::int64_t cz = lo[2]; cz <= hi[2]; ++cz)
+      for (std::int64_t cy = lo[1]; cy <= hi[1]; ++cy)
+        for (std::int64_t cx = lo[0]; cx <= hi[0]; ++cx) {
+          const auto c = static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0] + cx);
+          for (std::uint32_t e = cell_start[c]; e < cell_start[c + 1]; ++e) {
+            const std::uint32_t j = cell_items[e];
+            if (cruiser[j] != 0 && alive[j] != 0) f(j);
+          }
+        }
+  }
+
+  /// Bins the cruisers (all at step s) in the frame moving with v0; cruiser pairs closer than `margin` and
+  /// cruisers with a force become non-cruisers; exit estimates are sorted.
+  void regrid(std::uint64_t s) {
+    ++st.regrids;
+    std::vector<std::uint32_t> cr;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (cruiser[i] != 0 && alive[i] != 0) cr.push_back(i);
+    }
+    catch_up(cr, s);
+    const Vec3 shift = v0 * (dt * static_cast<double>(s));
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    r_cruiser_max = 0.0;
+    grid_L = 0.0;
+    for (const std::uint32_t i : cr) {
+      const std::uint32_t k = slot[i];
+      const double x = k == kNone ? p.x[i] : act.x[k], y = k == kNone ? p.y[i] : act.y[k],
+                   z = k == kNone ? p.z[i] : act.z[k];
+      qx[i] = x - shift.x; qy[i] = y - shift.y; qz[i] = z - shift.z;
+      lo[0] = std::min(lo[0], qx[i]); hi[0] = std::max(hi[0], qx[i]);
+      lo[1] = std::min(lo[1], qy[i]); hi[1] = std::max(hi[1], qy[i]);
+      lo[2] = std::min(lo[2], qz[i]); hi[2] = std::max(hi[2], qz[i]);
+      r_cruiser_max = std::max(r_cruiser_max, p.radius_m[i]);
+      grid_L = std::max({grid_L, std::abs(x), std::abs(y), std::abs(z)});
+    }
+    grid_step = s;
+    cell_items.clear();
+    cell_start.assign(2, 0);
+    gdim[0] = gdim[1] = gdim[2] = 1;
+    exit_order.clear();
+    exit_cursor = 0;
+    if (cr.empty()) return;
+    h = 2.0 * r_cruiser_max + skin + 2.0 * margin;
+    auto dims = [&]() {
+      double cells = 1.0;
+      for (int a = 0; a < 3; ++a) cells *= std::floor((hi[a] - lo[a]) / h) + 1.0;
+      return cells;
+    };
+    while (dims() > 8.0 * static_cast<double>(cr.size()) + 1024.0) h *= 1.5;
+    for (int a = 0; a < 3; ++a) {
+      qlo[a] = lo[a];
+      gdim[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / h)) + 1;
+    }
+    const auto ncell = static_cast<std::size_t>(gdim[0] * gdim[1] * gdim[2]);
+    cell_start.assign(ncell + 1, 0);
+    auto cell_index = [&](std::uint32_t i) {
+      const std::int64_t cx = std::min(gdim[0] - 1, cell_of(qx[i], 0));
+      const std::int64_t cy = std::min(gdim[1] - 1, cell_of(qy[i], 1));
+      const std::int64_t cz = std::min(gdim[2] - 1, cell_of(qz[i], 2));
+      return static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0] + cx);
+    };
+    for (const std::uint32_t i : cr) ++cell_start[cell_index(i) + 1];
+    for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+    cell_items.resize(cr.size());
+    {
+      std::vector<std::uint32_t> cursor(cell_start.begin(), cell_start.end() - 1);
+      for (const std::uint32_t i : cr) cell_items[cursor[cell_index(i)]++] = i;
+    }
+    // Near cruiser pairs (and overlapping ones) are made non-cruisers.
+    mark.assign(p.size(), 0);
+    for (const std::uint32_t i : cr) {
+      const double cut = p.radius_m[i] + r_cruiser_max + margin;
+      for_cruisers_near(qx[i], qy[i], qz[i], cut, [&](std::uint32_t j) {
+        if (j <= i) return;
+        const double dx = qx[i] - qx[j], dy = qy[i] - qy[j], dz = qz[i] - qz[j];
+        const double c2 = p.radius_m[i] + p.radius_m[j] + margin;
+        if (dx * dx + dy * dy + dz * dz < c2 * c2) { mark[i] = 1; mark[j] = 1; }
+      });
+    }
+    for (const std::uint32_t i : cr) {
+      if (mark[i] != 0) { cruiser[i] = 0; nc.push_back(i); }
+    }
+    // Exit estimates (steps from s until the centre could leave the bounds), sorted.
+    for (const std::uint32_t i : cr) {
+      if (cruiser[i] == 0) continue;
+      exit_est[i] = exit_step(i, s);
+      exit_order.push_back(i);
+    }
+    std::sort(exit_order.begin(), exit_order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return exit_est[a] != exit_est[b] ? exit_est[a] < exit_est[b] : a < b;
+    });
+  }
+
+  /// Conservative: the first step at or after which particle i (position at step s in p or act, constant
+  /// velocity) could be outside the bounds, minus a safety of 2 steps.
+  [[nodiscard]] std::uint64_t exit_step(std::uint32_t i, std::uint64_t s) const {
+    const std::uint32_t k = slot[i];
+    const double x[3] = {k == kNone ? p.x[i] : act.x[k], k == kNone ? p.y[i] : act.y[k],
+                         k == kNone ? p.z[i] : act.z[k]};
+    const double v[3] = {k == kNone ? p.vx[i] : act.vx[k], k == kNone ? p.vy[i] : act.vy[k],
+                         k == kNone ? p.vz[i] : act.vz[k]};
+    const double lo[3] = {setup.bounds.lo.x, setup.bounds.lo.y, setup.bounds.lo.z};
+    const double hi[3] = {setup.bounds.hi.x, setup.bounds.hi.y, setup.bounds.hi.z};
+    double t = 1e300;
+    for (int a = 0; a < 3; ++a) {
+      if (!(x[a] >= lo[a] && x[a] <= hi[a])) return s;
+      if (v[a] > 0.0) t = std::min(t, (hi[a] - x[a]) / (v[a] * dt));
+      if (v[a] < 0.0) t = std::min(t, (lo[a] - x[a]) / (v[a] * dt));
+    }
+    if (t > 1e18) return std::numeric_limits<std::uint64_t>::max() / 2;
+    const auto k_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t)));
+    return s + (k_steps > 2 ? k_steps - 2 : 0);
+  }
+
+  // ---------------------------------------------------------------- epoch build
+
+  void scatter_active() {
+    for (std::size_t k = 0; k < act_idx.size(); ++k) {
+      const std::uint32_t i = act_idx[k];
+      p.x[i] = act.x[k]; p.y[i] = act.y[k]; p.z[i] = act.z[k];
+      p.vx[i] = act.vx[k]; p.vy[i] = act.vy[k]; p.vz[i] = act.vz[k];
+      p.wx[i] = act.wx[k]; p.wy[i] = act.wy[k]; p.wz[i] = act.wz[k];
+      p.fx[i] = act.fx[k]; p.fy[i] = act.fy[k]; p.fz[i] = act.fz[k];
+      p.tx[i] = act.tx[k]; p.ty[i] = act.ty[k]; p.tz[i] = act.tz[k];
+      tp[i] = step_at_build;
+    }
+  }
+  std::uint64_t step_at_build = 0;
+
+  void add_pair(std::uint32_t a, std::uint32_t b) {
+    if (p.fixed[a] != 0 && p.fixed[b] != 0) return;  // neither can move (reference: not listed)
+    new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
+  }
+
+  /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within
+  /// R_i + R_j + skin, decides the active set, carries the springs over.
+  void rebuild(std::uint64_t s) {
+    ++builds;
+    ++st.epochs;
+    step_at_build = s;
+    scatter_active();
+    // Cruisers whose velocity changed (they touched something) become non-cruisers now, before their next
+    // force evaluation.
+    for (const std::uint32_t i : act_idx) {
+      if (cruiser[i] != 0 && !(p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)) {
+        cruiser[i] = 0;
+        nc.push_back(i);
+      }
+    }
+    if (!exit_order.empty() && rounding_bound(s) > 0.25 * margin) regrid(s);
+    std::sort(nc.begin(), nc.end());
+    nc.erase(std::unique(nc.begin(), nc.end()), nc.end());
+    nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
+    catch_up(nc, s);
+
+    // Pairs among non-cruisers: a hashed cell list for the small ones, large ones against all.
+    new_keys.clear();
+    double r_min = 1e300;
+    for (const std::uint32_t i : nc) r_min = std::min(r_min, p.radius_m[i]);
+    double r_small_max = 0.0;
+    scratch.clear();  // large non-cruisers
+    nc_cell_key.clear();
+    nc_cell_idx.clear();
+    for (const std::uint32_t i : nc) {
+      if (p.radius_m[i] > 2.0 * r_min) scratch.push_back(i);
+      else r_small_max = std::max(r_small_max, p.radius_m[i]);
+    }
+    const double hc = 2.0 * r_small_max + skin;
+    auto ckey = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
+      const std::uint64_t off = 1ull << 20;
+      return ((static_cast<std::uint64_t>(cx) + off) << 42) | ((static_cast<std::uint64_t>(cy) + off) << 21) |
+             (static_cast<std::uint64_t>(cz) + off);
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> cells;
+    for (const std::uint32_t i : nc) {
+      if (p.radius_m[i] > 2.0 * r_min) continue;
+      cells.emplace_back(ckey(static_cast<std::int64_t>(std::floor(p.x[i] / hc)),
+                              static_cast<std::int64_t>(std::floor(p.y[i] / hc)),
+                              static_cast<std::int64_t>(std::floor(p.z[i] / hc))), i);
+    }
+    std::sort(cells.begin(), cells.end());
+    for (const auto& [key, i] : cells) {
+      const auto cx = static_cast<std::int64_t>(std::floor(p.x[i] / hc));
+      const auto cy = static_cast<std::int64_t>(std::floor(p.y[i] / hc));
+      const auto cz = static_cast<std::int64_t>(std::floor(p.z[i] / hc));
+      for (std::int64_t dz = -1; dz <= 1; ++dz)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dx = -1; dx <= 1; ++dx) {
+            const std::uint64_t k = ckey(cx + dx, cy + dy, cz + dz);
+            auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(k, std::uint32_t{0}));
+            for (; it != cells.end() && it->first == k; ++it) {
+              const std::uint32_t j = it->second;
+              if (j <= i) continue;
+              const double ex = p.x[i] - p.x[j], ey = p.y[i] - p.y[j], ez = p.z[i] - p.z[j];
+              const double cut = p.radius_m[i] + p.radius_m[j] + skin;
+              if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
+            }
+          }
+    }
+    std::vector<std::uint8_t>& is_large = mark;
+    is_large.assign(p.size(), 0);
+    for (const std::uint32_t l : scratch) is_large[l] = 1;
+    for (const std::uint32_t l : scratch) {
+      for (const std::uint32_t k : nc) {
+        if (k == l || (is_large[k] != 0 && k < l)) continue;
+        const double ex = p.x[l] - p.x[k], ey = p.y[l] - p.y[k], ez = p.z[l] - p.z[k];
+        const double cut = p.radius_m[l] + p.radius_m[k] + skin;
+        if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
+      }
+    }
+    // Non-cruisers against cruisers, in the co-moving frame (approximate cruiser positions: + margin).
+    const Vec3 shift = v0 * (dt * static_cast<double>(s));
+    for (const std::uint32_t a : nc) {
+      const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
+      const double cut = p.radius_m[a] + r_cruiser_max + skin + margin;
+      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j) {
+        const double ex = ax - qx[j], ey = ay - qy[j], ez = az - qz[j];
+        const double c2 = p.radius_m[a] + p.radius_m[j] + skin + margin;
+        if (ex * ex + ey * ey + ez * ez < c2 * c2) add_pair(a, j);
+      });
+    }
+    std::sort(new_keys.begin(), new_keys.end());
+
+    // Forced-active particles: about to leave the bounds (or everything, with a body force).
+    const std::uint64_t horizon = s + kMaxEpochSteps + 3;
+    if (lazy_ok) {
+      for (const std::uint32_t i : nc) {
+        if (p.fixed[i] == 0 && forced[i] == 0 && exit_step(i, s) <= horizon) forced[i] = 1;
+      }
+      while (exit_cursor < exit_order.size() && exit_est[exit_order[exit_cursor]] <= horizon) {
+        const std::uint32_t i = exit_order[exit_cursor++];
+        if (alive[i] != 0 && cruiser[i] != 0 && forced[i] == 0) { forced[i] = 1; new_forced.push_back(i); }
+      }
+    }
+    // The new active set: forced particles and the particles of listed pairs, ascending.
+    new_act.clear();
+    mark.assign(p.size(), 0);
+    for (const std::uint64_t key : new_keys) {
+      mark[contact::key_first(key)] = 1;
+      mark[contact::key_second(key)] = 1;
+    }
+    for (const std::uint32_t i : act_idx) {
+      if (alive[i] != 0 && forced[i] != 0) mark[i] = 1;
+    }
+    for (const std::uint32_t i : nc) {
+      if (forced[i] != 0) mark[i] = 1;
+    }
+    for (const std::uint32_t i : new_forced) mark[i] = 1;  // forced particles stay active until removed
+    new_forced.clear();
+    if (!lazy_ok) {
+      for (std::uint32_t i = 0; i < p.size(); ++i) if (alive[i] != 0) mark[i] = 1;
+    }
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (mark[i] != 0 && alive[i] != 0) new_act.push_back(i);
+    }
+    // Particles leaving the active set have no pair: their force at this evaluation is zero.
+    for (const std::uint32_t i : act_idx) {
+      if (alive[i] != 0 && mark[i] == 0) {
+        p.fx[i] = p.fy[i] = p.fz[i] = 0.0;
+        p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+      }
+      slot[i] = kNone;
+    }
+    catch_up(new_act, s);
+
+    // Springs: carried over by key (pairs not touching carry zero anyway).
+    new_spring.assign(new_keys.size(), Vec3{});
+    {
+      std::size_t a = 0;
+      for (std::size_t q = 0; q < new_keys.size(); ++q) {
+        while (a < keys.size() && keys[a] < new_keys[q]) ++a;
+        if (a < keys.size() && keys[a] == new_keys[q]) new_spring[q] = spring[a];
+      }
+    }
+    keys.swap(new_keys);
+    spring.swap(new_spring);
+
+    // Gather the active particles.
+    act_idx.swap(new_act);
+    for (std::size_t k = 0; k < act_idx.size(); ++k) slot[act_idx[k]] = static_cast<std::uint32_t>(k);
+    gather(p.id, act.id, act_idx); gather(p.material, act.material, act_idx); gather(p.fixed, act.fixed, act_idx);
+    gather(p.radius_m, act.radius_m, act_idx); gather(p.mass_kg, act.mass_kg, act_idx);
+    gather(p.inv_mass_kg, act.inv_mass_kg, act_idx); gather(p.inv_inertia_kg_m2, act.inv_inertia_kg_m2, act_idx);
+    gather(p.x, act.x, act_idx); gather(p.y, act.y, act_idx); gather(p.z, act.z, act_idx);
+    gather(p.vx, act.vx, act_idx); gather(p.vy, act.vy, act_idx); gather(p.vz, act.vz, act_idx);
+    gather(p.wx, act.wx, act_idx); gather(p.wy, act.wy, act_idx); gather(p.wz, act.wz, act_idx);
+    gather(p.fx, act.fx, act_idx); gather(p.fy, act.fy, act_idx); gather(p.fz, act.fz, act_idx);
+    gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
+    refx = act.x; refy = act.y; refz = act.z;
+    epoch_step = s;
+    set_pairs_local();
+
+    // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
+    deadline = s + kMaxEpochSteps;
+    const double allow = 0.5 * skin - margin;
+    for (const std::uint32_t i : nc) {
+      if (slot[i] != kNone) continue;
+      const double u = norm(p.velocity(i) - v0);
+      if (u > 0.0) {
+        const double k = std::floor(allow / (u * dt));
+        const std::uint64_t ks = k >= 1.0 ? static_cast<std::uint64_t>(std::min(k, 1e15)) : 1;
+        deadline = std::min(deadline, s + ks);
+      }
+    }
+    st.cruisers = 0;
+    for (std::uint32_t i = 0; i < p.size(); ++i) st.cruisers += (cruiser[i] != 0 && alive[i] != 0) ? 1 : 0;
+    st.non_cruisers = nc.size();
+  }
+
+  /// Local indices of the pairs, incidence lists and per-pair outputs.
+  void set_pairs_local() {
+    const std::size_t np = keys.size();
+    pa.resize(np);
+    pb.resize(np);
+    for (std::size_t q = 0; q < np; ++q) {
+      pa[q] = slot[contact::key_first(keys[q])];
+      pb[q] = slot[contact::key_second(keys[q])];
+    }
+    const std::size_t n = act_idx.size();
+    inc_off.assign(n + 1, 0);
+    for (std::size_t q = 0; q < np; ++q) { ++inc_off[pa[q] + 1]; ++inc_off[pb[q] + 1]; }
+    for (std::size_t k = 0; k < n; ++k) inc_off[k + 1] += inc_off[k];
+    inc_pair.resize(2 * np);
+    inc_side.resize(2 * np);
+    scratch.assign(inc_off.begin(), inc_off.end() - 1);
+    for (std::size_t q = 0; q < np; ++q) {  // ascending q: ascending partner index (as the reference)
+      const std::uint32_t a = scratch[pa[q]]++;
+      inc_pair[a] = static_cast<std::uint32_t>(q);
+      inc_side[a] = 0;
+      const std::uint32_t b = scratch[pb[q]]++;
+      inc_pair[b] = static_cast<std::uint32_t>(q);
+      inc_side[b] = 1;
+    }
+    touch.assign(np, 0);
+    for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
+  }
+
+  // ---------------------------------------------------------------- per step
+
+  /// The reference's force evaluation, on the listed pairs only.
+  void evaluate_forces(double spring_dt) {
+    const std::size_t np = keys.size();
+    const Particles& a = act;
+    for (std::size_t q = 0; q < np; ++q) {
+      const std::uint32_t i = pa[q], j = pb[q];
+      const contact::SphereState si{a.position(i), a.velocity(i), a.angular_velocity(i), a.radius_m[i]};
+      const contact::SphereState sj{a.position(j), a.velocity(j), a.angular_velocity(j), a.radius_m[j]};
+      contact::ContactGeometry g;
+      if (!contact::make_geometry(si, sj, g)) {
+        touch[q] = 0;
+        spring[q] = Vec3{};
+        continue;
+      }
+      touch[q] = 1;
+      const auto& params = pair_table[pair_index(a.material[i], a.material[j], n_materials)];
+      const double m_eff = contact::effective_mass(a.mass_kg[i], a.mass_kg[j]);
+      const contact::PairForce f = Model::compute(g, m_eff, params, spring_dt, spring[q]);
+      pfx[q] = f.force_on_i_N.x; pfy[q] = f.force_on_i_N.y; pfz[q] = f.force_on_i_N.z;
+      tix[q] = f.torque_on_i_N_m.x; tiy[q] = f.torque_on_i_N_m.y; tiz[q] = f.torque_on_i_N_m.z;
+      tjx[q] = f.torque_on_j_N_m.x; tjy[q] = f.torque_on_j_N_m.y; tjz[q] = f.torque_on_j_N_m.z;
+    }
+    const std::size_t n = act_idx.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
+      for (std::uint32_t e = inc_off[k]; e < inc_off[k + 1]; ++e) {
+        const std::uint32_t q = inc_pair[e];
+        if (touch[q] == 0) continue;
+        if (inc_side[e] == 0) {
+          fx += pfx[q]; fy += pfy[q]; fz += pfz[q];
+          tx += tix[q]; ty += tiy[q]; tz += tiz[q];
+        } else {
+          fx -= pfx[q]; fy -= pfy[q]; fz -= pfz[q];
+          tx += tjx[q]; ty += tjy[q]; tz += tjz[q];
+        }
+      }
+      act.fx[k] = fx; act.fy[k] = fy; act.fz[k] = fz;
+      act.tx[k] = tx; act.ty[k] = ty; act.tz[k] = tz;
+    }
+    count_fixed_contacts();
+  }
+
+  void count_fixed_contacts() {
+    fixed_contacts.assign(fixed_index.size(), 0);
+    for (std::size_t k = 0; k < fixed_index.size(); ++k) {
+      const std::uint32_t i = slot[fixed_index[k]];
+      if (i == kNone) continue;
+      std::uint32_t c = 0;
+      for (std::uint32_t e = inc_off[i]; e < inc_off[i + 1]; ++e) c += touch[inc_pair[e]];
+      fixed_contacts[k] = c;
+    }
+  }
+
+  /// Removes active free particles outside the bounds (lazy ones never are: see exit_step), as the
+  /// reference does, in internal order.
+  void remove_outside(std::uint64_t s) {
+    const std::size_t n = act_idx.size();
+    const Bounds& b = setup.bounds;
+    auto inside = [&](std::size_t k) {
+      return act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
+             act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
+    };
+    bool any = false;
+    for (std::size_t k = 0; k < n && !any; ++k) any = act.fixed[k] == 0 && !inside(k);
+    if (!any) return;
+    keep.assign(n, 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (act.fixed[k] != 0 || inside(k)) continue;
+      keep[k] = 0;
+      ++removed;
+      removed_momentum += act.mass_kg[k] * act.velocity(k);
+      const std::uint32_t i = act_idx[k];
+      alive[i] = 0;
+      --n_alive;
+      slot[i] = kNone;
+      tp[i] = s;
+    }
+    act.compact(keep, old_to_new);
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (keep[k] == 0) continue;
+      act_idx[w] = act_idx[k]; refx[w] = refx[k]; refy[w] = refy[k]; refz[w] = refz[k];
+      slot[act_idx[w]] = static_cast<std::uint32_t>(w);
+      ++w;
+    }
+    act_idx.resize(w); refx.resize(w); refy.resize(w); refz.resize(w);
+    w = 0;
+    for (std::size_t q = 0; q < keys.size(); ++q) {
+      if (keep[pa[q]] == 0 || keep[pb[q]] == 0) continue;
+      keys[w] = keys[q];
+      spring[w] = spring[q];
+      ++w;
+    }
+    keys.resize(w);
+    spring.resize(w);
+    set_pairs_local();
+  }
+
+  [[nodiscard]] bool epoch_over(std::uint64_t s) const {
+    if (s >= deadline) return true;
+    const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
+    const double allow = 0.5 * skin - margin;
+    const double allow2 = allow * allow;
+    const std::size_t n = act_idx.size();
+    bool over = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y,
+                   dz = act.z[k] - refz[k] - shift.z;
+      over |= dx * dx + dy * dy + dz * dz > allow2;
+    }
+    if (over) return true;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (cruiser[act_idx[k]] != 0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
+        return true;
+    }
+    return false;
+  }
+
+  void advance() {
+    const int nt = setup.threads;
+    const std::uint64_t s = step + 1;
+    integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, nt);
+    integrate::drift(act, dt, nt);
+    remove_outside(s);
+    if (epoch_over(s)) rebuild(s);
+    evaluate_forces(dt);
+    integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, nt);
+    step = s;
+    st.active_steps += act_idx.size();
+    st.pair_steps += keys.size();
+  }
+
+  void finish_setup() {
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (p.fixed[i] != 0) continue;
+      if (lazy_ok && p.fx[i] == 0.0 && p.fy[i] == 0.0 && p.fz[i] == 0.0 && p.tx[i] == 0.0 && p.ty[i] == 0.0 &&
+          p.tz[i] == 0.0 && p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)
+        cruiser[i] = 1;
+    }
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (cruiser[i] == 0) nc.push_back(i);
+    }
+    regrid(step);
+    rebuild(step);
+  }
+
+  /// Brings every lazy particle to the current step (exports).
+  void catch_up_all() {
+    scratch.clear();
+    std::vector<std::uint32_t> all;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (alive[i] != 0 && slot[i] == kNone) all.push_back(i);
+    }
+    catch_up(all, step);
+  }
+
+  // Current values of particle i.
+  [[nodiscard]] Vec3 pos(std::uint32_t i) const { return slot[i] == kNone ? p.position(i) : act.position(slot[i]); }
+  [[nodiscard]] Vec3 vel(std::uint32_t i) const { return slot[i] == kNone ? p.velocity(i) : act.velocity(slot[i]); }
+  [[nodiscard]] Vec3 ang(std::uint32_t i) const {
+    return slot[i] == kNone ? p.angular_velocity(i) : act.angular_velocity(slot[i]);
+  }
+  [[nodiscard]] Vec3 force(std::uint32_t i) const { return slot[i] == kNone ? p.force(i) : act.force(slot[i]); }
+  [[nodiscard]] Vec3 torque(std::uint32_t i) const { return slot[i] == kNone ? p.torque(i) : act.torque(slot[i]); }
+
+  [[nodiscard]] ParticleState export_particles() {
+    catch_up_all();
+    ParticleState s;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (alive[i] == 0) continue;
+      s.id.push_back(p.id[i]);
+      s.material.push_back(p.material[i]);
+      s.diameter_m.push_back(2.0 * p.radius_m[i]);
+      s.density_kg_m3.push_back(setup.materials[p.material[i]].density_kg_m3);
+      s.fixed.push_back(p.fixed[i]);
+      s.position_m.push_back(pos(i));
+      s.velocity_m_s.push_back(vel(i));
+      s.angular_velocity_rad_s.push_back(ang(i));
+    }
+    return s;
+  }
+};
+
+FastSimulation::FastSimulation(const SimulationSetup& setup) : impl_(std::make_unique<Impl>(setup)) {
+  Impl& m = *impl_;
+  const std::size_t n = setup.particles.size();
+  m.p.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ParticleInit& pi = setup.particles[k];
+    m.set_particle(k, pi.id, pi.material, pi.diameter_m, pi.fixed);
+    m.p.x[k] = pi.position_m.x; m.p.y[k] = pi.position_m.y; m.p.z[k] = pi.position_m.z;
+    m.p.vx[k] = pi.velocity_m_s.x; m.p.vy[k] = pi.velocity_m_s.y; m.p.vz[k] = pi.velocity_m_s.z;
+    m.p.wx[k] = pi.angular_velocity_rad_s.x;
+    m.p.wy[k] = pi.angular_velocity_rad_s.y;
+    m.p.wz[k] = pi.angular_velocity_rad_s.z;
+    if (pi.fixed) m.fixed_index.push_back(static_cast<std::uint32_t>(k));
+  }
+  m.init_flags(n);
+  m.choose_v0();
+  m.finish_setup();
+  m.evaluate_forces(0.0);  // set-up evaluation: springs are not advanced
+}
+
+FastSimulation::FastSimulation(const SimulationSetup& setup, const EngineState& state)
+    : impl_(std::make_unique<Impl>(setup)) {
+  Impl& m = *impl_;
+  const ParticleState& ps = state.particles;
+  const std::size_t n = ps.id.size();
+  auto bad = [](const std::string& what) { throw InvalidArgument("engine state: " + what); };
+  if (ps.material.size() != n || ps.diameter_m.size() != n || ps.fixed.size() != n ||
+      ps.position_m.size() != n || ps.velocity_m_s.size() != n || ps.angular_velocity_rad_s.size() != n ||
+      state.force_N.size() != n || state.torque_N_m.size() != n)
+    bad("particle arrays differ in length (id has " + std::to_string(n) + " entries)");
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  index.reserve(n);
+  m.p.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (ps.material[k] >= m.n_materials)
+      bad("particles.material[" + std::to_string(k) + "] = " + std::to_string(ps.material[k]) +
+          " must be < " + std::to_string(m.n_materials));
+    if (!(ps.diameter_m[k] > 0.0)) bad("particles.diameter_m[" + std::to_string(k) + "] must be > 0");
+    if (!index.emplace(ps.id[k], static_cast<std::uint32_t>(k)).second)
+      bad("particles.id " + std::to_string(ps.id[k]) + " appears twice");
+    m.set_particle(k, ps.id[k], ps.material[k], ps.diameter_m[k], ps.fixed[k] != 0);
+    m.p.x[k] = ps.position_m[k].x; m.p.y[k] = ps.position_m[k].y; m.p.z[k] = ps.position_m[k].z;
+    m.p.vx[k] = ps.velocity_m_s[k].x; m.p.vy[k] = ps.velocity_m_s[k].y; m.p.vz[k] = ps.velocity_m_s[k].z;
+    m.p.wx[k] = ps.angular_velocity_rad_s[k].x;
+    m.p.wy[k] = ps.angular_velocity_rad_s[k].y;
+    m.p.wz[k] = ps.angular_velocity_rad_s[k].z;
+    m.p.fx[k] = state.force_N[k].x; m.p.fy[k] = state.force_N[k].y; m.p.fz[k] = state.force_N[k].z;
+    m.p.tx[k] = state.torque_N_m[k].x; m.p.ty[k] = state.torque_N_m[k].y; m.p.tz[k] = state.torque_N_m[k].z;
+  }
+  for (const ParticleInit& pi : setup.particles) {
+    if (!pi.fixed) continue;
+    const auto it = index.find(pi.id);
+    if (it == index.end() || m.p.fixed[it->second] == 0)
+      bad("fixed particle id " + std::to_string(pi.id) + " of the setup is missing or not fixed in the state");
+    m.fixed_index.push_back(it->second);
+  }
+  m.step = state.step;
+  m.removed = state.removed;
+  m.removed_momentum = state.removed_momentum_kg_m_s;
+  m.init_flags(n);
+  m.choose_v0();
+  m.finish_setup();
+  for (const ContactHistoryEntry& hst : state.history) {
+    const auto a = index.find(hst.id_a), b = index.find(hst.id_b);
+    if (a == index.end() || b == index.end())
+      bad("history entry (" + std::to_string(hst.id_a) + ", " + std::to_string(hst.id_b) + ") names an unknown id");
+    const std::uint64_t key = contact::pair_key(std::min(a->second, b->second), std::max(a->second, b->second));
+    const auto it = std::lower_bound(m.keys.begin(), m.keys.end(), key);
+    if (it == m.keys.end() || *it != key)
+      bad("history entry (" + std::to_string(hst.id_a) + ", " + std::to_string(hst.id_b) + ") is not a contact");
+    const auto q = static_cast<std::size_t>(it - m.keys.begin());
+    m.spring[q] = hst.spring_m;
+    m.touch[q] = 1;
+  }
+  m.count_fixed_contacts();
+}
+
+FastSimulation::~FastSimulation() = default;
+FastSimulation::FastSimulation(FastSimulation&&) noexcept = default;
+FastSimulation& FastSimulation::operator=(FastSimulation&&) noexcept = default;
+
+void FastSimulation::step() { impl_->advance(); }
+void FastSimulation::advance(std::uint64_t n) {
+  for (std::uint64_t k = 0; k < n; ++k) impl_->advance();
+}
+
+std::uint64_t FastSimulation::step_count() const { return impl_->step; }
+double FastSimulation::time_s() const { return static_cast<double>(impl_->step) * impl_->setup.time_step_s; }
+std::size_t FastSimulation::particle_count() const {
+  return impl_->n_alive;
+}
+std::size_t FastSimulation::fixed_count() const { return impl_->fixed_index.size(); }
+
+Vec3 FastSimulation::fixed_force_N(std::size_t k) const {
+  if (k >= impl_->fixed_index.size())
+    throw InvalidArgument("fixed_force_N: k = " + std::to_string(k) + " must be < fixed_count() = " +
+                          std::to_string(impl_->fixed_index.size()));
+  return impl_->force(impl_->fixed_index[k]);
+}
+
+std::size_t FastSimulation::fixed_contacts(std::size_t k) const {
+  if (k >= impl_->fixed_index.size())
+    throw InvalidArgument("fixed_contacts: k = " + std::to_string(k) + " must be < fixed_count() = " +
+                          std::to_string(impl_->fixed_index.size()));
+  return impl_->fixed_contacts[k];
+}
+
+std::uint64_t FastSimulation::removed_count() const { return impl_->removed; }
+Vec3 FastSimulation::removed_momentum_kg_m_s() const { return impl_->removed_momentum; }
+ParticleState FastSimulation::particles() const { return impl_->export_particles(); }
+
+EngineState FastSimulation::state() const {
+  Impl& m = *impl_;
+  EngineState s;
+  s.particles = m.export_particles();
+  for (std::uint32_t i = 0; i < m.p.size(); ++i) {
+    if (m.alive[i] == 0) continue;
+    s.force_N.push_back(m.force(i));
+    s.torque_N_m.push_back(m.torque(i));
+  }
+  for (std::size_t q = 0; q < m.keys.size(); ++q) {
+    if (m.touch[q] == 0) continue;
+    const std::uint64_t a = m.p.id[contact::key_first(m.keys[q])], b = m.p.id[contact::key_second(m.keys[q])];
+    s.history.push_back({std::min(a, b), std::max(a, b), m.spring[q]});
+  }
+  s.step = m.step;
+  s.time_s = time_s();
+  s.removed = m.removed;
+  s.removed_momentum_kg_m_s = m.removed_momentum;
+  return s;
+}
+
+std::vector<std::pair<std::uint64_t, std::uint64_t>> FastSimulation::contact_pairs() const {
+  const Impl& m = *impl_;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> out;
+  for (std::size_t q = 0; q < m.keys.size(); ++q) {
+    if (m.touch[q] == 0) continue;
+    const std::uint64_t a = m.p.id[contact::key_first(m.keys[q])], b = m.p.id[contact::key_second(m.keys[q])];
+    out.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::uint64_t FastSimulation::neighbor_builds() const { return impl_->builds; }
+FastStats FastSimulation::stats() const { return impl_->st; }
+
+}  // namespace ssdrag::dem::fast

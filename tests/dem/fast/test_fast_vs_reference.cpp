@@ -1,0 +1,208 @@
+// The fast path against the reference engine, from the same initial state: every step's force on the fixed
+// particles, their contact counts, the removed count and momentum, the contact set, and the final state agree
+// bit for bit (tolerance zero). Why zero is the right tolerance: the fast path does the same floating-point
+// operations in the same order on every particle that the reference does (free flight: the same n additions
+// x += dt v; contacts: the same kernels, the same per-particle summation order), it only skips work whose
+// result is known (zero forces). Any difference, even one ulp, is a bug (e.g. a missed contact).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <random>
+
+#include "dem/case/build_case.hpp"
+#include "dem/case/case_file.hpp"
+#include "dem/fast/fast_simulation.hpp"
+#include "dem/simulation.hpp"
+#include "test_support.hpp"
+
+namespace ssdrag::dem::test {
+namespace {
+
+using fast::FastSimulation;
+
+bool same(const Vec3& a, const Vec3& b) {
+  return std::bit_cast<std::uint64_t>(a.x) == std::bit_cast<std::uint64_t>(b.x) &&
+         std::bit_cast<std::uint64_t>(a.y) == std::bit_cast<std::uint64_t>(b.y) &&
+         std::bit_cast<std::uint64_t>(a.z) == std::bit_cast<std::uint64_t>(b.z);
+}
+
+void expect_same_state(const ParticleState& a, const ParticleState& b) {
+  ASSERT_EQ(a.id, b.id);
+  for (std::size_t i = 0; i < a.id.size(); ++i) {
+    ASSERT_TRUE(same(a.position_m[i], b.position_m[i])) << "id " << a.id[i];
+    ASSERT_TRUE(same(a.velocity_m_s[i], b.velocity_m_s[i])) << "id " << a.id[i];
+    ASSERT_TRUE(same(a.angular_velocity_rad_s[i], b.angular_velocity_rad_s[i])) << "id " << a.id[i];
+  }
+}
+
+/// Runs both engines for `steps`, comparing every step; the contact sets every `pairs_every` steps, also
+/// against a brute-force search on the fast path's positions. Returns the number of contact-steps seen.
+std::uint64_t compare(const SimulationSetup& s, std::uint64_t steps, std::uint64_t pairs_every,
+                      std::uint64_t state_every = 0) {
+  Simulation ref(s);
+  FastSimulation fst(s);
+  std::uint64_t contacts = 0;
+  for (std::uint64_t k = 0; k <= steps; ++k) {
+    if (k > 0) { ref.step(); fst.step(); }
+    EXPECT_EQ(ref.fixed_count(), fst.fixed_count());
+    for (std::size_t f = 0; f < ref.fixed_count(); ++f) {
+      EXPECT_TRUE(same(ref.fixed_force_N(f), fst.fixed_force_N(f))) << "step " << k;
+      EXPECT_EQ(ref.fixed_contacts(f), fst.fixed_contacts(f)) << "step " << k;
+    }
+    EXPECT_EQ(ref.removed_count(), fst.removed_count()) << "step " << k;
+    EXPECT_TRUE(same(ref.removed_momentum_kg_m_s(), fst.removed_momentum_kg_m_s())) << "step " << k;
+    EXPECT_EQ(ref.particle_count(), fst.particle_count());
+    if (pairs_every > 0 && k % pairs_every == 0) {
+      const auto cp = fst.contact_pairs();
+      EXPECT_EQ(ref.contact_pairs(), cp) << "step " << k;
+      EXPECT_EQ(brute_force_contacts(fst.particles()), cp) << "step " << k;
+      contacts += cp.size();
+    }
+    if (state_every > 0 && k % state_every == 0) expect_same_state(ref.particles(), fst.particles());
+    if (::testing::Test::HasFailure()) return contacts;
+  }
+  expect_same_state(ref.particles(), fst.particles());
+  return contacts;
+}
+
+SimulationSetup small_case() {
+  const CaseSpec c = load_case(std::string(SSDRAG_TEST_SOURCE_DIR) + "/data/cases/small_db5.toml");
+  return build_case(c, 1).setup;
+}
+
+TEST(FastPath, SmallStreamCaseBitIdenticalEveryStep) {
+  const SimulationSetup s = small_case();
+  Simulation ref(s);
+  FastSimulation fst(s);
+  double sum_ref = 0.0, sum_fast = 0.0;
+  std::uint64_t contact_steps = 0;
+  const std::uint64_t steps = 8000;
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    ref.step();
+    fst.step();
+    ASSERT_TRUE(same(ref.fixed_force_N(0), fst.fixed_force_N(0))) << "step " << k;
+    ASSERT_EQ(ref.fixed_contacts(0), fst.fixed_contacts(0)) << "step " << k;
+    ASSERT_EQ(ref.removed_count(), fst.removed_count()) << "step " << k;
+    sum_ref += ref.fixed_force_N(0).z;
+    sum_fast += fst.fixed_force_N(0).z;
+    contact_steps += ref.fixed_contacts(0);
+  }
+  EXPECT_GT(contact_steps, 200u);  // the stream did hit the big sphere
+  EXPECT_EQ(sum_ref, sum_fast);     // the mean force, therefore, too
+  expect_same_state(ref.particles(), fst.particles());
+  EXPECT_TRUE(same(ref.removed_momentum_kg_m_s(), fst.removed_momentum_kg_m_s()));
+}
+
+/// A stream block at v0 with a big fixed sphere in the way, some particles flying against the stream.
+SimulationSetup stress(std::size_t n, double speed, double fraction_spacing, std::size_t rebels, unsigned seed,
+                       double jitter) {
+  const double ds = 5e-4, db = 5 * ds;
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
+  const double a = fraction_spacing * ds;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto side = static_cast<std::size_t>(std::ceil(std::cbrt(static_cast<double>(n))));
+  std::uint64_t id = 10;
+  s.particles.push_back(particle(1, db, {0.0, 0.0, 0.0}, {}, true));
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t ix = k % side, iy = (k / side) % side, iz = k / (side * side);
+    const Vec3 x{(static_cast<double>(ix) - 0.5 * static_cast<double>(side)) * a + 0.1 * a * u(rng),
+                 (static_cast<double>(iy) - 0.5 * static_cast<double>(side)) * a + 0.1 * a * u(rng),
+                 0.5 * db + 0.6 * ds + static_cast<double>(iz) * a + 0.1 * a * u(rng)};
+    Vec3 v{0.0, 0.0, -speed};
+    if (jitter > 0.0) v = v + Vec3{jitter * u(rng), jitter * u(rng), jitter * u(rng)};
+    s.particles.push_back(particle(id++, ds, x, v));
+  }
+  // Rebels: below the big sphere's equator, off axis, flying up into the block.
+  for (std::size_t k = 0; k < rebels; ++k) {
+    const Vec3 x{0.6 * db * u(rng), 0.6 * db * u(rng), -0.6 * db - 2.0 * ds * static_cast<double>(k)};
+    if (std::hypot(x.x, x.y) < 0.5 * db + ds) continue;
+    s.particles.push_back(particle(id++, ds, x, {0.2 * u(rng), 0.2 * u(rng), 2.0 * speed}));
+  }
+  s.bounds.lo = {-0.02, -0.02, -0.004};
+  s.bounds.hi = {0.02, 0.02, 0.02};
+  return s;
+}
+
+TEST(FastPath, DenseStreamHittingTheBigSphere) {
+  // Spacing 1.1 d (solid fraction ~0.39): cruisers near-touch each other everywhere.
+  const auto contacts = compare(stress(343, 0.5, 1.1, 0, 3, 0.0), 6000, 50);
+  EXPECT_GT(contacts, 100u);
+}
+
+TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
+  const auto contacts = compare(stress(216, 5.0, 1.5, 12, 5, 0.0), 3000, 25, 500);
+  EXPECT_GT(contacts, 20u);
+}
+
+TEST(FastPath, RandomVelocitiesNoCruisers) {
+  const auto contacts = compare(stress(125, 2.0, 1.3, 6, 7, 0.5), 3000, 25, 500);
+  EXPECT_GT(contacts, 10u);
+}
+
+TEST(FastPath, TouchingAtStartAndNearTouchingCruisers) {
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
+  const double d = 5e-4;
+  s.particles.push_back(particle(1, 5 * d, {0, 0, 0}, {}, true));
+  // overlapping pair, a pair 1e-12 m apart, a pair exactly touching, all at the stream velocity
+  const Vec3 v{0.0, 0.0, -1.0};
+  s.particles.push_back(particle(2, d, {0.0, 0.0, 2.0 * d + 1e-4}, v));
+  s.particles.push_back(particle(3, d, {0.0, d * 0.999, 2.0 * d + 1e-4}, v));
+  s.particles.push_back(particle(4, d, {3 * d, 0.0, 2.0 * d}, v));
+  s.particles.push_back(particle(5, d, {3 * d, 0.0, 3.0 * d + 1e-12}, v));
+  s.particles.push_back(particle(6, d, {-3 * d, 0.0, 2.0 * d}, v));
+  s.particles.push_back(particle(7, d, {-3 * d + d, 0.0, 2.0 * d}, v));
+  for (int k = 0; k < 30; ++k)
+    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
+                                   {0.3 * d * (k % 5), 2.5 * d * (k / 5 - 2.5), 4.0 * d + 1.3 * d * (k % 3)}, v));
+  s.bounds.lo = {-0.01, -0.01, -0.003};
+  s.bounds.hi = {0.01, 0.01, 0.01};
+  // (some of the 30 overlap each other by construction: also exact)
+  compare(s, 4000, 10, 200);
+}
+
+TEST(FastPath, ResumeFromStateContinuesBitIdentical) {
+  const SimulationSetup s = stress(216, 1.0, 1.4, 8, 11, 0.0);
+  Simulation ref(s);
+  FastSimulation fst(s);
+  for (int k = 0; k < 1500; ++k) { ref.step(); fst.step(); }
+  const EngineState es = fst.state();
+  const EngineState er = ref.state();
+  ASSERT_EQ(es.history.size(), er.history.size());
+  FastSimulation resumed(s, es);
+  FastSimulation from_ref(s, er);
+  for (int k = 0; k < 1500; ++k) {
+    ref.step();
+    resumed.step();
+    from_ref.step();
+    ASSERT_TRUE(same(ref.fixed_force_N(0), resumed.fixed_force_N(0))) << k;
+    ASSERT_TRUE(same(ref.fixed_force_N(0), from_ref.fixed_force_N(0))) << k;
+  }
+  expect_same_state(ref.particles(), resumed.particles());
+}
+
+TEST(FastPath, TwoThreadsSameAsOne) {
+  SimulationSetup s = stress(343, 0.5, 1.2, 6, 13, 0.0);
+  FastSimulation one(s);
+  s.threads = 2;
+  FastSimulation two(s);
+  for (int k = 0; k < 2000; ++k) {
+    one.step();
+    two.step();
+    ASSERT_TRUE(same(one.fixed_force_N(0), two.fixed_force_N(0))) << k;
+  }
+  expect_same_state(one.particles(), two.particles());
+}
+
+TEST(FastPath, MostParticleStepsAreSkippedInADiluteStream) {
+  const SimulationSetup s = stress(1000, 0.5, 2.0, 0, 17, 0.0);
+  FastSimulation fst(s);
+  fst.advance(4000);
+  const auto st = fst.stats();
+  EXPECT_LT(st.active_steps, 4000u * 1001u / 5u);  // well under a fifth of the particle-steps stepped
+  EXPECT_GT(st.cruisers, 500u);
+}
+
+}  // namespace
+}  // namespace ssdrag::dem::test
