@@ -463,12 +463,9 @@ struct FastSimulation::Impl {
             }
           }
     }
-    std::vector<std::uint8_t>& is_large = mark;
-    is_large.assign(p.size(), 0);
-    for (const std::uint32_t l : scratch) is_large[l] = 1;
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
-        if (k == l || (is_large[k] != 0 && k < l)) continue;
+        if (k == l || (p.radius_m[k] > 2.0 * r_min && k < l)) continue;
         const double ex = p.x[l] - p.x[k], ey = p.y[l] - p.y[k], ez = p.z[l] - p.z[k];
         const double cut = p.radius_m[l] + p.radius_m[k] + skin;
         if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
@@ -500,33 +497,35 @@ struct FastSimulation::Impl {
     }
     // The new active set: forced particles and the particles of listed pairs, ascending.
     new_act.clear();
-    mark.assign(p.size(), 0);
     for (const std::uint64_t key : new_keys) {
-      mark[contact::key_first(key)] = 1;
-      mark[contact::key_second(key)] = 1;
+      new_act.push_back(contact::key_first(key));
+      new_act.push_back(contact::key_second(key));
     }
     for (const std::uint32_t i : act_idx) {
-      if (alive[i] != 0 && forced[i] != 0) mark[i] = 1;
+      if (alive[i] != 0 && forced[i] != 0) new_act.push_back(i);
     }
     for (const std::uint32_t i : nc) {
-      if (forced[i] != 0) mark[i] = 1;
+      if (forced[i] != 0) new_act.push_back(i);
     }
-    for (const std::uint32_t i : new_forced) mark[i] = 1;  // forced particles stay active until removed
+    for (const std::uint32_t i : new_forced) new_act.push_back(i);  // forced particles stay active until removed
     new_forced.clear();
     if (!lazy_ok) {
-      for (std::uint32_t i = 0; i < p.size(); ++i) if (alive[i] != 0) mark[i] = 1;
+      for (std::uint32_t i = 0; i < p.size(); ++i) if (alive[i] != 0) new_act.push_back(i);
     }
-    for (std::uint32_t i = 0; i < p.size(); ++i) {
-      if (mark[i] != 0 && alive[i] != 0) new_act.push_back(i);
-    }
+    std::sort(new_act.begin(), new_act.end());
+    new_act.erase(std::unique(new_act.begin(), new_act.end()), new_act.end());
+    new_act.erase(std::remove_if(new_act.begin(), new_act.end(), [&](std::uint32_t i) { return alive[i] == 0; }),
+                  new_act.end());
     // Particles leaving the active set have no pair: their force at this evaluation is zero.
+    for (const std::uint32_t i : act_idx) slot[i] = kNone;
+    for (const std::uint32_t i : new_act) slot[i] = 0;  // marks "stays/becomes active" for the loop below
     for (const std::uint32_t i : act_idx) {
-      if (alive[i] != 0 && mark[i] == 0) {
+      if (alive[i] != 0 && slot[i] == kNone) {
         p.fx[i] = p.fy[i] = p.fz[i] = 0.0;
         p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
       }
-      slot[i] = kNone;
     }
+    for (const std::uint32_t i : new_act) slot[i] = kNone;
     catch_up(new_act, s);
 
     // Springs: carried over by key (pairs not touching carry zero anyway).
@@ -568,8 +567,6 @@ struct FastSimulation::Impl {
         deadline = std::min(deadline, s + ks);
       }
     }
-    st.cruisers = 0;
-    for (std::uint32_t i = 0; i < p.size(); ++i) st.cruisers += (cruiser[i] != 0 && alive[i] != 0) ? 1 : 0;
     st.non_cruisers = nc.size();
   }
 
@@ -931,6 +928,12 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> FastSimulation::contact_pai
 }
 
 std::uint64_t FastSimulation::neighbor_builds() const { return impl_->builds; }
-FastStats FastSimulation::stats() const { return impl_->st; }
+FastStats FastSimulation::stats() const {
+  FastStats st = impl_->st;
+  st.cruisers = 0;
+  for (std::size_t i = 0; i < impl_->p.size(); ++i)
+    st.cruisers += (impl_->cruiser[i] != 0 && impl_->alive[i] != 0) ? 1 : 0;
+  return st;
+}
 
 }  // namespace ssdrag::dem::fast
