@@ -172,7 +172,9 @@ int interrupt_and_resume(int sig) {
   }
   const ssdrag::dem::io::RunReader ra(dir.file("ref.h5")), rb(out);
   EXPECT_EQ(ra.datasets(), rb.datasets());
-  for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+  for (const std::string& ds : ra.datasets()) {
+    EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+  }
   return status;
 }
 
