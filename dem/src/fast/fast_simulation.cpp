@@ -12,6 +12,7 @@
 #include "dem/contact/contact_model.hpp"
 #include "dem/contact/effective.hpp"
 #include "dem/contact/history.hpp"
+#include "dem/detail/parallel.hpp"
 #include "dem/detail/validate.hpp"
 #include "dem/integrate/velocity_verlet.hpp"
 #include "dem/particles.hpp"
@@ -115,8 +116,21 @@ struct FastSimulation::Impl {
   std::vector<std::uint64_t> new_keys, nc_cell_key;
   std::vector<std::uint32_t> nc_cell_idx;
   std::vector<Vec3> new_spring;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> cells;
 
-  explicit Impl(const SimulationSetup& s) : setup(s) {
+  /// The setup without its particle list (kept in `p` instead: no second copy of 100 B per particle).
+  static SimulationSetup without_particles(const SimulationSetup& s) {
+    SimulationSetup c;
+    c.materials = s.materials;
+    c.pair_contact = s.pair_contact;
+    c.time_step_s = s.time_step_s;
+    c.body_acceleration_m_s2 = s.body_acceleration_m_s2;
+    c.bounds = s.bounds;
+    c.threads = s.threads;
+    return c;
+  }
+
+  explicit Impl(const SimulationSetup& s) : setup(without_particles(s)) {
     detail::validate_setup(s);
     n_materials = s.materials.size();
     pair_table = contact::make_pair_table(s.materials, s.pair_contact);
@@ -234,11 +248,16 @@ struct FastSimulation::Impl {
     st.caught_up_steps += total;
     const auto chunks = static_cast<std::int64_t>((scratch.size() + kLanes - 1) / kLanes);
     const int nt = setup.threads;
-#pragma omp parallel for schedule(dynamic, 8) num_threads(nt) if (nt > 1 && chunks >= 16)
-    for (std::int64_t c = 0; c < chunks; ++c) {
+    auto chunk = [&](std::int64_t c) {
       const auto first = static_cast<std::size_t>(c) * kLanes;
       const int m = static_cast<int>(std::min<std::size_t>(kLanes, scratch.size() - first));
       catch_up_chunk(scratch.data() + first, m, s);
+    };
+    if (nt > 1 && chunks >= 16) {
+#pragma omp parallel for schedule(dynamic, 8) num_threads(nt)
+      for (std::int64_t c = 0; c < chunks; ++c) chunk(c);
+    } else {
+      for (std::int64_t c = 0; c < chunks; ++c) chunk(c);
     }
   }
 
@@ -308,9 +327,9 @@ struct FastSimulation::Impl {
     if (cr.empty()) return;
     h = 2.0 * r_cruiser_max + skin + 2.0 * margin;
     auto dims = [&]() {
-      double cells = 1.0;
-      for (int a = 0; a < 3; ++a) cells *= std::floor((hi[a] - lo[a]) / h) + 1.0;
-      return cells;
+      double count = 1.0;
+      for (int a = 0; a < 3; ++a) count *= std::floor((hi[a] - lo[a]) / h) + 1.0;
+      return count;
     };
     while (dims() > 8.0 * static_cast<double>(cr.size()) + 1024.0) h *= 1.5;
     for (int a = 0; a < 3; ++a) {
@@ -437,7 +456,7 @@ struct FastSimulation::Impl {
       return ((static_cast<std::uint64_t>(cx) + off) << 42) | ((static_cast<std::uint64_t>(cy) + off) << 21) |
              (static_cast<std::uint64_t>(cz) + off);
     };
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> cells;
+    cells.clear();
     for (const std::uint32_t i : nc) {
       if (p.radius_m[i] > 2.0 * r_min) continue;
       cells.emplace_back(ckey(static_cast<std::int64_t>(std::floor(p.x[i] / hc)),
@@ -718,15 +737,50 @@ struct FastSimulation::Impl {
     return false;
   }
 
+  // The reference integrator (integrate/velocity_verlet.cpp) on the active particles. Below the engine's
+  // parallel threshold its OpenMP region would still cost a fork/join call per use (~1 us, most of a step
+  // here), so small active sets run a serial loop with exactly the reference's expression (same operations,
+  // same order, same rounding; FastPath.* tests compare bit for bit).
+  void half_kick_active() {
+    const std::size_t n = act.size();
+    if (detail::go_parallel(setup.threads, n)) {
+      integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, setup.threads);
+      return;
+    }
+    const double half_dt_s = 0.5 * dt;
+    const Vec3 g = setup.body_acceleration_m_s2;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double free = act.fixed[i] != 0 ? 0.0 : 1.0;
+      act.vx[i] += half_dt_s * (act.fx[i] * act.inv_mass_kg[i] + g.x * free);
+      act.vy[i] += half_dt_s * (act.fy[i] * act.inv_mass_kg[i] + g.y * free);
+      act.vz[i] += half_dt_s * (act.fz[i] * act.inv_mass_kg[i] + g.z * free);
+      act.wx[i] += half_dt_s * act.tx[i] * act.inv_inertia_kg_m2[i];
+      act.wy[i] += half_dt_s * act.ty[i] * act.inv_inertia_kg_m2[i];
+      act.wz[i] += half_dt_s * act.tz[i] * act.inv_inertia_kg_m2[i];
+    }
+  }
+
+  void drift_active() {
+    const std::size_t n = act.size();
+    if (detail::go_parallel(setup.threads, n)) {
+      integrate::drift(act, dt, setup.threads);
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      act.x[i] += dt * act.vx[i];
+      act.y[i] += dt * act.vy[i];
+      act.z[i] += dt * act.vz[i];
+    }
+  }
+
   void advance() {
-    const int nt = setup.threads;
     const std::uint64_t s = step + 1;
-    integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, nt);
-    integrate::drift(act, dt, nt);
+    half_kick_active();
+    drift_active();
     remove_outside(s);
     if (epoch_over(s)) rebuild(s);
     evaluate_forces(dt);
-    integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, nt);
+    half_kick_active();
     step = s;
     st.active_steps += act_idx.size();
     st.pair_steps += keys.size();
