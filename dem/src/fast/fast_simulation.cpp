@@ -35,6 +35,8 @@ constexpr std::uint64_t kMaxEpochSteps = 1000;
 /// Lanes of the catch-up kernel (independent addition chains kept in flight).
 constexpr int kLanes = 16;
 constexpr std::uint32_t kNone = 0xffffffffu;
+/// Deflected cruisers are handled by a partial build (promote) instead of a full one.
+constexpr bool kPromote = true;
 
 // The reference engine's mass formula, verbatim in effect (the same operations in the same order).
 double sphere_mass(double density, double radius) {
@@ -117,6 +119,8 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> nc_cell_idx;
   std::vector<Vec3> new_spring;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> cells;
+  std::vector<std::uint32_t> old_idx, deflected;
+  std::vector<double> orefx, orefy, orefz;
 
   /// The setup without its particle list (kept in `p` instead: no second copy of 100 B per particle).
   static SimulationSetup without_particles(const SimulationSetup& s) {
@@ -547,32 +551,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : new_act) slot[i] = kNone;
     catch_up(new_act, s);
 
-    // Springs: carried over by key (pairs not touching carry zero anyway).
-    new_spring.assign(new_keys.size(), Vec3{});
-    {
-      std::size_t a = 0;
-      for (std::size_t q = 0; q < new_keys.size(); ++q) {
-        while (a < keys.size() && keys[a] < new_keys[q]) ++a;
-        if (a < keys.size() && keys[a] == new_keys[q]) new_spring[q] = spring[a];
-      }
-    }
-    keys.swap(new_keys);
-    spring.swap(new_spring);
-
-    // Gather the active particles.
-    act_idx.swap(new_act);
-    for (std::size_t k = 0; k < act_idx.size(); ++k) slot[act_idx[k]] = static_cast<std::uint32_t>(k);
-    gather(p.id, act.id, act_idx); gather(p.material, act.material, act_idx); gather(p.fixed, act.fixed, act_idx);
-    gather(p.radius_m, act.radius_m, act_idx); gather(p.mass_kg, act.mass_kg, act_idx);
-    gather(p.inv_mass_kg, act.inv_mass_kg, act_idx); gather(p.inv_inertia_kg_m2, act.inv_inertia_kg_m2, act_idx);
-    gather(p.x, act.x, act_idx); gather(p.y, act.y, act_idx); gather(p.z, act.z, act_idx);
-    gather(p.vx, act.vx, act_idx); gather(p.vy, act.vy, act_idx); gather(p.vz, act.vz, act_idx);
-    gather(p.wx, act.wx, act_idx); gather(p.wy, act.wy, act_idx); gather(p.wz, act.wz, act_idx);
-    gather(p.fx, act.fx, act_idx); gather(p.fy, act.fy, act_idx); gather(p.fz, act.fz, act_idx);
-    gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
-    refx = act.x; refy = act.y; refz = act.z;
-    epoch_step = s;
-    set_pairs_local();
+    install(s, false);
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
@@ -587,6 +566,92 @@ struct FastSimulation::Impl {
       }
     }
     st.non_cruisers = nc.size();
+  }
+
+  /// Installs new_keys / new_act (sorted) as the pair list and active set at step s: springs carried over by
+  /// key (pairs not touching carry zero anyway), active particles gathered. keep_refs: a partial build
+  /// (promote): the epoch's reference positions are kept for particles that stay active.
+  void install(std::uint64_t s, bool keep_refs) {
+    new_spring.assign(new_keys.size(), Vec3{});
+    {
+      std::size_t a = 0;
+      for (std::size_t q = 0; q < new_keys.size(); ++q) {
+        while (a < keys.size() && keys[a] < new_keys[q]) ++a;
+        if (a < keys.size() && keys[a] == new_keys[q]) new_spring[q] = spring[a];
+      }
+    }
+    keys.swap(new_keys);
+    spring.swap(new_spring);
+    if (keep_refs) {
+      old_idx = act_idx;
+      orefx = refx; orefy = refy; orefz = refz;
+    }
+    act_idx.swap(new_act);
+    for (std::size_t k = 0; k < act_idx.size(); ++k) slot[act_idx[k]] = static_cast<std::uint32_t>(k);
+    gather(p.id, act.id, act_idx); gather(p.material, act.material, act_idx); gather(p.fixed, act.fixed, act_idx);
+    gather(p.radius_m, act.radius_m, act_idx); gather(p.mass_kg, act.mass_kg, act_idx);
+    gather(p.inv_mass_kg, act.inv_mass_kg, act_idx); gather(p.inv_inertia_kg_m2, act.inv_inertia_kg_m2, act_idx);
+    gather(p.x, act.x, act_idx); gather(p.y, act.y, act_idx); gather(p.z, act.z, act_idx);
+    gather(p.vx, act.vx, act_idx); gather(p.vy, act.vy, act_idx); gather(p.vz, act.vz, act_idx);
+    gather(p.wx, act.wx, act_idx); gather(p.wy, act.wy, act_idx); gather(p.wz, act.wz, act_idx);
+    gather(p.fx, act.fx, act_idx); gather(p.fy, act.fy, act_idx); gather(p.fz, act.fz, act_idx);
+    gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
+    if (keep_refs) {
+      // Newcomers are cruisers: their reference is where the cruise put them at the epoch start.
+      const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
+      refx.resize(act_idx.size()); refy.resize(act_idx.size()); refz.resize(act_idx.size());
+      std::size_t o = 0;
+      for (std::size_t k = 0; k < act_idx.size(); ++k) {
+        while (o < old_idx.size() && old_idx[o] < act_idx[k]) ++o;
+        if (o < old_idx.size() && old_idx[o] == act_idx[k]) {
+          refx[k] = orefx[o]; refy[k] = orefy[o]; refz[k] = orefz[o];
+        } else {
+          refx[k] = act.x[k] - back.x; refy[k] = act.y[k] - back.y; refz[k] = act.z[k] - back.z;
+        }
+      }
+    } else {
+      refx = act.x; refy = act.y; refz = act.z;
+      epoch_step = s;
+    }
+    set_pairs_local();
+  }
+
+  /// Partial build at step s when the only reason to end the epoch is that some active cruisers changed
+  /// velocity: they become non-cruisers, and their pairs with cruisers within R_i + R_j + skin are added.
+  /// Everything else stays valid: their pairs with non-cruisers were listed at the epoch start (they were
+  /// cruisers then), and their displacement is still checked from the epoch start.
+  void promote(std::uint64_t s) {
+    ++st.promotions;
+    step_at_build = s;
+    scatter_active();
+    deflected.clear();
+    for (const std::uint32_t i : act_idx) {
+      if (cruiser[i] != 0 && !(p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)) deflected.push_back(i);
+    }
+    const Vec3 shift = v0 * (dt * static_cast<double>(s));
+    new_keys.assign(keys.begin(), keys.end());
+    new_act.assign(act_idx.begin(), act_idx.end());
+    for (const std::uint32_t c : deflected) {  // queried before any is demoted: pairs among them are found
+      const double ax = p.x[c] - shift.x, ay = p.y[c] - shift.y, az = p.z[c] - shift.z;
+      const double cut = p.radius_m[c] + r_cruiser_max + skin + margin;
+      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j) {
+        if (j == c) return;
+        const double ex = ax - qx[j], ey = ay - qy[j], ez = az - qz[j];
+        const double c2 = p.radius_m[c] + p.radius_m[j] + skin + margin;
+        if (ex * ex + ey * ey + ez * ez < c2 * c2) {
+          new_keys.push_back(c < j ? pair_key(c, j) : pair_key(j, c));
+          new_act.push_back(j);
+        }
+      });
+    }
+    for (const std::uint32_t c : deflected) { cruiser[c] = 0; nc.push_back(c); }
+    std::sort(new_keys.begin(), new_keys.end());
+    new_keys.erase(std::unique(new_keys.begin(), new_keys.end()), new_keys.end());
+    std::sort(new_act.begin(), new_act.end());
+    new_act.erase(std::unique(new_act.begin(), new_act.end()), new_act.end());
+    for (const std::uint32_t i : act_idx) slot[i] = kNone;
+    catch_up(new_act, s);  // the newcomers (lazy cruisers); the others are at step s
+    install(s, true);
   }
 
   /// Local indices of the pairs, incidence lists and per-pair outputs.
@@ -717,8 +782,9 @@ struct FastSimulation::Impl {
     set_pairs_local();
   }
 
-  [[nodiscard]] bool epoch_over(std::uint64_t s) const {
-    if (s >= deadline) return true;
+  /// 0: the epoch goes on; 1: full build needed; 2: only active cruisers changed velocity (promote).
+  [[nodiscard]] int epoch_over(std::uint64_t s) const {
+    if (s >= deadline) return 1;
     const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
     const double allow = 0.5 * skin - margin;
     const double allow2 = allow * allow;
@@ -729,12 +795,12 @@ struct FastSimulation::Impl {
                    dz = act.z[k] - refz[k] - shift.z;
       over |= dx * dx + dy * dy + dz * dz > allow2;
     }
-    if (over) return true;
+    if (over) return 1;
     for (std::size_t k = 0; k < n; ++k) {
       if (cruiser[act_idx[k]] != 0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
-        return true;
+        return 2;
     }
-    return false;
+    return 0;
   }
 
   // The reference integrator (integrate/velocity_verlet.cpp) on the active particles. Below the engine's
@@ -778,7 +844,9 @@ struct FastSimulation::Impl {
     half_kick_active();
     drift_active();
     remove_outside(s);
-    if (epoch_over(s)) rebuild(s);
+    const int why = epoch_over(s);
+    if (why == 1 || (why == 2 && !kPromote)) rebuild(s);
+    else if (why == 2) promote(s);
     evaluate_forces(dt);
     half_kick_active();
     step = s;
