@@ -129,6 +129,11 @@ TEST(FastPath, DenseStreamHittingTheBigSphere) {
   // Spacing 1.1 d (solid fraction ~0.39): cruisers near-touch each other everywhere.
   const auto contacts = compare(stress(343, 0.5, 1.1, 0, 3, 0.0), 6000, 50);
   EXPECT_GT(contacts, 100u);
+  // The comparison above went through every kind of build: full epochs, partial ones (deflected cruisers).
+  FastSimulation fst(stress(343, 0.5, 1.1, 0, 3, 0.0));
+  fst.advance(6000);
+  EXPECT_GT(fst.stats().epochs, 2u);
+  EXPECT_GT(fst.stats().promotions, 2u);
 }
 
 TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
