@@ -4,3 +4,8 @@ ssdrag_add_gtest(test_dem_fast
   LIBS ssdrag::dem)
 target_include_directories(test_dem_fast PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_compile_definitions(test_dem_fast PRIVATE SSDRAG_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Two-thread tests on a shared machine: passive OpenMP waits keep them fast (results do not depend on it).
+set(_ssdrag_dem_fast_env_file ${CMAKE_CURRENT_BINARY_DIR}/dem_fast_test_env.cmake)
+file(WRITE ${_ssdrag_dem_fast_env_file}
+  "set_tests_properties(FastPath.TwoThreadsSameAsOne FastPath.TwoThreadsLargeActiveSetMatchesReference PROPERTIES ENVIRONMENT_MODIFICATION \"OMP_WAIT_POLICY=set:PASSIVE\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_ssdrag_dem_fast_env_file})

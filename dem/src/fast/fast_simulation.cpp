@@ -35,6 +35,8 @@ constexpr std::uint64_t kMaxEpochSteps = 1000;
 /// Lanes of the catch-up kernel (independent addition chains kept in flight).
 constexpr int kLanes = 16;
 constexpr std::uint32_t kNone = 0xffffffffu;
+/// Pair loops and per-particle sums this long run on all threads.
+constexpr std::size_t kMinParallelPairs = 1024;
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
 
@@ -688,7 +690,8 @@ struct FastSimulation::Impl {
   void evaluate_forces(double spring_dt) {
     const std::size_t np = keys.size();
     const Particles& a = act;
-    for (std::size_t q = 0; q < np; ++q) {
+    const int nt = setup.threads;
+    auto pair = [&](std::size_t q) {
       const std::uint32_t i = pa[q], j = pb[q];
       const contact::SphereState si{a.position(i), a.velocity(i), a.angular_velocity(i), a.radius_m[i]};
       const contact::SphereState sj{a.position(j), a.velocity(j), a.angular_velocity(j), a.radius_m[j]};
@@ -696,7 +699,7 @@ struct FastSimulation::Impl {
       if (!contact::make_geometry(si, sj, g)) {
         touch[q] = 0;
         spring[q] = Vec3{};
-        continue;
+        return;
       }
       touch[q] = 1;
       const auto& params = pair_table[pair_index(a.material[i], a.material[j], n_materials)];
@@ -705,9 +708,17 @@ struct FastSimulation::Impl {
       pfx[q] = f.force_on_i_N.x; pfy[q] = f.force_on_i_N.y; pfz[q] = f.force_on_i_N.z;
       tix[q] = f.torque_on_i_N_m.x; tiy[q] = f.torque_on_i_N_m.y; tiz[q] = f.torque_on_i_N_m.z;
       tjx[q] = f.torque_on_j_N_m.x; tjy[q] = f.torque_on_j_N_m.y; tjz[q] = f.torque_on_j_N_m.z;
+    };
+    // Pairs are independent and each particle's sum runs in its own fixed order, so the results do not
+    // depend on the thread count. Explicit branches: an OpenMP `if` clause would still fork/join.
+    if (nt > 1 && np >= kMinParallelPairs) {
+#pragma omp parallel for schedule(static) num_threads(nt)
+      for (std::size_t q = 0; q < np; ++q) pair(q);
+    } else {
+      for (std::size_t q = 0; q < np; ++q) pair(q);
     }
     const std::size_t n = act_idx.size();
-    for (std::size_t k = 0; k < n; ++k) {
+    auto gather_sum = [&](std::size_t k) {
       double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
       for (std::uint32_t e = inc_off[k]; e < inc_off[k + 1]; ++e) {
         const std::uint32_t q = inc_pair[e];
@@ -722,6 +733,12 @@ struct FastSimulation::Impl {
       }
       act.fx[k] = fx; act.fy[k] = fy; act.fz[k] = fz;
       act.tx[k] = tx; act.ty[k] = ty; act.tz[k] = tz;
+    };
+    if (nt > 1 && n >= kMinParallelPairs) {
+#pragma omp parallel for schedule(static) num_threads(nt)
+      for (std::size_t k = 0; k < n; ++k) gather_sum(k);
+    } else {
+      for (std::size_t k = 0; k < n; ++k) gather_sum(k);
     }
     count_fixed_contacts();
   }

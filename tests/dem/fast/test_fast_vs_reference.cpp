@@ -200,6 +200,13 @@ TEST(FastPath, TwoThreadsSameAsOne) {
   expect_same_state(one.particles(), two.particles());
 }
 
+TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
+  // ~1700 particles with random velocities: all active, > 1024 pairs, the parallel loops run.
+  SimulationSetup s = stress(1728, 2.0, 1.2, 0, 19, 1.0);
+  s.threads = 2;
+  compare(s, 300, 100);
+}
+
 TEST(FastPath, MostParticleStepsAreSkippedInADiluteStream) {
   const SimulationSetup s = stress(1000, 0.5, 2.0, 0, 17, 0.0);
   FastSimulation fst(s);
