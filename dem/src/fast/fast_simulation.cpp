@@ -647,9 +647,14 @@ struct FastSimulation::Impl {
       });
     }
     for (const std::uint32_t c : deflected) { cruiser[c] = 0; nc.push_back(c); }
-    std::sort(new_keys.begin(), new_keys.end());
+    // Both lists were sorted before the additions: sort the additions only and merge.
+    const auto mid_k = new_keys.begin() + static_cast<std::ptrdiff_t>(keys.size());
+    std::sort(mid_k, new_keys.end());
+    std::inplace_merge(new_keys.begin(), mid_k, new_keys.end());
     new_keys.erase(std::unique(new_keys.begin(), new_keys.end()), new_keys.end());
-    std::sort(new_act.begin(), new_act.end());
+    const auto mid_a = new_act.begin() + static_cast<std::ptrdiff_t>(act_idx.size());
+    std::sort(mid_a, new_act.end());
+    std::inplace_merge(new_act.begin(), mid_a, new_act.end());
     new_act.erase(std::unique(new_act.begin(), new_act.end()), new_act.end());
     for (const std::uint32_t i : act_idx) slot[i] = kNone;
     catch_up(new_act, s);  // the newcomers (lazy cruisers); the others are at step s
