@@ -60,7 +60,7 @@ for r in $CASES; do
   LW=$(wall_of "$D/liggghts/time.txt"); LM=$(maxrss_mib "$D/liggghts/time.txt")
   LFZ=$(awk '!/^#/ {print $4}' "$D/liggghts/force.txt" | tail -1)
   O1=$(/usr/bin/time -v -o "$D/time1.txt" "$BENCH" "$CASE" --fraction "$FRACTION" --engine fast --threads 1)
-  O2=$(OMP_WAIT_POLICY=PASSIVE /usr/bin/time -v -o "$D/time2.txt" "$BENCH" "$CASE" --fraction "$FRACTION" --engine fast --threads 2)
+  O2=$(/usr/bin/time -v -o "$D/time2.txt" "$BENCH" "$CASE" --fraction "$FRACTION" --engine fast --threads 2)
   echo "$O1" > "$D/ours1.txt"; echo "$O2" > "$D/ours2.txt"
   W1=$(wall_of "$D/time1.txt"); W2=$(wall_of "$D/time2.txt"); M1=$(maxrss_mib "$D/time1.txt")
   N=$(field particles "$O1"); S=$(field steps "$O1")

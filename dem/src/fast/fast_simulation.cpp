@@ -36,7 +36,7 @@ constexpr std::uint64_t kMaxEpochSteps = 1000;
 constexpr int kLanes = 16;
 constexpr std::uint32_t kNone = 0xffffffffu;
 /// Pair loops and per-particle sums this long run on all threads.
-constexpr std::size_t kMinParallelPairs = 1024;
+constexpr std::size_t kMinParallelPairs = 4096;
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
 

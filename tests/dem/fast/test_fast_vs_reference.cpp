@@ -201,7 +201,7 @@ TEST(FastPath, TwoThreadsSameAsOne) {
 }
 
 TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
-  // ~1700 particles with random velocities: all active, > 1024 pairs, the parallel loops run.
+  // ~1700 particles with random velocities: all active, > 4096 pairs, the parallel loops run.
   SimulationSetup s = stress(1728, 2.0, 1.2, 0, 19, 1.0);
   s.threads = 2;
   compare(s, 300, 100);
