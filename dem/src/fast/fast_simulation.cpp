@@ -27,7 +27,7 @@ using contact::pair_key;
 
 /// Skin of the epoch pair list as a fraction of the smallest diameter (a cost trade-off only: a larger skin
 /// lists more pairs, a smaller one rebuilds more often; the contact set never depends on it).
-constexpr double kSkinPerMinDiameter = 0.25;
+constexpr double kSkinPerMinDiameter = 0.125;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
 constexpr double kMarginPerMinDiameter = 2.0e-6;
 /// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
