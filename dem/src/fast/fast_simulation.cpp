@@ -59,6 +59,20 @@ void gather(const A& src, A& dst, const std::vector<std::uint32_t>& idx) {
   for (std::size_t k = 0; k < idx.size(); ++k) dst[k] = src[idx[k]];
 }
 
+/// c[l] += inc[l], n times, for kLanes independent lanes: additions only (nothing to contract into an FMA),
+/// so every instruction set gives the same bits; compiled for AVX-512 and AVX2 as well, picked at run time.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void add_repeatedly(double* c, const double* inc,
+                                                                                 std::uint64_t n) {
+  alignas(64) double x[kLanes];
+  alignas(64) double d[kLanes];
+  for (int l = 0; l < kLanes; ++l) { x[l] = c[l]; d[l] = inc[l]; }
+  for (std::uint64_t k = 0; k < n; ++k) {
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l) x[l] += d[l];
+  }
+  for (int l = 0; l < kLanes; ++l) c[l] = x[l];
+}
+
 }  // namespace
 
 struct FastSimulation::Impl {
@@ -222,10 +236,7 @@ struct FastSimulation::Impl {
         for (int l = 0; l < kLanes; ++l) if (n[l] > 0) ca[l] += ia[l];
         continue;
       }
-      for (std::uint64_t k = 0; k < nmin; ++k) {
-#pragma omp simd
-        for (int l = 0; l < kLanes; ++l) ca[l] += ia[l];
-      }
+      add_repeatedly(ca, ia, nmin);
       for (int l = 0; l < m; ++l) {
         double v = ca[l];
         for (std::uint64_t k = nmin; k < n[l]; ++k) v += ia[l];
