@@ -12,7 +12,7 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c) 
   return AveragingObserver(std::move(*cfg));
 }
 
-void AveragingObserver::after_step(std::uint64_t step, const Simulation& sim) {
+void AveragingObserver::after_step(std::uint64_t step, const io::EngineView& sim) {
   // config_from_case needs [big]: it is the first fixed particle (build_case's order).
   averager_.add_step(step, sim.fixed_force_N(0), sim.fixed_contacts(0));
   if (averager_.sample_due(step)) averager_.add_sample(step, sim.particles());

@@ -21,8 +21,8 @@ class AveragingObserver final : public io::RunObserver {
   [[nodiscard]] static std::optional<AveragingObserver> for_case(const CaseSpec& c);
 
   [[nodiscard]] std::string name() const override { return averaging::checkpoint_section; }
-  void start(const CaseSpec&, const BuiltCase&, const Simulation&) override {}
-  void after_step(std::uint64_t step, const Simulation& sim) override;
+  void start(const CaseSpec&, const BuiltCase&, const io::EngineView&) override {}
+  void after_step(std::uint64_t step, const io::EngineView& sim) override;
   [[nodiscard]] std::vector<std::byte> save() const override { return averager_.save_state(); }
   void restore(const std::vector<std::byte>& state) override { averager_.restore_state(state); }
   void write(std::int64_t h5_file) override { averager_.write(h5_file); }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
 
   ssdrag::dem::io::RunOptions run_opts;
   run_opts.threads = omp_get_max_threads();
+  run_opts.engine = ssdrag::dem::io::Engine::fast;
   std::string progress = "auto";
   bool quiet = false;
   std::uint64_t checkpoint_every = 0;
@@ -71,6 +73,12 @@ int main(int argc, char** argv) {
                                                  "are bit-identical for a fixed count")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", run_opts.resume, "continue an interrupted run from its last checkpoint");
+  run->add_option("--engine", run_opts.engine,
+                  "fast (default; issue 6: skips free flight and the co-moving stream) or reference (the "
+                  "straightforward path); both give bit-identical results")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, ssdrag::dem::io::Engine>{
+          {"fast", ssdrag::dem::io::Engine::fast}, {"reference", ssdrag::dem::io::Engine::reference}}))
+      ->default_str("fast");
   run->add_option("--checkpoint-every", checkpoint_every, "steps between checkpoints (overrides output.checkpoint_every)")
       ->check(CLI::PositiveNumber);
   run->add_option("--progress", progress, "progress display: auto (a redrawn line on a terminal, periodic lines "

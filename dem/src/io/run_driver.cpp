@@ -2,6 +2,8 @@
 /// \brief The run loop: build the case, start or resume, step, record, checkpoint, finish the run file.
 #include "dem/io/run_driver.hpp"
 
+#include "dem/fast/fast_simulation.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -87,7 +89,26 @@ void print_case_summary(std::FILE* out, const CaseSpec& c, const BuiltCase& b) {
                estimate_memory_bytes(n) / (1024.0 * 1024.0), (snapshot_bytes + force_bytes) / (1024.0 * 1024.0));
 }
 
-RunReport run_case(const RunOptions& o) {
+namespace {
+
+/// EngineView over either engine.
+template <class Sim>
+class View final : public EngineView {
+ public:
+  explicit View(const Sim& sim) : sim_(sim) {}
+  std::uint64_t step_count() const override { return sim_.step_count(); }
+  double time_s() const override { return sim_.time_s(); }
+  std::size_t fixed_count() const override { return sim_.fixed_count(); }
+  Vec3 fixed_force_N(std::size_t k) const override { return sim_.fixed_force_N(k); }
+  std::size_t fixed_contacts(std::size_t k) const override { return sim_.fixed_contacts(k); }
+  ParticleState particles() const override { return sim_.particles(); }
+
+ private:
+  const Sim& sim_;
+};
+
+template <class Sim>
+RunReport run_with(const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   const CaseSpec c = load_case(o.case_path);
   const BuiltCase b = build_case(c, o.threads);
@@ -99,7 +120,7 @@ RunReport run_case(const RunOptions& o) {
   const std::uint64_t checkpoint_every = o.checkpoint_every.value_or(c.output.checkpoint_every);
   const std::uint64_t case_hash = fnv1a64(c.text);
 
-  std::optional<Simulation> sim;
+  std::optional<Sim> sim;
   std::string created = utc_now_iso8601();
   bool resumed = false;
   std::vector<std::pair<std::string, std::vector<std::byte>>> sections;
@@ -141,6 +162,7 @@ RunReport run_case(const RunOptions& o) {
     writer.start_fresh();
   }
 
+  const View<Sim> view(*sim);
   RunReport report;
   report.first_step = sim->step_count();
   report.particles = b.setup.particles.size();
@@ -165,7 +187,7 @@ RunReport run_case(const RunOptions& o) {
     }
   };
   if (!resumed) {
-    for (RunObserver* obs : o.observers) obs->start(c, b, *sim);
+    for (RunObserver* obs : o.observers) obs->start(c, b, view);
     snapshots_due(0);
     checkpoint();
   }
@@ -180,7 +202,7 @@ RunReport run_case(const RunOptions& o) {
       contacts[j] = sim->fixed_contacts(j);
     }
     writer.add_step(sim->time_s(), force, contacts);
-    for (RunObserver* obs : o.observers) obs->after_step(s, *sim);
+    for (RunObserver* obs : o.observers) obs->after_step(s, view);
     snapshots_due(s);
     if (s == b.steps) writer.flush_interval(sim->time_s());
     if (s % checkpoint_every == 0 || s == b.steps) checkpoint();
@@ -239,6 +261,12 @@ RunReport run_case(const RunOptions& o) {
                  report.wall_s, static_cast<unsigned long long>(totals.removed));
   }
   return report;
+}
+
+}  // namespace
+
+RunReport run_case(const RunOptions& o) {
+  return o.engine == Engine::fast ? run_with<fast::FastSimulation>(o) : run_with<Simulation>(o);
 }
 
 }  // namespace ssdrag::dem::io

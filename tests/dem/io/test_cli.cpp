@@ -209,4 +209,27 @@ TEST(Cli, SmallDataCasesRunInSeconds) {
   }
 }
 
+TEST(Cli, FastAndReferenceEnginesWriteTheSameDatasets) {
+  // ssdrag-dem run --engine fast|reference: the fast path of issue 6 must reproduce the reference path bit for
+  // bit through the whole program (force series, snapshots, removal totals and the on-the-fly averaging).
+  const ScratchDir dir;
+  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
+  const std::string src = env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+  const std::string case_file = src + "/data/cases/small_db5.toml";
+  for (const char* engine : {"fast", "reference"}) {
+    const Result r = run(dir, "run '" + case_file + "' -o '" + dir.file(std::string(engine) + ".h5") +
+                                  "' --threads 1 -q --engine " + engine);
+    ASSERT_EQ(r.code, 0) << engine << ": " << r.output;
+  }
+  const ssdrag::dem::io::RunReader fast(dir.file("fast.h5")), ref(dir.file("reference.h5"));
+  ASSERT_EQ(fast.datasets(), ref.datasets());
+  EXPECT_GT(fast.datasets().size(), 10u);
+  for (const std::string& ds : ref.datasets()) {
+    EXPECT_EQ(fast.raw(ds), ref.raw(ds)) << ds;
+  }
+  const Result bad = run(dir, "run '" + case_file + "' -o '" + dir.file("x.h5") + "' --engine quick");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("quick"), std::string::npos) << bad.output;
+}
+
 }  // namespace

@@ -17,6 +17,22 @@
 
 namespace ssdrag::dem::io {
 
+/// Which engine advances the run. Both give bit-identical results (tests/dem/fast/); `fast` (issue 6) skips
+/// the work whose result is known to be zero (free flight, the co-moving stream).
+enum class Engine { reference, fast };
+
+/// What observers see of the engine, whichever engine runs.
+class EngineView {
+ public:
+  virtual ~EngineView() = default;
+  [[nodiscard]] virtual std::uint64_t step_count() const = 0;
+  [[nodiscard]] virtual double time_s() const = 0;
+  [[nodiscard]] virtual std::size_t fixed_count() const = 0;
+  [[nodiscard]] virtual Vec3 fixed_force_N(std::size_t k) const = 0;
+  [[nodiscard]] virtual std::size_t fixed_contacts(std::size_t k) const = 0;
+  [[nodiscard]] virtual ParticleState particles() const = 0;
+};
+
 /// Something that follows a run step by step and writes its results into the same run file (the on-the-fly
 /// averaging of issue 4). Its state goes into every checkpoint under name(), so a resumed run continues it.
 class RunObserver {
@@ -25,9 +41,9 @@ class RunObserver {
   /// Checkpoint section name (unique among the observers).
   [[nodiscard]] virtual std::string name() const = 0;
   /// Called once before the first step of a fresh run (not on resume: restore() is called instead).
-  virtual void start(const CaseSpec& c, const BuiltCase& b, const Simulation& sim) = 0;
+  virtual void start(const CaseSpec& c, const BuiltCase& b, const EngineView& sim) = 0;
   /// Called after every step, after the run writer has recorded the step.
-  virtual void after_step(std::uint64_t step, const Simulation& sim) = 0;
+  virtual void after_step(std::uint64_t step, const EngineView& sim) = 0;
   /// State for a checkpoint, and its restoration on resume.
   [[nodiscard]] virtual std::vector<std::byte> save() const = 0;
   virtual void restore(const std::vector<std::byte>& state) = 0;
@@ -39,6 +55,7 @@ struct RunOptions {
   std::string case_path;
   std::string output_path;
   int threads = 1;
+  Engine engine = Engine::reference;
   /// Continue from OUT.spool/checkpoint.bin if there is one (else start afresh, with a note).
   bool resume = false;
   /// Tests: stop after this many steps in total as if killed (spool left unsynced, no run file). 0: never.
