@@ -52,7 +52,7 @@ int ssdrag_model_load(const char *path, ssdrag_model **out);
 void ssdrag_model_free(ssdrag_model *model);
 /* SSDRAG_POLICY_CLAMP (default) or SSDRAG_POLICY_STRICT; a handle is not to be changed while in use. */
 int ssdrag_model_set_policy(ssdrag_model *model, int policy);
-/* The model's form name (valid while the model lives) and parameter count. */
+/* The model's form name (a static string, valid for the life of the program). */
 int ssdrag_model_form(const ssdrag_model *model, const char **name);
 /* Validity box: lo/hi of delta_star, ratio, alpha_s, in that order (6 numbers). */
 int ssdrag_model_validity(const ssdrag_model *model, double box[6]);
