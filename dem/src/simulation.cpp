@@ -12,6 +12,7 @@
 #include "dem/contact/effective.hpp"
 #include "dem/contact/history.hpp"
 #include "dem/detail/parallel.hpp"
+#include "dem/detail/particle_setup.hpp"
 #include "dem/detail/validate.hpp"
 #include "dem/integrate/velocity_verlet.hpp"
 #include "dem/neighbor/verlet_list.hpp"
@@ -115,9 +116,7 @@ using Model = contact::HertzMindlin;
 /// moved skin/2, so this only trades rebuild frequency against list length.
 constexpr double kSkinPerMinDiameter = 0.25;
 
-double sphere_mass(double density, double radius) {
-  return density * (4.0 / 3.0) * std::numbers::pi * radius * radius * radius;
-}
+using detail::sphere_mass;
 
 double skin_for(const SimulationSetup& s) {
   double d_min = 0.0;
@@ -154,15 +153,7 @@ struct Simulation::Impl {
   }
 
   void set_particle(std::size_t k, std::uint64_t id, std::size_t material, double diameter, bool fixed) {
-    const double r = 0.5 * diameter;
-    const double m = sphere_mass(setup.materials[material].density_kg_m3, r);
-    p.id[k] = id;
-    p.material[k] = static_cast<std::uint32_t>(material);
-    p.fixed[k] = fixed ? 1 : 0;
-    p.radius_m[k] = r;
-    p.mass_kg[k] = m;
-    p.inv_mass_kg[k] = fixed ? 0.0 : 1.0 / m;
-    p.inv_inertia_kg_m2[k] = fixed ? 0.0 : 1.0 / (0.4 * m * r * r);
+    detail::set_particle(p, setup, k, id, material, diameter, fixed);
   }
 
   void resize_pair_outputs() {
@@ -331,39 +322,10 @@ Simulation::Simulation(const SimulationSetup& setup) : impl_(std::make_unique<Im
 Simulation::Simulation(const SimulationSetup& setup, const EngineState& state)
     : impl_(std::make_unique<Impl>(setup)) {
   Impl& m = *impl_;
-  const ParticleState& ps = state.particles;
-  const std::size_t n = ps.id.size();
+  detail::LoadedState loaded = detail::load_state(m.p, setup, state);
+  m.fixed_index = std::move(loaded.fixed_index);
+  const auto& index = loaded.index;
   auto bad = [](const std::string& what) { throw InvalidArgument("engine state: " + what); };
-  if (ps.material.size() != n || ps.diameter_m.size() != n || ps.fixed.size() != n ||
-      ps.position_m.size() != n || ps.velocity_m_s.size() != n || ps.angular_velocity_rad_s.size() != n ||
-      state.force_N.size() != n || state.torque_N_m.size() != n)
-    bad("particle arrays differ in length (id has " + std::to_string(n) + " entries)");
-  std::unordered_map<std::uint64_t, std::uint32_t> index;
-  index.reserve(n);
-  m.p.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (ps.material[k] >= m.n_materials)
-      bad("particles.material[" + std::to_string(k) + "] = " + std::to_string(ps.material[k]) +
-          " must be < " + std::to_string(m.n_materials));
-    if (!(ps.diameter_m[k] > 0.0)) bad("particles.diameter_m[" + std::to_string(k) + "] must be > 0");
-    if (!index.emplace(ps.id[k], static_cast<std::uint32_t>(k)).second)
-      bad("particles.id " + std::to_string(ps.id[k]) + " appears twice");
-    m.set_particle(k, ps.id[k], ps.material[k], ps.diameter_m[k], ps.fixed[k] != 0);
-    m.p.x[k] = ps.position_m[k].x; m.p.y[k] = ps.position_m[k].y; m.p.z[k] = ps.position_m[k].z;
-    m.p.vx[k] = ps.velocity_m_s[k].x; m.p.vy[k] = ps.velocity_m_s[k].y; m.p.vz[k] = ps.velocity_m_s[k].z;
-    m.p.wx[k] = ps.angular_velocity_rad_s[k].x;
-    m.p.wy[k] = ps.angular_velocity_rad_s[k].y;
-    m.p.wz[k] = ps.angular_velocity_rad_s[k].z;
-    m.p.fx[k] = state.force_N[k].x; m.p.fy[k] = state.force_N[k].y; m.p.fz[k] = state.force_N[k].z;
-    m.p.tx[k] = state.torque_N_m[k].x; m.p.ty[k] = state.torque_N_m[k].y; m.p.tz[k] = state.torque_N_m[k].z;
-  }
-  for (const ParticleInit& pi : setup.particles) {
-    if (!pi.fixed) continue;
-    const auto it = index.find(pi.id);
-    if (it == index.end() || m.p.fixed[it->second] == 0)
-      bad("fixed particle id " + std::to_string(pi.id) + " of the setup is missing or not fixed in the state");
-    m.fixed_index.push_back(it->second);
-  }
   m.step = state.step;
   m.removed = state.removed;
   m.removed_momentum = state.removed_momentum_kg_m_s;
