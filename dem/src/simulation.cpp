@@ -152,10 +152,6 @@ struct Simulation::Impl {
     pair_table = contact::make_pair_table(s.materials, s.pair_contact);
   }
 
-  void set_particle(std::size_t k, std::uint64_t id, std::size_t material, double diameter, bool fixed) {
-    detail::set_particle(p, setup, k, id, material, diameter, fixed);
-  }
-
   void resize_pair_outputs() {
     const std::size_t n = list.size();
     touch.assign(n, 0);
@@ -301,18 +297,7 @@ struct Simulation::Impl {
 
 Simulation::Simulation(const SimulationSetup& setup) : impl_(std::make_unique<Impl>(setup)) {
   Impl& m = *impl_;
-  const std::size_t n = setup.particles.size();
-  m.p.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const ParticleInit& pi = setup.particles[k];
-    m.set_particle(k, pi.id, pi.material, pi.diameter_m, pi.fixed);
-    m.p.x[k] = pi.position_m.x; m.p.y[k] = pi.position_m.y; m.p.z[k] = pi.position_m.z;
-    m.p.vx[k] = pi.velocity_m_s.x; m.p.vy[k] = pi.velocity_m_s.y; m.p.vz[k] = pi.velocity_m_s.z;
-    m.p.wx[k] = pi.angular_velocity_rad_s.x;
-    m.p.wy[k] = pi.angular_velocity_rad_s.y;
-    m.p.wz[k] = pi.angular_velocity_rad_s.z;
-    if (pi.fixed) m.fixed_index.push_back(static_cast<std::uint32_t>(k));
-  }
+  m.fixed_index = detail::load_setup(m.p, setup);
   m.list.build(m.p, setup.threads);
   m.history.reset(m.list.size());
   m.resize_pair_outputs();

@@ -159,10 +159,6 @@ struct FastSimulation::Impl {
     lazy_ok = equal(s.body_acceleration_m_s2, Vec3{});
   }
 
-  void set_particle(std::size_t k, std::uint64_t id, std::size_t material, double diameter, bool fixed) {
-    detail::set_particle(p, setup, k, id, material, diameter, fixed);
-  }
-
   void init_flags(std::size_t n) {
     alive.assign(n, 1);
     n_alive = n;
@@ -930,18 +926,8 @@ struct FastSimulation::Impl {
 
 FastSimulation::FastSimulation(const SimulationSetup& setup) : impl_(std::make_unique<Impl>(setup)) {
   Impl& m = *impl_;
+  m.fixed_index = detail::load_setup(m.p, setup);
   const std::size_t n = setup.particles.size();
-  m.p.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const ParticleInit& pi = setup.particles[k];
-    m.set_particle(k, pi.id, pi.material, pi.diameter_m, pi.fixed);
-    m.p.x[k] = pi.position_m.x; m.p.y[k] = pi.position_m.y; m.p.z[k] = pi.position_m.z;
-    m.p.vx[k] = pi.velocity_m_s.x; m.p.vy[k] = pi.velocity_m_s.y; m.p.vz[k] = pi.velocity_m_s.z;
-    m.p.wx[k] = pi.angular_velocity_rad_s.x;
-    m.p.wy[k] = pi.angular_velocity_rad_s.y;
-    m.p.wz[k] = pi.angular_velocity_rad_s.z;
-    if (pi.fixed) m.fixed_index.push_back(static_cast<std::uint32_t>(k));
-  }
   m.init_flags(n);
   m.choose_v0();
   m.finish_setup();

@@ -35,6 +35,25 @@ inline void set_particle(Particles& p, const SimulationSetup& setup, std::size_t
   p.inv_inertia_kg_m2[k] = fixed ? 0.0 : 1.0 / (0.4 * m * r * r);
 }
 
+/// Loads the setup's particles into `p` (resized) in setup order and returns the internal index of each fixed
+/// particle (setup order).
+inline std::vector<std::uint32_t> load_setup(Particles& p, const SimulationSetup& setup) {
+  const std::size_t n = setup.particles.size();
+  p.resize(n);
+  std::vector<std::uint32_t> fixed_index;
+  for (std::size_t k = 0; k < n; ++k) {
+    const ParticleInit& pi = setup.particles[k];
+    set_particle(p, setup, k, pi.id, pi.material, pi.diameter_m, pi.fixed);
+    p.x[k] = pi.position_m.x; p.y[k] = pi.position_m.y; p.z[k] = pi.position_m.z;
+    p.vx[k] = pi.velocity_m_s.x; p.vy[k] = pi.velocity_m_s.y; p.vz[k] = pi.velocity_m_s.z;
+    p.wx[k] = pi.angular_velocity_rad_s.x;
+    p.wy[k] = pi.angular_velocity_rad_s.y;
+    p.wz[k] = pi.angular_velocity_rad_s.z;
+    if (pi.fixed) fixed_index.push_back(static_cast<std::uint32_t>(k));
+  }
+  return fixed_index;
+}
+
 /// What load_state() found: the internal index of each fixed particle (setup order) and of each id.
 struct LoadedState {
   std::vector<std::uint32_t> fixed_index;
