@@ -17,49 +17,14 @@
 #include "dem/case/case_error.hpp"
 #include "dem/case/case_file.hpp"
 #include "dem/case/case_spec.hpp"
+#include "../io/h5.hpp"
 
 namespace ssdrag::dem::averaging {
 namespace {
 
-/// One HDF5 identifier, closed by the matching H5?close.
-class Id {
- public:
-  Id() = default;
-  explicit Id(hid_t id) : id_(id) {}
-  ~Id() { reset(); }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  Id(Id&& o) noexcept : id_(o.id_) { o.id_ = -1; }
-  Id& operator=(Id&& o) noexcept {
-    if (this != &o) { reset(); id_ = o.id_; o.id_ = -1; }
-    return *this;
-  }
-  [[nodiscard]] hid_t get() const { return id_; }
-  void reset() {
-    if (id_ < 0) return;
-    switch (H5Iget_type(id_)) {
-      case H5I_FILE: H5Fclose(id_); break;
-      case H5I_GROUP: H5Gclose(id_); break;
-      case H5I_DATASET: H5Dclose(id_); break;
-      case H5I_DATASPACE: H5Sclose(id_); break;
-      case H5I_DATATYPE: H5Tclose(id_); break;
-      case H5I_ATTR: H5Aclose(id_); break;
-      default: break;
-    }
-    id_ = -1;
-  }
-
- private:
-  hid_t id_ = -1;
-};
-
-Id check(hid_t id, const std::string& what) {
-  if (id < 0) throw RunFileError("HDF5: cannot " + what);
-  return Id(id);
-}
-void check(herr_t status, const std::string& what) {
-  if (status < 0) throw RunFileError("HDF5: cannot " + what);
-}
+// The DEM's one HDF5 wrapper (dem/src/io/h5.hpp): owned identifiers and checked calls.
+using Id = io::h5::Handle;
+using io::h5::check;
 
 bool exists(hid_t loc, const std::string& path) {
   std::size_t pos = path.front() == '/' ? 1 : 0;
