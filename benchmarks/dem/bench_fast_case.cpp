@@ -3,6 +3,7 @@
 // fixed particle over all steps (z and |F|), contact-steps, removed count, and fast-path counters. Used by
 // tools/bench_dem_vs_liggghts.sh (issue 6). No output files: this measures the engine alone.
 //   bench_dem_fast_case CASE.toml [--steps N | --fraction F] [--engine fast|reference] [--threads T]
+//                       [--report-every K]   (fast engine: counters to stderr every K steps)
 //   bench_dem_fast_case CASE.toml [--steps N | --fraction F] --liggghts-deck DIR
 // (--fraction F: F times the case's own step count; neither: the full case)
 // The second form writes DIR/in.deck and DIR/data.lmp: a LIGGGHTS 3.8 deck of the same case from the very
@@ -27,7 +28,7 @@ namespace {
 using namespace ssdrag::dem;
 
 template <class Engine>
-int run(const BuiltCase& bc, std::uint64_t steps, const char* name) {
+int run(const BuiltCase& bc, std::uint64_t steps, const char* name, std::uint64_t report_every) {
   const auto t0 = std::chrono::steady_clock::now();
   Engine sim(bc.setup);
   const auto t1 = std::chrono::steady_clock::now();
@@ -38,6 +39,16 @@ int run(const BuiltCase& bc, std::uint64_t steps, const char* name) {
     const Vec3 f = sim.fixed_force_N(0);
     sum_fx += f.x; sum_fy += f.y; sum_fz += f.z;
     contact_steps += sim.fixed_contacts(0);
+    if constexpr (std::is_same_v<Engine, fast::FastSimulation>) {
+      if (report_every > 0 && (k + 1) % report_every == 0) {
+        const auto st = sim.stats();
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+        std::fprintf(stderr, "step=%llu wall_s=%.3f alive=%zu cruisers=%zu non_cruisers=%zu active=%zu pairs=%zu "
+                     "epochs=%llu promotions=%llu\n", static_cast<unsigned long long>(k + 1), t,
+                     sim.particle_count(), st.cruisers, st.non_cruisers, st.active, st.pairs,
+                     static_cast<unsigned long long>(st.epochs), static_cast<unsigned long long>(st.promotions));
+      }
+    }
   }
   const auto t2 = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(t2 - t0).count();
@@ -126,6 +137,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::string deck_dir;
   double fraction = 0.0;
+  std::uint64_t report_every = 0;
   for (int a = 2; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
     if (k == "--steps") steps = std::strtoull(v.c_str(), nullptr, 10);
@@ -133,6 +145,7 @@ int main(int argc, char** argv) {
     else if (k == "--threads") threads = std::atoi(v.c_str());
     else if (k == "--liggghts-deck") deck_dir = v;
     else if (k == "--fraction") fraction = std::strtod(v.c_str(), nullptr);
+    else if (k == "--report-every") report_every = std::strtoull(v.c_str(), nullptr, 10);
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const BuiltCase bc = build_case(load_case(argv[1]), threads);
@@ -140,8 +153,8 @@ int main(int argc, char** argv) {
     steps = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(bc.steps)));
   if (steps == 0) steps = bc.steps;
   if (!deck_dir.empty()) return write_liggghts_deck(bc, steps, deck_dir);
-  if (engine == "fast") return run<fast::FastSimulation>(bc, steps, "fast");
-  if (engine == "reference") return run<Simulation>(bc, steps, "reference");
+  if (engine == "fast") return run<fast::FastSimulation>(bc, steps, "fast", report_every);
+  if (engine == "reference") return run<Simulation>(bc, steps, "reference", report_every);
   std::fprintf(stderr, "--engine must be fast or reference\n");
   return 2;
 }

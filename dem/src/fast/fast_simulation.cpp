@@ -12,6 +12,7 @@
 #include "dem/contact/contact_model.hpp"
 #include "dem/contact/effective.hpp"
 #include "dem/contact/history.hpp"
+#include "dem/detail/free_flight.hpp"
 #include "dem/detail/parallel.hpp"
 #include "dem/detail/particle_setup.hpp"
 #include "dem/detail/validate.hpp"
@@ -35,6 +36,9 @@ constexpr double kMarginPerMinDiameter = 2.0e-6;
 constexpr std::uint64_t kMaxEpochSteps = 1000;
 /// Lanes of the catch-up kernel (independent addition chains kept in flight).
 constexpr int kLanes = 16;
+/// Lazy particles further behind than this many steps are brought up to date by detail::repeated_add (exact
+/// jumps within binades, ~0.1 us per axis) instead of the addition loop (~0.05 ns per addition and lane).
+constexpr std::uint64_t kJumpAfterSteps = 2048;
 constexpr std::uint32_t kNone = 0xffffffffu;
 /// Pair loops and per-particle sums this long run on all threads.
 constexpr std::size_t kMinParallelPairs = 4096;
@@ -236,6 +240,17 @@ struct FastSimulation::Impl {
     }
   }
 
+  /// Brings lazy particle i to step s: the zero-force kicks, then s - tp additions per axis, by exact jumps.
+  void jump(std::uint32_t i, std::uint64_t s) {
+    p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
+    p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
+    const std::uint64_t n = s - tp[i];
+    p.x[i] = detail::repeated_add(p.x[i], dt * p.vx[i], n);
+    p.y[i] = detail::repeated_add(p.y[i], dt * p.vy[i], n);
+    p.z[i] = detail::repeated_add(p.z[i], dt * p.vz[i], n);
+    tp[i] = s;
+  }
+
   /// Catches up every lazy particle in `list` (active ones are skipped) to step s.
   void catch_up(const std::vector<std::uint32_t>& list, std::uint64_t s) {
     scratch.clear();
@@ -249,10 +264,13 @@ struct FastSimulation::Impl {
     std::uint64_t total = 0;
     for (const std::uint32_t i : scratch) total += s - tp[i];
     st.caught_up_steps += total;
-    const auto chunks = static_cast<std::int64_t>((scratch.size() + kLanes - 1) / kLanes);
+    // Far behind (the front of the sorted list): exact jumps, one particle at a time.
+    std::size_t far = 0;
+    for (; far < scratch.size() && s - tp[scratch[far]] > kJumpAfterSteps; ++far) jump(scratch[far], s);
+    const auto chunks = static_cast<std::int64_t>((scratch.size() - far + kLanes - 1) / kLanes);
     const int nt = setup.threads;
     auto chunk = [&](std::int64_t c) {
-      const auto first = static_cast<std::size_t>(c) * kLanes;
+      const auto first = far + static_cast<std::size_t>(c) * kLanes;
       const int m = static_cast<int>(std::min<std::size_t>(kLanes, scratch.size() - first));
       catch_up_chunk(scratch.data() + first, m, s);
     };
@@ -1033,6 +1051,8 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> FastSimulation::contact_pai
 std::uint64_t FastSimulation::neighbor_builds() const { return impl_->builds; }
 FastStats FastSimulation::stats() const {
   FastStats st = impl_->st;
+  st.active = impl_->act_idx.size();
+  st.pairs = impl_->keys.size();
   st.cruisers = 0;
   for (std::size_t i = 0; i < impl_->p.size(); ++i)
     st.cruisers += (impl_->cruiser[i] != 0 && impl_->alive[i] != 0) ? 1 : 0;

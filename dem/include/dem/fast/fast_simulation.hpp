@@ -47,6 +47,8 @@ struct FastStats {
   std::uint64_t caught_up_steps = 0; ///< particle-steps advanced lazily (catch-up additions)
   std::size_t cruisers = 0;          ///< cruisers now
   std::size_t non_cruisers = 0;      ///< non-cruisers now (alive)
+  std::size_t active = 0;            ///< particles stepped explicitly now
+  std::size_t pairs = 0;             ///< listed pairs now
 };
 
 class FastSimulation {
