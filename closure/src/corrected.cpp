@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "detail/correction_kernels.hpp"
 #include "detail/syamlal_kernel.hpp"
 #include "ssdrag/error.hpp"
 #include "ssdrag/syamlal.hpp"
@@ -39,6 +40,82 @@ double corrected_coefficient(const CorrectionModel& model, const Mixture& mix, d
   return K;
 }
 
+namespace {
+
+/// What the fused block loop needs besides the mixture: 1/(d_s + d_b) and the validity box.
+struct BoxConstants {
+  double inv_d_sum, ds_lo, ds_hi, as_lo, as_hi;
+  bool ratio_moved;
+};
+
+/// Counts of one block (0/1 sums: exact in any order).
+struct BlockCounts {
+  double bad = 0.0, clamped = 0.0;
+};
+
+/// omega read from an array computed beforehand (forms other than the built-in ones).
+struct ArrayOmega {
+  const double* omega;
+};
+
+template <class Omega>
+inline double omega_at(const Omega& w, std::size_t, double delta_star, double alpha_s) {
+  return w(delta_star, alpha_s);
+}
+inline double omega_at(const ArrayOmega& w, std::size_t i, double, double) { return w.omega[i]; }
+
+/// One pass over a block of cells, straight from the caller's arrays: validate (count the bad cells), form
+/// Delta* = Delta / (d_s + d_b), clamp into the box (count the clamped active cells), omega, g0 and
+/// K_cg = omega K_sb into `out`. A cell with K = 0 (alpha_s, alpha_b or slip 0) never counts as clamped.
+/// `out` is the caller's scratch: the block reaches K only once it is known to be valid. One loop, so the
+/// loads of the input stream overlap the arithmetic of the cells before them.
+template <class Omega, RadialDistribution R>
+[[gnu::always_inline]] inline BlockCounts fused_block(const Omega& omega_of, const detail::MixtureConstants& m,
+                                                      const BoxConstants& c, std::size_t len,
+                                                      const double* __restrict as, const double* __restrict ab,
+                                                      const double* __restrict sl, const double* __restrict dl,
+                                                      double* __restrict out) {
+  double n_bad = 0.0, n_clamped = 0.0;
+  const bool ratio_moved = c.ratio_moved;
+#pragma omp simd reduction(+ : n_bad, n_clamped)
+  for (std::size_t i = 0; i < len; ++i) {
+    const double a = as[i], b = ab[i], u = sl[i], dd = dl[i];
+    const bool ok = (a >= 0.0) & (b >= 0.0) & (a + b < 1.0) & (u >= 0.0) & (u < 1.0e300) & (dd > 0.0) &
+                    (dd < 1.0e300);
+    const double d = dd * c.inv_d_sum;
+    const double d1 = d > c.ds_lo ? d : c.ds_lo;
+    const double dc = d1 < c.ds_hi ? d1 : c.ds_hi;
+    const double a1 = a > c.as_lo ? a : c.as_lo;
+    const double ac = a1 < c.as_hi ? a1 : c.as_hi;
+    const bool active = (a > 0.0) & (b > 0.0) & (u > 0.0);
+    const bool moved = (dc != d) | (ac != a) | ratio_moved;
+    n_bad += ok ? 0.0 : 1.0;
+    n_clamped += (active & moved) ? 1.0 : 0.0;
+    const double w = omega_at(omega_of, i, dc, ac);
+    const double g0 = detail::g0_kernel<R>(a, b, m.inv_d_s, m.inv_d_b, m.d_sb, m.max_packing);
+    const double k = w * (m.prefactor * a * b * g0 * u);  // K_cg = omega K_sb, eq. (10)
+    out[i] = active ? k : 0.0;
+  }
+  return {n_bad, n_clamped};
+}
+
+template <class Omega>
+[[gnu::always_inline]] inline BlockCounts fused_block(RadialDistribution rdf, const Omega& w, const detail::MixtureConstants& m,
+                        const BoxConstants& c, std::size_t len, const double* as, const double* ab, const double* sl,
+                        const double* dl, double* out) {
+  switch (rdf) {
+    case RadialDistribution::mansoori:
+      return fused_block<Omega, RadialDistribution::mansoori>(w, m, c, len, as, ab, sl, dl, out);
+    case RadialDistribution::carnahan_starling:
+      return fused_block<Omega, RadialDistribution::carnahan_starling>(w, m, c, len, as, ab, sl, dl, out);
+    case RadialDistribution::lebowitz:
+    default:
+      return fused_block<Omega, RadialDistribution::lebowitz>(w, m, c, len, as, ab, sl, dl, out);
+  }
+}
+
+}  // namespace
+
 SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
                                     const double* alpha_s, const double* alpha_b, const double* slip_m_s,
                                     const double* delta_m, double* K) {
@@ -55,13 +132,14 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
     throw InvalidArgument(msg.str());
   }
   const double ratio_c = std::clamp(ratio, box.ratio[0], box.ratio[1]);
-  const bool ratio_moved = ratio_c != ratio;
   const double inv_d_sum = 1.0 / (mix.d_s_m + mix.d_b_m);
-  const double ds_lo = box.delta_star[0], ds_hi = box.delta_star[1];
-  const double as_lo = box.alpha_s[0], as_hi = box.alpha_s[1];
+  const BoxConstants c{inv_d_sum, box.delta_star[0], box.delta_star[1], box.alpha_s[0], box.alpha_s[1],
+                       ratio_c != ratio};
+  const detail::FormKernel kernel = detail::form_kernel(model.form(), model.parameters(), ratio_c);
 
   // Per-block scratch on the stack: no allocation, thread-safe.
-  alignas(64) double dstar[detail::kBlock];
+  alignas(64) double k_block[detail::kBlock];
+  alignas(64) double dstar[detail::kBlock];  // generic forms only
   alignas(64) double as_c[detail::kBlock];
   alignas(64) double omega[detail::kBlock];
   std::size_t clamped_total = 0;
@@ -72,47 +150,54 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
     const double* sl = slip_m_s + start;
     const double* dl = delta_m + start;
 
-    // One fused pass: validate, form Delta* = Delta / (d_s + d_b), clamp into the box. A cell with K = 0
-    // evaluates no omega, so it never counts as clamped. Flags are 0.0/1.0 doubles and the counts are sums
-    // of them (exact in any order, so the simd reduction may reorder them): GCC vectorises this form, not
-    // the bool one.
-    double n_bad = 0.0, n_clamped = 0.0;
-    const double ratio_moved_d = ratio_moved ? 1.0 : 0.0;
-#pragma omp simd reduction(+ : n_bad, n_clamped)
-    for (std::size_t i = 0; i < len; ++i) {
-      const double a = as[i], b = ab[i], u = sl[i], dd = dl[i];
-      const double ok = (a >= 0.0 ? 1.0 : 0.0) * (b >= 0.0 ? 1.0 : 0.0) * (a + b < 1.0 ? 1.0 : 0.0) *
-                        (u >= 0.0 ? 1.0 : 0.0) * (u < 1.0e300 ? 1.0 : 0.0) * (dd > 0.0 ? 1.0 : 0.0) *
-                        (dd < 1.0e300 ? 1.0 : 0.0);
-      const double d = dd * inv_d_sum;
-      const double dc = d < ds_lo ? ds_lo : (d > ds_hi ? ds_hi : d);
-      const double ac = a < as_lo ? as_lo : (a > as_hi ? as_hi : a);
-      const double active = (a > 0.0 ? 1.0 : 0.0) * (b > 0.0 ? 1.0 : 0.0) * (u > 0.0 ? 1.0 : 0.0);
-      const double moved = (dc != d ? 1.0 : 0.0) + (ac != a ? 1.0 : 0.0) + ratio_moved_d;
-      n_bad += 1.0 - ok;
-      n_clamped += active * (moved > 0.0 ? 1.0 : 0.0);
-      dstar[i] = dc;
-      as_c[i] = ac;
+    BlockCounts counts;
+    switch (kernel.kind) {
+      case detail::FormKernel::Kind::constant:
+        counts = fused_block(mix.rdf, kernel.constant, m, c, len, as, ab, sl, dl, k_block);
+        break;
+      case detail::FormKernel::Kind::exp_plateau:
+        counts = fused_block(mix.rdf, kernel.exp_plateau, m, c, len, as, ab, sl, dl, k_block);
+        break;
+      case detail::FormKernel::Kind::power_plateau:
+        counts = fused_block(mix.rdf, kernel.power_plateau, m, c, len, as, ab, sl, dl, k_block);
+        break;
+      case detail::FormKernel::Kind::filtered:
+        counts = fused_block(mix.rdf, kernel.filtered, m, c, len, as, ab, sl, dl, k_block);
+        break;
+      case detail::FormKernel::Kind::generic:
+      default: {
+        // A form without a built-in kernel: clamp, the form's own value_n, then the same fused loop with
+        // omega from the array (its clamp is a no-op on these points, its counts are the same).
+        for (std::size_t i = 0; i < len; ++i) {
+          const double d = dl[i] * inv_d_sum;
+          const double d1 = d > c.ds_lo ? d : c.ds_lo;
+          dstar[i] = d1 < c.ds_hi ? d1 : c.ds_hi;
+          const double a1 = as[i] > c.as_lo ? as[i] : c.as_lo;
+          as_c[i] = a1 < c.as_hi ? a1 : c.as_hi;
+        }
+        model.form().value_n(model.parameters(), ratio_c, len, dstar, as_c, omega);
+        counts = fused_block(mix.rdf, ArrayOmega{omega}, m, c, len, as, ab, sl, dl, k_block);
+        break;
+      }
     }
-    const bool all_ok = n_bad == 0.0;
-    const auto clamped = static_cast<std::size_t>(n_clamped);
-    if (!all_ok) {
+    if (counts.bad != 0.0) {
       for (std::size_t i = 0; i < len; ++i) {
         validate_cell(as[i], ab[i], sl[i], start + i);
         if (!(dl[i] > 0.0 && dl[i] < 1.0e300)) reject_delta(dl[i], start + i);
       }
     }
+    const auto clamped = static_cast<std::size_t>(counts.clamped);
     if (strict && clamped > 0) {
       for (std::size_t i = 0; i < len; ++i) {
         const bool active = as[i] > 0.0 && ab[i] > 0.0 && sl[i] > 0.0;
-        if (active && (dstar[i] != dl[i] * inv_d_sum || as_c[i] != as[i] || ratio_moved))
-          reject_outside(model, start + i, dl[i] * inv_d_sum, ratio, as[i]);
+        const double d = dl[i] * inv_d_sum;
+        if (active && (d < c.ds_lo || d > c.ds_hi || as[i] < c.as_lo || as[i] > c.as_hi || c.ratio_moved))
+          reject_outside(model, start + i, d, ratio, as[i]);
       }
     }
     clamped_total += clamped;
-
-    model.form().value_n(model.parameters(), ratio_c, len, dstar, as_c, omega);
-    detail::corrected_block(mix.rdf, m, len, as, ab, sl, omega, K + start);  // K_cg = omega K_sb
+    double* __restrict k_out = K + start;
+    for (std::size_t i = 0; i < len; ++i) k_out[i] = k_block[i];
   }
   return clamped_total;
 }

@@ -81,8 +81,11 @@ class Plateau final : public CorrectionForm {
 
   void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
                const double* alpha_s, double* omega) const override {
-    detail::plateau_n(Exponential, theta[0], theta[1], theta[2], std::pow(ratio / ratio_ref, theta[3]), theta[4],
-                      n, delta_star, alpha_s, omega);
+    if constexpr (Exponential) {
+      detail::omega_n(detail::exp_plateau_kernel(theta, ratio), n, delta_star, alpha_s, omega);
+    } else {
+      detail::omega_n(detail::power_plateau_kernel(theta, ratio), n, delta_star, alpha_s, omega);
+    }
   }
 
  private:
@@ -132,8 +135,7 @@ class Filtered final : public CorrectionForm {
 
   void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
                const double* alpha_s, double* omega) const override {
-    detail::filtered_n(theta[0] - theta[2] * std::log(ratio / ratio_ref), theta[1], theta[3], n, delta_star, alpha_s,
-                       omega);
+    detail::omega_n(detail::filtered_kernel(theta, ratio), n, delta_star, alpha_s, omega);
   }
 
  private:
@@ -150,3 +152,26 @@ std::unique_ptr<CorrectionForm> make_power_plateau() { return std::make_unique<P
 std::unique_ptr<CorrectionForm> make_filtered() { return std::make_unique<Filtered>(); }
 
 }  // namespace ssdrag::forms
+
+namespace ssdrag::detail {
+
+FormKernel form_kernel(const CorrectionForm& form, std::span<const double> theta, double ratio) {
+  using namespace forms;  // the form classes
+  FormKernel k;
+  if (dynamic_cast<const Constant*>(&form) != nullptr) {
+    k.kind = FormKernel::Kind::constant;
+    k.constant = {theta[0]};
+  } else if (dynamic_cast<const Plateau<true>*>(&form) != nullptr) {
+    k.kind = FormKernel::Kind::exp_plateau;
+    k.exp_plateau = exp_plateau_kernel(theta, ratio);
+  } else if (dynamic_cast<const Plateau<false>*>(&form) != nullptr) {
+    k.kind = FormKernel::Kind::power_plateau;
+    k.power_plateau = power_plateau_kernel(theta, ratio);
+  } else if (dynamic_cast<const Filtered*>(&form) != nullptr) {
+    k.kind = FormKernel::Kind::filtered;
+    k.filtered = filtered_kernel(theta, ratio);
+  }
+  return k;
+}
+
+}  // namespace ssdrag::detail

@@ -1,42 +1,47 @@
 #include "detail/correction_kernels.hpp"
 
-#include "detail/fast_math.hpp"
+#include <cmath>
+
 #include "detail/syamlal_kernel.hpp"  // SSDRAG_MULTIVERSION
-#include "ssdrag/correction_forms.hpp"
 
 namespace ssdrag::detail {
+namespace {
 
-SSDRAG_MULTIVERSION void plateau_n(bool exponential, double w_1, double w_inf, double shape, double R,
-                                   double b_alpha, std::size_t n, const double* __restrict delta_star,
-                                   const double* __restrict alpha_s, double* __restrict omega) {
-  const double inv_shape = 1.0 / shape, dw = w_1 - w_inf;
-  constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
-  if (exponential) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double a = alpha_s[i] > floor ? alpha_s[i] : floor;
-      const double P = fast_exp((1.0 - delta_star[i]) * inv_shape);
-      omega[i] = (w_inf + dw * P) * R * fast_exp(-b_alpha * fast_log(a * inv_ref));
-    }
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double a = alpha_s[i] > floor ? alpha_s[i] : floor;
-      const double P = fast_exp(-shape * fast_log(delta_star[i]));
-      omega[i] = (w_inf + dw * P) * R * fast_exp(-b_alpha * fast_log(a * inv_ref));
-    }
-  }
+template <class Omega>
+inline void omega_loop(const Omega& w, std::size_t n, const double* __restrict delta_star,
+                       const double* __restrict alpha_s, double* __restrict omega) {
+  for (std::size_t i = 0; i < n; ++i) omega[i] = w(delta_star[i], alpha_s[i]);
 }
 
-SSDRAG_MULTIVERSION void filtered_n(double z0, double lambda, double b_alpha, std::size_t n,
-                                    const double* __restrict delta_star, const double* __restrict alpha_s,
-                                    double* __restrict omega) {
-  const double inv_lambda = 1.0 / lambda;
-  constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = alpha_s[i] > floor ? alpha_s[i] : floor;
-    const double f = 1.0 - fast_exp((1.0 - delta_star[i]) * inv_lambda);
-    const double h = 1.0 / (1.0 + fast_exp(-(z0 + b_alpha * fast_log(a * inv_ref))));
-    omega[i] = 1.0 - f * h;
-  }
+}  // namespace
+
+PlateauOmega<true> exp_plateau_kernel(std::span<const double> theta, double ratio) {
+  return {theta[1], theta[0] - theta[1], theta[2], 1.0 / theta[2], std::pow(ratio / forms::ratio_ref, theta[3]),
+          theta[4]};
+}
+
+PlateauOmega<false> power_plateau_kernel(std::span<const double> theta, double ratio) {
+  return {theta[1], theta[0] - theta[1], theta[2], 1.0 / theta[2], std::pow(ratio / forms::ratio_ref, theta[3]),
+          theta[4]};
+}
+
+FilteredOmega filtered_kernel(std::span<const double> theta, double ratio) {
+  return {theta[0] - theta[2] * std::log(ratio / forms::ratio_ref), 1.0 / theta[1], theta[3]};
+}
+
+SSDRAG_MULTIVERSION void omega_n(const PlateauOmega<true>& w, std::size_t n, const double* delta_star,
+                                 const double* alpha_s, double* omega) {
+  omega_loop(w, n, delta_star, alpha_s, omega);
+}
+
+SSDRAG_MULTIVERSION void omega_n(const PlateauOmega<false>& w, std::size_t n, const double* delta_star,
+                                 const double* alpha_s, double* omega) {
+  omega_loop(w, n, delta_star, alpha_s, omega);
+}
+
+SSDRAG_MULTIVERSION void omega_n(const FilteredOmega& w, std::size_t n, const double* delta_star,
+                                 const double* alpha_s, double* omega) {
+  omega_loop(w, n, delta_star, alpha_s, omega);
 }
 
 }  // namespace ssdrag::detail

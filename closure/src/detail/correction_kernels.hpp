@@ -1,17 +1,73 @@
 #pragma once
-// Batched kernels of the correction forms (formulas in ssdrag/correction_forms.hpp). Plain loops over
-// fast_exp/fast_log, compiled for several x86-64 levels (SSDRAG_MULTIVERSION), no allocation.
+// Batched kernels of the correction forms (formulas in ssdrag/correction_forms.hpp). Per-cell functors over
+// fast_exp/fast_log, inlined both into the forms' value_n loops and into the fused block loop of
+// corrected_coefficient_n (so both give the same bits), compiled for several x86-64 levels
+// (SSDRAG_MULTIVERSION), no allocation.
 #include <cstddef>
+#include <span>
+
+#include "detail/fast_math.hpp"
+#include "ssdrag/correction_forms.hpp"
+
+namespace ssdrag {
+class CorrectionForm;
+}
 
 namespace ssdrag::detail {
 
-/// omega = [w_inf + (w_1 - w_inf) P(D)] R (max(a, floor)/alpha_ref)^(-b), P = exp(-(D - 1)/shape) when
-/// `exponential`, else D^(-shape); R = (r / r_ref)^a_ratio precomputed by the caller.
-void plateau_n(bool exponential, double w_1, double w_inf, double shape, double R, double b_alpha, std::size_t n,
-               const double* delta_star, const double* alpha_s, double* omega);
+/// omega = theta_0.
+struct ConstantOmega {
+  double w;
+  double operator()(double, double) const { return w; }
+};
+
+/// omega = [w_inf + dw P(D)] R (max(a, floor)/alpha_ref)^(-b), P = exp(-(D - 1)/shape) when `Exponential`,
+/// else D^(-shape); dw = w_1 - w_inf, R = (r / r_ref)^a_ratio precomputed.
+template <bool Exponential>
+struct PlateauOmega {
+  double w_inf, dw, shape, inv_shape, R, b_alpha;
+  double operator()(double D, double alpha_s) const {
+    constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
+    const double a = alpha_s > floor ? alpha_s : floor;
+    const double P = Exponential ? fast_exp((1.0 - D) * inv_shape) : fast_exp(-shape * fast_log(D));
+    return (w_inf + dw * P) * R * fast_exp(-b_alpha * fast_log(a * inv_ref));
+  }
+};
 
 /// omega = 1 - (1 - exp(-(D - 1)/lambda)) / (1 + exp(-(z0 + b ln(max(a, floor)/alpha_ref)))).
-void filtered_n(double z0, double lambda, double b_alpha, std::size_t n, const double* delta_star,
-                const double* alpha_s, double* omega);
+struct FilteredOmega {
+  double z0, inv_lambda, b_alpha;
+  double operator()(double D, double alpha_s) const {
+    constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
+    const double a = alpha_s > floor ? alpha_s : floor;
+    const double f = 1.0 - fast_exp((1.0 - D) * inv_lambda);
+    const double h = 1.0 / (1.0 + fast_exp(-(z0 + b_alpha * fast_log(a * inv_ref))));
+    return 1.0 - f * h;
+  }
+};
+
+/// A built-in form's kernel with its constants for one (theta, r), or `generic` for any other form
+/// (evaluated through CorrectionForm::value_n).
+struct FormKernel {
+  enum class Kind { generic, constant, exp_plateau, power_plateau, filtered } kind = Kind::generic;
+  ConstantOmega constant{};
+  PlateauOmega<true> exp_plateau{};
+  PlateauOmega<false> power_plateau{};
+  FilteredOmega filtered{};
+};
+
+/// The kernel of `form` at parameters theta and size ratio r (implemented next to the forms).
+FormKernel form_kernel(const CorrectionForm& form, std::span<const double> theta, double ratio);
+
+PlateauOmega<true> exp_plateau_kernel(std::span<const double> theta, double ratio);
+PlateauOmega<false> power_plateau_kernel(std::span<const double> theta, double ratio);
+FilteredOmega filtered_kernel(std::span<const double> theta, double ratio);
+
+/// omega[i] = kernel(delta_star[i], alpha_s[i]) for the built-in forms.
+void omega_n(const PlateauOmega<true>& w, std::size_t n, const double* delta_star, const double* alpha_s,
+             double* omega);
+void omega_n(const PlateauOmega<false>& w, std::size_t n, const double* delta_star, const double* alpha_s,
+             double* omega);
+void omega_n(const FilteredOmega& w, std::size_t n, const double* delta_star, const double* alpha_s, double* omega);
 
 }  // namespace ssdrag::detail

@@ -5,8 +5,12 @@
 //   fast_exp: x clamped to [-708, 709] (so the result is always finite and normal: exp(709) = 8.2e307,
 //             exp(-708) = 3.3e-308); callers never need more.
 //   fast_log: x > 0 finite and normal (>= 2.2e-308); no checks (callers floor their arguments).
-// Method: exp by Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2, and a degree-13 Taylor polynomial;
-// log by x = 2^e m, m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s), s = (m - 1)/(m + 1), odd series to s^21.
+// Method: exp by Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2, exp(r) = 1 + r + r^2 q(r) with q of degree 9;
+// log by x = 2^e m, m in [sqrt(1/2), sqrt(2)), ln m = 2s + 2s^3 P(s^2), s = (m - 1)/(m + 1), P of degree 6.
+// q and P are Chebyshev fits on those intervals (max error of the fit 2e-17 resp. 5e-18 relative to the
+// result; benchmarks/closure/fit_fast_math.py) evaluated by Estrin's scheme: the batched kernels are bound by
+// the latency of these chains, and Estrin's is about half as deep as Horner's for the same operation count.
+// No FMA (contraction is off in the library), so every ISA level gives the same bits.
 #include <bit>
 #include <cstdint>
 
@@ -21,21 +25,15 @@ inline double fast_exp(double x) {
   const double kd = x * log2e + shifter;
   const double k = kd - shifter;
   const double r = (x - k * ln2_hi) - k * ln2_lo;
-  // Taylor coefficients 1/n!, Horner
-  double p = 1.0 / 6227020800.0;   // 1/13!
-  p = p * r + 1.0 / 479001600.0;   // 1/12!
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  // exp(r) = 1 + r + r^2 q(r), q = sum c_j r^j (Chebyshev fit, degree 9), Estrin
+  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const double e0 = 0.5000000000000001 + 0.16666666666666669 * r;
+  const double e1 = 0.041666666666624164 + 0.008333333333330065 * r;
+  const double e2 = 0.0013888888917196719 + 0.00019841269863040545 * r;
+  const double e3 = 2.4801521322368692e-05 + 2.7557268480310024e-06 * r;
+  const double e4 = 2.7620075879983367e-07 + 2.5100375832561234e-08 * r;
+  const double q = ((e0 + e1 * r2) + (e2 + e3 * r2) * r4) + e4 * r8;
+  const double p = 1.0 + (r + r2 * q);
   // 2^k from the integer in kd's low mantissa bits
   const std::int64_t ki = std::bit_cast<std::int64_t>(kd) - std::bit_cast<std::int64_t>(shifter);
   const double scale = std::bit_cast<double>(static_cast<std::uint64_t>(ki + 1023) << 52);
@@ -56,16 +54,12 @@ inline double fast_log(double x) {
   const double e = e_biased - 1023.0 + (high ? 1.0 : 0.0);
   const double s = (m - 1.0) / (m + 1.0);
   const double s2 = s * s;
-  double p = 1.0 / 21.0;
-  p = p * s2 + 1.0 / 19.0;
-  p = p * s2 + 1.0 / 17.0;
-  p = p * s2 + 1.0 / 15.0;
-  p = p * s2 + 1.0 / 13.0;
-  p = p * s2 + 1.0 / 11.0;
-  p = p * s2 + 1.0 / 9.0;
-  p = p * s2 + 1.0 / 7.0;
-  p = p * s2 + 1.0 / 5.0;
-  p = p * s2 + 1.0 / 3.0;
+  // P(x) = (atanh(sqrt x)/sqrt x - 1)/x on [0, 0.02944] (Chebyshev fit, degree 6), Estrin
+  const double s4 = s2 * s2, s8 = s4 * s4;
+  const double e0 = 0.3333333333333335 + 0.19999999999949752 * s2;
+  const double e1 = 0.14285714312987743 + 0.1111110556739754 * s2;
+  const double e2 = 0.09091444562630861 + 0.07665860800278021 * s2;
+  const double p = (e0 + e1 * s4) + (e2 + 0.07308224842521703 * s4) * s8;
   const double tail = 2.0 * s * s2 * p;  // 2 (s^3/3 + s^5/5 + ...)
   return e * ln2_hi + ((e * ln2_lo + tail) + 2.0 * s);
 }
