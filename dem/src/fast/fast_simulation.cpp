@@ -1,5 +1,7 @@
 #include "dem/fast/fast_simulation.hpp"
 
+#include "active_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -119,8 +121,9 @@ struct FastSimulation::Impl {
   std::vector<Vec3> spring;
   std::vector<std::uint8_t> touch;
   std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
-  std::vector<std::uint32_t> inc_off, inc_pair;
-  std::vector<std::uint8_t> inc_side;
+  std::vector<std::uint32_t> touching;       ///< listed pairs that touch now, ascending
+  std::vector<double> act_free, act_cruiser;  ///< per active particle: 1 free / 1 cruiser at the last build
+  std::vector<std::uint32_t> act_contacts;
   std::vector<std::uint32_t> fixed_contacts;
 
   std::uint64_t step = 0;
@@ -613,6 +616,7 @@ struct FastSimulation::Impl {
     gather(p.wx, act.wx, act_idx); gather(p.wy, act.wy, act_idx); gather(p.wz, act.wz, act_idx);
     gather(p.fx, act.fx, act_idx); gather(p.fy, act.fy, act_idx); gather(p.fz, act.fz, act_idx);
     gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
+    set_active_flags();
     if (keep_refs) {
       // Newcomers are cruisers: their reference is where the cruise put them at the epoch start.
       const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
@@ -676,7 +680,34 @@ struct FastSimulation::Impl {
     install(s, true);
   }
 
-  /// Local indices of the pairs, incidence lists and per-pair outputs.
+  /// Per active particle: the body-force mask and the cruiser flag of the kernels.
+  void set_active_flags() {
+    const std::size_t n = act_idx.size();
+    act_free.resize(n);
+    act_cruiser.resize(n);
+    act_contacts.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      act_free[k] = act.fixed[k] != 0 ? 0.0 : 1.0;
+      act_cruiser[k] = cruiser[act_idx[k]] != 0 ? 1.0 : 0.0;
+    }
+  }
+
+  [[nodiscard]] kernels::ActiveArrays view() {
+    kernels::ActiveArrays a;
+    a.n = act_idx.size();
+    a.x = act.x.data(); a.y = act.y.data(); a.z = act.z.data();
+    a.vx = act.vx.data(); a.vy = act.vy.data(); a.vz = act.vz.data();
+    a.wx = act.wx.data(); a.wy = act.wy.data(); a.wz = act.wz.data();
+    a.fx = act.fx.data(); a.fy = act.fy.data(); a.fz = act.fz.data();
+    a.tx = act.tx.data(); a.ty = act.ty.data(); a.tz = act.tz.data();
+    a.inv_mass = act.inv_mass_kg.data(); a.inv_inertia = act.inv_inertia_kg_m2.data();
+    a.free_flag = act_free.data(); a.cruiser_flag = act_cruiser.data();
+    a.refx = refx.data(); a.refy = refy.data(); a.refz = refz.data();
+    return a;
+  }
+
+  /// Local indices of the pairs (keys ascending: each particle's pairs in ascending partner index, the
+  /// reference's summation order) and per-pair outputs.
   void set_pairs_local() {
     const std::size_t np = keys.size();
     pa.resize(np);
@@ -685,43 +716,33 @@ struct FastSimulation::Impl {
       pa[q] = slot[contact::key_first(keys[q])];
       pb[q] = slot[contact::key_second(keys[q])];
     }
-    const std::size_t n = act_idx.size();
-    inc_off.assign(n + 1, 0);
-    for (std::size_t q = 0; q < np; ++q) { ++inc_off[pa[q] + 1]; ++inc_off[pb[q] + 1]; }
-    for (std::size_t k = 0; k < n; ++k) inc_off[k + 1] += inc_off[k];
-    inc_pair.resize(2 * np);
-    inc_side.resize(2 * np);
-    scratch.assign(inc_off.begin(), inc_off.end() - 1);
-    for (std::size_t q = 0; q < np; ++q) {  // ascending q: ascending partner index (as the reference)
-      const std::uint32_t a = scratch[pa[q]]++;
-      inc_pair[a] = static_cast<std::uint32_t>(q);
-      inc_side[a] = 0;
-      const std::uint32_t b = scratch[pb[q]]++;
-      inc_pair[b] = static_cast<std::uint32_t>(q);
-      inc_side[b] = 1;
-    }
     touch.assign(np, 0);
+    touching.resize(np);
     for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
   }
 
   // ---------------------------------------------------------------- per step
 
-  /// The reference's force evaluation, on the listed pairs only.
+  /// The reference's force evaluation, on the listed pairs only: the overlap test of every listed pair in one
+  /// vectorised pass, the contact model on the touching ones, and their forces added to both particles in
+  /// ascending pair order -- for each particle that is ascending partner index, the reference's order.
   void evaluate_forces(double spring_dt) {
     const std::size_t np = keys.size();
+    const kernels::ActiveArrays av = view();
+    kernels::clear_sums(av, act_contacts.data());
+    const std::size_t nt_pairs = kernels::touching_pairs(np, pa.data(), pb.data(), act.x.data(), act.y.data(),
+                                                         act.z.data(), act.radius_m.data(), touch.data(),
+                                                         touching.data());
+    for (std::size_t q = 0; q < np; ++q) {
+      if (touch[q] == 0) spring[q] = Vec3{};  // reference rule: springs are zero while apart
+    }
     const Particles& a = act;
-    const int nt = setup.threads;
     auto pair = [&](std::size_t q) {
       const std::uint32_t i = pa[q], j = pb[q];
       const contact::SphereState si{a.position(i), a.velocity(i), a.angular_velocity(i), a.radius_m[i]};
       const contact::SphereState sj{a.position(j), a.velocity(j), a.angular_velocity(j), a.radius_m[j]};
       contact::ContactGeometry g;
-      if (!contact::make_geometry(si, sj, g)) {
-        touch[q] = 0;
-        spring[q] = Vec3{};
-        return;
-      }
-      touch[q] = 1;
+      contact::make_geometry(si, sj, g);  // touching: the same test as touching_pairs
       const auto& params = pair_table[pair_index(a.material[i], a.material[j], n_materials)];
       const double m_eff = contact::effective_mass(a.mass_kg[i], a.mass_kg[j]);
       const contact::PairForce f = Model::compute(g, m_eff, params, spring_dt, spring[q]);
@@ -729,49 +750,47 @@ struct FastSimulation::Impl {
       tix[q] = f.torque_on_i_N_m.x; tiy[q] = f.torque_on_i_N_m.y; tiz[q] = f.torque_on_i_N_m.z;
       tjx[q] = f.torque_on_j_N_m.x; tjy[q] = f.torque_on_j_N_m.y; tjz[q] = f.torque_on_j_N_m.z;
     };
-    // Pairs are independent and each particle's sum runs in its own fixed order, so the results do not
-    // depend on the thread count. Explicit branches: an OpenMP `if` clause would still fork/join.
-    if (nt > 1 && np >= kMinParallelPairs) {
-#pragma omp parallel for schedule(static) num_threads(nt)
-      for (std::size_t q = 0; q < np; ++q) pair(q);
-    } else {
-      for (std::size_t q = 0; q < np; ++q) pair(q);
-    }
-    const std::size_t n = act_idx.size();
-    auto gather_sum = [&](std::size_t k) {
-      double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
-      for (std::uint32_t e = inc_off[k]; e < inc_off[k + 1]; ++e) {
-        const std::uint32_t q = inc_pair[e];
-        if (touch[q] == 0) continue;
-        if (inc_side[e] == 0) {
-          fx += pfx[q]; fy += pfy[q]; fz += pfz[q];
-          tx += tix[q]; ty += tiy[q]; tz += tiz[q];
-        } else {
-          fx -= pfx[q]; fy -= pfy[q]; fz -= pfz[q];
-          tx += tjx[q]; ty += tjy[q]; tz += tjz[q];
-        }
-      }
-      act.fx[k] = fx; act.fy[k] = fy; act.fz[k] = fz;
-      act.tx[k] = tx; act.ty[k] = ty; act.tz[k] = tz;
+    auto add = [&](std::size_t q) {
+      const std::uint32_t i = pa[q], j = pb[q];
+      act.fx[i] += pfx[q]; act.fy[i] += pfy[q]; act.fz[i] += pfz[q];
+      act.tx[i] += tix[q]; act.ty[i] += tiy[q]; act.tz[i] += tiz[q];
+      act.fx[j] -= pfx[q]; act.fy[j] -= pfy[q]; act.fz[j] -= pfz[q];
+      act.tx[j] += tjx[q]; act.ty[j] += tjy[q]; act.tz[j] += tjz[q];
+      ++act_contacts[i];
+      ++act_contacts[j];
     };
-    if (nt > 1 && n >= kMinParallelPairs) {
+    // Pairs are independent and the sums run in a fixed order, so the results do not depend on the thread
+    // count. Explicit branches: an OpenMP `if` clause would still fork/join.
+    const int nt = setup.threads;
+    const auto m = static_cast<std::int64_t>(nt_pairs);
+    if (nt > 1 && nt_pairs >= kMinParallelPairs) {
 #pragma omp parallel for schedule(static) num_threads(nt)
-      for (std::size_t k = 0; k < n; ++k) gather_sum(k);
+      for (std::int64_t e = 0; e < m; ++e) pair(touching[static_cast<std::size_t>(e)]);
+      for (std::size_t e = 0; e < nt_pairs; ++e) add(touching[e]);
     } else {
-      for (std::size_t k = 0; k < n; ++k) gather_sum(k);
+      for (std::size_t e = 0; e < nt_pairs; ++e) {
+        pair(touching[e]);
+        add(touching[e]);
+      }
     }
-    count_fixed_contacts();
+    read_fixed_contacts();
   }
 
-  void count_fixed_contacts() {
+  void read_fixed_contacts() {
     fixed_contacts.assign(fixed_index.size(), 0);
     for (std::size_t k = 0; k < fixed_index.size(); ++k) {
       const std::uint32_t i = slot[fixed_index[k]];
-      if (i == kNone) continue;
-      std::uint32_t c = 0;
-      for (std::uint32_t e = inc_off[i]; e < inc_off[i + 1]; ++e) c += touch[inc_pair[e]];
-      fixed_contacts[k] = c;
+      if (i != kNone) fixed_contacts[k] = act_contacts[i];
     }
+  }
+
+  /// Contact counts from `touch` (after a resume sets it from the saved history).
+  void count_fixed_contacts() {
+    std::fill(act_contacts.begin(), act_contacts.end(), 0u);
+    for (std::size_t q = 0; q < keys.size(); ++q) {
+      if (touch[q] != 0) { ++act_contacts[pa[q]]; ++act_contacts[pb[q]]; }
+    }
+    read_fixed_contacts();
   }
 
   /// Removes active free particles outside the bounds (lazy ones never are: see exit_step), as the
@@ -807,6 +826,7 @@ struct FastSimulation::Impl {
       ++w;
     }
     act_idx.resize(w); refx.resize(w); refy.resize(w); refz.resize(w);
+    set_active_flags();
     w = 0;
     for (std::size_t q = 0; q < keys.size(); ++q) {
       if (keep[pa[q]] == 0 || keep[pb[q]] == 0) continue;
@@ -878,14 +898,37 @@ struct FastSimulation::Impl {
 
   void advance() {
     const std::uint64_t s = step + 1;
-    half_kick_active();
-    drift_active();
-    remove_outside(s);
-    const int why = epoch_over(s);
+    const bool parallel = detail::go_parallel(setup.threads, act.size());
+    int why = 0;
+    if (parallel) {
+      half_kick_active();
+      drift_active();
+      remove_outside(s);
+      why = epoch_over(s);
+    } else {
+      kernels::FirstHalfParams fp;
+      fp.half_dt_s = 0.5 * dt;
+      fp.dt_s = dt;
+      fp.g_m_s2 = setup.body_acceleration_m_s2;
+      fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
+      const double allow = 0.5 * skin - margin;
+      fp.allow2 = allow * allow;
+      fp.v0_m_s = v0;
+      fp.lo_m = setup.bounds.lo;
+      fp.hi_m = setup.bounds.hi;
+      const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
+      if (fh.outside) {
+        remove_outside(s);
+        why = epoch_over(s);
+      } else {
+        why = (s >= deadline || fh.moved_far) ? 1 : fh.cruiser_deflected ? 2 : 0;
+      }
+    }
     if (why == 1 || (why == 2 && !kPromote)) rebuild(s);
     else if (why == 2) promote(s);
     evaluate_forces(dt);
-    half_kick_active();
+    if (parallel) half_kick_active();
+    else kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
     step = s;
     st.active_steps += act_idx.size();
     st.pair_steps += keys.size();

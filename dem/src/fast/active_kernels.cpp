@@ -1,0 +1,101 @@
+#include "active_kernels.hpp"
+
+namespace ssdrag::dem::fast::kernels {
+
+#define SSDRAG_DEM_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+
+SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p) {
+  const std::size_t n = a.n;
+  double* __restrict x = a.x; double* __restrict y = a.y; double* __restrict z = a.z;
+  double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
+  double* __restrict wx = a.wx; double* __restrict wy = a.wy; double* __restrict wz = a.wz;
+  const double* __restrict fx = a.fx; const double* __restrict fy = a.fy; const double* __restrict fz = a.fz;
+  const double* __restrict tx = a.tx; const double* __restrict ty = a.ty; const double* __restrict tz = a.tz;
+  const double* __restrict im = a.inv_mass; const double* __restrict ii = a.inv_inertia;
+  const double* __restrict fr = a.free_flag; const double* __restrict cr = a.cruiser_flag;
+  const double* __restrict rx = a.refx; const double* __restrict ry = a.refy; const double* __restrict rz = a.refz;
+  const double h = p.half_dt_s, dt = p.dt_s;
+  const double gx = p.g_m_s2.x, gy = p.g_m_s2.y, gz = p.g_m_s2.z;
+  const double sx = p.shift_m.x, sy = p.shift_m.y, sz = p.shift_m.z;
+  const double ux = p.v0_m_s.x, uy = p.v0_m_s.y, uz = p.v0_m_s.z;
+  const double lox = p.lo_m.x, loy = p.lo_m.y, loz = p.lo_m.z, hix = p.hi_m.x, hiy = p.hi_m.y, hiz = p.hi_m.z;
+  const double allow2 = p.allow2;
+  int outside = 0, far = 0, deflected = 0;
+#pragma omp simd reduction(| : outside, far, deflected)
+  for (std::size_t i = 0; i < n; ++i) {
+    // integrate::half_kick, then integrate::drift.
+    const double vxi = vx[i] + h * (fx[i] * im[i] + gx * fr[i]);
+    const double vyi = vy[i] + h * (fy[i] * im[i] + gy * fr[i]);
+    const double vzi = vz[i] + h * (fz[i] * im[i] + gz * fr[i]);
+    vx[i] = vxi; vy[i] = vyi; vz[i] = vzi;
+    wx[i] += h * tx[i] * ii[i];
+    wy[i] += h * ty[i] * ii[i];
+    wz[i] += h * tz[i] * ii[i];
+    const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
+    x[i] = xi; y[i] = yi; z[i] = zi;
+    const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
+    outside |= (fr[i] != 0.0 && !in) ? 1 : 0;
+    const double dx = xi - rx[i] - sx, dy = yi - ry[i] - sy, dz = zi - rz[i] - sz;
+    far |= (dx * dx + dy * dy + dz * dz > allow2) ? 1 : 0;
+    deflected |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
+  }
+  return {outside != 0, far != 0, deflected != 0};
+}
+
+SSDRAG_DEM_CLONES void half_kick(const ActiveArrays& a, double half_dt_s, const Vec3& g_m_s2) {
+  const std::size_t n = a.n;
+  double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
+  double* __restrict wx = a.wx; double* __restrict wy = a.wy; double* __restrict wz = a.wz;
+  const double* __restrict fx = a.fx; const double* __restrict fy = a.fy; const double* __restrict fz = a.fz;
+  const double* __restrict tx = a.tx; const double* __restrict ty = a.ty; const double* __restrict tz = a.tz;
+  const double* __restrict im = a.inv_mass; const double* __restrict ii = a.inv_inertia;
+  const double* __restrict fr = a.free_flag;
+  const double h = half_dt_s, gx = g_m_s2.x, gy = g_m_s2.y, gz = g_m_s2.z;
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += h * (fx[i] * im[i] + gx * fr[i]);
+    vy[i] += h * (fy[i] * im[i] + gy * fr[i]);
+    vz[i] += h * (fz[i] * im[i] + gz * fr[i]);
+    wx[i] += h * tx[i] * ii[i];
+    wy[i] += h * ty[i] * ii[i];
+    wz[i] += h * tz[i] * ii[i];
+  }
+}
+
+SSDRAG_DEM_CLONES void clear_sums(const ActiveArrays& a, std::uint32_t* contacts) {
+  const std::size_t n = a.n;
+  double* __restrict fx = a.fx; double* __restrict fy = a.fy; double* __restrict fz = a.fz;
+  double* __restrict tx = a.tx; double* __restrict ty = a.ty; double* __restrict tz = a.tz;
+  std::uint32_t* __restrict c = contacts;
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
+    tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
+    c[i] = 0;
+  }
+}
+
+SSDRAG_DEM_CLONES std::size_t touching_pairs(std::size_t np, const std::uint32_t* pa, const std::uint32_t* pb,
+                                             const double* x, const double* y, const double* z,
+                                             const double* radius, std::uint8_t* touch,
+                                             std::uint32_t* touching) {
+  const std::uint32_t* __restrict ia = pa; const std::uint32_t* __restrict ib = pb;
+  std::uint8_t* __restrict t = touch;
+#pragma omp simd
+  for (std::size_t q = 0; q < np; ++q) {
+    const std::uint32_t i = ia[q], j = ib[q];
+    // contact::make_geometry: d = p_i - p_j, r2 = dot(d, d), touching iff r2 < (R_i + R_j)^2.
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const double radsum = radius[i] + radius[j];
+    t[q] = (r2 < radsum * radsum) ? 1 : 0;
+  }
+  std::size_t m = 0;
+  for (std::size_t q = 0; q < np; ++q) {
+    touching[m] = static_cast<std::uint32_t>(q);
+    m += t[q];
+  }
+  return m;
+}
+
+}  // namespace ssdrag::dem::fast::kernels

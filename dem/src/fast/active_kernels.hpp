@@ -1,0 +1,56 @@
+#pragma once
+/// \file active_kernels.hpp
+/// \brief The fast path's per-step loops over its active particles and listed pairs, written over raw arrays
+/// so they vectorise (and are compiled for AVX-512 and AVX2 as well, picked at run time). Each does exactly
+/// the reference engine's operations per element (integrate/velocity_verlet.cpp, contact/geometry.hpp), in
+/// the same order, without FMA contraction: the results are the reference's bits on every instruction set.
+#include <cstddef>
+#include <cstdint>
+
+#include "dem/vec3.hpp"
+
+namespace ssdrag::dem::fast::kernels {
+
+/// The active particles' arrays (length n), as stored by FastSimulation.
+struct ActiveArrays {
+  std::size_t n = 0;
+  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+  const double *inv_mass, *inv_inertia;
+  const double* free_flag;     ///< 1 for free particles, 0 for fixed ones (the body force's mask)
+  const double* cruiser_flag;  ///< 1 for particles that were cruisers at the last build
+  const double *refx, *refy, *refz;  ///< positions at the epoch start, minus nothing (co-moving shift below)
+};
+
+/// What the first half of a step found.
+struct FirstHalf {
+  bool outside = false;            ///< a free particle is outside the bounds (removal needed)
+  bool moved_far = false;          ///< a particle moved more than `allow` in the co-moving frame
+  bool cruiser_deflected = false;  ///< a cruiser's velocity is no longer v0
+};
+
+struct FirstHalfParams {
+  double half_dt_s, dt_s;
+  Vec3 g_m_s2;    ///< body acceleration
+  Vec3 shift_m;   ///< co-moving displacement since the epoch start
+  double allow2;  ///< squared displacement allowance [m^2]
+  Vec3 v0_m_s;    ///< the cruisers' velocity
+  Vec3 lo_m, hi_m;  ///< bounds
+};
+
+/// Half kick, drift, and the checks of the step (bounds, displacement, deflected cruisers), in one pass.
+FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
+
+/// The second half kick.
+void half_kick(const ActiveArrays& a, double half_dt_s, const Vec3& g_m_s2);
+
+/// Sets f, t to zero and contacts[k] to 0 for every active particle.
+void clear_sums(const ActiveArrays& a, std::uint32_t* contacts);
+
+/// touch[q] = 1 for listed pairs whose spheres overlap (the test of contact::make_geometry, same rounding),
+/// 0 otherwise; the indices of the touching pairs are written to touching (ascending), their count returned.
+std::size_t touching_pairs(std::size_t np, const std::uint32_t* pa, const std::uint32_t* pb, const double* x,
+                           const double* y, const double* z, const double* radius, std::uint8_t* touch,
+                           std::uint32_t* touching);
+
+}  // namespace ssdrag::dem::fast::kernels
