@@ -136,10 +136,9 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> scratch, new_act, old_to_new, new_forced;
   std::size_t n_alive = 0;
   std::vector<std::uint8_t> keep, mark;
-  std::vector<std::uint64_t> new_keys, nc_cell_key;
-  std::vector<std::uint32_t> nc_cell_idx;
+  std::vector<std::uint64_t> new_keys;
   std::vector<Vec3> new_spring;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> cells;
+  std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
   std::vector<std::uint32_t> old_idx, deflected;
   std::vector<double> orefx, orefy, orefz;
 
@@ -441,6 +440,63 @@ struct FastSimulation::Impl {
     new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
   }
 
+  /// Pairs among the small non-cruisers (radius <= 2 r_min) within R_i + R_j + skin: a dense grid over their
+  /// bounding box (cells >= 2 r_small_max + skin, so neighbours are in the 27 cells around), counting sort.
+  void small_nc_pairs(double r_min, double r_small_max) {
+    scratch2.clear();
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (const std::uint32_t i : nc) {
+      if (p.radius_m[i] > 2.0 * r_min) continue;
+      scratch2.push_back(i);
+      const double q[3] = {p.x[i], p.y[i], p.z[i]};
+      for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
+    }
+    const std::size_t n = scratch2.size();
+    if (n < 2) return;
+    double hc = 2.0 * r_small_max + skin;
+    auto count_cells = [&]() {
+      double c = 1.0;
+      for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo[a]) / hc) + 1.0;
+      return c;
+    };
+    while (count_cells() > 4.0 * static_cast<double>(n) + 4096.0) hc *= 1.5;
+    std::int64_t dim[3];
+    for (int a = 0; a < 3; ++a) dim[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;
+    auto coord = [&](double q, int a) {
+      return std::min<std::int64_t>(dim[a] - 1, static_cast<std::int64_t>(std::floor((q - lo[a]) / hc)));
+    };
+    nc_cell.resize(n);
+    const auto ncell = static_cast<std::size_t>(dim[0] * dim[1] * dim[2]);
+    nc_start.assign(ncell + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = scratch2[k];
+      const std::int64_t c = (coord(p.z[i], 2) * dim[1] + coord(p.y[i], 1)) * dim[0] + coord(p.x[i], 0);
+      nc_cell[k] = static_cast<std::uint32_t>(c);
+      ++nc_start[static_cast<std::size_t>(c) + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) nc_start[c + 1] += nc_start[c];
+    nc_items.resize(n);
+    nc_cursor.assign(nc_start.begin(), nc_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) nc_items[nc_cursor[nc_cell[k]]++] = scratch2[k];
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = scratch2[k];
+      const std::int64_t c = nc_cell[k];
+      const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
+      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y)
+          for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(dim[0] - 1, cx + 1); ++x) {
+            const auto cell = static_cast<std::size_t>((z * dim[1] + y) * dim[0] + x);
+            for (std::uint32_t e = nc_start[cell]; e < nc_start[cell + 1]; ++e) {
+              const std::uint32_t j = nc_items[e];
+              if (j <= i) continue;
+              const double ex = p.x[i] - p.x[j], ey = p.y[i] - p.y[j], ez = p.z[i] - p.z[j];
+              const double cut = p.radius_m[i] + p.radius_m[j] + skin;
+              if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
+            }
+          }
+    }
+  }
+
   /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within
   /// R_i + R_j + skin, decides the active set, carries the springs over.
   void rebuild(std::uint64_t s) {
@@ -462,50 +518,17 @@ struct FastSimulation::Impl {
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
     catch_up(nc, s);
 
-    // Pairs among non-cruisers: a hashed cell list for the small ones, large ones against all.
+    // Pairs among non-cruisers: a dense grid for the small ones, large ones against all.
     new_keys.clear();
     double r_min = 1e300;
     for (const std::uint32_t i : nc) r_min = std::min(r_min, p.radius_m[i]);
     double r_small_max = 0.0;
     scratch.clear();  // large non-cruisers
-    nc_cell_key.clear();
-    nc_cell_idx.clear();
     for (const std::uint32_t i : nc) {
       if (p.radius_m[i] > 2.0 * r_min) scratch.push_back(i);
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
-    const double hc = 2.0 * r_small_max + skin;
-    auto ckey = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
-      const std::uint64_t off = 1ull << 20;
-      return ((static_cast<std::uint64_t>(cx) + off) << 42) | ((static_cast<std::uint64_t>(cy) + off) << 21) |
-             (static_cast<std::uint64_t>(cz) + off);
-    };
-    cells.clear();
-    for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min) continue;
-      cells.emplace_back(ckey(static_cast<std::int64_t>(std::floor(p.x[i] / hc)),
-                              static_cast<std::int64_t>(std::floor(p.y[i] / hc)),
-                              static_cast<std::int64_t>(std::floor(p.z[i] / hc))), i);
-    }
-    std::sort(cells.begin(), cells.end());
-    for (const auto& [key, i] : cells) {
-      const auto cx = static_cast<std::int64_t>(std::floor(p.x[i] / hc));
-      const auto cy = static_cast<std::int64_t>(std::floor(p.y[i] / hc));
-      const auto cz = static_cast<std::int64_t>(std::floor(p.z[i] / hc));
-      for (std::int64_t dz = -1; dz <= 1; ++dz)
-        for (std::int64_t dy = -1; dy <= 1; ++dy)
-          for (std::int64_t dx = -1; dx <= 1; ++dx) {
-            const std::uint64_t k = ckey(cx + dx, cy + dy, cz + dz);
-            auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(k, std::uint32_t{0}));
-            for (; it != cells.end() && it->first == k; ++it) {
-              const std::uint32_t j = it->second;
-              if (j <= i) continue;
-              const double ex = p.x[i] - p.x[j], ey = p.y[i] - p.y[j], ez = p.z[i] - p.z[j];
-              const double cut = p.radius_m[i] + p.radius_m[j] + skin;
-              if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
-            }
-          }
-    }
+    small_nc_pairs(r_min, r_small_max);
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
         if (k == l || (p.radius_m[k] > 2.0 * r_min && k < l)) continue;
