@@ -100,8 +100,13 @@ struct FastSimulation::Impl {
   double qlo[3] = {0, 0, 0};
   double h = 1.0;
   std::int64_t gdim[3] = {1, 1, 1};
-  std::vector<std::uint32_t> cell_start, cell_items;
-  std::vector<double> qx, qy, qz;
+  std::vector<std::uint32_t> cell_start, cell_items;  ///< cruisers by cell (CSR)
+  std::vector<double> qx, qy, qz;                     ///< co-moving positions at the grid build, by setup index
+  // The same in cell order (what the neighbour queries read: contiguous), and whether the entry is still a
+  // live cruiser; cell_pos: a cruiser's entry.
+  std::vector<double> cq_x, cq_y, cq_z, cq_r;
+  std::vector<std::uint8_t> cq_live;
+  std::vector<std::uint32_t> cell_pos;
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
@@ -139,6 +144,7 @@ struct FastSimulation::Impl {
   std::vector<std::uint64_t> new_keys;
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
+  std::vector<double> nq_x, nq_y, nq_z, nq_r;
   std::vector<std::uint32_t> old_idx, deflected;
   std::vector<double> orefx, orefy, orefz;
 
@@ -174,6 +180,7 @@ struct FastSimulation::Impl {
     slot.assign(n, kNone);
     exit_est.assign(n, 0);
     qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
+    cell_pos.assign(n, kNone);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
   }
 
@@ -306,15 +313,21 @@ struct FastSimulation::Impl {
       hi[a] = std::min<std::int64_t>(gdim[a] - 1, cell_of(q[a] + cut, a));
       if (lo[a] > hi[a]) return;
     }
+    // The cells of one row (cx = lo..hi) are contiguous in the cell order: one range per row.
     for (std::int64_t cz = lo[2]; cz <= hi[2]; ++cz)
-      for (std::int64_t cy = lo[1]; cy <= hi[1]; ++cy)
-        for (std::int64_t cx = lo[0]; cx <= hi[0]; ++cx) {
-          const auto c = static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0] + cx);
-          for (std::uint32_t e = cell_start[c]; e < cell_start[c + 1]; ++e) {
-            const std::uint32_t j = cell_items[e];
-            if (cruiser[j] != 0 && alive[j] != 0) f(j);
-          }
+      for (std::int64_t cy = lo[1]; cy <= hi[1]; ++cy) {
+        const auto row = static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0]);
+        const std::uint32_t end = cell_start[row + static_cast<std::size_t>(hi[0]) + 1];
+        for (std::uint32_t e = cell_start[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) {
+          if (cq_live[e] != 0) f(cell_items[e], cq_x[e], cq_y[e], cq_z[e], cq_r[e]);
         }
+      }
+  }
+
+  /// Cruiser i stops being one (deflected, too close to another, or removed).
+  void drop_cruiser(std::uint32_t i) {
+    if (cruiser[i] != 0 && cell_pos[i] != kNone) cq_live[cell_pos[i]] = 0;
+    cruiser[i] = 0;
   }
 
   /// Bins the cruisers (all at step s) in the frame moving with v0; cruiser pairs closer than `margin` and
@@ -343,6 +356,7 @@ struct FastSimulation::Impl {
     }
     grid_step = s;
     cell_items.clear();
+    cell_pos.assign(p.size(), kNone);
     cell_start.assign(2, 0);
     gdim[0] = gdim[1] = gdim[2] = 1;
     exit_order.clear();
@@ -374,19 +388,26 @@ struct FastSimulation::Impl {
       std::vector<std::uint32_t> cursor(cell_start.begin(), cell_start.end() - 1);
       for (const std::uint32_t i : cr) cell_items[cursor[cell_index(i)]++] = i;
     }
+    cq_x.resize(cr.size()); cq_y.resize(cr.size()); cq_z.resize(cr.size()); cq_r.resize(cr.size());
+    cq_live.assign(cr.size(), 1);
+    for (std::size_t e = 0; e < cr.size(); ++e) {
+      const std::uint32_t i = cell_items[e];
+      cell_pos[i] = static_cast<std::uint32_t>(e);
+      cq_x[e] = qx[i]; cq_y[e] = qy[i]; cq_z[e] = qz[i]; cq_r[e] = p.radius_m[i];
+    }
     // Near cruiser pairs (and overlapping ones) are made non-cruisers.
     mark.assign(p.size(), 0);
     for (const std::uint32_t i : cr) {
       const double cut = p.radius_m[i] + r_cruiser_max + margin;
-      for_cruisers_near(qx[i], qy[i], qz[i], cut, [&](std::uint32_t j) {
+      for_cruisers_near(qx[i], qy[i], qz[i], cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         if (j <= i) return;
-        const double dx = qx[i] - qx[j], dy = qy[i] - qy[j], dz = qz[i] - qz[j];
-        const double c2 = p.radius_m[i] + p.radius_m[j] + margin;
+        const double dx = qx[i] - jx, dy = qy[i] - jy, dz = qz[i] - jz;
+        const double c2 = p.radius_m[i] + rj + margin;
         if (dx * dx + dy * dy + dz * dz < c2 * c2) { mark[i] = 1; mark[j] = 1; }
       });
     }
     for (const std::uint32_t i : cr) {
-      if (mark[i] != 0) { cruiser[i] = 0; nc.push_back(i); }
+      if (mark[i] != 0) { drop_cruiser(i); nc.push_back(i); }
     }
     // Exit estimates (steps from s until the centre could leave the bounds), sorted.
     for (const std::uint32_t i : cr) {
@@ -459,7 +480,7 @@ struct FastSimulation::Impl {
       for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo[a]) / hc) + 1.0;
       return c;
     };
-    while (count_cells() > 4.0 * static_cast<double>(n) + 4096.0) hc *= 1.5;
+    while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
     std::int64_t dim[3];
     for (int a = 0; a < 3; ++a) dim[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;
     auto coord = [&](double q, int a) {
@@ -478,22 +499,31 @@ struct FastSimulation::Impl {
     nc_items.resize(n);
     nc_cursor.assign(nc_start.begin(), nc_start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) nc_items[nc_cursor[nc_cell[k]]++] = scratch2[k];
+    // Positions and radii in cell order: the queries below read them contiguously.
+    nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n);
+    for (std::size_t e = 0; e < n; ++e) {
+      const std::uint32_t j = nc_items[e];
+      nq_x[e] = p.x[j]; nq_y[e] = p.y[j]; nq_z[e] = p.z[j]; nq_r[e] = p.radius_m[j];
+    }
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
+      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius_m[i];
       const std::int64_t c = nc_cell[k];
       const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
+      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - 1));
+      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + 1));
       for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y)
-          for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(dim[0] - 1, cx + 1); ++x) {
-            const auto cell = static_cast<std::size_t>((z * dim[1] + y) * dim[0] + x);
-            for (std::uint32_t e = nc_start[cell]; e < nc_start[cell + 1]; ++e) {
-              const std::uint32_t j = nc_items[e];
-              if (j <= i) continue;
-              const double ex = p.x[i] - p.x[j], ey = p.y[i] - p.y[j], ez = p.z[i] - p.z[j];
-              const double cut = p.radius_m[i] + p.radius_m[j] + skin;
-              if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
-            }
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y) {
+          const auto row = static_cast<std::size_t>((z * dim[1] + y) * dim[0]);
+          const std::uint32_t end = nc_start[row + x1 + 1];
+          for (std::uint32_t e = nc_start[row + x0]; e < end; ++e) {
+            const std::uint32_t j = nc_items[e];
+            if (j <= i) continue;
+            const double ex = xi - nq_x[e], ey = yi - nq_y[e], ez = zi - nq_z[e];
+            const double cut = ri + nq_r[e] + skin;
+            if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
           }
+        }
     }
   }
 
@@ -508,7 +538,7 @@ struct FastSimulation::Impl {
     // force evaluation.
     for (const std::uint32_t i : act_idx) {
       if (cruiser[i] != 0 && !(p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)) {
-        cruiser[i] = 0;
+        drop_cruiser(i);
         nc.push_back(i);
       }
     }
@@ -542,9 +572,9 @@ struct FastSimulation::Impl {
     for (const std::uint32_t a : nc) {
       const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
       const double cut = p.radius_m[a] + r_cruiser_max + skin + margin;
-      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j) {
-        const double ex = ax - qx[j], ey = ay - qy[j], ez = az - qz[j];
-        const double c2 = p.radius_m[a] + p.radius_m[j] + skin + margin;
+      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
+        const double ex = ax - jx, ey = ay - jy, ez = az - jz;
+        const double c2 = p.radius_m[a] + rj + skin + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) add_pair(a, j);
       });
     }
@@ -678,17 +708,17 @@ struct FastSimulation::Impl {
     for (const std::uint32_t c : deflected) {  // queried before any is demoted: pairs among them are found
       const double ax = p.x[c] - shift.x, ay = p.y[c] - shift.y, az = p.z[c] - shift.z;
       const double cut = p.radius_m[c] + r_cruiser_max + skin + margin;
-      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j) {
+      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         if (j == c) return;
-        const double ex = ax - qx[j], ey = ay - qy[j], ez = az - qz[j];
-        const double c2 = p.radius_m[c] + p.radius_m[j] + skin + margin;
+        const double ex = ax - jx, ey = ay - jy, ez = az - jz;
+        const double c2 = p.radius_m[c] + rj + skin + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) {
           new_keys.push_back(c < j ? pair_key(c, j) : pair_key(j, c));
           new_act.push_back(j);
         }
       });
     }
-    for (const std::uint32_t c : deflected) { cruiser[c] = 0; nc.push_back(c); }
+    for (const std::uint32_t c : deflected) { drop_cruiser(c); nc.push_back(c); }
     // Both lists were sorted before the additions: sort the additions only and merge.
     const auto mid_k = new_keys.begin() + static_cast<std::ptrdiff_t>(keys.size());
     std::sort(mid_k, new_keys.end());
@@ -835,6 +865,7 @@ struct FastSimulation::Impl {
       ++removed;
       removed_momentum += act.mass_kg[k] * act.velocity(k);
       const std::uint32_t i = act_idx[k];
+      drop_cruiser(i);
       alive[i] = 0;
       --n_alive;
       slot[i] = kNone;
