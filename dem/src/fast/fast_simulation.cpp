@@ -145,8 +145,9 @@ struct FastSimulation::Impl {
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
   std::vector<double> nq_x, nq_y, nq_z, nq_r;
-  std::vector<std::uint32_t> old_idx, deflected;
-  std::vector<double> orefx, orefy, orefz;
+  std::vector<std::uint32_t> deflected, gone, newcomers;
+  std::vector<std::uint64_t> add_keys;
+  std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
 
   /// The setup without its particle list (kept in `p` instead: no second copy of 100 B per particle).
   static SimulationSetup without_particles(const SimulationSetup& s) {
@@ -624,7 +625,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : new_act) slot[i] = kNone;
     catch_up(new_act, s);
 
-    install(s, false);
+    install(s);
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
@@ -641,10 +642,9 @@ struct FastSimulation::Impl {
     st.non_cruisers = nc.size();
   }
 
-  /// Installs new_keys / new_act (sorted) as the pair list and active set at step s: springs carried over by
-  /// key (pairs not touching carry zero anyway), active particles gathered. keep_refs: a partial build
-  /// (promote): the epoch's reference positions are kept for particles that stay active.
-  void install(std::uint64_t s, bool keep_refs) {
+  /// Installs new_keys / new_act (sorted) as the pair list and active set at step s, the start of an epoch:
+  /// springs carried over by key (pairs not touching carry zero anyway), active particles gathered.
+  void install(std::uint64_t s) {
     new_spring.assign(new_keys.size(), Vec3{});
     {
       std::size_t a = 0;
@@ -655,11 +655,8 @@ struct FastSimulation::Impl {
     }
     keys.swap(new_keys);
     spring.swap(new_spring);
-    if (keep_refs) {
-      old_idx = act_idx;
-      orefx = refx; orefy = refy; orefz = refz;
-    }
     act_idx.swap(new_act);
+    n_inert = 0;
     for (std::size_t k = 0; k < act_idx.size(); ++k) slot[act_idx[k]] = static_cast<std::uint32_t>(k);
     gather(p.id, act.id, act_idx); gather(p.material, act.material, act_idx); gather(p.fixed, act.fixed, act_idx);
     gather(p.radius_m, act.radius_m, act_idx); gather(p.mass_kg, act.mass_kg, act_idx);
@@ -670,67 +667,91 @@ struct FastSimulation::Impl {
     gather(p.fx, act.fx, act_idx); gather(p.fy, act.fy, act_idx); gather(p.fz, act.fz, act_idx);
     gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
     set_active_flags();
-    if (keep_refs) {
-      // Newcomers are cruisers: their reference is where the cruise put them at the epoch start.
-      const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
-      refx.resize(act_idx.size()); refy.resize(act_idx.size()); refz.resize(act_idx.size());
-      std::size_t o = 0;
-      for (std::size_t k = 0; k < act_idx.size(); ++k) {
-        while (o < old_idx.size() && old_idx[o] < act_idx[k]) ++o;
-        if (o < old_idx.size() && old_idx[o] == act_idx[k]) {
-          refx[k] = orefx[o]; refy[k] = orefy[o]; refz[k] = orefz[o];
-        } else {
-          refx[k] = act.x[k] - back.x; refy[k] = act.y[k] - back.y; refz[k] = act.z[k] - back.z;
-        }
-      }
-    } else {
-      refx = act.x; refy = act.y; refz = act.z;
-      epoch_step = s;
-    }
+    refx = act.x; refy = act.y; refz = act.z;
+    epoch_step = s;
     set_pairs_local();
   }
 
   /// Partial build at step s when the only reason to end the epoch is that some active cruisers changed
   /// velocity: they become non-cruisers, and their pairs with cruisers within R_i + R_j + skin are added.
   /// Everything else stays valid: their pairs with non-cruisers were listed at the epoch start (they were
-  /// cruisers then), and their displacement is still checked from the epoch start.
+  /// cruisers then), and their displacement is still checked from the epoch start. Newcomers are appended
+  /// to the active arrays (the active order is free: sums run in pair order, removals sort).
   void promote(std::uint64_t s) {
     ++st.promotions;
-    step_at_build = s;
-    scatter_active();
     deflected.clear();
-    for (const std::uint32_t i : act_idx) {
-      if (cruiser[i] != 0 && !(p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)) deflected.push_back(i);
+    for (std::size_t k = 0; k < act_idx.size(); ++k) {
+      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
+        deflected.push_back(act_idx[k]);
     }
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
-    new_keys.assign(keys.begin(), keys.end());
-    new_act.assign(act_idx.begin(), act_idx.end());
+    add_keys.clear();
+    newcomers.clear();
     for (const std::uint32_t c : deflected) {  // queried before any is demoted: pairs among them are found
-      const double ax = p.x[c] - shift.x, ay = p.y[c] - shift.y, az = p.z[c] - shift.z;
-      const double cut = p.radius_m[c] + r_cruiser_max + skin + margin;
+      const std::uint32_t kc = slot[c];
+      const double ax = act.x[kc] - shift.x, ay = act.y[kc] - shift.y, az = act.z[kc] - shift.z;
+      const double cut = act.radius_m[kc] + r_cruiser_max + skin + margin;
       for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         if (j == c) return;
         const double ex = ax - jx, ey = ay - jy, ez = az - jz;
-        const double c2 = p.radius_m[c] + rj + skin + margin;
+        const double c2 = act.radius_m[kc] + rj + skin + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) {
-          new_keys.push_back(c < j ? pair_key(c, j) : pair_key(j, c));
-          new_act.push_back(j);
+          add_keys.push_back(c < j ? pair_key(c, j) : pair_key(j, c));
+          if (slot[j] == kNone) newcomers.push_back(j);
         }
       });
     }
-    for (const std::uint32_t c : deflected) { drop_cruiser(c); nc.push_back(c); }
-    // Both lists were sorted before the additions: sort the additions only and merge.
-    const auto mid_k = new_keys.begin() + static_cast<std::ptrdiff_t>(keys.size());
-    std::sort(mid_k, new_keys.end());
-    std::inplace_merge(new_keys.begin(), mid_k, new_keys.end());
-    new_keys.erase(std::unique(new_keys.begin(), new_keys.end()), new_keys.end());
-    const auto mid_a = new_act.begin() + static_cast<std::ptrdiff_t>(act_idx.size());
-    std::sort(mid_a, new_act.end());
-    std::inplace_merge(new_act.begin(), mid_a, new_act.end());
-    new_act.erase(std::unique(new_act.begin(), new_act.end()), new_act.end());
-    for (const std::uint32_t i : act_idx) slot[i] = kNone;
-    catch_up(new_act, s);  // the newcomers (lazy cruisers); the others are at step s
-    install(s, true);
+    for (const std::uint32_t c : deflected) {
+      drop_cruiser(c);
+      nc.push_back(c);
+      act_cruiser[slot[c]] = 0.0;
+    }
+    std::sort(newcomers.begin(), newcomers.end());
+    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
+    catch_up(newcomers, s);  // lazy cruisers, brought to step s
+    // Newcomers' displacement reference: where the cruise put them at the epoch start.
+    const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
+    for (const std::uint32_t j : newcomers) append_active(j, back);
+    // Keys: merge the additions (sorted) into the sorted list; existing pairs keep their springs.
+    std::sort(add_keys.begin(), add_keys.end());
+    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
+    new_keys.clear();
+    new_spring.clear();
+    std::size_t a = 0, b = 0;
+    while (a < keys.size() || b < add_keys.size()) {
+      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
+        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
+        new_keys.push_back(keys[a]);
+        new_spring.push_back(spring[a]);
+        ++a;
+      } else {
+        new_keys.push_back(add_keys[b]);
+        new_spring.push_back(Vec3{});
+        ++b;
+      }
+    }
+    keys.swap(new_keys);
+    spring.swap(new_spring);
+    set_pairs_local();
+  }
+
+  /// Appends lazy particle j (at the current step) to the active arrays.
+  void append_active(std::uint32_t j, const Vec3& back) {
+    slot[j] = static_cast<std::uint32_t>(act_idx.size());
+    act_idx.push_back(j);
+    Particles& a = act;
+    a.id.push_back(p.id[j]); a.material.push_back(p.material[j]); a.fixed.push_back(p.fixed[j]);
+    a.radius_m.push_back(p.radius_m[j]); a.mass_kg.push_back(p.mass_kg[j]);
+    a.inv_mass_kg.push_back(p.inv_mass_kg[j]); a.inv_inertia_kg_m2.push_back(p.inv_inertia_kg_m2[j]);
+    a.x.push_back(p.x[j]); a.y.push_back(p.y[j]); a.z.push_back(p.z[j]);
+    a.vx.push_back(p.vx[j]); a.vy.push_back(p.vy[j]); a.vz.push_back(p.vz[j]);
+    a.wx.push_back(p.wx[j]); a.wy.push_back(p.wy[j]); a.wz.push_back(p.wz[j]);
+    a.fx.push_back(p.fx[j]); a.fy.push_back(p.fy[j]); a.fz.push_back(p.fz[j]);
+    a.tx.push_back(p.tx[j]); a.ty.push_back(p.ty[j]); a.tz.push_back(p.tz[j]);
+    refx.push_back(p.x[j] - back.x); refy.push_back(p.y[j] - back.y); refz.push_back(p.z[j] - back.z);
+    act_free.push_back(p.fixed[j] != 0 ? 0.0 : 1.0);
+    act_cruiser.push_back(cruiser[j] != 0 ? 1.0 : 0.0);
+    act_contacts.push_back(0);
   }
 
   /// Per active particle: the body-force mask and the cruiser flag of the kernels.
@@ -847,43 +868,41 @@ struct FastSimulation::Impl {
   }
 
   /// Removes active free particles outside the bounds (lazy ones never are: see exit_step), as the
-  /// reference does, in internal order.
+  /// reference does: the removed momentum is summed in ascending setup index (the reference's internal
+  /// order). A removed particle's slot stays in the active arrays until the next build, inert (no pairs,
+  /// not free, moving with v0 so its co-moving displacement stays put); only its pairs are dropped.
   void remove_outside(std::uint64_t s) {
     const std::size_t n = act_idx.size();
     const Bounds& b = setup.bounds;
-    auto inside = [&](std::size_t k) {
-      return act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
-             act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
-    };
-    bool any = false;
-    for (std::size_t k = 0; k < n && !any; ++k) any = act.fixed[k] == 0 && !inside(k);
-    if (!any) return;
-    keep.assign(n, 1);
+    gone.clear();
     for (std::size_t k = 0; k < n; ++k) {
-      if (act.fixed[k] != 0 || inside(k)) continue;
-      keep[k] = 0;
+      if (act_free[k] == 0.0) continue;
+      const bool inside = act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
+                          act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
+      if (!inside) gone.push_back(static_cast<std::uint32_t>(k));
+    }
+    if (gone.empty()) return;
+    std::sort(gone.begin(), gone.end(), [&](std::uint32_t a, std::uint32_t c) { return act_idx[a] < act_idx[c]; });
+    for (const std::uint32_t k : gone) {
       ++removed;
       removed_momentum += act.mass_kg[k] * act.velocity(k);
       const std::uint32_t i = act_idx[k];
       drop_cruiser(i);
       alive[i] = 0;
       --n_alive;
+      ++n_inert;
       slot[i] = kNone;
       tp[i] = s;
+      act_free[k] = 0.0;
+      act_cruiser[k] = 0.0;
+      act.vx[k] = v0.x; act.vy[k] = v0.y; act.vz[k] = v0.z;
+      act.wx[k] = 0.0; act.wy[k] = 0.0; act.wz[k] = 0.0;
+      act.fx[k] = 0.0; act.fy[k] = 0.0; act.fz[k] = 0.0;
+      act.tx[k] = 0.0; act.ty[k] = 0.0; act.tz[k] = 0.0;
     }
-    act.compact(keep, old_to_new);
     std::size_t w = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (keep[k] == 0) continue;
-      act_idx[w] = act_idx[k]; refx[w] = refx[k]; refy[w] = refy[k]; refz[w] = refz[k];
-      slot[act_idx[w]] = static_cast<std::uint32_t>(w);
-      ++w;
-    }
-    act_idx.resize(w); refx.resize(w); refy.resize(w); refz.resize(w);
-    set_active_flags();
-    w = 0;
     for (std::size_t q = 0; q < keys.size(); ++q) {
-      if (keep[pa[q]] == 0 || keep[pb[q]] == 0) continue;
+      if (alive[contact::key_first(keys[q])] == 0 || alive[contact::key_second(keys[q])] == 0) continue;
       keys[w] = keys[q];
       spring[w] = spring[q];
       ++w;
@@ -908,8 +927,7 @@ struct FastSimulation::Impl {
     }
     if (over) return 1;
     for (std::size_t k = 0; k < n; ++k) {
-      if (cruiser[act_idx[k]] != 0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
-        return 2;
+      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) return 2;
     }
     return 0;
   }
@@ -984,7 +1002,7 @@ struct FastSimulation::Impl {
     if (parallel) half_kick_active();
     else kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
     step = s;
-    st.active_steps += act_idx.size();
+    st.active_steps += act_idx.size() - n_inert;
     st.pair_steps += keys.size();
   }
 
