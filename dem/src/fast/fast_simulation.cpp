@@ -1,5 +1,7 @@
 #include "dem/fast/fast_simulation.hpp"
 
+#include "active_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -98,8 +100,13 @@ struct FastSimulation::Impl {
   double qlo[3] = {0, 0, 0};
   double h = 1.0;
   std::int64_t gdim[3] = {1, 1, 1};
-  std::vector<std::uint32_t> cell_start, cell_items;
-  std::vector<double> qx, qy, qz;
+  std::vector<std::uint32_t> cell_start, cell_items;  ///< cruisers by cell (CSR)
+  std::vector<double> qx, qy, qz;                     ///< co-moving positions at the grid build, by setup index
+  // The same in cell order (what the neighbour queries read: contiguous), and whether the entry is still a
+  // live cruiser; cell_pos: a cruiser's entry.
+  std::vector<double> cq_x, cq_y, cq_z, cq_r;
+  std::vector<std::uint8_t> cq_live;
+  std::vector<std::uint32_t> cell_pos;
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
@@ -119,8 +126,9 @@ struct FastSimulation::Impl {
   std::vector<Vec3> spring;
   std::vector<std::uint8_t> touch;
   std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
-  std::vector<std::uint32_t> inc_off, inc_pair;
-  std::vector<std::uint8_t> inc_side;
+  std::vector<std::uint32_t> touching;       ///< listed pairs that touch now, ascending
+  std::vector<double> act_free, act_cruiser;  ///< per active particle: 1 free / 1 cruiser at the last build
+  std::vector<std::uint32_t> act_contacts;
   std::vector<std::uint32_t> fixed_contacts;
 
   std::uint64_t step = 0;
@@ -133,12 +141,13 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> scratch, new_act, old_to_new, new_forced;
   std::size_t n_alive = 0;
   std::vector<std::uint8_t> keep, mark;
-  std::vector<std::uint64_t> new_keys, nc_cell_key;
-  std::vector<std::uint32_t> nc_cell_idx;
+  std::vector<std::uint64_t> new_keys;
   std::vector<Vec3> new_spring;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> cells;
-  std::vector<std::uint32_t> old_idx, deflected;
-  std::vector<double> orefx, orefy, orefz;
+  std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
+  std::vector<double> nq_x, nq_y, nq_z, nq_r;
+  std::vector<std::uint32_t> deflected, gone, newcomers;
+  std::vector<std::uint64_t> add_keys;
+  std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
 
   /// The setup without its particle list (kept in `p` instead: no second copy of 100 B per particle).
   static SimulationSetup without_particles(const SimulationSetup& s) {
@@ -172,6 +181,7 @@ struct FastSimulation::Impl {
     slot.assign(n, kNone);
     exit_est.assign(n, 0);
     qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
+    cell_pos.assign(n, kNone);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
   }
 
@@ -304,15 +314,21 @@ struct FastSimulation::Impl {
       hi[a] = std::min<std::int64_t>(gdim[a] - 1, cell_of(q[a] + cut, a));
       if (lo[a] > hi[a]) return;
     }
+    // The cells of one row (cx = lo..hi) are contiguous in the cell order: one range per row.
     for (std::int64_t cz = lo[2]; cz <= hi[2]; ++cz)
-      for (std::int64_t cy = lo[1]; cy <= hi[1]; ++cy)
-        for (std::int64_t cx = lo[0]; cx <= hi[0]; ++cx) {
-          const auto c = static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0] + cx);
-          for (std::uint32_t e = cell_start[c]; e < cell_start[c + 1]; ++e) {
-            const std::uint32_t j = cell_items[e];
-            if (cruiser[j] != 0 && alive[j] != 0) f(j);
-          }
+      for (std::int64_t cy = lo[1]; cy <= hi[1]; ++cy) {
+        const auto row = static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0]);
+        const std::uint32_t end = cell_start[row + static_cast<std::size_t>(hi[0]) + 1];
+        for (std::uint32_t e = cell_start[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) {
+          if (cq_live[e] != 0) f(cell_items[e], cq_x[e], cq_y[e], cq_z[e], cq_r[e]);
         }
+      }
+  }
+
+  /// Cruiser i stops being one (deflected, too close to another, or removed).
+  void drop_cruiser(std::uint32_t i) {
+    if (cruiser[i] != 0 && cell_pos[i] != kNone) cq_live[cell_pos[i]] = 0;
+    cruiser[i] = 0;
   }
 
   /// Bins the cruisers (all at step s) in the frame moving with v0; cruiser pairs closer than `margin` and
@@ -341,6 +357,7 @@ struct FastSimulation::Impl {
     }
     grid_step = s;
     cell_items.clear();
+    cell_pos.assign(p.size(), kNone);
     cell_start.assign(2, 0);
     gdim[0] = gdim[1] = gdim[2] = 1;
     exit_order.clear();
@@ -372,19 +389,26 @@ struct FastSimulation::Impl {
       std::vector<std::uint32_t> cursor(cell_start.begin(), cell_start.end() - 1);
       for (const std::uint32_t i : cr) cell_items[cursor[cell_index(i)]++] = i;
     }
+    cq_x.resize(cr.size()); cq_y.resize(cr.size()); cq_z.resize(cr.size()); cq_r.resize(cr.size());
+    cq_live.assign(cr.size(), 1);
+    for (std::size_t e = 0; e < cr.size(); ++e) {
+      const std::uint32_t i = cell_items[e];
+      cell_pos[i] = static_cast<std::uint32_t>(e);
+      cq_x[e] = qx[i]; cq_y[e] = qy[i]; cq_z[e] = qz[i]; cq_r[e] = p.radius_m[i];
+    }
     // Near cruiser pairs (and overlapping ones) are made non-cruisers.
     mark.assign(p.size(), 0);
     for (const std::uint32_t i : cr) {
       const double cut = p.radius_m[i] + r_cruiser_max + margin;
-      for_cruisers_near(qx[i], qy[i], qz[i], cut, [&](std::uint32_t j) {
+      for_cruisers_near(qx[i], qy[i], qz[i], cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         if (j <= i) return;
-        const double dx = qx[i] - qx[j], dy = qy[i] - qy[j], dz = qz[i] - qz[j];
-        const double c2 = p.radius_m[i] + p.radius_m[j] + margin;
+        const double dx = qx[i] - jx, dy = qy[i] - jy, dz = qz[i] - jz;
+        const double c2 = p.radius_m[i] + rj + margin;
         if (dx * dx + dy * dy + dz * dz < c2 * c2) { mark[i] = 1; mark[j] = 1; }
       });
     }
     for (const std::uint32_t i : cr) {
-      if (mark[i] != 0) { cruiser[i] = 0; nc.push_back(i); }
+      if (mark[i] != 0) { drop_cruiser(i); nc.push_back(i); }
     }
     // Exit estimates (steps from s until the centre could leave the bounds), sorted.
     for (const std::uint32_t i : cr) {
@@ -438,6 +462,72 @@ struct FastSimulation::Impl {
     new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
   }
 
+  /// Pairs among the small non-cruisers (radius <= 2 r_min) within R_i + R_j + skin: a dense grid over their
+  /// bounding box (cells >= 2 r_small_max + skin, so neighbours are in the 27 cells around), counting sort.
+  void small_nc_pairs(double r_min, double r_small_max) {
+    scratch2.clear();
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (const std::uint32_t i : nc) {
+      if (p.radius_m[i] > 2.0 * r_min) continue;
+      scratch2.push_back(i);
+      const double q[3] = {p.x[i], p.y[i], p.z[i]};
+      for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
+    }
+    const std::size_t n = scratch2.size();
+    if (n < 2) return;
+    double hc = 2.0 * r_small_max + skin;
+    auto count_cells = [&]() {
+      double c = 1.0;
+      for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo[a]) / hc) + 1.0;
+      return c;
+    };
+    while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
+    std::int64_t dim[3];
+    for (int a = 0; a < 3; ++a) dim[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;
+    auto coord = [&](double q, int a) {
+      return std::min<std::int64_t>(dim[a] - 1, static_cast<std::int64_t>(std::floor((q - lo[a]) / hc)));
+    };
+    nc_cell.resize(n);
+    const auto ncell = static_cast<std::size_t>(dim[0] * dim[1] * dim[2]);
+    nc_start.assign(ncell + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = scratch2[k];
+      const std::int64_t c = (coord(p.z[i], 2) * dim[1] + coord(p.y[i], 1)) * dim[0] + coord(p.x[i], 0);
+      nc_cell[k] = static_cast<std::uint32_t>(c);
+      ++nc_start[static_cast<std::size_t>(c) + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) nc_start[c + 1] += nc_start[c];
+    nc_items.resize(n);
+    nc_cursor.assign(nc_start.begin(), nc_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) nc_items[nc_cursor[nc_cell[k]]++] = scratch2[k];
+    // Positions and radii in cell order: the queries below read them contiguously.
+    nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n);
+    for (std::size_t e = 0; e < n; ++e) {
+      const std::uint32_t j = nc_items[e];
+      nq_x[e] = p.x[j]; nq_y[e] = p.y[j]; nq_z[e] = p.z[j]; nq_r[e] = p.radius_m[j];
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = scratch2[k];
+      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius_m[i];
+      const std::int64_t c = nc_cell[k];
+      const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
+      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - 1));
+      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + 1));
+      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y) {
+          const auto row = static_cast<std::size_t>((z * dim[1] + y) * dim[0]);
+          const std::uint32_t end = nc_start[row + x1 + 1];
+          for (std::uint32_t e = nc_start[row + x0]; e < end; ++e) {
+            const std::uint32_t j = nc_items[e];
+            if (j <= i) continue;
+            const double ex = xi - nq_x[e], ey = yi - nq_y[e], ez = zi - nq_z[e];
+            const double cut = ri + nq_r[e] + skin;
+            if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
+          }
+        }
+    }
+  }
+
   /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within
   /// R_i + R_j + skin, decides the active set, carries the springs over.
   void rebuild(std::uint64_t s) {
@@ -449,7 +539,7 @@ struct FastSimulation::Impl {
     // force evaluation.
     for (const std::uint32_t i : act_idx) {
       if (cruiser[i] != 0 && !(p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)) {
-        cruiser[i] = 0;
+        drop_cruiser(i);
         nc.push_back(i);
       }
     }
@@ -459,50 +549,17 @@ struct FastSimulation::Impl {
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
     catch_up(nc, s);
 
-    // Pairs among non-cruisers: a hashed cell list for the small ones, large ones against all.
+    // Pairs among non-cruisers: a dense grid for the small ones, large ones against all.
     new_keys.clear();
     double r_min = 1e300;
     for (const std::uint32_t i : nc) r_min = std::min(r_min, p.radius_m[i]);
     double r_small_max = 0.0;
     scratch.clear();  // large non-cruisers
-    nc_cell_key.clear();
-    nc_cell_idx.clear();
     for (const std::uint32_t i : nc) {
       if (p.radius_m[i] > 2.0 * r_min) scratch.push_back(i);
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
-    const double hc = 2.0 * r_small_max + skin;
-    auto ckey = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
-      const std::uint64_t off = 1ull << 20;
-      return ((static_cast<std::uint64_t>(cx) + off) << 42) | ((static_cast<std::uint64_t>(cy) + off) << 21) |
-             (static_cast<std::uint64_t>(cz) + off);
-    };
-    cells.clear();
-    for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min) continue;
-      cells.emplace_back(ckey(static_cast<std::int64_t>(std::floor(p.x[i] / hc)),
-                              static_cast<std::int64_t>(std::floor(p.y[i] / hc)),
-                              static_cast<std::int64_t>(std::floor(p.z[i] / hc))), i);
-    }
-    std::sort(cells.begin(), cells.end());
-    for (const auto& [key, i] : cells) {
-      const auto cx = static_cast<std::int64_t>(std::floor(p.x[i] / hc));
-      const auto cy = static_cast<std::int64_t>(std::floor(p.y[i] / hc));
-      const auto cz = static_cast<std::int64_t>(std::floor(p.z[i] / hc));
-      for (std::int64_t dz = -1; dz <= 1; ++dz)
-        for (std::int64_t dy = -1; dy <= 1; ++dy)
-          for (std::int64_t dx = -1; dx <= 1; ++dx) {
-            const std::uint64_t k = ckey(cx + dx, cy + dy, cz + dz);
-            auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(k, std::uint32_t{0}));
-            for (; it != cells.end() && it->first == k; ++it) {
-              const std::uint32_t j = it->second;
-              if (j <= i) continue;
-              const double ex = p.x[i] - p.x[j], ey = p.y[i] - p.y[j], ez = p.z[i] - p.z[j];
-              const double cut = p.radius_m[i] + p.radius_m[j] + skin;
-              if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
-            }
-          }
-    }
+    small_nc_pairs(r_min, r_small_max);
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
         if (k == l || (p.radius_m[k] > 2.0 * r_min && k < l)) continue;
@@ -516,9 +573,9 @@ struct FastSimulation::Impl {
     for (const std::uint32_t a : nc) {
       const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
       const double cut = p.radius_m[a] + r_cruiser_max + skin + margin;
-      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j) {
-        const double ex = ax - qx[j], ey = ay - qy[j], ez = az - qz[j];
-        const double c2 = p.radius_m[a] + p.radius_m[j] + skin + margin;
+      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
+        const double ex = ax - jx, ey = ay - jy, ez = az - jz;
+        const double c2 = p.radius_m[a] + rj + skin + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) add_pair(a, j);
       });
     }
@@ -568,7 +625,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : new_act) slot[i] = kNone;
     catch_up(new_act, s);
 
-    install(s, false);
+    install(s);
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
@@ -585,10 +642,9 @@ struct FastSimulation::Impl {
     st.non_cruisers = nc.size();
   }
 
-  /// Installs new_keys / new_act (sorted) as the pair list and active set at step s: springs carried over by
-  /// key (pairs not touching carry zero anyway), active particles gathered. keep_refs: a partial build
-  /// (promote): the epoch's reference positions are kept for particles that stay active.
-  void install(std::uint64_t s, bool keep_refs) {
+  /// Installs new_keys / new_act (sorted) as the pair list and active set at step s, the start of an epoch:
+  /// springs carried over by key (pairs not touching carry zero anyway), active particles gathered.
+  void install(std::uint64_t s) {
     new_spring.assign(new_keys.size(), Vec3{});
     {
       std::size_t a = 0;
@@ -599,11 +655,8 @@ struct FastSimulation::Impl {
     }
     keys.swap(new_keys);
     spring.swap(new_spring);
-    if (keep_refs) {
-      old_idx = act_idx;
-      orefx = refx; orefy = refy; orefz = refz;
-    }
     act_idx.swap(new_act);
+    n_inert = 0;
     for (std::size_t k = 0; k < act_idx.size(); ++k) slot[act_idx[k]] = static_cast<std::uint32_t>(k);
     gather(p.id, act.id, act_idx); gather(p.material, act.material, act_idx); gather(p.fixed, act.fixed, act_idx);
     gather(p.radius_m, act.radius_m, act_idx); gather(p.mass_kg, act.mass_kg, act_idx);
@@ -613,70 +666,122 @@ struct FastSimulation::Impl {
     gather(p.wx, act.wx, act_idx); gather(p.wy, act.wy, act_idx); gather(p.wz, act.wz, act_idx);
     gather(p.fx, act.fx, act_idx); gather(p.fy, act.fy, act_idx); gather(p.fz, act.fz, act_idx);
     gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
-    if (keep_refs) {
-      // Newcomers are cruisers: their reference is where the cruise put them at the epoch start.
-      const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
-      refx.resize(act_idx.size()); refy.resize(act_idx.size()); refz.resize(act_idx.size());
-      std::size_t o = 0;
-      for (std::size_t k = 0; k < act_idx.size(); ++k) {
-        while (o < old_idx.size() && old_idx[o] < act_idx[k]) ++o;
-        if (o < old_idx.size() && old_idx[o] == act_idx[k]) {
-          refx[k] = orefx[o]; refy[k] = orefy[o]; refz[k] = orefz[o];
-        } else {
-          refx[k] = act.x[k] - back.x; refy[k] = act.y[k] - back.y; refz[k] = act.z[k] - back.z;
-        }
-      }
-    } else {
-      refx = act.x; refy = act.y; refz = act.z;
-      epoch_step = s;
-    }
+    set_active_flags();
+    refx = act.x; refy = act.y; refz = act.z;
+    epoch_step = s;
     set_pairs_local();
   }
 
   /// Partial build at step s when the only reason to end the epoch is that some active cruisers changed
   /// velocity: they become non-cruisers, and their pairs with cruisers within R_i + R_j + skin are added.
   /// Everything else stays valid: their pairs with non-cruisers were listed at the epoch start (they were
-  /// cruisers then), and their displacement is still checked from the epoch start.
+  /// cruisers then), and their displacement is still checked from the epoch start. Newcomers are appended
+  /// to the active arrays (the active order is free: sums run in pair order, removals sort).
   void promote(std::uint64_t s) {
     ++st.promotions;
-    step_at_build = s;
-    scatter_active();
     deflected.clear();
-    for (const std::uint32_t i : act_idx) {
-      if (cruiser[i] != 0 && !(p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)) deflected.push_back(i);
+    for (std::size_t k = 0; k < act_idx.size(); ++k) {
+      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
+        deflected.push_back(act_idx[k]);
     }
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
-    new_keys.assign(keys.begin(), keys.end());
-    new_act.assign(act_idx.begin(), act_idx.end());
+    add_keys.clear();
+    newcomers.clear();
     for (const std::uint32_t c : deflected) {  // queried before any is demoted: pairs among them are found
-      const double ax = p.x[c] - shift.x, ay = p.y[c] - shift.y, az = p.z[c] - shift.z;
-      const double cut = p.radius_m[c] + r_cruiser_max + skin + margin;
-      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j) {
+      const std::uint32_t kc = slot[c];
+      const double ax = act.x[kc] - shift.x, ay = act.y[kc] - shift.y, az = act.z[kc] - shift.z;
+      const double cut = act.radius_m[kc] + r_cruiser_max + skin + margin;
+      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         if (j == c) return;
-        const double ex = ax - qx[j], ey = ay - qy[j], ez = az - qz[j];
-        const double c2 = p.radius_m[c] + p.radius_m[j] + skin + margin;
+        const double ex = ax - jx, ey = ay - jy, ez = az - jz;
+        const double c2 = act.radius_m[kc] + rj + skin + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) {
-          new_keys.push_back(c < j ? pair_key(c, j) : pair_key(j, c));
-          new_act.push_back(j);
+          add_keys.push_back(c < j ? pair_key(c, j) : pair_key(j, c));
+          if (slot[j] == kNone) newcomers.push_back(j);
         }
       });
     }
-    for (const std::uint32_t c : deflected) { cruiser[c] = 0; nc.push_back(c); }
-    // Both lists were sorted before the additions: sort the additions only and merge.
-    const auto mid_k = new_keys.begin() + static_cast<std::ptrdiff_t>(keys.size());
-    std::sort(mid_k, new_keys.end());
-    std::inplace_merge(new_keys.begin(), mid_k, new_keys.end());
-    new_keys.erase(std::unique(new_keys.begin(), new_keys.end()), new_keys.end());
-    const auto mid_a = new_act.begin() + static_cast<std::ptrdiff_t>(act_idx.size());
-    std::sort(mid_a, new_act.end());
-    std::inplace_merge(new_act.begin(), mid_a, new_act.end());
-    new_act.erase(std::unique(new_act.begin(), new_act.end()), new_act.end());
-    for (const std::uint32_t i : act_idx) slot[i] = kNone;
-    catch_up(new_act, s);  // the newcomers (lazy cruisers); the others are at step s
-    install(s, true);
+    for (const std::uint32_t c : deflected) {
+      drop_cruiser(c);
+      nc.push_back(c);
+      act_cruiser[slot[c]] = 0.0;
+    }
+    std::sort(newcomers.begin(), newcomers.end());
+    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
+    catch_up(newcomers, s);  // lazy cruisers, brought to step s
+    // Newcomers' displacement reference: where the cruise put them at the epoch start.
+    const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
+    for (const std::uint32_t j : newcomers) append_active(j, back);
+    // Keys: merge the additions (sorted) into the sorted list; existing pairs keep their springs.
+    std::sort(add_keys.begin(), add_keys.end());
+    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
+    new_keys.clear();
+    new_spring.clear();
+    std::size_t a = 0, b = 0;
+    while (a < keys.size() || b < add_keys.size()) {
+      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
+        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
+        new_keys.push_back(keys[a]);
+        new_spring.push_back(spring[a]);
+        ++a;
+      } else {
+        new_keys.push_back(add_keys[b]);
+        new_spring.push_back(Vec3{});
+        ++b;
+      }
+    }
+    keys.swap(new_keys);
+    spring.swap(new_spring);
+    set_pairs_local();
   }
 
-  /// Local indices of the pairs, incidence lists and per-pair outputs.
+  /// Appends lazy particle j (at the current step) to the active arrays.
+  void append_active(std::uint32_t j, const Vec3& back) {
+    slot[j] = static_cast<std::uint32_t>(act_idx.size());
+    act_idx.push_back(j);
+    Particles& a = act;
+    a.id.push_back(p.id[j]); a.material.push_back(p.material[j]); a.fixed.push_back(p.fixed[j]);
+    a.radius_m.push_back(p.radius_m[j]); a.mass_kg.push_back(p.mass_kg[j]);
+    a.inv_mass_kg.push_back(p.inv_mass_kg[j]); a.inv_inertia_kg_m2.push_back(p.inv_inertia_kg_m2[j]);
+    a.x.push_back(p.x[j]); a.y.push_back(p.y[j]); a.z.push_back(p.z[j]);
+    a.vx.push_back(p.vx[j]); a.vy.push_back(p.vy[j]); a.vz.push_back(p.vz[j]);
+    a.wx.push_back(p.wx[j]); a.wy.push_back(p.wy[j]); a.wz.push_back(p.wz[j]);
+    a.fx.push_back(p.fx[j]); a.fy.push_back(p.fy[j]); a.fz.push_back(p.fz[j]);
+    a.tx.push_back(p.tx[j]); a.ty.push_back(p.ty[j]); a.tz.push_back(p.tz[j]);
+    refx.push_back(p.x[j] - back.x); refy.push_back(p.y[j] - back.y); refz.push_back(p.z[j] - back.z);
+    act_free.push_back(p.fixed[j] != 0 ? 0.0 : 1.0);
+    act_cruiser.push_back(cruiser[j] != 0 ? 1.0 : 0.0);
+    act_contacts.push_back(0);
+  }
+
+  /// Per active particle: the body-force mask and the cruiser flag of the kernels.
+  void set_active_flags() {
+    const std::size_t n = act_idx.size();
+    act_free.resize(n);
+    act_cruiser.resize(n);
+    act_contacts.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      act_free[k] = act.fixed[k] != 0 ? 0.0 : 1.0;
+      act_cruiser[k] = cruiser[act_idx[k]] != 0 ? 1.0 : 0.0;
+    }
+  }
+
+  [[nodiscard]] kernels::ActiveArrays view() {
+    kernels::ActiveArrays a;
+    a.n = act_idx.size();
+    a.x = act.x.data(); a.y = act.y.data(); a.z = act.z.data();
+    a.vx = act.vx.data(); a.vy = act.vy.data(); a.vz = act.vz.data();
+    a.wx = act.wx.data(); a.wy = act.wy.data(); a.wz = act.wz.data();
+    a.fx = act.fx.data(); a.fy = act.fy.data(); a.fz = act.fz.data();
+    a.tx = act.tx.data(); a.ty = act.ty.data(); a.tz = act.tz.data();
+    a.inv_mass = act.inv_mass_kg.data(); a.inv_inertia = act.inv_inertia_kg_m2.data();
+    a.free_flag = act_free.data(); a.cruiser_flag = act_cruiser.data();
+    a.refx = refx.data(); a.refy = refy.data(); a.refz = refz.data();
+    return a;
+  }
+
+  /// Local indices of the pairs (keys ascending: each particle's pairs in ascending partner index, the
+  /// reference's summation order) and per-pair outputs.
   void set_pairs_local() {
     const std::size_t np = keys.size();
     pa.resize(np);
@@ -685,43 +790,33 @@ struct FastSimulation::Impl {
       pa[q] = slot[contact::key_first(keys[q])];
       pb[q] = slot[contact::key_second(keys[q])];
     }
-    const std::size_t n = act_idx.size();
-    inc_off.assign(n + 1, 0);
-    for (std::size_t q = 0; q < np; ++q) { ++inc_off[pa[q] + 1]; ++inc_off[pb[q] + 1]; }
-    for (std::size_t k = 0; k < n; ++k) inc_off[k + 1] += inc_off[k];
-    inc_pair.resize(2 * np);
-    inc_side.resize(2 * np);
-    scratch.assign(inc_off.begin(), inc_off.end() - 1);
-    for (std::size_t q = 0; q < np; ++q) {  // ascending q: ascending partner index (as the reference)
-      const std::uint32_t a = scratch[pa[q]]++;
-      inc_pair[a] = static_cast<std::uint32_t>(q);
-      inc_side[a] = 0;
-      const std::uint32_t b = scratch[pb[q]]++;
-      inc_pair[b] = static_cast<std::uint32_t>(q);
-      inc_side[b] = 1;
-    }
     touch.assign(np, 0);
+    touching.resize(np);
     for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
   }
 
   // ---------------------------------------------------------------- per step
 
-  /// The reference's force evaluation, on the listed pairs only.
+  /// The reference's force evaluation, on the listed pairs only: the overlap test of every listed pair in one
+  /// vectorised pass, the contact model on the touching ones, and their forces added to both particles in
+  /// ascending pair order -- for each particle that is ascending partner index, the reference's order.
   void evaluate_forces(double spring_dt) {
     const std::size_t np = keys.size();
+    const kernels::ActiveArrays av = view();
+    kernels::clear_sums(av, act_contacts.data());
+    const std::size_t nt_pairs = kernels::touching_pairs(np, pa.data(), pb.data(), act.x.data(), act.y.data(),
+                                                         act.z.data(), act.radius_m.data(), touch.data(),
+                                                         touching.data());
+    for (std::size_t q = 0; q < np; ++q) {
+      if (touch[q] == 0) spring[q] = Vec3{};  // reference rule: springs are zero while apart
+    }
     const Particles& a = act;
-    const int nt = setup.threads;
     auto pair = [&](std::size_t q) {
       const std::uint32_t i = pa[q], j = pb[q];
       const contact::SphereState si{a.position(i), a.velocity(i), a.angular_velocity(i), a.radius_m[i]};
       const contact::SphereState sj{a.position(j), a.velocity(j), a.angular_velocity(j), a.radius_m[j]};
       contact::ContactGeometry g;
-      if (!contact::make_geometry(si, sj, g)) {
-        touch[q] = 0;
-        spring[q] = Vec3{};
-        return;
-      }
-      touch[q] = 1;
+      contact::make_geometry(si, sj, g);  // touching: the same test as touching_pairs
       const auto& params = pair_table[pair_index(a.material[i], a.material[j], n_materials)];
       const double m_eff = contact::effective_mass(a.mass_kg[i], a.mass_kg[j]);
       const contact::PairForce f = Model::compute(g, m_eff, params, spring_dt, spring[q]);
@@ -729,87 +824,85 @@ struct FastSimulation::Impl {
       tix[q] = f.torque_on_i_N_m.x; tiy[q] = f.torque_on_i_N_m.y; tiz[q] = f.torque_on_i_N_m.z;
       tjx[q] = f.torque_on_j_N_m.x; tjy[q] = f.torque_on_j_N_m.y; tjz[q] = f.torque_on_j_N_m.z;
     };
-    // Pairs are independent and each particle's sum runs in its own fixed order, so the results do not
-    // depend on the thread count. Explicit branches: an OpenMP `if` clause would still fork/join.
-    if (nt > 1 && np >= kMinParallelPairs) {
-#pragma omp parallel for schedule(static) num_threads(nt)
-      for (std::size_t q = 0; q < np; ++q) pair(q);
-    } else {
-      for (std::size_t q = 0; q < np; ++q) pair(q);
-    }
-    const std::size_t n = act_idx.size();
-    auto gather_sum = [&](std::size_t k) {
-      double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
-      for (std::uint32_t e = inc_off[k]; e < inc_off[k + 1]; ++e) {
-        const std::uint32_t q = inc_pair[e];
-        if (touch[q] == 0) continue;
-        if (inc_side[e] == 0) {
-          fx += pfx[q]; fy += pfy[q]; fz += pfz[q];
-          tx += tix[q]; ty += tiy[q]; tz += tiz[q];
-        } else {
-          fx -= pfx[q]; fy -= pfy[q]; fz -= pfz[q];
-          tx += tjx[q]; ty += tjy[q]; tz += tjz[q];
-        }
-      }
-      act.fx[k] = fx; act.fy[k] = fy; act.fz[k] = fz;
-      act.tx[k] = tx; act.ty[k] = ty; act.tz[k] = tz;
+    auto add = [&](std::size_t q) {
+      const std::uint32_t i = pa[q], j = pb[q];
+      act.fx[i] += pfx[q]; act.fy[i] += pfy[q]; act.fz[i] += pfz[q];
+      act.tx[i] += tix[q]; act.ty[i] += tiy[q]; act.tz[i] += tiz[q];
+      act.fx[j] -= pfx[q]; act.fy[j] -= pfy[q]; act.fz[j] -= pfz[q];
+      act.tx[j] += tjx[q]; act.ty[j] += tjy[q]; act.tz[j] += tjz[q];
+      ++act_contacts[i];
+      ++act_contacts[j];
     };
-    if (nt > 1 && n >= kMinParallelPairs) {
+    // Pairs are independent and the sums run in a fixed order, so the results do not depend on the thread
+    // count. Explicit branches: an OpenMP `if` clause would still fork/join.
+    const int nt = setup.threads;
+    const auto m = static_cast<std::int64_t>(nt_pairs);
+    if (nt > 1 && nt_pairs >= kMinParallelPairs) {
 #pragma omp parallel for schedule(static) num_threads(nt)
-      for (std::size_t k = 0; k < n; ++k) gather_sum(k);
+      for (std::int64_t e = 0; e < m; ++e) pair(touching[static_cast<std::size_t>(e)]);
+      for (std::size_t e = 0; e < nt_pairs; ++e) add(touching[e]);
     } else {
-      for (std::size_t k = 0; k < n; ++k) gather_sum(k);
+      for (std::size_t e = 0; e < nt_pairs; ++e) {
+        pair(touching[e]);
+        add(touching[e]);
+      }
     }
-    count_fixed_contacts();
+    read_fixed_contacts();
   }
 
-  void count_fixed_contacts() {
+  void read_fixed_contacts() {
     fixed_contacts.assign(fixed_index.size(), 0);
     for (std::size_t k = 0; k < fixed_index.size(); ++k) {
       const std::uint32_t i = slot[fixed_index[k]];
-      if (i == kNone) continue;
-      std::uint32_t c = 0;
-      for (std::uint32_t e = inc_off[i]; e < inc_off[i + 1]; ++e) c += touch[inc_pair[e]];
-      fixed_contacts[k] = c;
+      if (i != kNone) fixed_contacts[k] = act_contacts[i];
     }
   }
 
+  /// Contact counts from `touch` (after a resume sets it from the saved history).
+  void count_fixed_contacts() {
+    std::fill(act_contacts.begin(), act_contacts.end(), 0u);
+    for (std::size_t q = 0; q < keys.size(); ++q) {
+      if (touch[q] != 0) { ++act_contacts[pa[q]]; ++act_contacts[pb[q]]; }
+    }
+    read_fixed_contacts();
+  }
+
   /// Removes active free particles outside the bounds (lazy ones never are: see exit_step), as the
-  /// reference does, in internal order.
+  /// reference does: the removed momentum is summed in ascending setup index (the reference's internal
+  /// order). A removed particle's slot stays in the active arrays until the next build, inert (no pairs,
+  /// not free, moving with v0 so its co-moving displacement stays put); only its pairs are dropped.
   void remove_outside(std::uint64_t s) {
     const std::size_t n = act_idx.size();
     const Bounds& b = setup.bounds;
-    auto inside = [&](std::size_t k) {
-      return act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
-             act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
-    };
-    bool any = false;
-    for (std::size_t k = 0; k < n && !any; ++k) any = act.fixed[k] == 0 && !inside(k);
-    if (!any) return;
-    keep.assign(n, 1);
+    gone.clear();
     for (std::size_t k = 0; k < n; ++k) {
-      if (act.fixed[k] != 0 || inside(k)) continue;
-      keep[k] = 0;
+      if (act_free[k] == 0.0) continue;
+      const bool inside = act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
+                          act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
+      if (!inside) gone.push_back(static_cast<std::uint32_t>(k));
+    }
+    if (gone.empty()) return;
+    std::sort(gone.begin(), gone.end(), [&](std::uint32_t a, std::uint32_t c) { return act_idx[a] < act_idx[c]; });
+    for (const std::uint32_t k : gone) {
       ++removed;
       removed_momentum += act.mass_kg[k] * act.velocity(k);
       const std::uint32_t i = act_idx[k];
+      drop_cruiser(i);
       alive[i] = 0;
       --n_alive;
+      ++n_inert;
       slot[i] = kNone;
       tp[i] = s;
+      act_free[k] = 0.0;
+      act_cruiser[k] = 0.0;
+      act.vx[k] = v0.x; act.vy[k] = v0.y; act.vz[k] = v0.z;
+      act.wx[k] = 0.0; act.wy[k] = 0.0; act.wz[k] = 0.0;
+      act.fx[k] = 0.0; act.fy[k] = 0.0; act.fz[k] = 0.0;
+      act.tx[k] = 0.0; act.ty[k] = 0.0; act.tz[k] = 0.0;
     }
-    act.compact(keep, old_to_new);
     std::size_t w = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (keep[k] == 0) continue;
-      act_idx[w] = act_idx[k]; refx[w] = refx[k]; refy[w] = refy[k]; refz[w] = refz[k];
-      slot[act_idx[w]] = static_cast<std::uint32_t>(w);
-      ++w;
-    }
-    act_idx.resize(w); refx.resize(w); refy.resize(w); refz.resize(w);
-    w = 0;
     for (std::size_t q = 0; q < keys.size(); ++q) {
-      if (keep[pa[q]] == 0 || keep[pb[q]] == 0) continue;
+      if (alive[contact::key_first(keys[q])] == 0 || alive[contact::key_second(keys[q])] == 0) continue;
       keys[w] = keys[q];
       spring[w] = spring[q];
       ++w;
@@ -834,8 +927,7 @@ struct FastSimulation::Impl {
     }
     if (over) return 1;
     for (std::size_t k = 0; k < n; ++k) {
-      if (cruiser[act_idx[k]] != 0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
-        return 2;
+      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) return 2;
     }
     return 0;
   }
@@ -878,16 +970,39 @@ struct FastSimulation::Impl {
 
   void advance() {
     const std::uint64_t s = step + 1;
-    half_kick_active();
-    drift_active();
-    remove_outside(s);
-    const int why = epoch_over(s);
+    const bool parallel = detail::go_parallel(setup.threads, act.size());
+    int why = 0;
+    if (parallel) {
+      half_kick_active();
+      drift_active();
+      remove_outside(s);
+      why = epoch_over(s);
+    } else {
+      kernels::FirstHalfParams fp;
+      fp.half_dt_s = 0.5 * dt;
+      fp.dt_s = dt;
+      fp.g_m_s2 = setup.body_acceleration_m_s2;
+      fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
+      const double allow = 0.5 * skin - margin;
+      fp.allow2 = allow * allow;
+      fp.v0_m_s = v0;
+      fp.lo_m = setup.bounds.lo;
+      fp.hi_m = setup.bounds.hi;
+      const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
+      if (fh.outside) {
+        remove_outside(s);
+        why = epoch_over(s);
+      } else {
+        why = (s >= deadline || fh.moved_far) ? 1 : fh.cruiser_deflected ? 2 : 0;
+      }
+    }
     if (why == 1 || (why == 2 && !kPromote)) rebuild(s);
     else if (why == 2) promote(s);
     evaluate_forces(dt);
-    half_kick_active();
+    if (parallel) half_kick_active();
+    else kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
     step = s;
-    st.active_steps += act_idx.size();
+    st.active_steps += act_idx.size() - n_inert;
     st.pair_steps += keys.size();
   }
 
