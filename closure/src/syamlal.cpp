@@ -63,12 +63,19 @@ SSDRAG_MULTIVERSION void syamlal_coefficient_n(const Mixture& mix, std::size_t n
   if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || K == nullptr)) {
     throw InvalidArgument("syamlal_coefficient_n: null array pointer with n > 0");
   }
-  // Validate a block while it is in L1, then evaluate it: one pass over memory.
+  // One loop per block validates and evaluates straight from the input stream into an L1 scratch block, which
+  // reaches K only once the block is known to be valid (a failing call leaves the failing block's K untouched).
+  alignas(64) double k_block[detail::kBlock];
   for (std::size_t start = 0; start < n; start += detail::kBlock) {
     const std::size_t len = std::min(detail::kBlock, n - start);
-    const std::size_t bad = detail::first_bad_cell(len, alpha_s + start, alpha_b + start, slip_m_s + start);
-    if (bad < len) validate_cell(alpha_s[start + bad], alpha_b[start + bad], slip_m_s[start + bad], start + bad);
-    detail::syamlal_block(mix.rdf, m, len, alpha_s + start, alpha_b + start, slip_m_s + start, K + start);
+    const double n_bad =
+        detail::syamlal_block_checked(mix.rdf, m, len, alpha_s + start, alpha_b + start, slip_m_s + start, k_block);
+    if (n_bad != 0.0) {
+      const std::size_t bad = detail::first_bad_cell(len, alpha_s + start, alpha_b + start, slip_m_s + start);
+      validate_cell(alpha_s[start + bad], alpha_b[start + bad], slip_m_s[start + bad], start + bad);
+    }
+    double* __restrict k_out = K + start;
+    for (std::size_t i = 0; i < len; ++i) k_out[i] = k_block[i];
   }
 }
 

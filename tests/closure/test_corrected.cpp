@@ -1,7 +1,11 @@
 // K_cg = omega K_sb: composition, validity policies (clamp / strict / clamped reporting), batched path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <string>
 #include <limits>
 #include <thread>
 #include <vector>
@@ -141,6 +145,123 @@ TEST(Corrected, BatchedMatchesScalarAndCountsClamps) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("cell 1700"), std::string::npos) << e.what();
   }
+}
+
+// The batched path evaluates the built-in forms inside its own fused loop; it must give exactly
+// value_n(clamped points) x K_sb, bit for bit, for every form and g0 form.
+TEST(Corrected, FusedKernelsAreValueNTimesSyamlalBitForBit) {
+  const std::size_t n = 1500;  // three blocks, the last one partial
+  std::vector<double> as(n), ab(n), slip(n), delta(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    as[i] = 0.3 * static_cast<double>((i * 37) % 101) / 100.0;  // includes 0 and values outside the box
+    ab[i] = 0.25 * static_cast<double>((i * 11) % 97) / 96.0;
+    slip[i] = i % 13 == 0 ? 0.0 : 0.05 * static_cast<double>(i % 17);
+    delta[i] = 1e-3 + 2e-5 * static_cast<double>((i * 29) % 1009);
+  }
+  ValidityBox box;
+  box.delta_star = {1.0, 6.0};
+  box.ratio = {5.0, 15.0};
+  box.alpha_s = {0.01, 0.2};
+  const std::array<std::pair<const char*, std::vector<double>>, 4> models{{
+      {"constant", {1.3}},
+      {"exp_plateau", {1.2, 0.7, 0.8, 0.3, 0.2}},
+      {"power_plateau", {1.2, 0.7, 1.5, 0.3, 0.2}},
+      {"filtered", {-0.8, 1.1, 0.4, 0.5}},
+  }};
+  for (const auto& [name, theta] : models) {
+    const CorrectionModel model(correction_form(name), theta, box);
+    for (RadialDistribution rdf :
+         {RadialDistribution::lebowitz, RadialDistribution::mansoori, RadialDistribution::carnahan_starling}) {
+      Mixture m = paper(18.0);  // ratio outside the box: clamped to 15
+      m.rdf = rdf;
+      std::vector<double> K(n), Ksb(n), D(n), A(n), w(n);
+      (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data());
+      syamlal_coefficient_n(m, n, as.data(), ab.data(), slip.data(), Ksb.data());
+      const double inv_d_sum = 1.0 / (m.d_s_m + m.d_b_m);
+      for (std::size_t i = 0; i < n; ++i) {
+        D[i] = std::clamp(delta[i] * inv_d_sum, box.delta_star[0], box.delta_star[1]);
+        A[i] = std::clamp(as[i], box.alpha_s[0], box.alpha_s[1]);
+      }
+      model.form().value_n(model.parameters(), 15.0, n, D.data(), A.data(), w.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool active = as[i] > 0.0 && ab[i] > 0.0 && slip[i] > 0.0;
+        const double want = active ? w[i] * Ksb[i] : 0.0;
+        ASSERT_EQ(std::memcmp(&K[i], &want, sizeof want), 0)
+            << name << " rdf " << static_cast<int>(rdf) << " cell " << i << ": " << K[i] << " vs " << want;
+      }
+    }
+  }
+}
+
+// A form without a built-in kernel goes through its own value_n (here the default, a loop over value()).
+class LinearForm final : public CorrectionForm {
+ public:
+  std::string_view name() const override { return "test_linear"; }
+  std::string_view formula() const override { return "omega = t0 + t1 D + t2 alpha_s"; }
+  std::span<const std::string_view> parameter_names() const override { return names_; }
+  std::span<const double> lower_bounds() const override { return lo_; }
+  std::span<const double> upper_bounds() const override { return hi_; }
+  std::span<const double> initial_guess() const override { return lo_; }
+  double value(std::span<const double> t, const CorrectionPoint& x) const override {
+    return t[0] + t[1] * x.delta_star + t[2] * x.alpha_s;
+  }
+  double value_and_gradient(std::span<const double> t, const CorrectionPoint& x,
+                            std::span<double> g) const override {
+    g[0] = 1.0;
+    g[1] = x.delta_star;
+    g[2] = x.alpha_s;
+    return value(t, x);
+  }
+
+ private:
+  static constexpr std::array<std::string_view, 3> names_{"t0", "t1", "t2"};
+  static constexpr std::array<double, 3> lo_{0.0, 0.0, 0.0}, hi_{10.0, 10.0, 10.0};
+};
+
+TEST(Corrected, FormWithoutBuiltInKernel) {
+  const LinearForm form;
+  ValidityBox box;
+  box.delta_star = {1.0, 3.0};
+  box.alpha_s = {0.05, 0.2};
+  const CorrectionModel model(form, {0.5, 0.25, 2.0}, box);
+  const Mixture m = paper(10.0);
+  const double d_sum = m.d_s_m + m.d_b_m;
+  const std::size_t n = 700;
+  std::vector<double> as(n), ab(n, 0.1), slip(n, 0.3), delta(n), K(n), Ksb(n);
+  std::size_t expect_clamped = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    as[i] = 0.25 * static_cast<double>(i % 50) / 49.0;
+    delta[i] = d_sum * (0.5 + 4.0 * static_cast<double>(i % 31) / 31.0);
+    const double D = delta[i] / d_sum;
+    if (as[i] > 0.0 && (D < 1.0 || D > 3.0 || as[i] < 0.05 || as[i] > 0.2)) ++expect_clamped;
+  }
+  EXPECT_EQ(corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data()),
+            expect_clamped);
+  syamlal_coefficient_n(m, n, as.data(), ab.data(), slip.data(), Ksb.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = model.omega({delta[i] / d_sum, 10.0, as[i]});
+    EXPECT_NEAR(K[i], as[i] > 0.0 ? w * Ksb[i] : 0.0, 1e-15 * Ksb[i]) << i;
+  }
+}
+
+// Each block is evaluated into scratch and copied out once valid: a failing block is never written.
+TEST(Corrected, FailingBlockLeavesKUntouched) {
+  const CorrectionModel model = plateau_model();
+  const Mixture m = paper(10.0);
+  const std::size_t n = 300;
+  std::vector<double> as(n, 0.1), ab(n, 0.1), slip(n, 0.3), delta(n, 6e-3), K(n, -7.0);
+  as[123] = -0.1;
+  EXPECT_THROW((void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data()),
+               InvalidArgument);
+  EXPECT_EQ(K, std::vector<double>(n, -7.0));
+  as[123] = 0.1;
+  delta[200] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW((void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data()),
+               InvalidArgument);
+  EXPECT_EQ(K, std::vector<double>(n, -7.0));
+  ab[5] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(syamlal_coefficient_n(m, n, as.data(), ab.data(), slip.data(), K.data()), InvalidArgument);
+  EXPECT_EQ(K, std::vector<double>(n, -7.0));
 }
 
 TEST(Corrected, ConcurrentCallsAgree) {

@@ -37,6 +37,38 @@ inline void syamlal_block(const MixtureConstants& m, std::size_t n, const double
   }
 }
 
+/// K_sb over one block in one pass that also validates: returns the number of invalid cells (see cell_ok)
+/// as a 0/1 sum (exact in any order). `K` is the caller's scratch; its values are meaningless when the count
+/// is not 0.
+template <RadialDistribution R>
+inline double syamlal_block_checked(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
+                                    const double* __restrict alpha_b, const double* __restrict slip,
+                                    double* __restrict K) {
+  double n_bad = 0.0;
+#pragma omp simd reduction(+ : n_bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = alpha_s[i], b = alpha_b[i], u = slip[i];
+    const bool ok = (a >= 0.0) & (b >= 0.0) & (a + b < 1.0) & (u >= 0.0) & (u < 1.0e300);
+    n_bad += ok ? 0.0 : 1.0;
+    const double g0 = g0_kernel<R>(a, b, m.inv_d_s, m.inv_d_b, m.d_sb, m.max_packing);
+    K[i] = m.prefactor * a * b * g0 * u;  // eq. (10)
+  }
+  return n_bad;
+}
+
+inline double syamlal_block_checked(RadialDistribution rdf, const MixtureConstants& m, std::size_t n,
+                                    const double* alpha_s, const double* alpha_b, const double* slip, double* K) {
+  switch (rdf) {
+    case RadialDistribution::mansoori:
+      return syamlal_block_checked<RadialDistribution::mansoori>(m, n, alpha_s, alpha_b, slip, K);
+    case RadialDistribution::carnahan_starling:
+      return syamlal_block_checked<RadialDistribution::carnahan_starling>(m, n, alpha_s, alpha_b, slip, K);
+    case RadialDistribution::lebowitz:
+    default:
+      return syamlal_block_checked<RadialDistribution::lebowitz>(m, n, alpha_s, alpha_b, slip, K);
+  }
+}
+
 /// K_cg = omega K_sb over one block; exactly 0 where a fraction or the slip is 0 (omega may be anything there).
 template <RadialDistribution R>
 inline void corrected_block(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
