@@ -33,7 +33,8 @@ struct FirstHalfParams {
   double half_dt_s, dt_s;
   Vec3 g_m_s2;    ///< body acceleration
   Vec3 shift_m;   ///< co-moving displacement since the epoch start
-  double allow2;  ///< squared displacement allowance [m^2]
+  double allow2;        ///< squared displacement allowance of free particles [m^2]
+  double allow2_fixed;  ///< the same for the others (fixed particles, removed ones)
   Vec3 v0_m_s;    ///< the cruisers' velocity
   Vec3 lo_m, hi_m;  ///< bounds
 };

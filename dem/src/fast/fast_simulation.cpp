@@ -32,6 +32,10 @@ using contact::pair_key;
 /// Skin of the epoch pair list as a fraction of the smallest diameter (a cost trade-off only: a larger skin
 /// lists more pairs, a smaller one rebuilds more often; the contact set never depends on it).
 constexpr double kSkinPerMinDiameter = 0.125;
+/// Skin of the pairs of a fixed particle, in skins. A fixed particle moves with -v0 in the co-moving frame, so
+/// with the common skin it alone would end an epoch every skin/2 / |v0|; with a wider skin of its own its
+/// displacement allowance is skin_fixed - skin/2 (its partners keep skin/2) and epochs run longer.
+constexpr double kFixedSkinInSkins = 4.0;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
 constexpr double kMarginPerMinDiameter = 2.0e-6;
 /// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
@@ -84,6 +88,7 @@ struct FastSimulation::Impl {
   std::size_t n_materials = 0;
   std::vector<contact::PairParameters> pair_table;
   double dt = 0.0, skin = 0.0, margin = 0.0;
+  double skin_fixed = 0.0;  ///< skin of pairs with a fixed particle
   bool lazy_ok = true;  ///< false with a body force: nothing is in free flight
   Vec3 v0{};            ///< the cruisers' common velocity
 
@@ -168,6 +173,7 @@ struct FastSimulation::Impl {
     dt = s.time_step_s;
     const double d_min = skin_for(s);
     skin = kSkinPerMinDiameter * d_min;
+    skin_fixed = kFixedSkinInSkins * skin;
     margin = kMarginPerMinDiameter * d_min;
     lazy_ok = equal(s.body_acceleration_m_s2, Vec3{});
   }
@@ -462,13 +468,22 @@ struct FastSimulation::Impl {
     new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
   }
 
+  /// Co-moving displacement allowed in an epoch: skin/2 - margin, or skin_fixed - skin/2 - margin for a
+  /// fixed particle (any partner moves at most skin/2 - margin; a pair further apart than its skin is safe).
+  [[nodiscard]] double allowance(std::uint32_t i) const {
+    return (p.fixed[i] != 0 ? skin_fixed - 0.5 * skin : 0.5 * skin) - margin;
+  }
+  [[nodiscard]] double pair_skin(std::uint32_t i, std::uint32_t j) const {
+    return (p.fixed[i] != 0 || p.fixed[j] != 0) ? skin_fixed : skin;
+  }
+
   /// Pairs among the small non-cruisers (radius <= 2 r_min) within R_i + R_j + skin: a dense grid over their
   /// bounding box (cells >= 2 r_small_max + skin, so neighbours are in the 27 cells around), counting sort.
   void small_nc_pairs(double r_min, double r_small_max) {
     scratch2.clear();
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min) continue;
+      if (p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0) continue;
       scratch2.push_back(i);
       const double q[3] = {p.x[i], p.y[i], p.z[i]};
       for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
@@ -555,16 +570,17 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : nc) r_min = std::min(r_min, p.radius_m[i]);
     double r_small_max = 0.0;
     scratch.clear();  // large non-cruisers
+    auto large = [&](std::uint32_t i) { return p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0; };
     for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min) scratch.push_back(i);
+      if (large(i)) scratch.push_back(i);
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
     small_nc_pairs(r_min, r_small_max);
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
-        if (k == l || (p.radius_m[k] > 2.0 * r_min && k < l)) continue;
+        if (k == l || (large(k) && k < l)) continue;
         const double ex = p.x[l] - p.x[k], ey = p.y[l] - p.y[k], ez = p.z[l] - p.z[k];
-        const double cut = p.radius_m[l] + p.radius_m[k] + skin;
+        const double cut = p.radius_m[l] + p.radius_m[k] + pair_skin(l, k);
         if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
       }
     }
@@ -572,10 +588,11 @@ struct FastSimulation::Impl {
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     for (const std::uint32_t a : nc) {
       const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
-      const double cut = p.radius_m[a] + r_cruiser_max + skin + margin;
+      const double skin_a = p.fixed[a] != 0 ? skin_fixed : skin;  // cruisers are never fixed
+      const double cut = p.radius_m[a] + r_cruiser_max + skin_a + margin;
       for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         const double ex = ax - jx, ey = ay - jy, ez = az - jz;
-        const double c2 = p.radius_m[a] + rj + skin + margin;
+        const double c2 = p.radius_m[a] + rj + skin_a + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) add_pair(a, j);
       });
     }
@@ -629,12 +646,11 @@ struct FastSimulation::Impl {
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
-    const double allow = 0.5 * skin - margin;
     for (const std::uint32_t i : nc) {
       if (slot[i] != kNone) continue;
       const double u = norm(p.velocity(i) - v0);
       if (u > 0.0) {
-        const double k = std::floor(allow / (u * dt));
+        const double k = std::floor(allowance(i) / (u * dt));
         const std::uint64_t ks = k >= 1.0 ? static_cast<std::uint64_t>(std::min(k, 1e15)) : 1;
         deadline = std::min(deadline, s + ks);
       }
@@ -916,14 +932,14 @@ struct FastSimulation::Impl {
   [[nodiscard]] int epoch_over(std::uint64_t s) const {
     if (s >= deadline) return 1;
     const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
-    const double allow = 0.5 * skin - margin;
-    const double allow2 = allow * allow;
+    const double allow = 0.5 * skin - margin, allow_fixed = skin_fixed - 0.5 * skin - margin;
+    const double allow2 = allow * allow, allow2_fixed = allow_fixed * allow_fixed;
     const std::size_t n = act_idx.size();
     bool over = false;
     for (std::size_t k = 0; k < n; ++k) {
       const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y,
                    dz = act.z[k] - refz[k] - shift.z;
-      over |= dx * dx + dy * dy + dz * dz > allow2;
+      over |= dx * dx + dy * dy + dz * dz > (act_free[k] != 0.0 ? allow2 : allow2_fixed);
     }
     if (over) return 1;
     for (std::size_t k = 0; k < n; ++k) {
@@ -983,8 +999,9 @@ struct FastSimulation::Impl {
       fp.dt_s = dt;
       fp.g_m_s2 = setup.body_acceleration_m_s2;
       fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
-      const double allow = 0.5 * skin - margin;
+      const double allow = 0.5 * skin - margin, allow_fixed = skin_fixed - 0.5 * skin - margin;
       fp.allow2 = allow * allow;
+      fp.allow2_fixed = allow_fixed * allow_fixed;
       fp.v0_m_s = v0;
       fp.lo_m = setup.bounds.lo;
       fp.hi_m = setup.bounds.hi;
