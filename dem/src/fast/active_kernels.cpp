@@ -19,7 +19,7 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
   const double sx = p.shift_m.x, sy = p.shift_m.y, sz = p.shift_m.z;
   const double ux = p.v0_m_s.x, uy = p.v0_m_s.y, uz = p.v0_m_s.z;
   const double lox = p.lo_m.x, loy = p.lo_m.y, loz = p.lo_m.z, hix = p.hi_m.x, hiy = p.hi_m.y, hiz = p.hi_m.z;
-  const double allow2 = p.allow2, allow2_fixed = p.allow2_fixed;
+  const double* __restrict al = a.allow2;
   int outside = 0, far = 0, deflected = 0;
 #pragma omp simd reduction(| : outside, far, deflected)
   for (std::size_t i = 0; i < n; ++i) {
@@ -36,7 +36,7 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
     const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
     outside |= (fr[i] != 0.0 && !in) ? 1 : 0;
     const double dx = xi - rx[i] - sx, dy = yi - ry[i] - sy, dz = zi - rz[i] - sz;
-    far |= (dx * dx + dy * dy + dz * dz > (fr[i] != 0.0 ? allow2 : allow2_fixed)) ? 1 : 0;
+    far |= (dx * dx + dy * dy + dz * dz > al[i]) ? 1 : 0;
     deflected |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
   }
   return {outside != 0, far != 0, deflected != 0};

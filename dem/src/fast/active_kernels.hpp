@@ -19,7 +19,8 @@ struct ActiveArrays {
   const double *inv_mass, *inv_inertia;
   const double* free_flag;     ///< 1 for free particles, 0 for fixed ones (the body force's mask)
   const double* cruiser_flag;  ///< 1 for particles that were cruisers at the last build
-  const double *refx, *refy, *refz;  ///< positions at the epoch start, minus nothing (co-moving shift below)
+  const double *refx, *refy, *refz;  ///< positions at the epoch start (or when the particle joined it)
+  const double* allow2;              ///< squared co-moving displacement allowed in the epoch [m^2]
 };
 
 /// What the first half of a step found.
@@ -33,8 +34,7 @@ struct FirstHalfParams {
   double half_dt_s, dt_s;
   Vec3 g_m_s2;    ///< body acceleration
   Vec3 shift_m;   ///< co-moving displacement since the epoch start
-  double allow2;        ///< squared displacement allowance of free particles [m^2]
-  double allow2_fixed;  ///< the same for the others (fixed particles, removed ones)
+
   Vec3 v0_m_s;    ///< the cruisers' velocity
   Vec3 lo_m, hi_m;  ///< bounds
 };

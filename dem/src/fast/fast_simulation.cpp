@@ -32,10 +32,14 @@ using contact::pair_key;
 /// Skin of the epoch pair list as a fraction of the smallest diameter (a cost trade-off only: a larger skin
 /// lists more pairs, a smaller one rebuilds more often; the contact set never depends on it).
 constexpr double kSkinPerMinDiameter = 0.125;
-/// Skin of the pairs of a fixed particle, in skins. A fixed particle moves with -v0 in the co-moving frame, so
-/// with the common skin it alone would end an epoch every skin/2 / |v0|; with a wider skin of its own its
-/// displacement allowance is skin_fixed - skin/2 (its partners keep skin/2) and epochs run longer.
-constexpr double kFixedSkinInSkins = 4.0;
+/// Every particle has a half-skin h_i: a pair is listed when its gap is below h_i + h_j, and a particle may
+/// move h_i - margin in the co-moving frame before the epoch ends (an unlisted pair cannot close its gap).
+/// Cruisers have skin/2. A non-cruiser moving with speed u relative to v0 gets h = u dt kEpochTargetSteps
+/// (within [skin/2, kMaxHalfSkinInSkins skin]), so a fast one does not end the epoch after skin/2 / u; a
+/// fixed particle (speed |v0| in the co-moving frame) gets kFixedHalfSkinInSkins skins.
+constexpr double kEpochTargetSteps = 500.0;
+constexpr double kMaxHalfSkinInSkins = 2.0;
+constexpr double kFixedHalfSkinInSkins = 3.5;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
 constexpr double kMarginPerMinDiameter = 2.0e-6;
 /// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
@@ -88,7 +92,7 @@ struct FastSimulation::Impl {
   std::size_t n_materials = 0;
   std::vector<contact::PairParameters> pair_table;
   double dt = 0.0, skin = 0.0, margin = 0.0;
-  double skin_fixed = 0.0;  ///< skin of pairs with a fixed particle
+  std::vector<double> half_skin;  ///< h_i of non-cruisers, set at each build (cruisers: skin/2)
   bool lazy_ok = true;  ///< false with a body force: nothing is in free flight
   Vec3 v0{};            ///< the cruisers' common velocity
 
@@ -133,6 +137,7 @@ struct FastSimulation::Impl {
   std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
   std::vector<std::uint32_t> touching;       ///< listed pairs that touch now, ascending
   std::vector<double> act_free, act_cruiser;  ///< per active particle: 1 free / 1 cruiser at the last build
+  std::vector<double> act_allow2;             ///< per active particle: (h - margin)^2
   std::vector<std::uint32_t> act_contacts;
   std::vector<std::uint32_t> fixed_contacts;
 
@@ -150,6 +155,7 @@ struct FastSimulation::Impl {
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
   std::vector<double> nq_x, nq_y, nq_z, nq_r;
+  double h_small_max = 0.0;  ///< largest h among the free non-cruisers at the build
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
@@ -173,7 +179,6 @@ struct FastSimulation::Impl {
     dt = s.time_step_s;
     const double d_min = skin_for(s);
     skin = kSkinPerMinDiameter * d_min;
-    skin_fixed = kFixedSkinInSkins * skin;
     margin = kMarginPerMinDiameter * d_min;
     lazy_ok = equal(s.body_acceleration_m_s2, Vec3{});
   }
@@ -188,6 +193,7 @@ struct FastSimulation::Impl {
     exit_est.assign(n, 0);
     qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
     cell_pos.assign(n, kNone);
+    half_skin.assign(n, 0.5 * skin);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
   }
 
@@ -468,13 +474,13 @@ struct FastSimulation::Impl {
     new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
   }
 
-  /// Co-moving displacement allowed in an epoch: skin/2 - margin, or skin_fixed - skin/2 - margin for a
-  /// fixed particle (any partner moves at most skin/2 - margin; a pair further apart than its skin is safe).
-  [[nodiscard]] double allowance(std::uint32_t i) const {
-    return (p.fixed[i] != 0 ? skin_fixed - 0.5 * skin : 0.5 * skin) - margin;
-  }
-  [[nodiscard]] double pair_skin(std::uint32_t i, std::uint32_t j) const {
-    return (p.fixed[i] != 0 || p.fixed[j] != 0) ? skin_fixed : skin;
+  /// h_i (see kEpochTargetSteps); the co-moving displacement allowed in an epoch is h_i - margin.
+  [[nodiscard]] double hskin(std::uint32_t i) const { return cruiser[i] != 0 ? 0.5 * skin : half_skin[i]; }
+  /// A non-cruiser's h from its velocity at the build.
+  [[nodiscard]] double half_skin_for(std::uint32_t i) const {
+    if (p.fixed[i] != 0) return kFixedHalfSkinInSkins * skin;
+    const double h_speed = norm(p.velocity(i) - v0) * dt * kEpochTargetSteps;
+    return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
   }
 
   /// Pairs among the small non-cruisers (radius <= 2 r_min) within R_i + R_j + skin: a dense grid over their
@@ -523,20 +529,24 @@ struct FastSimulation::Impl {
     }
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
-      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius_m[i];
+      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius_m[i], hi_skin = half_skin[i];
       const std::int64_t c = nc_cell[k];
       const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
-      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - 1));
-      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + 1));
-      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y) {
+      // Each pair is found by its partner with the larger h (ties: the lower index), whose cut is at most
+      // 2 r_max + 2 h: cells that far (1 for h = skin/2: cells are 2 r_max + skin wide).
+      const auto reach = static_cast<std::int64_t>(std::ceil((2.0 * r_small_max + 2.0 * hi_skin) / hc));
+      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - reach));
+      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + reach));
+      for (std::int64_t z = std::max<std::int64_t>(0, cz - reach); z <= std::min(dim[2] - 1, cz + reach); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - reach); y <= std::min(dim[1] - 1, cy + reach); ++y) {
           const auto row = static_cast<std::size_t>((z * dim[1] + y) * dim[0]);
           const std::uint32_t end = nc_start[row + x1 + 1];
           for (std::uint32_t e = nc_start[row + x0]; e < end; ++e) {
             const std::uint32_t j = nc_items[e];
-            if (j <= i) continue;
+            const double hj = half_skin[j];
+            if (hj > hi_skin || (hj == hi_skin && j <= i)) continue;
             const double ex = xi - nq_x[e], ey = yi - nq_y[e], ez = zi - nq_z[e];
-            const double cut = ri + nq_r[e] + skin;
+            const double cut = ri + nq_r[e] + hi_skin + hj;
             if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
           }
         }
@@ -563,6 +573,11 @@ struct FastSimulation::Impl {
     nc.erase(std::unique(nc.begin(), nc.end()), nc.end());
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
     catch_up(nc, s);
+    h_small_max = 0.5 * skin;
+    for (const std::uint32_t i : nc) {
+      half_skin[i] = half_skin_for(i);
+      if (p.fixed[i] == 0) h_small_max = std::max(h_small_max, half_skin[i]);
+    }
 
     // Pairs among non-cruisers: a dense grid for the small ones, large ones against all.
     new_keys.clear();
@@ -580,7 +595,7 @@ struct FastSimulation::Impl {
       for (const std::uint32_t k : nc) {
         if (k == l || (large(k) && k < l)) continue;
         const double ex = p.x[l] - p.x[k], ey = p.y[l] - p.y[k], ez = p.z[l] - p.z[k];
-        const double cut = p.radius_m[l] + p.radius_m[k] + pair_skin(l, k);
+        const double cut = p.radius_m[l] + p.radius_m[k] + half_skin[l] + half_skin[k];
         if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
       }
     }
@@ -588,7 +603,7 @@ struct FastSimulation::Impl {
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     for (const std::uint32_t a : nc) {
       const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
-      const double skin_a = p.fixed[a] != 0 ? skin_fixed : skin;  // cruisers are never fixed
+      const double skin_a = half_skin[a] + 0.5 * skin;  // cruisers: h = skin/2
       const double cut = p.radius_m[a] + r_cruiser_max + skin_a + margin;
       for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         const double ex = ax - jx, ey = ay - jy, ez = az - jz;
@@ -650,7 +665,7 @@ struct FastSimulation::Impl {
       if (slot[i] != kNone) continue;
       const double u = norm(p.velocity(i) - v0);
       if (u > 0.0) {
-        const double k = std::floor(allowance(i) / (u * dt));
+        const double k = std::floor((half_skin[i] - margin) / (u * dt));
         const std::uint64_t ks = k >= 1.0 ? static_cast<std::uint64_t>(std::min(k, 1e15)) : 1;
         deadline = std::min(deadline, s + ks);
       }
@@ -720,6 +735,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t c : deflected) {
       drop_cruiser(c);
       nc.push_back(c);
+      half_skin[c] = 0.5 * skin;  // its pairs were listed with a cruiser's h; its allowance stays
       act_cruiser[slot[c]] = 0.0;
     }
     std::sort(newcomers.begin(), newcomers.end());
@@ -768,6 +784,8 @@ struct FastSimulation::Impl {
     act_free.push_back(p.fixed[j] != 0 ? 0.0 : 1.0);
     act_cruiser.push_back(cruiser[j] != 0 ? 1.0 : 0.0);
     act_contacts.push_back(0);
+    const double allow = hskin(j) - margin;
+    act_allow2.push_back(allow * allow);
   }
 
   /// Per active particle: the body-force mask and the cruiser flag of the kernels.
@@ -776,9 +794,12 @@ struct FastSimulation::Impl {
     act_free.resize(n);
     act_cruiser.resize(n);
     act_contacts.resize(n);
+    act_allow2.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       act_free[k] = act.fixed[k] != 0 ? 0.0 : 1.0;
       act_cruiser[k] = cruiser[act_idx[k]] != 0 ? 1.0 : 0.0;
+      const double allow = hskin(act_idx[k]) - margin;
+      act_allow2[k] = allow * allow;
     }
   }
 
@@ -793,6 +814,7 @@ struct FastSimulation::Impl {
     a.inv_mass = act.inv_mass_kg.data(); a.inv_inertia = act.inv_inertia_kg_m2.data();
     a.free_flag = act_free.data(); a.cruiser_flag = act_cruiser.data();
     a.refx = refx.data(); a.refy = refy.data(); a.refz = refz.data();
+    a.allow2 = act_allow2.data();
     return a;
   }
 
@@ -932,14 +954,12 @@ struct FastSimulation::Impl {
   [[nodiscard]] int epoch_over(std::uint64_t s) const {
     if (s >= deadline) return 1;
     const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
-    const double allow = 0.5 * skin - margin, allow_fixed = skin_fixed - 0.5 * skin - margin;
-    const double allow2 = allow * allow, allow2_fixed = allow_fixed * allow_fixed;
     const std::size_t n = act_idx.size();
     bool over = false;
     for (std::size_t k = 0; k < n; ++k) {
       const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y,
                    dz = act.z[k] - refz[k] - shift.z;
-      over |= dx * dx + dy * dy + dz * dz > (act_free[k] != 0.0 ? allow2 : allow2_fixed);
+      over |= dx * dx + dy * dy + dz * dz > act_allow2[k];
     }
     if (over) return 1;
     for (std::size_t k = 0; k < n; ++k) {
@@ -999,9 +1019,7 @@ struct FastSimulation::Impl {
       fp.dt_s = dt;
       fp.g_m_s2 = setup.body_acceleration_m_s2;
       fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
-      const double allow = 0.5 * skin - margin, allow_fixed = skin_fixed - 0.5 * skin - margin;
-      fp.allow2 = allow * allow;
-      fp.allow2_fixed = allow_fixed * allow_fixed;
+
       fp.v0_m_s = v0;
       fp.lo_m = setup.bounds.lo;
       fp.hi_m = setup.bounds.hi;
