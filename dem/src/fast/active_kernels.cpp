@@ -20,8 +20,11 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
   const double ux = p.v0_m_s.x, uy = p.v0_m_s.y, uz = p.v0_m_s.z;
   const double lox = p.lo_m.x, loy = p.lo_m.y, loz = p.lo_m.z, hix = p.hi_m.x, hiy = p.hi_m.y, hiz = p.hi_m.z;
   const double* __restrict al = a.allow2;
-  int outside = 0, far = 0, deflected = 0;
-#pragma omp simd reduction(| : outside, far, deflected)
+  const double* __restrict qx = a.rvx; const double* __restrict qy = a.rvy; const double* __restrict qz = a.rvz;
+  const double* __restrict dv2 = a.dev2;
+  const double tau = p.tau_s, max_step2 = p.max_step2 / (dt * dt);
+  int outside = 0, far = 0, deflected = 0, deviated = 0, fast = 0;
+#pragma omp simd reduction(| : outside, far, deflected, deviated, fast)
   for (std::size_t i = 0; i < n; ++i) {
     // integrate::half_kick, then integrate::drift.
     const double vxi = vx[i] + h * (fx[i] * im[i] + gx * fr[i]);
@@ -38,8 +41,19 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
     const double dx = xi - rx[i] - sx, dy = yi - ry[i] - sy, dz = zi - rz[i] - sz;
     far |= (dx * dx + dy * dy + dz * dz > al[i]) ? 1 : 0;
     deflected |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
+    // Deviation from the reference path x_ref + v_ref t, and how fast it can grow (|v - v_ref| dt).
+    const double ex = xi - rx[i] - qx[i] * tau, ey = yi - ry[i] - qy[i] * tau, ez = zi - rz[i] - qz[i] * tau;
+    deviated |= (ex * ex + ey * ey + ez * ez > dv2[i]) ? 1 : 0;
+    const double wx_ = vxi - qx[i], wy_ = vyi - qy[i], wz_ = vzi - qz[i];
+    fast |= (dv2[i] < 1.0e300 && wx_ * wx_ + wy_ * wy_ + wz_ * wz_ > max_step2) ? 1 : 0;
   }
-  return {outside != 0, far != 0, deflected != 0};
+  FirstHalf out;
+  out.outside = outside != 0;
+  out.moved_far = far != 0;
+  out.cruiser_deflected = deflected != 0;
+  out.deviated = deviated != 0;
+  out.too_fast = fast != 0;
+  return out;
 }
 
 SSDRAG_DEM_CLONES void half_kick(const ActiveArrays& a, double half_dt_s, const Vec3& g_m_s2) {

@@ -21,6 +21,8 @@ struct ActiveArrays {
   const double* cruiser_flag;  ///< 1 for particles that were cruisers at the last build
   const double *refx, *refy, *refz;  ///< positions at the epoch start (or when the particle joined it)
   const double* allow2;              ///< squared co-moving displacement allowed in the epoch [m^2]
+  const double *rvx, *rvy, *rvz;     ///< velocity of the reference path (the one at the epoch start)
+  const double* dev2;                ///< squared deviation from the reference path allowed [m^2] (or inf)
 };
 
 /// What the first half of a step found.
@@ -28,6 +30,8 @@ struct FirstHalf {
   bool outside = false;            ///< a free particle is outside the bounds (removal needed)
   bool moved_far = false;          ///< a particle moved more than `allow` in the co-moving frame
   bool cruiser_deflected = false;  ///< a cruiser's velocity is no longer v0
+  bool deviated = false;           ///< a particle left its reference path by more than its allowance
+  bool too_fast = false;           ///< a deviation grew faster than the cold margin allows in one step
 };
 
 struct FirstHalfParams {
@@ -36,6 +40,8 @@ struct FirstHalfParams {
   Vec3 shift_m;   ///< co-moving displacement since the epoch start
 
   Vec3 v0_m_s;    ///< the cruisers' velocity
+  double tau_s;     ///< time since the epoch start
+  double max_step2; ///< squared largest deviation growth per step [m^2]
   Vec3 lo_m, hi_m;  ///< bounds
 };
 

@@ -38,6 +38,13 @@ constexpr double kSkinPerMinDiameter = 0.125;
 /// (within [skin/2, kMaxHalfSkinInSkins skin]), so a fast one does not end the epoch after skin/2 / u; a
 /// fixed particle (speed |v0| in the co-moving frame) gets kFixedHalfSkinInSkins skins.
 constexpr double kEpochTargetSteps = 500.0;
+/// Listed pairs whose two particles fly free (touch nothing now) and, at constant velocities, stay further
+/// apart than 2 d + M over the longest epoch are "cold": not evaluated, and a particle with only cold pairs
+/// stays lazy. A particle's deviation from its constant-velocity path at the build is checked against d
+/// (kDeviationInSkins skins): beyond it, its cold pairs are made hot (re-heat). M (kColdMarginInSkins skins)
+/// covers the growth of a deviation within one step (a faster drift ends the epoch).
+constexpr double kDeviationInSkins = 0.0625;
+constexpr double kColdMarginInSkins = 0.03125;
 constexpr double kMaxHalfSkinInSkins = 2.0;
 constexpr double kFixedHalfSkinInSkins = 3.5;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
@@ -138,6 +145,15 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> touching;       ///< listed pairs that touch now, ascending
   std::vector<double> act_free, act_cruiser;  ///< per active particle: 1 free / 1 cruiser at the last build
   std::vector<double> act_allow2;             ///< per active particle: (h - margin)^2
+  std::vector<double> rvx, rvy, rvz;          ///< per active particle: velocity of its reference path
+  std::vector<double> act_dev2;               ///< per active particle: d^2 if it has cold pairs, else +inf
+  // Cold pairs of the epoch (keys ascending), whether re-heated, and each particle's cold pairs (CSR over
+  // the particles that have any; cold_slot: setup index -> row).
+  std::vector<std::uint64_t> cold;
+  std::vector<std::uint8_t> cold_done;
+  std::vector<std::uint32_t> cold_slot, cold_off, cold_list, cold_members;
+  std::vector<std::uint8_t> touching_now;
+  std::vector<std::uint32_t> members;
   std::vector<std::uint32_t> act_contacts;
   std::vector<std::uint32_t> fixed_contacts;
 
@@ -194,6 +210,8 @@ struct FastSimulation::Impl {
     qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
     cell_pos.assign(n, kNone);
     half_skin.assign(n, 0.5 * skin);
+    cold_slot.assign(n, kNone);
+    touching_now.assign(n, 0);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
   }
 
@@ -624,7 +642,8 @@ struct FastSimulation::Impl {
         if (alive[i] != 0 && cruiser[i] != 0 && forced[i] == 0) { forced[i] = 1; new_forced.push_back(i); }
       }
     }
-    // The new active set: forced particles and the particles of listed pairs, ascending.
+    classify_pairs(s);
+    // The new active set: forced particles and the particles of hot pairs, ascending.
     new_act.clear();
     for (const std::uint64_t key : new_keys) {
       new_act.push_back(contact::key_first(key));
@@ -658,6 +677,7 @@ struct FastSimulation::Impl {
     catch_up(new_act, s);
 
     install(s);
+    index_cold_pairs();
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
@@ -671,6 +691,134 @@ struct FastSimulation::Impl {
       }
     }
     st.non_cruisers = nc.size();
+  }
+
+  /// Splits the listed pairs (new_keys, positions and velocities of both particles at step s in p) into hot
+  /// ones (new_keys) and cold ones (see kDeviationInSkins). A particle touching anything now will change its
+  /// velocity: all its pairs are hot.
+  void classify_pairs(std::uint64_t s) {
+    (void)s;
+    cold.clear();
+    members.clear();
+    for (const std::uint64_t key : new_keys) {
+      members.push_back(contact::key_first(key));
+      members.push_back(contact::key_second(key));
+    }
+    catch_up(members, s);  // lazy members to step s (active ones are in p already)
+    for (const std::uint64_t key : new_keys) {
+      const std::uint32_t i = contact::key_first(key), j = contact::key_second(key);
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double rs = p.radius_m[i] + p.radius_m[j];
+      if (dx * dx + dy * dy + dz * dz < rs * rs) { touching_now[i] = 1; touching_now[j] = 1; }
+    }
+    const double horizon_s = dt * static_cast<double>(kMaxEpochSteps + 2);
+    const double gap_keep = 2.0 * kDeviationInSkins * skin + kColdMarginInSkins * skin;
+    std::size_t w = 0;
+    for (const std::uint64_t key : new_keys) {
+      const std::uint32_t i = contact::key_first(key), j = contact::key_second(key);
+      bool hot = touching_now[i] != 0 || touching_now[j] != 0;
+      if (!hot) {
+        // Closest approach over [0, horizon] at constant velocities.
+        const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+        const double ux = p.vx[i] - p.vx[j], uy = p.vy[i] - p.vy[j], uz = p.vz[i] - p.vz[j];
+        const double uu = ux * ux + uy * uy + uz * uz;
+        const double t = uu > 0.0 ? std::clamp(-(dx * ux + dy * uy + dz * uz) / uu, 0.0, horizon_s) : 0.0;
+        const double mx = dx + t * ux, my = dy + t * uy, mz = dz + t * uz;
+        const double c = p.radius_m[i] + p.radius_m[j] + gap_keep;
+        hot = mx * mx + my * my + mz * mz <= c * c;
+      }
+      if (hot) new_keys[w++] = key;
+      else cold.push_back(key);
+    }
+    new_keys.resize(w);
+    for (const std::uint32_t i : members) touching_now[i] = 0;
+  }
+
+  /// Each particle's cold pairs (after install: slots are set), and the deviation allowances.
+  void index_cold_pairs() {
+    for (const std::uint32_t i : cold_members) cold_slot[i] = kNone;
+    cold_members.clear();
+    for (const std::uint64_t key : cold) {
+      for (const std::uint32_t i : {contact::key_first(key), contact::key_second(key)}) {
+        if (cold_slot[i] == kNone) { cold_slot[i] = static_cast<std::uint32_t>(cold_members.size()); cold_members.push_back(i); }
+      }
+    }
+    const std::size_t m = cold_members.size();
+    cold_off.assign(m + 1, 0);
+    for (const std::uint64_t key : cold) { ++cold_off[cold_slot[contact::key_first(key)] + 1]; ++cold_off[cold_slot[contact::key_second(key)] + 1]; }
+    for (std::size_t r = 0; r < m; ++r) cold_off[r + 1] += cold_off[r];
+    cold_list.resize(2 * cold.size());
+    scratch.assign(cold_off.begin(), cold_off.end() - 1);
+    for (std::size_t q = 0; q < cold.size(); ++q) {
+      cold_list[scratch[cold_slot[contact::key_first(cold[q])]]++] = static_cast<std::uint32_t>(q);
+      cold_list[scratch[cold_slot[contact::key_second(cold[q])]]++] = static_cast<std::uint32_t>(q);
+    }
+    cold_done.assign(cold.size(), 0);
+    for (std::size_t k = 0; k < act_idx.size(); ++k) act_dev2[k] = dev_allow2(act_idx[k]);
+  }
+
+  [[nodiscard]] double dev_allow2(std::uint32_t i) const {
+    if (cold_slot[i] == kNone) return std::numeric_limits<double>::infinity();
+    const double d = kDeviationInSkins * skin;
+    return d * d;
+  }
+
+  /// Active particles that left their reference path by more than d: their cold pairs become hot (the
+  /// partners join the active set), before this step's force evaluation.
+  void reheat(std::uint64_t s) {
+    const double tau = dt * static_cast<double>(s - epoch_step);
+    add_keys.clear();
+    newcomers.clear();
+    const std::size_t n = act_idx.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
+      const double ex = act.x[k] - refx[k] - rvx[k] * tau, ey = act.y[k] - refy[k] - rvy[k] * tau,
+                   ez = act.z[k] - refz[k] - rvz[k] * tau;
+      if (!(ex * ex + ey * ey + ez * ez > act_dev2[k])) continue;
+      act_dev2[k] = std::numeric_limits<double>::infinity();
+      const std::uint32_t i = act_idx[k], r = cold_slot[i];
+      for (std::uint32_t e = cold_off[r]; e < cold_off[r + 1]; ++e) {
+        const std::uint32_t q = cold_list[e];
+        if (cold_done[q] != 0) continue;
+        cold_done[q] = 1;
+        const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
+        if (alive[a] == 0 || alive[b] == 0) continue;
+        add_keys.push_back(cold[q]);
+        const std::uint32_t other = a == i ? b : a;
+        if (slot[other] == kNone) newcomers.push_back(other);
+      }
+    }
+    if (add_keys.empty()) return;
+    ++st.reheats;
+    std::sort(newcomers.begin(), newcomers.end());
+    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
+    catch_up(newcomers, s);
+    for (const std::uint32_t j : newcomers) append_active(j, s);
+    std::sort(add_keys.begin(), add_keys.end());
+    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
+    merge_keys();
+  }
+
+  /// keys += add_keys (both sorted; new pairs start with a zero spring), and the local indices.
+  void merge_keys() {
+    new_keys.clear();
+    new_spring.clear();
+    std::size_t a = 0, b = 0;
+    while (a < keys.size() || b < add_keys.size()) {
+      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
+        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
+        new_keys.push_back(keys[a]);
+        new_spring.push_back(spring[a]);
+        ++a;
+      } else {
+        new_keys.push_back(add_keys[b]);
+        new_spring.push_back(Vec3{});
+        ++b;
+      }
+    }
+    keys.swap(new_keys);
+    spring.swap(new_spring);
+    set_pairs_local();
   }
 
   /// Installs new_keys / new_act (sorted) as the pair list and active set at step s, the start of an epoch:
@@ -699,6 +847,8 @@ struct FastSimulation::Impl {
     gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
     set_active_flags();
     refx = act.x; refy = act.y; refz = act.z;
+    rvx = act.vx; rvy = act.vy; rvz = act.vz;
+    act_dev2.assign(act_idx.size(), std::numeric_limits<double>::infinity());  // set by index_cold_pairs
     epoch_step = s;
     set_pairs_local();
   }
@@ -741,34 +891,17 @@ struct FastSimulation::Impl {
     std::sort(newcomers.begin(), newcomers.end());
     newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
     catch_up(newcomers, s);  // lazy cruisers, brought to step s
-    // Newcomers' displacement reference: where the cruise put them at the epoch start.
-    const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
-    for (const std::uint32_t j : newcomers) append_active(j, back);
+    for (const std::uint32_t j : newcomers) append_active(j, s);
     // Keys: merge the additions (sorted) into the sorted list; existing pairs keep their springs.
     std::sort(add_keys.begin(), add_keys.end());
     add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
-    new_keys.clear();
-    new_spring.clear();
-    std::size_t a = 0, b = 0;
-    while (a < keys.size() || b < add_keys.size()) {
-      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
-        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
-        new_keys.push_back(keys[a]);
-        new_spring.push_back(spring[a]);
-        ++a;
-      } else {
-        new_keys.push_back(add_keys[b]);
-        new_spring.push_back(Vec3{});
-        ++b;
-      }
-    }
-    keys.swap(new_keys);
-    spring.swap(new_spring);
-    set_pairs_local();
+    merge_keys();
   }
 
-  /// Appends lazy particle j (at the current step) to the active arrays.
-  void append_active(std::uint32_t j, const Vec3& back) {
+  /// Appends lazy particle j (brought to step s) to the active arrays. It has flown at constant velocity
+  /// since the epoch start: its reference is where that path was then.
+  void append_active(std::uint32_t j, std::uint64_t s) {
+    const Vec3 back = p.velocity(j) * (dt * static_cast<double>(s - epoch_step));
     slot[j] = static_cast<std::uint32_t>(act_idx.size());
     act_idx.push_back(j);
     Particles& a = act;
@@ -781,6 +914,8 @@ struct FastSimulation::Impl {
     a.fx.push_back(p.fx[j]); a.fy.push_back(p.fy[j]); a.fz.push_back(p.fz[j]);
     a.tx.push_back(p.tx[j]); a.ty.push_back(p.ty[j]); a.tz.push_back(p.tz[j]);
     refx.push_back(p.x[j] - back.x); refy.push_back(p.y[j] - back.y); refz.push_back(p.z[j] - back.z);
+    rvx.push_back(p.vx[j]); rvy.push_back(p.vy[j]); rvz.push_back(p.vz[j]);
+    act_dev2.push_back(dev_allow2(j));
     act_free.push_back(p.fixed[j] != 0 ? 0.0 : 1.0);
     act_cruiser.push_back(cruiser[j] != 0 ? 1.0 : 0.0);
     act_contacts.push_back(0);
@@ -815,6 +950,8 @@ struct FastSimulation::Impl {
     a.free_flag = act_free.data(); a.cruiser_flag = act_cruiser.data();
     a.refx = refx.data(); a.refy = refy.data(); a.refz = refz.data();
     a.allow2 = act_allow2.data();
+    a.rvx = rvx.data(); a.rvy = rvy.data(); a.rvz = rvz.data();
+    a.dev2 = act_dev2.data();
     return a;
   }
 
@@ -962,6 +1099,12 @@ struct FastSimulation::Impl {
       over |= dx * dx + dy * dy + dz * dz > act_allow2[k];
     }
     if (over) return 1;
+    const double growth = 0.25 * kColdMarginInSkins * skin / dt;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
+      const double wx = act.vx[k] - rvx[k], wy = act.vy[k] - rvy[k], wz = act.vz[k] - rvz[k];
+      if (wx * wx + wy * wy + wz * wz > growth * growth) return 1;  // a deviation could outgrow the margin
+    }
     for (std::size_t k = 0; k < n; ++k) {
       if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) return 2;
     }
@@ -1008,6 +1151,7 @@ struct FastSimulation::Impl {
     const std::uint64_t s = step + 1;
     const bool parallel = detail::go_parallel(setup.threads, act.size());
     int why = 0;
+    bool check_paths = false;
     if (parallel) {
       half_kick_active();
       drift_active();
@@ -1021,6 +1165,9 @@ struct FastSimulation::Impl {
       fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
 
       fp.v0_m_s = v0;
+      fp.tau_s = dt * static_cast<double>(s - epoch_step);
+      const double step_growth = 0.25 * kColdMarginInSkins * skin;
+      fp.max_step2 = step_growth * step_growth;
       fp.lo_m = setup.bounds.lo;
       fp.hi_m = setup.bounds.hi;
       const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
@@ -1030,9 +1177,14 @@ struct FastSimulation::Impl {
       } else {
         why = (s >= deadline || fh.moved_far) ? 1 : fh.cruiser_deflected ? 2 : 0;
       }
+      if (fh.too_fast) why = 1;
+      check_paths = fh.deviated || fh.outside;
     }
     if (why == 1 || (why == 2 && !kPromote)) rebuild(s);
-    else if (why == 2) promote(s);
+    else {
+      if (why == 2) promote(s);
+      if (check_paths || parallel) reheat(s);
+    }
     evaluate_forces(dt);
     if (parallel) half_kick_active();
     else kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
