@@ -43,7 +43,7 @@ constexpr double kEpochTargetSteps = 500.0;
 /// stays lazy. A particle's deviation from its constant-velocity path at the build is checked against d
 /// (kDeviationInSkins skins): beyond it, its cold pairs are made hot (re-heat). M (kColdMarginInSkins skins)
 /// covers the growth of a deviation within one step (a faster drift ends the epoch).
-constexpr double kDeviationInSkins = 0.0625;
+constexpr double kDeviationInSkins = 0.03125;
 constexpr double kColdMarginInSkins = 0.03125;
 constexpr double kMaxHalfSkinInSkins = 2.0;
 constexpr double kFixedHalfSkinInSkins = 3.5;
