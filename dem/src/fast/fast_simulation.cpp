@@ -100,6 +100,10 @@ struct FastSimulation::Impl {
   std::vector<contact::PairParameters> pair_table;
   double dt = 0.0, skin = 0.0, margin = 0.0;
   std::vector<double> half_skin;  ///< h_i of non-cruisers, set at each build (cruisers: skin/2)
+  /// Positions at the build step of the non-cruisers and pair members: exact for active particles, the
+  /// free-flight extrapolation x + v dt n for lazy ones (off by ~n ulp, far below every margin, so the
+  /// lazy ones need no exact catch-up to be searched and classified).
+  std::vector<double> sx, sy, sz;
   bool lazy_ok = true;  ///< false with a body force: nothing is in free flight
   Vec3 v0{};            ///< the cruisers' common velocity
 
@@ -210,6 +214,7 @@ struct FastSimulation::Impl {
     qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
     cell_pos.assign(n, kNone);
     half_skin.assign(n, 0.5 * skin);
+    sx.assign(n, 0.0); sy.assign(n, 0.0); sz.assign(n, 0.0);
     cold_slot.assign(n, kNone);
     touching_now.assign(n, 0);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
@@ -277,6 +282,14 @@ struct FastSimulation::Impl {
       const std::uint32_t i = ids[l];
       p.x[i] = c[0][l]; p.y[i] = c[1][l]; p.z[i] = c[2][l];
       tp[i] = s;
+    }
+  }
+
+  /// sx, sy, sz of the listed particles at step s (after scatter_active: active ones are in p at step s).
+  void set_build_positions(const std::vector<std::uint32_t>& list, std::uint64_t s) {
+    for (const std::uint32_t i : list) {
+      const double t = dt * static_cast<double>(s - tp[i]);
+      sx[i] = p.x[i] + p.vx[i] * t; sy[i] = p.y[i] + p.vy[i] * t; sz[i] = p.z[i] + p.vz[i] * t;
     }
   }
 
@@ -455,8 +468,9 @@ struct FastSimulation::Impl {
   /// velocity) could be outside the bounds, minus a safety of 2 steps.
   [[nodiscard]] std::uint64_t exit_step(std::uint32_t i, std::uint64_t s) const {
     const std::uint32_t k = slot[i];
-    const double x[3] = {k == kNone ? p.x[i] : act.x[k], k == kNone ? p.y[i] : act.y[k],
-                         k == kNone ? p.z[i] : act.z[k]};
+    const double tl = k == kNone ? dt * static_cast<double>(s - tp[i]) : 0.0;  // lazy: free flight since tp
+    const double x[3] = {k == kNone ? p.x[i] + p.vx[i] * tl : act.x[k], k == kNone ? p.y[i] + p.vy[i] * tl : act.y[k],
+                         k == kNone ? p.z[i] + p.vz[i] * tl : act.z[k]};
     const double v[3] = {k == kNone ? p.vx[i] : act.vx[k], k == kNone ? p.vy[i] : act.vy[k],
                          k == kNone ? p.vz[i] : act.vz[k]};
     const double lo[3] = {setup.bounds.lo.x, setup.bounds.lo.y, setup.bounds.lo.z};
@@ -509,7 +523,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : nc) {
       if (p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0) continue;
       scratch2.push_back(i);
-      const double q[3] = {p.x[i], p.y[i], p.z[i]};
+      const double q[3] = {sx[i], sy[i], sz[i]};
       for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
     }
     const std::size_t n = scratch2.size();
@@ -531,7 +545,7 @@ struct FastSimulation::Impl {
     nc_start.assign(ncell + 1, 0);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
-      const std::int64_t c = (coord(p.z[i], 2) * dim[1] + coord(p.y[i], 1)) * dim[0] + coord(p.x[i], 0);
+      const std::int64_t c = (coord(sz[i], 2) * dim[1] + coord(sy[i], 1)) * dim[0] + coord(sx[i], 0);
       nc_cell[k] = static_cast<std::uint32_t>(c);
       ++nc_start[static_cast<std::size_t>(c) + 1];
     }
@@ -543,11 +557,11 @@ struct FastSimulation::Impl {
     nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n);
     for (std::size_t e = 0; e < n; ++e) {
       const std::uint32_t j = nc_items[e];
-      nq_x[e] = p.x[j]; nq_y[e] = p.y[j]; nq_z[e] = p.z[j]; nq_r[e] = p.radius_m[j];
+      nq_x[e] = sx[j]; nq_y[e] = sy[j]; nq_z[e] = sz[j]; nq_r[e] = p.radius_m[j];
     }
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
-      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius_m[i], hi_skin = half_skin[i];
+      const double xi = sx[i], yi = sy[i], zi = sz[i], ri = p.radius_m[i], hi_skin = half_skin[i];
       const std::int64_t c = nc_cell[k];
       const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
       // Each pair is found by its partner with the larger h (ties: the lower index), whose cut is at most
@@ -590,7 +604,7 @@ struct FastSimulation::Impl {
     std::sort(nc.begin(), nc.end());
     nc.erase(std::unique(nc.begin(), nc.end()), nc.end());
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
-    catch_up(nc, s);
+    set_build_positions(nc, s);
     h_small_max = 0.5 * skin;
     for (const std::uint32_t i : nc) {
       half_skin[i] = half_skin_for(i);
@@ -612,7 +626,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
         if (k == l || (large(k) && k < l)) continue;
-        const double ex = p.x[l] - p.x[k], ey = p.y[l] - p.y[k], ez = p.z[l] - p.z[k];
+        const double ex = sx[l] - sx[k], ey = sy[l] - sy[k], ez = sz[l] - sz[k];
         const double cut = p.radius_m[l] + p.radius_m[k] + half_skin[l] + half_skin[k];
         if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
       }
@@ -620,7 +634,7 @@ struct FastSimulation::Impl {
     // Non-cruisers against cruisers, in the co-moving frame (approximate cruiser positions: + margin).
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     for (const std::uint32_t a : nc) {
-      const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
+      const double ax = sx[a] - shift.x, ay = sy[a] - shift.y, az = sz[a] - shift.z;
       const double skin_a = half_skin[a] + 0.5 * skin;  // cruisers: h = skin/2
       const double cut = p.radius_m[a] + r_cruiser_max + skin_a + margin;
       for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
@@ -704,10 +718,10 @@ struct FastSimulation::Impl {
       members.push_back(contact::key_first(key));
       members.push_back(contact::key_second(key));
     }
-    catch_up(members, s);  // lazy members to step s (active ones are in p already)
+    set_build_positions(members, s);
     for (const std::uint64_t key : new_keys) {
       const std::uint32_t i = contact::key_first(key), j = contact::key_second(key);
-      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double dx = sx[i] - sx[j], dy = sy[i] - sy[j], dz = sz[i] - sz[j];
       const double rs = p.radius_m[i] + p.radius_m[j];
       if (dx * dx + dy * dy + dz * dz < rs * rs) { touching_now[i] = 1; touching_now[j] = 1; }
     }
@@ -719,7 +733,7 @@ struct FastSimulation::Impl {
       bool hot = touching_now[i] != 0 || touching_now[j] != 0;
       if (!hot) {
         // Closest approach over [0, horizon] at constant velocities.
-        const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+        const double dx = sx[i] - sx[j], dy = sy[i] - sy[j], dz = sz[i] - sz[j];
         const double ux = p.vx[i] - p.vx[j], uy = p.vy[i] - p.vy[j], uz = p.vz[i] - p.vz[j];
         const double uu = ux * ux + uy * uy + uz * uz;
         const double t = uu > 0.0 ? std::clamp(-(dx * ux + dy * uy + dz * uz) / uu, 0.0, horizon_s) : 0.0;
