@@ -32,6 +32,21 @@ using contact::pair_key;
 /// Skin of the epoch pair list as a fraction of the smallest diameter (a cost trade-off only: a larger skin
 /// lists more pairs, a smaller one rebuilds more often; the contact set never depends on it).
 constexpr double kSkinPerMinDiameter = 0.125;
+/// Every particle has a half-skin h_i: a pair is listed when its gap is below h_i + h_j, and a particle may
+/// move h_i - margin in the co-moving frame before the epoch ends (an unlisted pair cannot close its gap).
+/// Cruisers have skin/2. A non-cruiser moving with speed u relative to v0 gets h = u dt kEpochTargetSteps
+/// (within [skin/2, kMaxHalfSkinInSkins skin]), so a fast one does not end the epoch after skin/2 / u; a
+/// fixed particle (speed |v0| in the co-moving frame) gets kFixedHalfSkinInSkins skins.
+constexpr double kEpochTargetSteps = 500.0;
+/// Listed pairs whose two particles fly free (touch nothing now) and, at constant velocities, stay further
+/// apart than 2 d + M over the longest epoch are "cold": not evaluated, and a particle with only cold pairs
+/// stays lazy. A particle's deviation from its constant-velocity path at the build is checked against d
+/// (kDeviationInSkins skins): beyond it, its cold pairs are made hot (re-heat). M (kColdMarginInSkins skins)
+/// covers the growth of a deviation within one step (a faster drift ends the epoch).
+constexpr double kDeviationInSkins = 0.03125;
+constexpr double kColdMarginInSkins = 0.03125;
+constexpr double kMaxHalfSkinInSkins = 2.0;
+constexpr double kFixedHalfSkinInSkins = 3.5;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
 constexpr double kMarginPerMinDiameter = 2.0e-6;
 /// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
@@ -84,6 +99,11 @@ struct FastSimulation::Impl {
   std::size_t n_materials = 0;
   std::vector<contact::PairParameters> pair_table;
   double dt = 0.0, skin = 0.0, margin = 0.0;
+  std::vector<double> half_skin;  ///< h_i of non-cruisers, set at each build (cruisers: skin/2)
+  /// Positions at the build step of the non-cruisers and pair members: exact for active particles, the
+  /// free-flight extrapolation x + v dt n for lazy ones (off by ~n ulp, far below every margin, so the
+  /// lazy ones need no exact catch-up to be searched and classified).
+  std::vector<double> sx, sy, sz;
   bool lazy_ok = true;  ///< false with a body force: nothing is in free flight
   Vec3 v0{};            ///< the cruisers' common velocity
 
@@ -128,6 +148,16 @@ struct FastSimulation::Impl {
   std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
   std::vector<std::uint32_t> touching;       ///< listed pairs that touch now, ascending
   std::vector<double> act_free, act_cruiser;  ///< per active particle: 1 free / 1 cruiser at the last build
+  std::vector<double> act_allow2;             ///< per active particle: (h - margin)^2
+  std::vector<double> rvx, rvy, rvz;          ///< per active particle: velocity of its reference path
+  std::vector<double> act_dev2;               ///< per active particle: d^2 if it has cold pairs, else +inf
+  // Cold pairs of the epoch (keys ascending), whether re-heated, and each particle's cold pairs (CSR over
+  // the particles that have any; cold_slot: setup index -> row).
+  std::vector<std::uint64_t> cold;
+  std::vector<std::uint8_t> cold_done;
+  std::vector<std::uint32_t> cold_slot, cold_off, cold_list, cold_members;
+  std::vector<std::uint8_t> touching_now;
+  std::vector<std::uint32_t> members;
   std::vector<std::uint32_t> act_contacts;
   std::vector<std::uint32_t> fixed_contacts;
 
@@ -145,6 +175,7 @@ struct FastSimulation::Impl {
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
   std::vector<double> nq_x, nq_y, nq_z, nq_r;
+  double h_small_max = 0.0;  ///< largest h among the free non-cruisers at the build
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
@@ -182,6 +213,10 @@ struct FastSimulation::Impl {
     exit_est.assign(n, 0);
     qx.assign(n, 0.0); qy.assign(n, 0.0); qz.assign(n, 0.0);
     cell_pos.assign(n, kNone);
+    half_skin.assign(n, 0.5 * skin);
+    sx.assign(n, 0.0); sy.assign(n, 0.0); sz.assign(n, 0.0);
+    cold_slot.assign(n, kNone);
+    touching_now.assign(n, 0);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
   }
 
@@ -247,6 +282,14 @@ struct FastSimulation::Impl {
       const std::uint32_t i = ids[l];
       p.x[i] = c[0][l]; p.y[i] = c[1][l]; p.z[i] = c[2][l];
       tp[i] = s;
+    }
+  }
+
+  /// sx, sy, sz of the listed particles at step s (after scatter_active: active ones are in p at step s).
+  void set_build_positions(const std::vector<std::uint32_t>& list, std::uint64_t s) {
+    for (const std::uint32_t i : list) {
+      const double t = dt * static_cast<double>(s - tp[i]);
+      sx[i] = p.x[i] + p.vx[i] * t; sy[i] = p.y[i] + p.vy[i] * t; sz[i] = p.z[i] + p.vz[i] * t;
     }
   }
 
@@ -425,8 +468,9 @@ struct FastSimulation::Impl {
   /// velocity) could be outside the bounds, minus a safety of 2 steps.
   [[nodiscard]] std::uint64_t exit_step(std::uint32_t i, std::uint64_t s) const {
     const std::uint32_t k = slot[i];
-    const double x[3] = {k == kNone ? p.x[i] : act.x[k], k == kNone ? p.y[i] : act.y[k],
-                         k == kNone ? p.z[i] : act.z[k]};
+    const double tl = k == kNone ? dt * static_cast<double>(s - tp[i]) : 0.0;  // lazy: free flight since tp
+    const double x[3] = {k == kNone ? p.x[i] + p.vx[i] * tl : act.x[k], k == kNone ? p.y[i] + p.vy[i] * tl : act.y[k],
+                         k == kNone ? p.z[i] + p.vz[i] * tl : act.z[k]};
     const double v[3] = {k == kNone ? p.vx[i] : act.vx[k], k == kNone ? p.vy[i] : act.vy[k],
                          k == kNone ? p.vz[i] : act.vz[k]};
     const double lo[3] = {setup.bounds.lo.x, setup.bounds.lo.y, setup.bounds.lo.z};
@@ -462,15 +506,24 @@ struct FastSimulation::Impl {
     new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
   }
 
+  /// h_i (see kEpochTargetSteps); the co-moving displacement allowed in an epoch is h_i - margin.
+  [[nodiscard]] double hskin(std::uint32_t i) const { return cruiser[i] != 0 ? 0.5 * skin : half_skin[i]; }
+  /// A non-cruiser's h from its velocity at the build.
+  [[nodiscard]] double half_skin_for(std::uint32_t i) const {
+    if (p.fixed[i] != 0) return kFixedHalfSkinInSkins * skin;
+    const double h_speed = norm(p.velocity(i) - v0) * dt * kEpochTargetSteps;
+    return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
+  }
+
   /// Pairs among the small non-cruisers (radius <= 2 r_min) within R_i + R_j + skin: a dense grid over their
   /// bounding box (cells >= 2 r_small_max + skin, so neighbours are in the 27 cells around), counting sort.
   void small_nc_pairs(double r_min, double r_small_max) {
     scratch2.clear();
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min) continue;
+      if (p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0) continue;
       scratch2.push_back(i);
-      const double q[3] = {p.x[i], p.y[i], p.z[i]};
+      const double q[3] = {sx[i], sy[i], sz[i]};
       for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
     }
     const std::size_t n = scratch2.size();
@@ -492,7 +545,7 @@ struct FastSimulation::Impl {
     nc_start.assign(ncell + 1, 0);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
-      const std::int64_t c = (coord(p.z[i], 2) * dim[1] + coord(p.y[i], 1)) * dim[0] + coord(p.x[i], 0);
+      const std::int64_t c = (coord(sz[i], 2) * dim[1] + coord(sy[i], 1)) * dim[0] + coord(sx[i], 0);
       nc_cell[k] = static_cast<std::uint32_t>(c);
       ++nc_start[static_cast<std::size_t>(c) + 1];
     }
@@ -504,24 +557,28 @@ struct FastSimulation::Impl {
     nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n);
     for (std::size_t e = 0; e < n; ++e) {
       const std::uint32_t j = nc_items[e];
-      nq_x[e] = p.x[j]; nq_y[e] = p.y[j]; nq_z[e] = p.z[j]; nq_r[e] = p.radius_m[j];
+      nq_x[e] = sx[j]; nq_y[e] = sy[j]; nq_z[e] = sz[j]; nq_r[e] = p.radius_m[j];
     }
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
-      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius_m[i];
+      const double xi = sx[i], yi = sy[i], zi = sz[i], ri = p.radius_m[i], hi_skin = half_skin[i];
       const std::int64_t c = nc_cell[k];
       const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
-      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - 1));
-      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + 1));
-      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y) {
+      // Each pair is found by its partner with the larger h (ties: the lower index), whose cut is at most
+      // 2 r_max + 2 h: cells that far (1 for h = skin/2: cells are 2 r_max + skin wide).
+      const auto reach = static_cast<std::int64_t>(std::ceil((2.0 * r_small_max + 2.0 * hi_skin) / hc));
+      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - reach));
+      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + reach));
+      for (std::int64_t z = std::max<std::int64_t>(0, cz - reach); z <= std::min(dim[2] - 1, cz + reach); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - reach); y <= std::min(dim[1] - 1, cy + reach); ++y) {
           const auto row = static_cast<std::size_t>((z * dim[1] + y) * dim[0]);
           const std::uint32_t end = nc_start[row + x1 + 1];
           for (std::uint32_t e = nc_start[row + x0]; e < end; ++e) {
             const std::uint32_t j = nc_items[e];
-            if (j <= i) continue;
+            const double hj = half_skin[j];
+            if (hj > hi_skin || (hj == hi_skin && j <= i)) continue;
             const double ex = xi - nq_x[e], ey = yi - nq_y[e], ez = zi - nq_z[e];
-            const double cut = ri + nq_r[e] + skin;
+            const double cut = ri + nq_r[e] + hi_skin + hj;
             if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
           }
         }
@@ -547,7 +604,12 @@ struct FastSimulation::Impl {
     std::sort(nc.begin(), nc.end());
     nc.erase(std::unique(nc.begin(), nc.end()), nc.end());
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
-    catch_up(nc, s);
+    set_build_positions(nc, s);
+    h_small_max = 0.5 * skin;
+    for (const std::uint32_t i : nc) {
+      half_skin[i] = half_skin_for(i);
+      if (p.fixed[i] == 0) h_small_max = std::max(h_small_max, half_skin[i]);
+    }
 
     // Pairs among non-cruisers: a dense grid for the small ones, large ones against all.
     new_keys.clear();
@@ -555,27 +617,29 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : nc) r_min = std::min(r_min, p.radius_m[i]);
     double r_small_max = 0.0;
     scratch.clear();  // large non-cruisers
+    auto large = [&](std::uint32_t i) { return p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0; };
     for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min) scratch.push_back(i);
+      if (large(i)) scratch.push_back(i);
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
     small_nc_pairs(r_min, r_small_max);
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
-        if (k == l || (p.radius_m[k] > 2.0 * r_min && k < l)) continue;
-        const double ex = p.x[l] - p.x[k], ey = p.y[l] - p.y[k], ez = p.z[l] - p.z[k];
-        const double cut = p.radius_m[l] + p.radius_m[k] + skin;
+        if (k == l || (large(k) && k < l)) continue;
+        const double ex = sx[l] - sx[k], ey = sy[l] - sy[k], ez = sz[l] - sz[k];
+        const double cut = p.radius_m[l] + p.radius_m[k] + half_skin[l] + half_skin[k];
         if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
       }
     }
     // Non-cruisers against cruisers, in the co-moving frame (approximate cruiser positions: + margin).
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     for (const std::uint32_t a : nc) {
-      const double ax = p.x[a] - shift.x, ay = p.y[a] - shift.y, az = p.z[a] - shift.z;
-      const double cut = p.radius_m[a] + r_cruiser_max + skin + margin;
+      const double ax = sx[a] - shift.x, ay = sy[a] - shift.y, az = sz[a] - shift.z;
+      const double skin_a = half_skin[a] + 0.5 * skin;  // cruisers: h = skin/2
+      const double cut = p.radius_m[a] + r_cruiser_max + skin_a + margin;
       for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
         const double ex = ax - jx, ey = ay - jy, ez = az - jz;
-        const double c2 = p.radius_m[a] + rj + skin + margin;
+        const double c2 = p.radius_m[a] + rj + skin_a + margin;
         if (ex * ex + ey * ey + ez * ez < c2 * c2) add_pair(a, j);
       });
     }
@@ -592,7 +656,8 @@ struct FastSimulation::Impl {
         if (alive[i] != 0 && cruiser[i] != 0 && forced[i] == 0) { forced[i] = 1; new_forced.push_back(i); }
       }
     }
-    // The new active set: forced particles and the particles of listed pairs, ascending.
+    classify_pairs(s);
+    // The new active set: forced particles and the particles of hot pairs, ascending.
     new_act.clear();
     for (const std::uint64_t key : new_keys) {
       new_act.push_back(contact::key_first(key));
@@ -626,20 +691,148 @@ struct FastSimulation::Impl {
     catch_up(new_act, s);
 
     install(s);
+    index_cold_pairs();
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
-    const double allow = 0.5 * skin - margin;
     for (const std::uint32_t i : nc) {
       if (slot[i] != kNone) continue;
       const double u = norm(p.velocity(i) - v0);
       if (u > 0.0) {
-        const double k = std::floor(allow / (u * dt));
+        const double k = std::floor((half_skin[i] - margin) / (u * dt));
         const std::uint64_t ks = k >= 1.0 ? static_cast<std::uint64_t>(std::min(k, 1e15)) : 1;
         deadline = std::min(deadline, s + ks);
       }
     }
     st.non_cruisers = nc.size();
+  }
+
+  /// Splits the listed pairs (new_keys, positions and velocities of both particles at step s in p) into hot
+  /// ones (new_keys) and cold ones (see kDeviationInSkins). A particle touching anything now will change its
+  /// velocity: all its pairs are hot.
+  void classify_pairs(std::uint64_t s) {
+    (void)s;
+    cold.clear();
+    members.clear();
+    for (const std::uint64_t key : new_keys) {
+      members.push_back(contact::key_first(key));
+      members.push_back(contact::key_second(key));
+    }
+    set_build_positions(members, s);
+    for (const std::uint64_t key : new_keys) {
+      const std::uint32_t i = contact::key_first(key), j = contact::key_second(key);
+      const double dx = sx[i] - sx[j], dy = sy[i] - sy[j], dz = sz[i] - sz[j];
+      const double rs = p.radius_m[i] + p.radius_m[j];
+      if (dx * dx + dy * dy + dz * dz < rs * rs) { touching_now[i] = 1; touching_now[j] = 1; }
+    }
+    const double horizon_s = dt * static_cast<double>(kMaxEpochSteps + 2);
+    const double gap_keep = 2.0 * kDeviationInSkins * skin + kColdMarginInSkins * skin;
+    std::size_t w = 0;
+    for (const std::uint64_t key : new_keys) {
+      const std::uint32_t i = contact::key_first(key), j = contact::key_second(key);
+      bool hot = touching_now[i] != 0 || touching_now[j] != 0;
+      if (!hot) {
+        // Closest approach over [0, horizon] at constant velocities.
+        const double dx = sx[i] - sx[j], dy = sy[i] - sy[j], dz = sz[i] - sz[j];
+        const double ux = p.vx[i] - p.vx[j], uy = p.vy[i] - p.vy[j], uz = p.vz[i] - p.vz[j];
+        const double uu = ux * ux + uy * uy + uz * uz;
+        const double t = uu > 0.0 ? std::clamp(-(dx * ux + dy * uy + dz * uz) / uu, 0.0, horizon_s) : 0.0;
+        const double mx = dx + t * ux, my = dy + t * uy, mz = dz + t * uz;
+        const double c = p.radius_m[i] + p.radius_m[j] + gap_keep;
+        hot = mx * mx + my * my + mz * mz <= c * c;
+      }
+      if (hot) new_keys[w++] = key;
+      else cold.push_back(key);
+    }
+    new_keys.resize(w);
+    for (const std::uint32_t i : members) touching_now[i] = 0;
+  }
+
+  /// Each particle's cold pairs (after install: slots are set), and the deviation allowances.
+  void index_cold_pairs() {
+    for (const std::uint32_t i : cold_members) cold_slot[i] = kNone;
+    cold_members.clear();
+    for (const std::uint64_t key : cold) {
+      for (const std::uint32_t i : {contact::key_first(key), contact::key_second(key)}) {
+        if (cold_slot[i] == kNone) { cold_slot[i] = static_cast<std::uint32_t>(cold_members.size()); cold_members.push_back(i); }
+      }
+    }
+    const std::size_t m = cold_members.size();
+    cold_off.assign(m + 1, 0);
+    for (const std::uint64_t key : cold) { ++cold_off[cold_slot[contact::key_first(key)] + 1]; ++cold_off[cold_slot[contact::key_second(key)] + 1]; }
+    for (std::size_t r = 0; r < m; ++r) cold_off[r + 1] += cold_off[r];
+    cold_list.resize(2 * cold.size());
+    scratch.assign(cold_off.begin(), cold_off.end() - 1);
+    for (std::size_t q = 0; q < cold.size(); ++q) {
+      cold_list[scratch[cold_slot[contact::key_first(cold[q])]]++] = static_cast<std::uint32_t>(q);
+      cold_list[scratch[cold_slot[contact::key_second(cold[q])]]++] = static_cast<std::uint32_t>(q);
+    }
+    cold_done.assign(cold.size(), 0);
+    for (std::size_t k = 0; k < act_idx.size(); ++k) act_dev2[k] = dev_allow2(act_idx[k]);
+  }
+
+  [[nodiscard]] double dev_allow2(std::uint32_t i) const {
+    if (cold_slot[i] == kNone) return std::numeric_limits<double>::infinity();
+    const double d = kDeviationInSkins * skin;
+    return d * d;
+  }
+
+  /// Active particles that left their reference path by more than d: their cold pairs become hot (the
+  /// partners join the active set), before this step's force evaluation.
+  void reheat(std::uint64_t s) {
+    const double tau = dt * static_cast<double>(s - epoch_step);
+    add_keys.clear();
+    newcomers.clear();
+    const std::size_t n = act_idx.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
+      const double ex = act.x[k] - refx[k] - rvx[k] * tau, ey = act.y[k] - refy[k] - rvy[k] * tau,
+                   ez = act.z[k] - refz[k] - rvz[k] * tau;
+      if (!(ex * ex + ey * ey + ez * ez > act_dev2[k])) continue;
+      act_dev2[k] = std::numeric_limits<double>::infinity();
+      const std::uint32_t i = act_idx[k], r = cold_slot[i];
+      for (std::uint32_t e = cold_off[r]; e < cold_off[r + 1]; ++e) {
+        const std::uint32_t q = cold_list[e];
+        if (cold_done[q] != 0) continue;
+        cold_done[q] = 1;
+        const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
+        if (alive[a] == 0 || alive[b] == 0) continue;
+        add_keys.push_back(cold[q]);
+        const std::uint32_t other = a == i ? b : a;
+        if (slot[other] == kNone) newcomers.push_back(other);
+      }
+    }
+    if (add_keys.empty()) return;
+    ++st.reheats;
+    std::sort(newcomers.begin(), newcomers.end());
+    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
+    catch_up(newcomers, s);
+    for (const std::uint32_t j : newcomers) append_active(j, s);
+    std::sort(add_keys.begin(), add_keys.end());
+    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
+    merge_keys();
+  }
+
+  /// keys += add_keys (both sorted; new pairs start with a zero spring), and the local indices.
+  void merge_keys() {
+    new_keys.clear();
+    new_spring.clear();
+    std::size_t a = 0, b = 0;
+    while (a < keys.size() || b < add_keys.size()) {
+      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
+        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
+        new_keys.push_back(keys[a]);
+        new_spring.push_back(spring[a]);
+        ++a;
+      } else {
+        new_keys.push_back(add_keys[b]);
+        new_spring.push_back(Vec3{});
+        ++b;
+      }
+    }
+    keys.swap(new_keys);
+    spring.swap(new_spring);
+    set_pairs_local();
   }
 
   /// Installs new_keys / new_act (sorted) as the pair list and active set at step s, the start of an epoch:
@@ -668,6 +861,8 @@ struct FastSimulation::Impl {
     gather(p.tx, act.tx, act_idx); gather(p.ty, act.ty, act_idx); gather(p.tz, act.tz, act_idx);
     set_active_flags();
     refx = act.x; refy = act.y; refz = act.z;
+    rvx = act.vx; rvy = act.vy; rvz = act.vz;
+    act_dev2.assign(act_idx.size(), std::numeric_limits<double>::infinity());  // set by index_cold_pairs
     epoch_step = s;
     set_pairs_local();
   }
@@ -704,39 +899,23 @@ struct FastSimulation::Impl {
     for (const std::uint32_t c : deflected) {
       drop_cruiser(c);
       nc.push_back(c);
+      half_skin[c] = 0.5 * skin;  // its pairs were listed with a cruiser's h; its allowance stays
       act_cruiser[slot[c]] = 0.0;
     }
     std::sort(newcomers.begin(), newcomers.end());
     newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
     catch_up(newcomers, s);  // lazy cruisers, brought to step s
-    // Newcomers' displacement reference: where the cruise put them at the epoch start.
-    const Vec3 back = v0 * (dt * static_cast<double>(s - epoch_step));
-    for (const std::uint32_t j : newcomers) append_active(j, back);
+    for (const std::uint32_t j : newcomers) append_active(j, s);
     // Keys: merge the additions (sorted) into the sorted list; existing pairs keep their springs.
     std::sort(add_keys.begin(), add_keys.end());
     add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
-    new_keys.clear();
-    new_spring.clear();
-    std::size_t a = 0, b = 0;
-    while (a < keys.size() || b < add_keys.size()) {
-      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
-        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
-        new_keys.push_back(keys[a]);
-        new_spring.push_back(spring[a]);
-        ++a;
-      } else {
-        new_keys.push_back(add_keys[b]);
-        new_spring.push_back(Vec3{});
-        ++b;
-      }
-    }
-    keys.swap(new_keys);
-    spring.swap(new_spring);
-    set_pairs_local();
+    merge_keys();
   }
 
-  /// Appends lazy particle j (at the current step) to the active arrays.
-  void append_active(std::uint32_t j, const Vec3& back) {
+  /// Appends lazy particle j (brought to step s) to the active arrays. It has flown at constant velocity
+  /// since the epoch start: its reference is where that path was then.
+  void append_active(std::uint32_t j, std::uint64_t s) {
+    const Vec3 back = p.velocity(j) * (dt * static_cast<double>(s - epoch_step));
     slot[j] = static_cast<std::uint32_t>(act_idx.size());
     act_idx.push_back(j);
     Particles& a = act;
@@ -749,9 +928,13 @@ struct FastSimulation::Impl {
     a.fx.push_back(p.fx[j]); a.fy.push_back(p.fy[j]); a.fz.push_back(p.fz[j]);
     a.tx.push_back(p.tx[j]); a.ty.push_back(p.ty[j]); a.tz.push_back(p.tz[j]);
     refx.push_back(p.x[j] - back.x); refy.push_back(p.y[j] - back.y); refz.push_back(p.z[j] - back.z);
+    rvx.push_back(p.vx[j]); rvy.push_back(p.vy[j]); rvz.push_back(p.vz[j]);
+    act_dev2.push_back(dev_allow2(j));
     act_free.push_back(p.fixed[j] != 0 ? 0.0 : 1.0);
     act_cruiser.push_back(cruiser[j] != 0 ? 1.0 : 0.0);
     act_contacts.push_back(0);
+    const double allow = hskin(j) - margin;
+    act_allow2.push_back(allow * allow);
   }
 
   /// Per active particle: the body-force mask and the cruiser flag of the kernels.
@@ -760,9 +943,12 @@ struct FastSimulation::Impl {
     act_free.resize(n);
     act_cruiser.resize(n);
     act_contacts.resize(n);
+    act_allow2.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       act_free[k] = act.fixed[k] != 0 ? 0.0 : 1.0;
       act_cruiser[k] = cruiser[act_idx[k]] != 0 ? 1.0 : 0.0;
+      const double allow = hskin(act_idx[k]) - margin;
+      act_allow2[k] = allow * allow;
     }
   }
 
@@ -777,6 +963,9 @@ struct FastSimulation::Impl {
     a.inv_mass = act.inv_mass_kg.data(); a.inv_inertia = act.inv_inertia_kg_m2.data();
     a.free_flag = act_free.data(); a.cruiser_flag = act_cruiser.data();
     a.refx = refx.data(); a.refy = refy.data(); a.refz = refz.data();
+    a.allow2 = act_allow2.data();
+    a.rvx = rvx.data(); a.rvy = rvy.data(); a.rvz = rvz.data();
+    a.dev2 = act_dev2.data();
     return a;
   }
 
@@ -916,16 +1105,20 @@ struct FastSimulation::Impl {
   [[nodiscard]] int epoch_over(std::uint64_t s) const {
     if (s >= deadline) return 1;
     const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
-    const double allow = 0.5 * skin - margin;
-    const double allow2 = allow * allow;
     const std::size_t n = act_idx.size();
     bool over = false;
     for (std::size_t k = 0; k < n; ++k) {
       const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y,
                    dz = act.z[k] - refz[k] - shift.z;
-      over |= dx * dx + dy * dy + dz * dz > allow2;
+      over |= dx * dx + dy * dy + dz * dz > act_allow2[k];
     }
     if (over) return 1;
+    const double growth = 0.25 * kColdMarginInSkins * skin / dt;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
+      const double wx = act.vx[k] - rvx[k], wy = act.vy[k] - rvy[k], wz = act.vz[k] - rvz[k];
+      if (wx * wx + wy * wy + wz * wz > growth * growth) return 1;  // a deviation could outgrow the margin
+    }
     for (std::size_t k = 0; k < n; ++k) {
       if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) return 2;
     }
@@ -972,6 +1165,7 @@ struct FastSimulation::Impl {
     const std::uint64_t s = step + 1;
     const bool parallel = detail::go_parallel(setup.threads, act.size());
     int why = 0;
+    bool check_paths = false;
     if (parallel) {
       half_kick_active();
       drift_active();
@@ -983,9 +1177,11 @@ struct FastSimulation::Impl {
       fp.dt_s = dt;
       fp.g_m_s2 = setup.body_acceleration_m_s2;
       fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
-      const double allow = 0.5 * skin - margin;
-      fp.allow2 = allow * allow;
+
       fp.v0_m_s = v0;
+      fp.tau_s = dt * static_cast<double>(s - epoch_step);
+      const double step_growth = 0.25 * kColdMarginInSkins * skin;
+      fp.max_step2 = step_growth * step_growth;
       fp.lo_m = setup.bounds.lo;
       fp.hi_m = setup.bounds.hi;
       const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
@@ -995,9 +1191,14 @@ struct FastSimulation::Impl {
       } else {
         why = (s >= deadline || fh.moved_far) ? 1 : fh.cruiser_deflected ? 2 : 0;
       }
+      if (fh.too_fast) why = 1;
+      check_paths = fh.deviated || fh.outside;
     }
     if (why == 1 || (why == 2 && !kPromote)) rebuild(s);
-    else if (why == 2) promote(s);
+    else {
+      if (why == 2) promote(s);
+      if (check_paths || parallel) reheat(s);
+    }
     evaluate_forces(dt);
     if (parallel) half_kick_active();
     else kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
