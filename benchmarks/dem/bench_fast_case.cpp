@@ -10,6 +10,10 @@
 // same initial state (every particle's position and velocity, from build_case), `model hertz tangential
 // history`, the big sphere held by `fix freeze`, its force averaged over all N steps into DIR/force.txt
 // (see ../shared/reference/liggghts-notes.md).
+//   --liggghts-cv K (with --liggghts-deck): also dump every K steps the particles of a box around the big
+//   sphere that holds the case's largest averaging CV (DIR/cv/d.<step>.txt), and average the force and the
+//   big sphere's contact count over every K steps (DIR/force_every.txt); tools/liggghts_to_run.py turns them
+//   into a run file that `ssdrag-dem average` reads (omega per CV from LIGGGHTS).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -74,7 +78,8 @@ int run(const BuiltCase& bc, std::uint64_t steps, const char* name, std::uint64_
   return 0;
 }
 
-int write_liggghts_deck(const BuiltCase& bc, std::uint64_t steps, const std::string& dir) {
+int write_liggghts_deck(const BuiltCase& bc, const CaseSpec& spec, std::uint64_t steps, const std::string& dir,
+                        std::uint64_t cv_every) {
   const SimulationSetup& s = bc.setup;
   if (s.materials.size() != 1) {
     std::fprintf(stderr, "liggghts deck: one material only\n");
@@ -119,7 +124,26 @@ int write_liggghts_deck(const BuiltCase& bc, std::uint64_t steps, const std::str
      << "timestep " << s.time_step_s << "\n"
      << "group big type 1\ngroup small type 2\n"
      << "fix integr small nve/sphere\nfix fr big freeze\n"
-     << "fix avef all ave/time 1 " << steps << " " << steps << " f_fr[1] f_fr[2] f_fr[3] file force.txt\n"
+     << "fix avef all ave/time 1 " << steps << " " << steps << " f_fr[1] f_fr[2] f_fr[3] file force.txt\n";
+  if (cv_every > 0) {
+    // The box: the largest CV (edges in d_s + d_b) around the big sphere, grown by one small diameter so
+    // that every particle cut by a CV face is in the dump.
+    const ParticleInit* big = nullptr;
+    for (const auto& p : s.particles) if (p.fixed) { big = &p; break; }
+    if (big == nullptr || !spec.averaging || spec.averaging->edges.empty()) {
+      std::fprintf(stderr, "--liggghts-cv: the case needs a fixed big particle and [averaging] edges\n");
+      return 2;
+    }
+    const double half = 0.5 * spec.averaging->edges.back() * (d_min + big->diameter_m) + d_min;
+    const Vec3 o = big->position_m;
+    in << "region cvbox block " << o.x - half << " " << o.x + half << " " << o.y - half << " " << o.y + half << " "
+       << o.z - half << " " << o.z + half << " units box\n"
+       << "compute ncon big contact/atom\ncompute nsum big reduce sum c_ncon\n"
+       << "fix avecv all ave/time 1 " << cv_every << " " << cv_every << " f_fr[1] f_fr[2] f_fr[3] c_nsum file force_every.txt\n"
+       << "dump cvd all custom " << cv_every << " cv/d.*.txt id type radius x y z vx vy vz omegax omegay omegaz\n"
+       << "dump_modify cvd region cvbox sort id\n";
+  }
+  in
      << "thermo 10000\nthermo_modify lost ignore norm no\n"
      << "run " << steps << "\n";
   return 0;
@@ -138,6 +162,7 @@ int main(int argc, char** argv) {
   std::string deck_dir;
   double fraction = 0.0;
   std::uint64_t report_every = 0;
+  std::uint64_t cv_every = 0;
   for (int a = 2; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
     if (k == "--steps") steps = std::strtoull(v.c_str(), nullptr, 10);
@@ -146,13 +171,15 @@ int main(int argc, char** argv) {
     else if (k == "--liggghts-deck") deck_dir = v;
     else if (k == "--fraction") fraction = std::strtod(v.c_str(), nullptr);
     else if (k == "--report-every") report_every = std::strtoull(v.c_str(), nullptr, 10);
+    else if (k == "--liggghts-cv") cv_every = std::strtoull(v.c_str(), nullptr, 10);
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
-  const BuiltCase bc = build_case(load_case(argv[1]), threads);
+  const CaseSpec spec = load_case(argv[1]);
+  const BuiltCase bc = build_case(spec, threads);
   if (steps == 0 && fraction > 0.0)
     steps = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(bc.steps)));
   if (steps == 0) steps = bc.steps;
-  if (!deck_dir.empty()) return write_liggghts_deck(bc, steps, deck_dir);
+  if (!deck_dir.empty()) return write_liggghts_deck(bc, spec, steps, deck_dir, cv_every);
   if (engine == "fast") return run<fast::FastSimulation>(bc, steps, "fast", report_every);
   if (engine == "reference") return run<Simulation>(bc, steps, "reference", report_every);
   std::fprintf(stderr, "--engine must be fast or reference\n");
