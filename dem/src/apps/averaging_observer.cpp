@@ -15,7 +15,12 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c) 
 void AveragingObserver::after_step(std::uint64_t step, const io::EngineView& sim) {
   // config_from_case needs [big]: it is the first fixed particle (build_case's order).
   averager_.add_step(step, sim.fixed_force_N(0), sim.fixed_contacts(0));
-  if (averager_.sample_due(step)) averager_.add_sample(step, sim.particles());
+  if (averager_.sample_due(step)) {
+    // Only particles that can reach into the largest CV contribute (ControlVolumes::accumulate skips the
+    // others), so the sample equals the one over all particles, bit for bit.
+    const auto& cfg = averager_.config();
+    averager_.add_sample(step, sim.particles_near(cfg.centre_m, 0.5 * cfg.edges_m().back()));
+  }
 }
 
 }  // namespace ssdrag::dem::apps

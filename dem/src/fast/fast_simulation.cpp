@@ -327,7 +327,8 @@ struct FastSimulation::Impl {
       const int m = static_cast<int>(std::min<std::size_t>(kLanes, scratch.size() - first));
       catch_up_chunk(scratch.data() + first, m, s);
     };
-    if (nt > 1 && chunks >= 16) {
+    // Threads only for long catch-ups (the first build, exports): a fork/join costs more than short ones.
+    if (nt > 1 && chunks >= 64 && total >= (std::uint64_t{1} << 24)) {
 #pragma omp parallel for schedule(dynamic, 8) num_threads(nt)
       for (std::int64_t c = 0; c < chunks; ++c) chunk(c);
     } else {
@@ -1240,22 +1241,63 @@ struct FastSimulation::Impl {
   [[nodiscard]] Vec3 force(std::uint32_t i) const { return slot[i] == kNone ? p.force(i) : act.force(slot[i]); }
   [[nodiscard]] Vec3 torque(std::uint32_t i) const { return slot[i] == kNone ? p.torque(i) : act.torque(slot[i]); }
 
+  void append_state(ParticleState& s, std::uint32_t i) const {
+    s.id.push_back(p.id[i]);
+    s.material.push_back(p.material[i]);
+    s.diameter_m.push_back(2.0 * p.radius_m[i]);
+    s.density_kg_m3.push_back(setup.materials[p.material[i]].density_kg_m3);
+    s.fixed.push_back(p.fixed[i]);
+    s.position_m.push_back(pos(i));
+    s.velocity_m_s.push_back(vel(i));
+    s.angular_velocity_rad_s.push_back(ang(i));
+  }
+
   [[nodiscard]] ParticleState export_particles() {
     catch_up_all();
     ParticleState s;
     for (std::uint32_t i = 0; i < p.size(); ++i) {
-      if (alive[i] == 0) continue;
-      s.id.push_back(p.id[i]);
-      s.material.push_back(p.material[i]);
-      s.diameter_m.push_back(2.0 * p.radius_m[i]);
-      s.density_kg_m3.push_back(setup.materials[p.material[i]].density_kg_m3);
-      s.fixed.push_back(p.fixed[i]);
-      s.position_m.push_back(pos(i));
-      s.velocity_m_s.push_back(vel(i));
-      s.angular_velocity_rad_s.push_back(ang(i));
+      if (alive[i] != 0) append_state(s, i);
     }
     return s;
   }
+
+  /// See FastSimulation::particles_near. Candidates: active particles, lazy non-cruisers by their free-flight
+  /// position, lazy cruisers from the co-moving grid; the candidates are brought up to date exactly and
+  /// tested on their exact positions.
+  [[nodiscard]] ParticleState export_near(const Vec3& c, double half) {
+    double r_max = 0.0;
+    for (std::size_t k = 0; k < fixed_index.size(); ++k) r_max = std::max(r_max, p.radius_m[fixed_index[k]]);
+    r_max = std::max(r_max, r_cruiser_max);
+    for (const std::uint32_t i : nc) r_max = std::max(r_max, p.radius_m[i]);
+    const double reach = half + r_max + 2.0 * margin;  // margin: extrapolation and grid rounding
+    auto near = [&](double x, double y, double z) {
+      return std::max({std::abs(x - c.x), std::abs(y - c.y), std::abs(z - c.z)}) < reach;
+    };
+    near_ids.clear();
+    for (std::size_t k = 0; k < act_idx.size(); ++k) {
+      if (alive[act_idx[k]] != 0 && near(act.x[k], act.y[k], act.z[k])) near_ids.push_back(act_idx[k]);
+    }
+    for (const std::uint32_t i : nc) {
+      if (alive[i] == 0 || slot[i] != kNone) continue;
+      const double t = dt * static_cast<double>(step - tp[i]);
+      if (near(p.x[i] + p.vx[i] * t, p.y[i] + p.vy[i] * t, p.z[i] + p.vz[i] * t)) near_ids.push_back(i);
+    }
+    const Vec3 shift = v0 * (dt * static_cast<double>(step));
+    for_cruisers_near(c.x - shift.x, c.y - shift.y, c.z - shift.z, reach + rounding_bound(step),
+                      [&](std::uint32_t j, double, double, double, double) {
+                        if (slot[j] == kNone) near_ids.push_back(j);
+                      });
+    std::sort(near_ids.begin(), near_ids.end());
+    near_ids.erase(std::unique(near_ids.begin(), near_ids.end()), near_ids.end());
+    catch_up(near_ids, step);
+    ParticleState s;
+    for (const std::uint32_t i : near_ids) {
+      const Vec3 d = pos(i) - c;
+      if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < half + p.radius_m[i]) append_state(s, i);
+    }
+    return s;
+  }
+  std::vector<std::uint32_t> near_ids;
 };
 
 FastSimulation::FastSimulation(const SimulationSetup& setup) : impl_(std::make_unique<Impl>(setup)) {
@@ -1330,6 +1372,9 @@ std::size_t FastSimulation::fixed_contacts(std::size_t k) const {
 std::uint64_t FastSimulation::removed_count() const { return impl_->removed; }
 Vec3 FastSimulation::removed_momentum_kg_m_s() const { return impl_->removed_momentum; }
 ParticleState FastSimulation::particles() const { return impl_->export_particles(); }
+ParticleState FastSimulation::particles_near(const Vec3& centre, double half_m) const {
+  return impl_->export_near(centre, half_m);
+}
 
 EngineState FastSimulation::state() const {
   Impl& m = *impl_;

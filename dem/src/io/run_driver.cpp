@@ -91,6 +91,24 @@ void print_case_summary(std::FILE* out, const CaseSpec& c, const BuiltCase& b) {
 
 namespace {
 
+/// The particles of `all` that may reach into the cube (see EngineView::particles_near), in order.
+ParticleState near_subset(const ParticleState& all, const Vec3& centre, double half_m) {
+  ParticleState out;
+  for (std::size_t i = 0; i < all.id.size(); ++i) {
+    const Vec3 d = all.position_m[i] - centre;
+    if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) >= half_m + 0.5 * all.diameter_m[i]) continue;
+    out.id.push_back(all.id[i]);
+    out.material.push_back(all.material[i]);
+    out.diameter_m.push_back(all.diameter_m[i]);
+    out.density_kg_m3.push_back(all.density_kg_m3[i]);
+    out.fixed.push_back(all.fixed[i]);
+    out.position_m.push_back(all.position_m[i]);
+    out.velocity_m_s.push_back(all.velocity_m_s[i]);
+    out.angular_velocity_rad_s.push_back(all.angular_velocity_rad_s[i]);
+  }
+  return out;
+}
+
 /// EngineView over either engine.
 template <class Sim>
 class View final : public EngineView {
@@ -102,6 +120,13 @@ class View final : public EngineView {
   Vec3 fixed_force_N(std::size_t k) const override { return sim_.fixed_force_N(k); }
   std::size_t fixed_contacts(std::size_t k) const override { return sim_.fixed_contacts(k); }
   ParticleState particles() const override { return sim_.particles(); }
+  ParticleState particles_near(const Vec3& centre, double half_m) const override {
+    if constexpr (requires { sim_.particles_near(centre, half_m); }) {
+      return sim_.particles_near(centre, half_m);
+    } else {
+      return near_subset(sim_.particles(), centre, half_m);
+    }
+  }
 
  private:
   const Sim& sim_;

@@ -80,6 +80,10 @@ class FastSimulation {
   /// particles), so they compare directly with Simulation's. Brings lazy particles up to date (no effect
   /// on the results).
   [[nodiscard]] ParticleState particles() const;
+  /// The particles whose sphere may reach into the cube of half-edge half_m around centre (max |x - centre| <
+  /// half_m + R), in the order of particles(). Only those are brought up to date: a control-volume sampler
+  /// costs what the cube holds, not the whole stream.
+  [[nodiscard]] ParticleState particles_near(const Vec3& centre, double half_m) const;
   [[nodiscard]] EngineState state() const;
   [[nodiscard]] std::vector<std::pair<std::uint64_t, std::uint64_t>> contact_pairs() const;
   [[nodiscard]] std::uint64_t neighbor_builds() const;

@@ -31,6 +31,10 @@ class EngineView {
   [[nodiscard]] virtual Vec3 fixed_force_N(std::size_t k) const = 0;
   [[nodiscard]] virtual std::size_t fixed_contacts(std::size_t k) const = 0;
   [[nodiscard]] virtual ParticleState particles() const = 0;
+  /// The particles whose sphere may reach into the cube of half-edge half_m around centre (every particle with
+  /// max |x - centre| < half_m + R, possibly a few more), in the order of particles(). What a sampler of
+  /// control volumes needs; the fast engine finds them without bringing the whole stream up to date.
+  [[nodiscard]] virtual ParticleState particles_near(const Vec3& centre, double half_m) const = 0;
 };
 
 /// Something that follows a run step by step and writes its results into the same run file (the on-the-fly
