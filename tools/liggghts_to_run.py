@@ -9,7 +9,8 @@ LIGGGHTS within statistical uncertainty").
     ssdrag-dem average DIR/liggghts.h5 --source snapshots
 
 What goes in (docs/averaging.md, "Recomputing from a run file"): the root attributes case_toml, time_step and
-steps; /force/time, /force/big and /force/contacts as means over every K steps (force_every = K); one
+steps; /force/time and /force/big as means over every K steps (force_every = K; no /force/contacts: LIGGGHTS' per-atom
+contact count would cost a neighbour-list build every step, and only the "contacts" normalisation uses it); one
 /snapshots/<k> per dump (the particles of a box holding the largest CV, the big sphere included), with
 position, velocity, angular_velocity, diameter, density, fixed, id and material. Atom type 1 is the big
 sphere (the case's [big] material), type 2 the stream ([stream] material), as the deck writes them.
@@ -37,8 +38,8 @@ def read_force(path):
             if line.startswith("#") or not line.strip():
                 continue
             v = line.split()
-            if len(v) != 5:
-                fail(f"{path}: expected 'step fx fy fz contacts' per line, got {line.strip()!r}")
+            if len(v) != 4:
+                fail(f"{path}: expected 'step fx fy fz' per line, got {line.strip()!r}")
             rows.append([float(x) for x in v])
     if not rows:
         fail(f"{path}: no force rows")
@@ -104,7 +105,6 @@ def main():
         g.attrs["sampling"] = f"means over every {every} steps (LIGGGHTS fix ave/time of fix freeze's force)"
         g.create_dataset("time", data=force[:, 0] * dt).attrs["units"] = "s"
         g.create_dataset("big", data=force[:, 1:4]).attrs["units"] = "N"
-        g.create_dataset("contacts", data=force[:, 4]).attrs["units"] = "1"
         sg = h.create_group("snapshots")
         for k, (step, path) in enumerate(dumps):
             s, cols, d = read_dump(path)

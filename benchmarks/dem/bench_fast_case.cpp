@@ -11,8 +11,8 @@
 // history`, the big sphere held by `fix freeze`, its force averaged over all N steps into DIR/force.txt
 // (see ../shared/reference/liggghts-notes.md).
 //   --liggghts-cv K (with --liggghts-deck): also dump every K steps the particles of a box around the big
-//   sphere that holds the case's largest averaging CV (DIR/cv/d.<step>.txt), and average the force and the
-//   big sphere's contact count over every K steps (DIR/force_every.txt); tools/liggghts_to_run.py turns them
+//   sphere that holds the case's largest averaging CV (DIR/cv/d.<step>.txt), and average the force on the
+//   big sphere over every K steps (DIR/force_every.txt); tools/liggghts_to_run.py turns them
 //   into a run file that `ssdrag-dem average` reads (omega per CV from LIGGGHTS).
 #include <algorithm>
 #include <chrono>
@@ -138,8 +138,8 @@ int write_liggghts_deck(const BuiltCase& bc, const CaseSpec& spec, std::uint64_t
     const Vec3 o = big->position_m;
     in << "region cvbox block " << o.x - half << " " << o.x + half << " " << o.y - half << " " << o.y + half << " "
        << o.z - half << " " << o.z + half << " units box\n"
-       << "compute ncon big contact/atom\ncompute nsum big reduce sum c_ncon\n"
-       << "fix avecv all ave/time 1 " << cv_every << " " << cv_every << " f_fr[1] f_fr[2] f_fr[3] c_nsum file force_every.txt\n"
+       // No contact count: compute contact/atom would rebuild a neighbour list every step (3x the run time).
+       << "fix avecv all ave/time 1 " << cv_every << " " << cv_every << " f_fr[1] f_fr[2] f_fr[3] file force_every.txt\n"
        << "dump cvd all custom " << cv_every << " cv/d.*.txt id type radius x y z vx vy vz omegax omegay omegaz\n"
        << "dump_modify cvd region cvbox sort id\n";
   }
