@@ -207,6 +207,30 @@ TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
   compare(s, 300, 100);
 }
 
+TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
+  // A and B fly side by side 20 um apart (a listed pair that stays apart at constant velocity: cold, both
+  // lazy); C catches up with A from the side and pushes it into B. The fast path must make A-B hot before A
+  // reaches B (re-heat), or the A-B contact would be missed. A stream of cruisers far away sets v0.
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
+  const double d = 5e-4;
+  s.particles.push_back(particle(1, 5 * d, {0.0, 0.0, -0.004}, {}, true));
+  const Vec3 v{0.0, 0.02, -0.5};
+  s.particles.push_back(particle(2, d, {0.0, 0.0, 0.0}, v));                                // A
+  s.particles.push_back(particle(3, d, {d + 20e-6, 0.0, 0.0}, v));                          // B
+  s.particles.push_back(particle(4, d, {-d - 30e-6, 0.0, 0.0}, v + Vec3{1.0, 0.0, 0.0}));   // C
+  for (int k = 0; k < 27; ++k)
+    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
+                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)},
+                                   {0.0, 0.0, -0.5}));
+  s.bounds.lo = {-0.01, -0.01, -0.01};
+  s.bounds.hi = {0.01, 0.01, 0.01};
+  const auto contacts = compare(s, 2000, 1, 100);
+  EXPECT_GE(contacts, 2u);  // C-A, then A-B
+  FastSimulation fst(s);
+  fst.advance(2000);
+  EXPECT_GE(fst.stats().reheats, 1u);
+}
+
 TEST(FastPath, MostParticleStepsAreSkippedInADiluteStream) {
   const SimulationSetup s = stress(1000, 0.5, 2.0, 0, 17, 0.0);
   FastSimulation fst(s);

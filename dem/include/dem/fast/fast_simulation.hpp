@@ -7,19 +7,25 @@
 /// dilute stream are in free flight for most of the run, and most of them move with one common velocity v0
 /// ("cruisers"): two cruisers never approach each other (up to rounding, bounded below). So:
 ///  - cruisers are binned once in a grid in the frame moving with v0 and then left alone: their positions
-///    are brought up to date lazily ("catch-up"), with the same n additions x += dt v that n reference steps
-///    do (bit-identical, done many particles at a time in a vectorised loop);
-///  - every other particle ("non-cruiser": the fixed ones, scattered ones, any other velocity) is tracked
-///    explicitly; at an epoch build every pair with at least one non-cruiser within R_i + R_j + skin (in the
-///    co-moving frame) is listed, and only the particles of listed pairs, plus those about to leave the
-///    bounds, are stepped ("active"); everything else is lazy;
-///  - the epoch ends (rebuild) when an active particle has moved skin/2 - margin in the co-moving frame,
-///    when a lazy non-cruiser could have (deadline from its constant speed), when a cruiser's velocity has
-///    changed (it then becomes a non-cruiser before its next force evaluation), or after kMaxEpochSteps.
+///    are brought up to date lazily ("catch-up") with exactly the n additions x += dt v that n reference
+///    steps do -- a vectorised loop for short gaps, exact jumps within binades (detail/free_flight.hpp) for
+///    long ones;
+///  - every other particle ("non-cruiser": fixed, scattered, any other velocity) is tracked explicitly. At an
+///    epoch build every pair with a non-cruiser whose gap is below h_i + h_j is listed (h: a per-particle
+///    half-skin, skin/2 for cruisers, larger for fast non-cruisers and fixed particles, so they do not end
+///    epochs early). Listed pairs whose particles fly free and, at constant velocities, stay apart over the
+///    longest epoch are "cold": not evaluated; only the particles of "hot" pairs and those about to leave
+///    the bounds are stepped ("active"), everything else is lazy;
+///  - the epoch ends (rebuild) when a particle has moved h - margin in the co-moving frame (active ones by a
+///    per-step check, lazy ones by a deadline from their constant velocity), or after kMaxEpochSteps. An
+///    active cruiser whose velocity changed becomes a non-cruiser before its next force evaluation (its pairs
+///    with cruisers are added: promote); an active particle that left its constant-velocity path by more than
+///    d makes its cold pairs hot before the next force evaluation (re-heat; their lazy partners join).
 /// Contacts use the reference contact kernels (contact/contact_model.hpp), kicks and drifts the reference
-/// integrator (integrate/velocity_verlet.hpp), forces are summed per particle in the reference order
-/// (ascending partner index), springs follow the reference rule (kept while touching, zero otherwise), so
-/// every number equals the reference engine's (the tests compare bit for bit).
+/// integrator's expressions (integrate/velocity_verlet.hpp), forces are summed per particle in the reference
+/// order (ascending partner index), springs follow the reference rule (kept while touching, zero otherwise),
+/// so every number equals the reference engine's (the tests compare bit for bit). What is skipped is only
+/// work whose result is known: zero forces, additions done later, pairs that cannot touch.
 ///
 /// Rounding bound. A cruiser's co-moving position drifts by rounding only, at most 2^-52 L per axis and step
 /// (L: largest coordinate). Cruiser pairs closer than `margin` at the grid build are made non-cruisers, and
