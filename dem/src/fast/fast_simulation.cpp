@@ -174,8 +174,9 @@ struct FastSimulation::Impl {
   std::vector<std::uint64_t> new_keys;
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
-  std::vector<double> nq_x, nq_y, nq_z, nq_r;
+  std::vector<double> nq_x, nq_y, nq_z, nq_r, nq_h;
   double h_small_max = 0.0;  ///< largest h among the free non-cruisers at the build
+  std::size_t nc_sorted = 0;  ///< nc[0, nc_sorted) is sorted (as left by the last build)
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
@@ -516,8 +517,9 @@ struct FastSimulation::Impl {
     return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
   }
 
-  /// Pairs among the small non-cruisers (radius <= 2 r_min) within R_i + R_j + skin: a dense grid over their
-  /// bounding box (cells >= 2 r_small_max + skin, so neighbours are in the 27 cells around), counting sort.
+  /// Pairs among the small free non-cruisers (radius <= 2 r_min) with a gap below h_i + h_j: a dense grid over
+  /// their bounding box (cells 2 r_small_max + skin wide: for h = skin/2 the neighbours are in the 27 cells
+  /// around), counting sort; positions sx, sy, sz.
   void small_nc_pairs(double r_min, double r_small_max) {
     scratch2.clear();
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -555,10 +557,10 @@ struct FastSimulation::Impl {
     nc_cursor.assign(nc_start.begin(), nc_start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) nc_items[nc_cursor[nc_cell[k]]++] = scratch2[k];
     // Positions and radii in cell order: the queries below read them contiguously.
-    nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n);
+    nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n); nq_h.resize(n);
     for (std::size_t e = 0; e < n; ++e) {
       const std::uint32_t j = nc_items[e];
-      nq_x[e] = sx[j]; nq_y[e] = sy[j]; nq_z[e] = sz[j]; nq_r[e] = p.radius_m[j];
+      nq_x[e] = sx[j]; nq_y[e] = sy[j]; nq_z[e] = sz[j]; nq_r[e] = p.radius_m[j]; nq_h[e] = half_skin[j];
     }
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = scratch2[k];
@@ -575,9 +577,10 @@ struct FastSimulation::Impl {
           const auto row = static_cast<std::size_t>((z * dim[1] + y) * dim[0]);
           const std::uint32_t end = nc_start[row + x1 + 1];
           for (std::uint32_t e = nc_start[row + x0]; e < end; ++e) {
+            const double hj = nq_h[e];
+            if (hj > hi_skin) continue;
             const std::uint32_t j = nc_items[e];
-            const double hj = half_skin[j];
-            if (hj > hi_skin || (hj == hi_skin && j <= i)) continue;
+            if (hj == hi_skin && j <= i) continue;
             const double ex = xi - nq_x[e], ey = yi - nq_y[e], ez = zi - nq_z[e];
             const double cut = ri + nq_r[e] + hi_skin + hj;
             if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
@@ -602,9 +605,13 @@ struct FastSimulation::Impl {
       }
     }
     if (!exit_order.empty() && rounding_bound(s) > 0.25 * margin) regrid(s);
-    std::sort(nc.begin(), nc.end());
+    // nc was sorted at the last build; only what was appended since needs sorting.
+    const auto mid_nc = nc.begin() + static_cast<std::ptrdiff_t>(std::min(nc_sorted, nc.size()));
+    std::sort(mid_nc, nc.end());
+    std::inplace_merge(nc.begin(), mid_nc, nc.end());
     nc.erase(std::unique(nc.begin(), nc.end()), nc.end());
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
+    nc_sorted = nc.size();
     set_build_positions(nc, s);
     h_small_max = 0.5 * skin;
     for (const std::uint32_t i : nc) {
@@ -708,11 +715,10 @@ struct FastSimulation::Impl {
     st.non_cruisers = nc.size();
   }
 
-  /// Splits the listed pairs (new_keys, positions and velocities of both particles at step s in p) into hot
-  /// ones (new_keys) and cold ones (see kDeviationInSkins). A particle touching anything now will change its
+  /// Splits the listed pairs (new_keys) into hot ones (new_keys) and cold ones (see kDeviationInSkins), from
+  /// the particles' positions at step s (sx, sy, sz) and velocities. A particle touching anything now will change its
   /// velocity: all its pairs are hot.
   void classify_pairs(std::uint64_t s) {
-    (void)s;
     cold.clear();
     members.clear();
     for (const std::uint64_t key : new_keys) {
@@ -1085,6 +1091,7 @@ struct FastSimulation::Impl {
       tp[i] = s;
       act_free[k] = 0.0;
       act_cruiser[k] = 0.0;
+      act_dev2[k] = std::numeric_limits<double>::infinity();  // its cold pairs died with it
       act.vx[k] = v0.x; act.vy[k] = v0.y; act.vz[k] = v0.z;
       act.wx[k] = 0.0; act.wy[k] = 0.0; act.wz[k] = 0.0;
       act.fx[k] = 0.0; act.fy[k] = 0.0; act.fz[k] = 0.0;
