@@ -177,6 +177,12 @@ struct FastSimulation::Impl {
   std::vector<double> nq_x, nq_y, nq_z, nq_r, nq_h;
   double h_small_max = 0.0;  ///< largest h among the free non-cruisers at the build
   std::size_t nc_sorted = 0;  ///< nc[0, nc_sorted) is sorted (as left by the last build)
+  // The grid of small free non-cruisers of the last build (nc_start/nc_items/nq_*), kept for re-references.
+  std::size_t ncg_n = 0;
+  double ncg_hc = 1.0, ncg_rmax = 0.0, ncg_lo[3] = {0, 0, 0};
+  std::int64_t ncg_dim[3] = {1, 1, 1};
+  std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
+  std::vector<std::uint32_t> far_slots;
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
@@ -530,6 +536,7 @@ struct FastSimulation::Impl {
       for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
     }
     const std::size_t n = scratch2.size();
+    ncg_n = 0;
     if (n < 2) return;
     double hc = 2.0 * r_small_max + skin;
     auto count_cells = [&]() {
@@ -553,6 +560,8 @@ struct FastSimulation::Impl {
       ++nc_start[static_cast<std::size_t>(c) + 1];
     }
     for (std::size_t c = 0; c < ncell; ++c) nc_start[c + 1] += nc_start[c];
+    ncg_n = n; ncg_hc = hc; ncg_rmax = r_small_max;
+    for (int a = 0; a < 3; ++a) { ncg_lo[a] = lo[a]; ncg_dim[a] = dim[a]; }
     nc_items.resize(n);
     nc_cursor.assign(nc_start.begin(), nc_start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) nc_items[nc_cursor[nc_cell[k]]++] = scratch2[k];
@@ -631,6 +640,7 @@ struct FastSimulation::Impl {
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
     small_nc_pairs(r_min, r_small_max);
+    large_nc = scratch;
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
         if (k == l || (large(k) && k < l)) continue;
@@ -797,17 +807,7 @@ struct FastSimulation::Impl {
                    ez = act.z[k] - refz[k] - rvz[k] * tau;
       if (!(ex * ex + ey * ey + ez * ez > act_dev2[k])) continue;
       act_dev2[k] = std::numeric_limits<double>::infinity();
-      const std::uint32_t i = act_idx[k], r = cold_slot[i];
-      for (std::uint32_t e = cold_off[r]; e < cold_off[r + 1]; ++e) {
-        const std::uint32_t q = cold_list[e];
-        if (cold_done[q] != 0) continue;
-        cold_done[q] = 1;
-        const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
-        if (alive[a] == 0 || alive[b] == 0) continue;
-        add_keys.push_back(cold[q]);
-        const std::uint32_t other = a == i ? b : a;
-        if (slot[other] == kNone) newcomers.push_back(other);
-      }
+      heat(act_idx[k]);
     }
     if (add_keys.empty()) return;
     ++st.reheats;
@@ -818,6 +818,122 @@ struct FastSimulation::Impl {
     std::sort(add_keys.begin(), add_keys.end());
     add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
     merge_keys();
+  }
+
+  /// i's cold pairs become hot: their keys go to add_keys, their lazy partners to newcomers.
+  void heat(std::uint32_t i) {
+    const std::uint32_t r = cold_slot[i];
+    if (r == kNone) return;
+    for (std::uint32_t e = cold_off[r]; e < cold_off[r + 1]; ++e) {
+      const std::uint32_t q = cold_list[e];
+      if (cold_done[q] != 0) continue;
+      cold_done[q] = 1;
+      const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
+      if (alive[a] == 0 || alive[b] == 0) continue;
+      add_keys.push_back(cold[q]);
+      const std::uint32_t other = a == i ? b : a;
+      if (slot[other] == kNone) newcomers.push_back(other);
+    }
+  }
+
+  /// Mid-epoch: active non-cruisers that moved their h in the co-moving frame get a new reference instead of
+  /// a full build. For such a particle i at step s: its cold pairs become hot; every particle j with a gap
+  /// below h_i' + h_j now is listed (h_i' from its velocity now; j has at most h_j - (what it moved since
+  /// its own reference) left, so an unlisted pair cannot close); its reference becomes its position now
+  /// (path velocity v0: no cold pairs). Candidates: all active particles; lazy cruisers from the co-moving
+  /// grid; lazy non-cruisers from the last build's grid (they moved at most h_j + |v0| t since, in the lab
+  /// frame) at their free-flight position. False (a full build instead) for a cruiser or fixed particle.
+  bool rereference(std::uint64_t s) {
+    const double tau = dt * static_cast<double>(s - epoch_step);
+    const Vec3 shift_e = v0 * tau;
+    far_slots.clear();
+    for (std::size_t k = 0; k < act_idx.size(); ++k) {
+      if (alive[act_idx[k]] == 0) continue;
+      const double dx = act.x[k] - refx[k] - shift_e.x, dy = act.y[k] - refy[k] - shift_e.y,
+                   dz = act.z[k] - refz[k] - shift_e.z;
+      if (!(dx * dx + dy * dy + dz * dz > act_allow2[k])) continue;
+      if (act_cruiser[k] != 0.0 || act.fixed[k] != 0) return false;
+      far_slots.push_back(static_cast<std::uint32_t>(k));
+    }
+    if (far_slots.empty()) return true;
+    ++st.rereferences;
+    add_keys.clear();
+    newcomers.clear();
+    const Vec3 shift = v0 * (dt * static_cast<double>(s));
+    const double lab_drift = norm(v0) * tau + 2.0 * margin;  // lab-frame motion of the co-moving frame since the build
+    for (const std::uint32_t k : far_slots) {
+      const std::uint32_t i = act_idx[k];
+      heat(i);
+      const double ri = act.radius_m[k];
+      const double hn = std::clamp(norm(act.velocity(k) - v0) * dt * kEpochTargetSteps, 0.5 * skin,
+                                   kMaxHalfSkinInSkins * skin);
+      half_skin[i] = hn;
+      const double xi = act.x[k], yi = act.y[k], zi = act.z[k];
+      auto test = [&](std::uint32_t j, double xj, double yj, double zj, double hj, double extra) {
+        const double ex = xi - xj, ey = yi - yj, ez = zi - zj;
+        const double cut = ri + p.radius_m[j] + hn + hj + extra;
+        if (ex * ex + ey * ey + ez * ez < cut * cut) {
+          add_keys.push_back(i < j ? pair_key(i, j) : pair_key(j, i));
+          return true;
+        }
+        return false;
+      };
+      // (a) active particles
+      for (std::size_t m = 0; m < act_idx.size(); ++m) {
+        const std::uint32_t j = act_idx[m];
+        if (m == k || alive[j] == 0 || (p.fixed[j] != 0 && act.fixed[k] != 0)) continue;
+        test(j, act.x[m], act.y[m], act.z[m], hskin(j), 0.0);
+      }
+      // (b) lazy cruisers, co-moving
+      const double cut_c = ri + r_cruiser_max + hn + 0.5 * skin + margin;
+      for_cruisers_near(xi - shift.x, yi - shift.y, zi - shift.z, cut_c,
+                        [&](std::uint32_t j, double jx, double jy, double jz, double) {
+                          if (slot[j] != kNone) return;
+                          if (test(j, jx + shift.x, jy + shift.y, jz + shift.z, 0.5 * skin, margin)) newcomers.push_back(j);
+                        });
+      // (c) lazy small non-cruisers of the last build, at their free-flight position now
+      auto lazy_nc = [&](std::uint32_t j) {
+        if (slot[j] != kNone || alive[j] == 0 || cruiser[j] != 0) return;
+        const double t = dt * static_cast<double>(s - tp[j]);
+        if (test(j, p.x[j] + p.vx[j] * t, p.y[j] + p.vy[j] * t, p.z[j] + p.vz[j] * t, half_skin[j], margin))
+          newcomers.push_back(j);
+      };
+      if (ncg_n > 0) {
+        const double reach_m = ri + ncg_rmax + hn + 2.0 * h_small_max + lab_drift;
+        std::int64_t lo[3], hi[3];
+        const double q[3] = {xi, yi, zi};
+        bool empty = false;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((q[a] - reach_m - ncg_lo[a]) / ncg_hc)));
+          hi[a] = std::min<std::int64_t>(ncg_dim[a] - 1, static_cast<std::int64_t>(std::floor((q[a] + reach_m - ncg_lo[a]) / ncg_hc)));
+          empty = empty || lo[a] > hi[a];
+        }
+        if (!empty) {
+          for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+            for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+              const auto row = static_cast<std::size_t>((z * ncg_dim[1] + y) * ncg_dim[0]);
+              const std::uint32_t end = nc_start[row + static_cast<std::size_t>(hi[0]) + 1];
+              for (std::uint32_t e = nc_start[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) lazy_nc(nc_items[e]);
+            }
+        }
+      }
+      // (d) the large and fixed non-cruisers of the last build
+      for (const std::uint32_t j : large_nc) if (j != i) lazy_nc(j);
+      // The new reference: here, now, moving with v0 (its cold pairs are hot, so no path check).
+      refx[k] = xi - shift_e.x; refy[k] = yi - shift_e.y; refz[k] = zi - shift_e.z;
+      rvx[k] = v0.x; rvy[k] = v0.y; rvz[k] = v0.z;
+      act_dev2[k] = std::numeric_limits<double>::infinity();
+      const double allow = hn - margin;
+      act_allow2[k] = allow * allow;
+    }
+    std::sort(newcomers.begin(), newcomers.end());
+    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
+    catch_up(newcomers, s);
+    for (const std::uint32_t j : newcomers) append_active(j, s);
+    std::sort(add_keys.begin(), add_keys.end());
+    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
+    merge_keys();
+    return true;
   }
 
   /// keys += add_keys (both sorted; new pairs start with a zero spring), and the local indices.
@@ -1092,6 +1208,7 @@ struct FastSimulation::Impl {
       act_free[k] = 0.0;
       act_cruiser[k] = 0.0;
       act_dev2[k] = std::numeric_limits<double>::infinity();  // its cold pairs died with it
+      act_allow2[k] = std::numeric_limits<double>::infinity();  // and it no longer ends the epoch
       act.vx[k] = v0.x; act.vy[k] = v0.y; act.vz[k] = v0.z;
       act.wx[k] = 0.0; act.wy[k] = 0.0; act.wz[k] = 0.0;
       act.fx[k] = 0.0; act.fy[k] = 0.0; act.fz[k] = 0.0;
@@ -1110,27 +1227,29 @@ struct FastSimulation::Impl {
   }
 
   /// 0: the epoch goes on; 1: full build needed; 2: only active cruisers changed velocity (promote).
+  /// What the epoch needs at step s (the kernel's checks, over the arrays as they are): kFull (deadline, or a
+  /// path deviation growing too fast), kDeflected (an active cruiser changed velocity), kMovedFar.
+  static constexpr int kFull = 1, kDeflected = 2, kMovedFar = 4;
   [[nodiscard]] int epoch_over(std::uint64_t s) const {
-    if (s >= deadline) return 1;
+    if (s >= deadline) return kFull;
     const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
     const std::size_t n = act_idx.size();
-    bool over = false;
+    int why = 0;
     for (std::size_t k = 0; k < n; ++k) {
       const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y,
                    dz = act.z[k] - refz[k] - shift.z;
-      over |= dx * dx + dy * dy + dz * dz > act_allow2[k];
+      if (dx * dx + dy * dy + dz * dz > act_allow2[k]) why |= kMovedFar;
     }
-    if (over) return 1;
     const double growth = 0.25 * kColdMarginInSkins * skin / dt;
     for (std::size_t k = 0; k < n; ++k) {
       if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
       const double wx = act.vx[k] - rvx[k], wy = act.vy[k] - rvy[k], wz = act.vz[k] - rvz[k];
-      if (wx * wx + wy * wy + wz * wz > growth * growth) return 1;  // a deviation could outgrow the margin
+      if (wx * wx + wy * wy + wz * wz > growth * growth) return kFull;  // a deviation could outgrow the margin
     }
     for (std::size_t k = 0; k < n; ++k) {
-      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) return 2;
+      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) why |= kDeflected;
     }
-    return 0;
+    return why;
   }
 
   // The reference integrator (integrate/velocity_verlet.cpp) on the active particles. Below the engine's
@@ -1197,15 +1316,21 @@ struct FastSimulation::Impl {
         remove_outside(s);
         why = epoch_over(s);
       } else {
-        why = (s >= deadline || fh.moved_far) ? 1 : fh.cruiser_deflected ? 2 : 0;
+        why = (s >= deadline || fh.too_fast ? kFull : 0) | (fh.cruiser_deflected ? kDeflected : 0) |
+              (fh.moved_far ? kMovedFar : 0);
       }
-      if (fh.too_fast) why = 1;
+      if (fh.too_fast) why |= kFull;
       check_paths = fh.deviated || fh.outside;
     }
-    if (why == 1 || (why == 2 && !kPromote)) rebuild(s);
-    else {
-      if (why == 2) promote(s);
-      if (check_paths || parallel) reheat(s);
+    if ((why & kFull) != 0 || ((why & kDeflected) != 0 && !kPromote)) {
+      rebuild(s);
+    } else {
+      if ((why & kDeflected) != 0) promote(s);
+      if ((why & kMovedFar) != 0 && !rereference(s)) {
+        rebuild(s);
+      } else if (check_paths || parallel || (why & kMovedFar) != 0) {
+        reheat(s);
+      }
     }
     evaluate_forces(dt);
     if (parallel) half_kick_active();

@@ -134,6 +134,7 @@ TEST(FastPath, DenseStreamHittingTheBigSphere) {
   fst.advance(6000);
   EXPECT_GT(fst.stats().epochs, 2u);
   EXPECT_GT(fst.stats().promotions, 2u);
+  EXPECT_GT(fst.stats().rereferences, 0u);  // non-cruisers that moved their h re-referenced mid-epoch
 }
 
 TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
