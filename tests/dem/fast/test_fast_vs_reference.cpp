@@ -135,16 +135,26 @@ TEST(FastPath, DenseStreamHittingTheBigSphere) {
   EXPECT_GT(fst.stats().epochs, 2u);
   EXPECT_GT(fst.stats().promotions, 2u);
   EXPECT_GT(fst.stats().rereferences, 0u);  // non-cruisers that moved their h re-referenced mid-epoch
+  EXPECT_GT(fst.stats().reheats, 0u);       // cold pairs made hot
 }
 
 TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
   const auto contacts = compare(stress(216, 5.0, 1.5, 12, 5, 0.0), 3000, 25, 500);
   EXPECT_GT(contacts, 20u);
+  // ... through promotions, re-heated cold pairs and mid-epoch re-references alike.
+  FastSimulation fst(stress(216, 5.0, 1.5, 12, 5, 0.0));
+  fst.advance(3000);
+  EXPECT_GT(fst.stats().promotions, 10u);
+  EXPECT_GT(fst.stats().reheats, 10u);
+  EXPECT_GT(fst.stats().rereferences, 10u);
 }
 
 TEST(FastPath, RandomVelocitiesNoCruisers) {
   const auto contacts = compare(stress(125, 2.0, 1.3, 6, 7, 0.5), 3000, 25, 500);
   EXPECT_GT(contacts, 10u);
+  FastSimulation fst(stress(125, 2.0, 1.3, 6, 7, 0.5));
+  fst.advance(3000);
+  EXPECT_GT(fst.stats().reheats, 10u);  // every particle has its own velocity: many cold pairs, re-heated
 }
 
 TEST(FastPath, TouchingAtStartAndNearTouchingCruisers) {
