@@ -3,6 +3,7 @@
 #include "active_kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -183,6 +184,8 @@ struct FastSimulation::Impl {
   std::int64_t ncg_dim[3] = {1, 1, 1};
   std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
   std::vector<std::uint32_t> far_slots;
+  std::vector<std::uint32_t> gap_count, sorted_gap;
+  std::vector<std::uint64_t> near_bits;  ///< candidates of export_near by setup index (bit set)
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
@@ -318,15 +321,23 @@ struct FastSimulation::Impl {
       if (alive[i] != 0 && slot[i] == kNone && tp[i] < s) scratch.push_back(i);
     }
     if (scratch.empty()) return;
-    std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return tp[a] != tp[b] ? tp[a] < tp[b] : a < b;
-    });
     std::uint64_t total = 0;
     for (const std::uint32_t i : scratch) total += s - tp[i];
     st.caught_up_steps += total;
-    // Far behind (the front of the sorted list): exact jumps, one particle at a time.
-    std::size_t far = 0;
-    for (; far < scratch.size() && s - tp[scratch[far]] > kJumpAfterSteps; ++far) jump(scratch[far], s);
+    // Far behind: exact jumps, one particle at a time (moved to the front). The others are ordered by their
+    // gap (a counting sort: gaps <= kJumpAfterSteps), so that the lanes of a chunk need the same additions.
+    const auto mid = std::partition(scratch.begin(), scratch.end(),
+                                    [&](std::uint32_t i) { return s - tp[i] > kJumpAfterSteps; });
+    const auto far = static_cast<std::size_t>(mid - scratch.begin());
+    for (std::size_t k = 0; k < far; ++k) jump(scratch[k], s);
+    if (scratch.size() - far > 1) {
+      gap_count.assign(kJumpAfterSteps + 2, 0);
+      for (std::size_t k = far; k < scratch.size(); ++k) ++gap_count[s - tp[scratch[k]] + 1];
+      for (std::size_t g = 0; g + 1 < gap_count.size(); ++g) gap_count[g + 1] += gap_count[g];
+      sorted_gap.resize(scratch.size() - far);
+      for (std::size_t k = far; k < scratch.size(); ++k) sorted_gap[gap_count[s - tp[scratch[k]]]++] = scratch[k];
+      std::copy(sorted_gap.begin(), sorted_gap.end(), scratch.begin() + static_cast<std::ptrdiff_t>(far));
+    }
     const auto chunks = static_cast<std::int64_t>((scratch.size() - far + kLanes - 1) / kLanes);
     const int nt = setup.threads;
     auto chunk = [&](std::int64_t c) {
@@ -1419,8 +1430,14 @@ struct FastSimulation::Impl {
                       [&](std::uint32_t j, double, double, double, double) {
                         if (slot[j] == kNone) near_ids.push_back(j);
                       });
-    std::sort(near_ids.begin(), near_ids.end());
-    near_ids.erase(std::unique(near_ids.begin(), near_ids.end()), near_ids.end());
+    // Ascending setup index (the order of particles()), without sorting: a bit per particle.
+    near_bits.assign((p.size() + 63) / 64, 0);
+    for (const std::uint32_t i : near_ids) near_bits[i >> 6] |= std::uint64_t{1} << (i & 63);
+    near_ids.clear();
+    for (std::size_t w = 0; w < near_bits.size(); ++w) {
+      for (std::uint64_t b = near_bits[w]; b != 0; b &= b - 1)
+        near_ids.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(b))));
+    }
     catch_up(near_ids, step);
     ParticleState s;
     for (const std::uint32_t i : near_ids) {
