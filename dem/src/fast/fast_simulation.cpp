@@ -169,9 +169,9 @@ struct FastSimulation::Impl {
   FastStats st;
 
   // Scratch.
-  std::vector<std::uint32_t> scratch, new_act, old_to_new, new_forced;
+  std::vector<std::uint32_t> scratch, new_act, new_forced;
   std::size_t n_alive = 0;
-  std::vector<std::uint8_t> keep, mark;
+  std::vector<std::uint8_t> mark;
   std::vector<std::uint64_t> new_keys;
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
@@ -822,13 +822,7 @@ struct FastSimulation::Impl {
     }
     if (add_keys.empty()) return;
     ++st.reheats;
-    std::sort(newcomers.begin(), newcomers.end());
-    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
-    catch_up(newcomers, s);
-    for (const std::uint32_t j : newcomers) append_active(j, s);
-    std::sort(add_keys.begin(), add_keys.end());
-    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
-    merge_keys();
+    admit(s);
   }
 
   /// i's cold pairs become hot: their keys go to add_keys, their lazy partners to newcomers.
@@ -937,6 +931,13 @@ struct FastSimulation::Impl {
       const double allow = hn - margin;
       act_allow2[k] = allow * allow;
     }
+    admit(s);
+    return true;
+  }
+
+  /// The end of every partial build (promote, reheat, rereference): the lazy newcomers, brought to step s,
+  /// join the active arrays, and the added pairs are merged into the list.
+  void admit(std::uint64_t s) {
     std::sort(newcomers.begin(), newcomers.end());
     newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
     catch_up(newcomers, s);
@@ -944,10 +945,9 @@ struct FastSimulation::Impl {
     std::sort(add_keys.begin(), add_keys.end());
     add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
     merge_keys();
-    return true;
   }
 
-  /// keys += add_keys (both sorted; new pairs start with a zero spring), and the local indices.
+  /// keys += add_keys (sorted, unique; new pairs start with a zero spring), and the local indices.
   void merge_keys() {
     new_keys.clear();
     new_spring.clear();
@@ -1036,14 +1036,7 @@ struct FastSimulation::Impl {
       half_skin[c] = 0.5 * skin;  // its pairs were listed with a cruiser's h; its allowance stays
       act_cruiser[slot[c]] = 0.0;
     }
-    std::sort(newcomers.begin(), newcomers.end());
-    newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
-    catch_up(newcomers, s);  // lazy cruisers, brought to step s
-    for (const std::uint32_t j : newcomers) append_active(j, s);
-    // Keys: merge the additions (sorted) into the sorted list; existing pairs keep their springs.
-    std::sort(add_keys.begin(), add_keys.end());
-    add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
-    merge_keys();
+    admit(s);
   }
 
   /// Appends lazy particle j (brought to step s) to the active arrays. It has flown at constant velocity
@@ -1064,11 +1057,9 @@ struct FastSimulation::Impl {
     refx.push_back(p.x[j] - back.x); refy.push_back(p.y[j] - back.y); refz.push_back(p.z[j] - back.z);
     rvx.push_back(p.vx[j]); rvy.push_back(p.vy[j]); rvz.push_back(p.vz[j]);
     act_dev2.push_back(dev_allow2(j));
-    act_free.push_back(p.fixed[j] != 0 ? 0.0 : 1.0);
-    act_cruiser.push_back(cruiser[j] != 0 ? 1.0 : 0.0);
     act_contacts.push_back(0);
-    const double allow = hskin(j) - margin;
-    act_allow2.push_back(allow * allow);
+    act_free.emplace_back(); act_cruiser.emplace_back(); act_allow2.emplace_back();
+    set_flags(act_idx.size() - 1);
   }
 
   /// Per active particle: the body-force mask and the cruiser flag of the kernels.
@@ -1078,12 +1069,14 @@ struct FastSimulation::Impl {
     act_cruiser.resize(n);
     act_contacts.resize(n);
     act_allow2.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      act_free[k] = act.fixed[k] != 0 ? 0.0 : 1.0;
-      act_cruiser[k] = cruiser[act_idx[k]] != 0 ? 1.0 : 0.0;
-      const double allow = hskin(act_idx[k]) - margin;
-      act_allow2[k] = allow * allow;
-    }
+    for (std::size_t k = 0; k < n; ++k) set_flags(k);
+  }
+
+  void set_flags(std::size_t k) {
+    act_free[k] = act.fixed[k] != 0 ? 0.0 : 1.0;
+    act_cruiser[k] = cruiser[act_idx[k]] != 0 ? 1.0 : 0.0;
+    const double allow = hskin(act_idx[k]) - margin;
+    act_allow2[k] = allow * allow;
   }
 
   [[nodiscard]] kernels::ActiveArrays view() {
@@ -1263,39 +1256,14 @@ struct FastSimulation::Impl {
     return why;
   }
 
-  // The reference integrator (integrate/velocity_verlet.cpp) on the active particles. Below the engine's
-  // parallel threshold its OpenMP region would still cost a fork/join call per use (~1 us, most of a step
-  // here), so small active sets run a serial loop with exactly the reference's expression (same operations,
-  // same order, same rounding; FastPath.* tests compare bit for bit).
+  // The reference integrator (integrate/velocity_verlet.cpp) on the active particles: its OpenMP version for
+  // large active sets, the vectorised kernel with the same expressions (same bits) otherwise, since the
+  // OpenMP region would still cost a fork/join per use (~1 us, most of a step here).
   void half_kick_active() {
-    const std::size_t n = act.size();
-    if (detail::go_parallel(setup.threads, n)) {
+    if (detail::go_parallel(setup.threads, act.size())) {
       integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, setup.threads);
-      return;
-    }
-    const double half_dt_s = 0.5 * dt;
-    const Vec3 g = setup.body_acceleration_m_s2;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double free = act.fixed[i] != 0 ? 0.0 : 1.0;
-      act.vx[i] += half_dt_s * (act.fx[i] * act.inv_mass_kg[i] + g.x * free);
-      act.vy[i] += half_dt_s * (act.fy[i] * act.inv_mass_kg[i] + g.y * free);
-      act.vz[i] += half_dt_s * (act.fz[i] * act.inv_mass_kg[i] + g.z * free);
-      act.wx[i] += half_dt_s * act.tx[i] * act.inv_inertia_kg_m2[i];
-      act.wy[i] += half_dt_s * act.ty[i] * act.inv_inertia_kg_m2[i];
-      act.wz[i] += half_dt_s * act.tz[i] * act.inv_inertia_kg_m2[i];
-    }
-  }
-
-  void drift_active() {
-    const std::size_t n = act.size();
-    if (detail::go_parallel(setup.threads, n)) {
-      integrate::drift(act, dt, setup.threads);
-      return;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      act.x[i] += dt * act.vx[i];
-      act.y[i] += dt * act.vy[i];
-      act.z[i] += dt * act.vz[i];
+    } else {
+      kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
     }
   }
 
@@ -1305,8 +1273,8 @@ struct FastSimulation::Impl {
     int why = 0;
     bool check_paths = false;
     if (parallel) {
-      half_kick_active();
-      drift_active();
+      integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, setup.threads);
+      integrate::drift(act, dt, setup.threads);
       remove_outside(s);
       why = epoch_over(s);
     } else {
@@ -1344,8 +1312,7 @@ struct FastSimulation::Impl {
       }
     }
     evaluate_forces(dt);
-    if (parallel) half_kick_active();
-    else kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
+    half_kick_active();
     step = s;
     st.active_steps += act_idx.size() - n_inert;
     st.pair_steps += keys.size();
