@@ -854,9 +854,7 @@ struct FastSimulation::Impl {
     far_slots.clear();
     for (std::size_t k = 0; k < act_idx.size(); ++k) {
       if (alive[act_idx[k]] == 0) continue;
-      const double dx = act.x[k] - refx[k] - shift_e.x, dy = act.y[k] - refy[k] - shift_e.y,
-                   dz = act.z[k] - refz[k] - shift_e.z;
-      if (!(dx * dx + dy * dy + dz * dz > act_allow2[k])) continue;
+      if (!moved_far(k, shift_e)) continue;
       if (act_cruiser[k] != 0.0 || act.fixed[k] != 0) return false;
       far_slots.push_back(static_cast<std::uint32_t>(k));
     }
@@ -1231,6 +1229,13 @@ struct FastSimulation::Impl {
   }
 
   /// 0: the epoch goes on; 1: full build needed; 2: only active cruisers changed velocity (promote).
+  /// Active particle k has moved more than its allowance in the co-moving frame (shift: v0 t since the epoch
+  /// start); the kernel's test, kernels::kick_drift_check.
+  [[nodiscard]] bool moved_far(std::size_t k, const Vec3& shift) const {
+    const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y, dz = act.z[k] - refz[k] - shift.z;
+    return dx * dx + dy * dy + dz * dz > act_allow2[k];
+  }
+
   /// What the epoch needs at step s (the kernel's checks, over the arrays as they are): kFull (deadline, or a
   /// path deviation growing too fast), kDeflected (an active cruiser changed velocity), kMovedFar.
   static constexpr int kFull = 1, kDeflected = 2, kMovedFar = 4;
@@ -1240,9 +1245,7 @@ struct FastSimulation::Impl {
     const std::size_t n = act_idx.size();
     int why = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y,
-                   dz = act.z[k] - refz[k] - shift.z;
-      if (dx * dx + dy * dy + dz * dz > act_allow2[k]) why |= kMovedFar;
+      if (moved_far(k, shift)) why |= kMovedFar;
     }
     const double growth = 0.25 * kColdMarginInSkins * skin / dt;
     for (std::size_t k = 0; k < n; ++k) {
