@@ -5,6 +5,7 @@
 #   fast.cmake    the fast path of issue 6 (free flight, block-moving stream) -> SSDRAG_DEM_FAST_SOURCES
 #   apps.cmake    the ssdrag-dem command-line program
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)  # the averaging worker (std::thread)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 
@@ -21,7 +22,7 @@ add_library(ssdrag_dem STATIC ${SSDRAG_DEM_ENGINE_SOURCES} ${SSDRAG_DEM_IO_SOURC
             ${SSDRAG_DEM_FAST_SOURCES})
 add_library(ssdrag::dem ALIAS ssdrag_dem)
 target_include_directories(ssdrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ssdrag_dem PUBLIC ssdrag::closure OpenMP::OpenMP_CXX
+target_link_libraries(ssdrag_dem PUBLIC ssdrag::closure OpenMP::OpenMP_CXX Threads::Threads
                       PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5)
 ssdrag_set_warnings(ssdrag_dem)
 

@@ -6,4 +6,5 @@ set(SSDRAG_DEM_AVERAGING_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/averaging/control_volumes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/averaging/windows.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/averaging/averager.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/averaging/averaging_worker.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/averaging/run_file.cpp)

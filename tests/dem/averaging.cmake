@@ -3,7 +3,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 
 # Every public header of the averaging compiles on its own (one translation unit each).
 set(_avg_header_tus "")
-foreach(_h overlap options control_volumes windows averager run_file)
+foreach(_h overlap options control_volumes windows averager averaging_worker run_file)
   set(_tu ${CMAKE_CURRENT_BINARY_DIR}/averaging_headers/header_${_h}.cpp)
   file(CONFIGURE OUTPUT ${_tu} CONTENT "#include \"dem/averaging/${_h}.hpp\"\n#include \"dem/averaging/${_h}.hpp\"\n")
   list(APPEND _avg_header_tus ${_tu})
@@ -15,6 +15,7 @@ ssdrag_set_warnings(test_dem_averaging_headers)
 ssdrag_add_gtest(test_dem_averaging
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_overlap.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_windows.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_worker.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_run_file.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_stream.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_plot.cpp

@@ -2,11 +2,15 @@
 /// \file averaging_observer.hpp
 /// \brief Plugs the on-the-fly averaging of issue 4 (dem/averaging/averager.hpp) into the run loop as a
 /// RunObserver: the big particle's force every step, the CV fields every `sample_every` steps, its state in
-/// every checkpoint, /averaging and /summary written into the run file.
+/// every checkpoint, /averaging and /summary written into the run file. With two threads or more the samples
+/// are averaged on a worker thread while the run goes on (dem/averaging/averaging_worker.hpp; the same
+/// results, bit for bit).
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "dem/averaging/averager.hpp"
+#include "dem/averaging/averaging_worker.hpp"
 #include "dem/case/case_spec.hpp"
 #include "dem/io/run_driver.hpp"
 
@@ -14,21 +18,34 @@ namespace ssdrag::dem::apps {
 
 class AveragingObserver final : public io::RunObserver {
  public:
-  explicit AveragingObserver(averaging::Config config) : averager_(std::move(config)) {}
+  /// threads >= 2: average the samples on a worker thread (started at the first step, so the observer can
+  /// still be moved into place before the run).
+  AveragingObserver(averaging::Config config, int threads) : averager_(std::move(config)), pipelined_(threads >= 2) {}
 
   /// The observer for a case, or nullopt when the case has nothing to average (no [averaging], no [big] or no
   /// free particle). Throws (CaseError, InvalidArgument) for invalid averaging options: call before the run.
-  [[nodiscard]] static std::optional<AveragingObserver> for_case(const CaseSpec& c);
+  [[nodiscard]] static std::optional<AveragingObserver> for_case(const CaseSpec& c, int threads);
 
   [[nodiscard]] std::string name() const override { return averaging::checkpoint_section; }
   void start(const CaseSpec&, const BuiltCase&, const io::EngineView&) override {}
   void after_step(std::uint64_t step, const io::EngineView& sim) override;
-  [[nodiscard]] std::vector<std::byte> save() const override { return averager_.save_state(); }
-  void restore(const std::vector<std::byte>& state) override { averager_.restore_state(state); }
-  void write(std::int64_t h5_file) override { averager_.write(h5_file); }
+  [[nodiscard]] std::vector<std::byte> save() const override {
+    if (worker_) worker_->drain();
+    return averager_.save_state();
+  }
+  void restore(const std::vector<std::byte>& state) override {
+    if (worker_) worker_->drain();
+    averager_.restore_state(state);
+  }
+  void write(std::int64_t h5_file) override {
+    if (worker_) worker_->drain();
+    averager_.write(h5_file);
+  }
 
  private:
   averaging::Averager averager_;
+  bool pipelined_ = false;
+  std::unique_ptr<averaging::AveragingWorker> worker_;  ///< holds averager_ while it has work
 };
 
 }  // namespace ssdrag::dem::apps

@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
       const ssdrag::dem::BuiltCase b = ssdrag::dem::build_case(c, check_threads);
       ssdrag::dem::io::print_case_summary(stdout, c, b);
       const ssdrag::dem::Simulation sim(b.setup);  // the engine's own checks of the setup
-      const auto averaging = ssdrag::dem::apps::AveragingObserver::for_case(c);  // and the averaging's options
+      const auto averaging = ssdrag::dem::apps::AveragingObserver::for_case(c, 1);  // and the averaging's options
       if (averaging) std::printf("  averaging: on the fly during the run (see [averaging])\n");
       std::printf("ok: the engine accepts the setup (%zu particles)\n", sim.particle_count());
       return 0;
@@ -187,7 +187,9 @@ int main(int argc, char** argv) {
       // The averaging (issue 4) follows the run when the case asks for it; its options are checked here,
       // before any file is created.
       std::optional<ssdrag::dem::apps::AveragingObserver> averaging;
-      if (!no_averaging) averaging = ssdrag::dem::apps::AveragingObserver::for_case(ssdrag::dem::load_case(run_opts.case_path));
+      if (!no_averaging)
+        averaging = ssdrag::dem::apps::AveragingObserver::for_case(ssdrag::dem::load_case(run_opts.case_path),
+                                                                   run_opts.threads);
       if (averaging) run_opts.observers.push_back(&*averaging);
       // Ctrl-C / SIGTERM: finish the step, write a checkpoint, exit; --resume continues.
       static_assert(std::atomic<bool>::is_always_lock_free);

@@ -76,6 +76,10 @@ void Averager::close_bin(std::uint64_t step) {
 }
 
 void Averager::add_step(std::uint64_t step, const Vec3& f, std::size_t contacts) {
+  if (step <= last_step_) {
+    throw ssdrag::InvalidArgument("averaging: step " + std::to_string(step) + " given after step " +
+                                  std::to_string(last_step_) + " (steps must increase)");
+  }
   last_step_ = step;
   open_.sum_force_N += f;
   open_.sum_contacts += static_cast<double>(contacts);

@@ -1354,24 +1354,14 @@ struct FastSimulation::Impl {
   [[nodiscard]] Vec3 force(std::uint32_t i) const { return slot[i] == kNone ? p.force(i) : act.force(slot[i]); }
   [[nodiscard]] Vec3 torque(std::uint32_t i) const { return slot[i] == kNone ? p.torque(i) : act.torque(slot[i]); }
 
-  void append_state(ParticleState& s, std::uint32_t i) const {
-    s.id.push_back(p.id[i]);
-    s.material.push_back(p.material[i]);
-    s.diameter_m.push_back(2.0 * p.radius_m[i]);
-    s.density_kg_m3.push_back(setup.materials[p.material[i]].density_kg_m3);
-    s.fixed.push_back(p.fixed[i]);
-    s.position_m.push_back(pos(i));
-    s.velocity_m_s.push_back(vel(i));
-    s.angular_velocity_rad_s.push_back(ang(i));
-  }
-
   [[nodiscard]] ParticleState export_particles() {
     catch_up_all();
-    ParticleState s;
+    std::vector<std::uint32_t> ids;
+    ids.reserve(n_alive);
     for (std::uint32_t i = 0; i < p.size(); ++i) {
-      if (alive[i] != 0) append_state(s, i);
+      if (alive[i] != 0) ids.push_back(i);
     }
-    return s;
+    return state_of(ids);
   }
 
   /// See FastSimulation::particles_near. Candidates: active particles, lazy non-cruisers by their free-flight
@@ -1409,10 +1399,31 @@ struct FastSimulation::Impl {
         near_ids.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(b))));
     }
     catch_up(near_ids, step);
-    ParticleState s;
+    std::size_t kept = 0;
     for (const std::uint32_t i : near_ids) {
       const Vec3 d = pos(i) - c;
-      if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < half + p.radius_m[i]) append_state(s, i);
+      if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < half + p.radius_m[i]) near_ids[kept++] = i;
+    }
+    near_ids.resize(kept);
+    return state_of(near_ids);
+  }
+
+  /// The particles `ids` as a ParticleState, filled by index (a sample holds ~10^4: no push_back per field).
+  [[nodiscard]] ParticleState state_of(const std::vector<std::uint32_t>& ids) const {
+    const std::size_t n = ids.size();
+    ParticleState s;
+    s.id.resize(n); s.material.resize(n); s.diameter_m.resize(n); s.density_kg_m3.resize(n); s.fixed.resize(n);
+    s.position_m.resize(n); s.velocity_m_s.resize(n); s.angular_velocity_rad_s.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = ids[k];
+      s.id[k] = p.id[i];
+      s.material[k] = p.material[i];
+      s.diameter_m[k] = 2.0 * p.radius_m[i];
+      s.density_kg_m3[k] = setup.materials[p.material[i]].density_kg_m3;
+      s.fixed[k] = p.fixed[i];
+      s.position_m[k] = pos(i);
+      s.velocity_m_s[k] = vel(i);
+      s.angular_velocity_rad_s[k] = ang(i);
     }
     return s;
   }

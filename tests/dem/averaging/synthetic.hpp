@@ -99,8 +99,11 @@ inline ssdrag::dem::ParticleState state(std::size_t w) {
   return p;
 }
 
-/// Feeds steps [from, to] to the averager: odd steps carry twice the mean force with 4 contacts, even ones none.
-inline void feed(av::Averager& a, std::uint64_t from, std::uint64_t to) {
+/// Feeds steps [from, to] to the averager (or anything with its add_step and add_sample, e.g. an
+/// AveragingWorker): odd steps carry twice the mean force with 4 contacts, even ones none.
+template <class Sink>
+void feed(Sink& a, std::uint64_t from, std::uint64_t to) {
+  const std::uint64_t every = config().options.sample_every;  // a worker samples at the default interval
   for (std::uint64_t s = from; s <= to; ++s) {
     const std::size_t w = static_cast<std::size_t>((s - 1) / 1000);
     const double g = w < count.size() ? G(w) : 0.0;
@@ -109,7 +112,9 @@ inline void feed(av::Averager& a, std::uint64_t from, std::uint64_t to) {
     } else {
       a.add_step(s, {0.0, 0.0, 0.0}, 0);
     }
-    if (a.sample_due(s)) a.add_sample(s, state(w));
+    bool due = s % every == 0;
+    if constexpr (requires { a.sample_due(s); }) due = a.sample_due(s);
+    if (due) a.add_sample(s, state(w));
   }
 }
 

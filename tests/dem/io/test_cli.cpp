@@ -132,12 +132,13 @@ TEST(Cli, RunStopResumeAndInfo) {
   EXPECT_NE(info.output.find("/force/big"), std::string::npos) << info.output;
 }
 
-/// Starts a 16000-step run, sends `sig` some time after its first checkpoint appeared, resumes it and compares
-/// with an uninterrupted run. Returns how the first process ended (for the caller's checks).
-int interrupt_and_resume(int sig) {
+/// Starts a 16000-step run on `threads` threads, sends `sig` some time after its first checkpoint appeared,
+/// resumes it and compares with an uninterrupted one-thread run. Returns how the first process ended.
+int interrupt_and_resume(int sig, const char* threads = "1") {
   const ScratchDir dir;
-  std::string text = replace(example_case(), "end = 1.0e-3", "end = 4.0e-3");
-  text = replace(text, "snapshot_times = [0.0, 5.0e-4, 1.0e-3]", "snapshot_times = [0.0, 1.0e-3, 2.5e-3, 4.0e-3]");
+  // 160,000 steps (~0.25 s with the fast engine): long enough to be signalled mid-run.
+  std::string text = replace(example_case(), "end = 1.0e-3", "end = 4.0e-2");
+  text = replace(text, "snapshot_times = [0.0, 5.0e-4, 1.0e-3]", "snapshot_times = [0.0, 1.0e-3, 2.5e-2, 4.0e-2]");
   const std::string file = dir.write("long.toml", text);
   const std::string ref_args = "run '" + file + "' -o '" + dir.file("ref.h5") + "' --threads 1 -q";
   EXPECT_EQ(run(dir, ref_args).code, 0);
@@ -146,8 +147,8 @@ int interrupt_and_resume(int sig) {
   const std::string ck = out + ".spool/checkpoint.bin";
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(exe.c_str(), exe.c_str(), "run", file.c_str(), "-o", out.c_str(), "--threads", "1", "-q",
-          "--checkpoint-every", "700", static_cast<char*>(nullptr));
+    execl(exe.c_str(), exe.c_str(), "run", file.c_str(), "-o", out.c_str(), "--threads", threads, "-q",
+          "--checkpoint-every", "7000", static_cast<char*>(nullptr));
     _exit(127);
   }
   EXPECT_GE(pid, 0);
@@ -156,16 +157,18 @@ int interrupt_and_resume(int sig) {
   while (!fs::exists(ck) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
   kill(pid, sig);
   int status = 0;
   waitpid(pid, &status, 0);
   const bool finished = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   std::printf("  the run was %s\n", finished ? "finished before the signal" : "stopped mid-run");
+  EXPECT_FALSE(finished) << "the run ended before the signal: lengthen the case, or this test tests nothing";
   if (!finished) {
     EXPECT_FALSE(fs::exists(out)) << "an interrupted run must leave no run file";
   }
-  const Result resumed = run(dir, "run '" + file + "' -o '" + out + "' --threads 1 --checkpoint-every 700 --resume");
+  const Result resumed = run(dir, "run '" + file + "' -o '" + out + "' --threads " + threads +
+                                      " --checkpoint-every 7000 --resume");
   EXPECT_EQ(resumed.code, 0) << resumed.output;
   if (!finished) {
     EXPECT_NE(resumed.output.find("resuming from step"), std::string::npos) << resumed.output;
@@ -190,6 +193,35 @@ TEST(Cli, SigtermWritesACheckpointAndExits130) {
   if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
     EXPECT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 130);
+  }
+}
+
+TEST(Cli, SigtermOnTwoThreadsCheckpointsTheAveragingWorkersState) {
+  // Two threads average on a worker thread: the checkpoint must hold everything handed to it (drained).
+  const int status = interrupt_and_resume(SIGTERM, "2");
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    EXPECT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+  }
+}
+
+TEST(Cli, TwoThreadsWriteTheSameDatasetsAsOne) {
+  // --threads 2 averages the samples on a worker thread while the DEM goes on; the run file must not change.
+  const ScratchDir dir;
+  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
+  const std::string src = env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+  const std::string case_file = src + "/data/cases/small_db5.toml";
+  for (const char* t : {"1", "2"}) {
+    const Result r = run(dir, "run '" + case_file + "' -o '" + dir.file(std::string("t") + t + ".h5") +
+                                  "' -q --threads " + t);
+    ASSERT_EQ(r.code, 0) << t << ": " << r.output;
+  }
+  const ssdrag::dem::io::RunReader one(dir.file("t1.h5")), two(dir.file("t2.h5"));
+  ASSERT_EQ(one.datasets(), two.datasets());
+  EXPECT_TRUE(one.has("/averaging/omega"));
+  EXPECT_GT(one.dims("/cv_samples/step")[0], 10u);  // the worker had samples to average
+  for (const std::string& ds : one.datasets()) {
+    EXPECT_EQ(one.raw(ds), two.raw(ds)) << ds;
   }
 }
 

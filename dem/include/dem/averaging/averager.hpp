@@ -31,6 +31,7 @@ class Averager {
   explicit Averager(Config config);
 
   /// One step's net contact force on the big particle [N] and its number of contacts. Steps in order, 1, 2, ...
+  /// (InvalidArgument for a step not after the last one).
   void add_step(std::uint64_t step, const Vec3& big_force_N, std::size_t big_contacts);
   /// True when the CV fields are to be sampled after this step (step % sample_every == 0, step > 0).
   [[nodiscard]] bool sample_due(std::uint64_t step) const {

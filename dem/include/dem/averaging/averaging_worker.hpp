@@ -1,0 +1,74 @@
+#pragma once
+/// \file averaging_worker.hpp
+/// \brief The averager on a thread of its own: the run loop hands it the big particle's force every step and
+/// the particles near the CVs every `sample_every` steps, and goes on stepping while the worker computes the
+/// sphere-cube volumes of the sample (most of a sample's cost). The worker applies the calls in the order they
+/// were made, so the averager ends in the state the same calls made serially give, bit for bit.
+///
+/// Use from the run loop (one thread; `averager` must not be touched while the worker holds it):
+///   AveragingWorker w(averager);
+///   w.add_step(s, force, contacts);  if (averager.config() ... sample due) w.add_sample(s, sim.particles_near(...));
+///   w.drain();  // before averager.save_state(), write(), results(): waits until every call has been applied
+/// A sample is copied once (moved in); at most `max_pending_samples` wait, the run loop blocks beyond that
+/// (bounded memory: a sample of the largest CV is ~10^4 particles, ~1 MB; 16 absorb the bursts of a run).
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "dem/averaging/averager.hpp"
+#include "dem/simulation.hpp"
+#include "dem/vec3.hpp"
+
+namespace ssdrag::dem::averaging {
+
+class AveragingWorker {
+ public:
+  explicit AveragingWorker(Averager& averager, std::size_t max_pending_samples = 16);
+  /// Finishes what was handed over (errors are dropped here: call drain() to see them), then joins.
+  ~AveragingWorker();
+  AveragingWorker(const AveragingWorker&) = delete;
+  AveragingWorker& operator=(const AveragingWorker&) = delete;
+
+  /// Averager::add_step, recorded (no synchronisation; handed over with the next sample or drain()).
+  void add_step(std::uint64_t step, const Vec3& big_force_N, std::size_t big_contacts);
+  /// Averager::add_sample, queued after the steps recorded so far. Blocks while max_pending_samples wait.
+  /// Rethrows an exception the worker met since the last call.
+  void add_sample(std::uint64_t step, ParticleState particles);
+  /// Waits until every call handed over has been applied to the averager; rethrows the worker's first
+  /// exception (later calls are not applied after one).
+  void drain();
+
+ private:
+  struct StepRecord {
+    std::uint64_t step;
+    Vec3 force_N;
+    std::size_t contacts;
+  };
+  struct Job {
+    std::vector<StepRecord> steps;
+    bool has_sample = false;
+    std::uint64_t sample_step = 0;
+    ParticleState sample;
+  };
+  void hand_over(Job job);
+  void rethrow_if_failed();
+  void work();
+
+  Averager& averager_;
+  std::size_t max_pending_;
+  std::vector<StepRecord> steps_;  ///< recorded by the run loop since the last hand-over
+  std::mutex mutex_;
+  std::condition_variable work_ready_, progress_;
+  std::deque<Job> queue_;
+  std::size_t pending_samples_ = 0;
+  bool busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  ///< last: started once everything above is constructed
+};
+
+}  // namespace ssdrag::dem::averaging

@@ -1,0 +1,91 @@
+/// \file averaging_worker.cpp
+/// \brief The averager on its own thread (see averaging_worker.hpp): a FIFO of jobs, each the steps recorded
+/// since the previous one and possibly a sample, applied in order.
+#include "dem/averaging/averaging_worker.hpp"
+
+#include <utility>
+
+namespace ssdrag::dem::averaging {
+
+AveragingWorker::AveragingWorker(Averager& averager, std::size_t max_pending_samples)
+    : averager_(averager), max_pending_(max_pending_samples < 1 ? 1 : max_pending_samples),
+      thread_([this] { work(); }) {}
+
+AveragingWorker::~AveragingWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  work_ready_.notify_one();
+  thread_.join();
+}
+
+void AveragingWorker::add_step(std::uint64_t step, const Vec3& big_force_N, std::size_t big_contacts) {
+  steps_.push_back({step, big_force_N, big_contacts});
+}
+
+void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
+  Job job;
+  job.steps = std::move(steps_);
+  steps_.clear();
+  job.has_sample = true;
+  job.sample_step = step;
+  job.sample = std::move(particles);
+  hand_over(std::move(job));
+}
+
+void AveragingWorker::drain() {
+  if (!steps_.empty()) {
+    Job job;
+    job.steps = std::move(steps_);
+    steps_.clear();
+    hand_over(std::move(job));
+  }
+  std::unique_lock lock(mutex_);
+  progress_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_ != nullptr; });
+  if (error_ != nullptr) std::rethrow_exception(error_);
+}
+
+void AveragingWorker::hand_over(Job job) {
+  std::unique_lock lock(mutex_);
+  if (error_ != nullptr) std::rethrow_exception(error_);
+  if (job.has_sample) {
+    progress_.wait(lock, [this] { return pending_samples_ < max_pending_ || error_ != nullptr; });
+    if (error_ != nullptr) std::rethrow_exception(error_);
+    ++pending_samples_;
+  }
+  queue_.push_back(std::move(job));
+  lock.unlock();
+  work_ready_.notify_one();
+}
+
+void AveragingWorker::work() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    work_ready_.wait(lock, [this] { return !queue_.empty() || stop_; });
+    if (queue_.empty()) return;  // stop_ and nothing left
+    Job job = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    const bool skip = error_ != nullptr;  // after an error nothing more is applied
+    lock.unlock();
+    std::exception_ptr failed;
+    if (!skip) {
+      try {
+        for (const StepRecord& r : job.steps) averager_.add_step(r.step, r.force_N, r.contacts);
+        if (job.has_sample) averager_.add_sample(job.sample_step, job.sample);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    }
+    const bool had_sample = job.has_sample;
+    job = Job{};  // free the sample outside the lock
+    lock.lock();
+    if (failed != nullptr && error_ == nullptr) error_ = failed;
+    if (had_sample) --pending_samples_;  // counts the queued samples and the one in progress
+    busy_ = false;
+    progress_.notify_all();
+  }
+}
+
+}  // namespace ssdrag::dem::averaging

@@ -1,0 +1,77 @@
+// The averager on a worker thread (AveragingWorker): the state it leaves is the one the same calls made
+// serially leave, byte for byte, whatever the queue depth, at the end and mid-run (checkpoints); the
+// averager's errors reach the run loop.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "dem/averaging/averager.hpp"
+#include "dem/averaging/averaging_worker.hpp"
+#include "ssdrag/error.hpp"
+#include "synthetic.hpp"
+
+namespace av = ssdrag::dem::averaging;
+namespace sy = synthetic;
+
+namespace {
+
+TEST(AveragingWorker, LeavesTheStateOfTheSerialCallsForAnyQueueDepth) {
+  av::Averager serial(sy::config());
+  sy::feed(serial, 1, sy::steps);
+  const std::vector<std::byte> expected = serial.save_state();
+  ASSERT_GT(serial.series().sample_step.size(), 50u);  // the feed samples: the worker has samples to average
+  for (const std::size_t depth : {1u, 3u, 16u}) {
+    av::Averager threaded(sy::config());
+    {
+      av::AveragingWorker worker(threaded, depth);
+      sy::feed(worker, 1, sy::steps);
+      worker.drain();
+    }
+    EXPECT_EQ(threaded.save_state(), expected) << "queue depth " << depth;
+    const av::Results a = serial.results(), b = threaded.results();
+    ASSERT_EQ(a.F_dem.size(), b.F_dem.size());
+    for (std::size_t k = 0; k < a.F_dem.size(); ++k) EXPECT_EQ(a.F_dem[k], b.F_dem[k]) << k;
+  }
+}
+
+TEST(AveragingWorker, DrainMidRunGivesTheSerialCheckpointAndTheRunGoesOn) {
+  av::Averager serial(sy::config());
+  sy::feed(serial, 1, 4321);  // mid-bin, mid-window, after a sample
+  const std::vector<std::byte> at_4321 = serial.save_state();
+  sy::feed(serial, 4322, sy::steps);
+
+  av::Averager threaded(sy::config());
+  av::AveragingWorker worker(threaded, 2);
+  sy::feed(worker, 1, 4321);
+  worker.drain();
+  EXPECT_EQ(threaded.save_state(), at_4321);  // what a checkpoint after step 4321 stores
+  sy::feed(worker, 4322, sy::steps);
+  worker.drain();
+  EXPECT_EQ(threaded.save_state(), serial.save_state());
+}
+
+TEST(AveragingWorker, TheAveragersErrorReachesTheRunLoop) {
+  // The averager refuses a step that is not after the last one; on the worker that surfaces at drain().
+  av::Averager direct(sy::config());
+  direct.add_step(10, {}, 0);
+  EXPECT_THROW(direct.add_step(5, {}, 0), ssdrag::InvalidArgument);
+
+  av::Averager threaded(sy::config());
+  av::AveragingWorker worker(threaded);
+  worker.add_step(10, {}, 0);
+  worker.add_step(5, {}, 0);
+  try {
+    worker.drain();
+    FAIL() << "drain() must rethrow the averager's error";
+  } catch (const ssdrag::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("step 5 given after step 10"), std::string::npos) << e.what();
+  }
+  // Later calls are refused with the same error, and nothing more is applied.
+  EXPECT_THROW(worker.add_sample(100, sy::state(0)), ssdrag::InvalidArgument);
+  EXPECT_THROW(worker.drain(), ssdrag::InvalidArgument);
+  EXPECT_TRUE(threaded.series().sample_step.empty());
+}
+
+}  // namespace
