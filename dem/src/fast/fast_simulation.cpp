@@ -52,8 +52,9 @@ constexpr double kFixedHalfSkinInSkins = 3.5;
 constexpr double kMarginPerMinDiameter = 2.0e-6;
 /// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
 constexpr std::uint64_t kMaxEpochSteps = 1000;
-/// Lanes of the catch-up kernel (independent addition chains kept in flight).
-constexpr int kLanes = 16;
+/// Lanes of the catch-up kernel (independent addition chains kept in flight). 64: a stream along one axis puts
+/// all additions on that axis, and 8 AVX-512 chains hide the add latency (16 lanes: the run ~4 % slower).
+constexpr int kLanes = 64;
 /// Lazy particles further behind than this many steps are brought up to date by detail::repeated_add (exact
 /// jumps within binades, ~0.1 us per axis) instead of the addition loop (~0.05 ns per addition and lane).
 constexpr std::uint64_t kJumpAfterSteps = 2048;
