@@ -69,8 +69,9 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run a case file and write the run file (HDF5) and its XDMF file");
   run->add_option("case", run_opts.case_path, "case file (TOML)")->required();
   run->add_option("-o,--output", run_opts.output_path, "run file to write (HDF5), e.g. run.h5")->required();
-  run->add_option("--threads", run_opts.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores); results "
-                                                 "are bit-identical for a fixed count")
+  run->add_option("--threads", run_opts.threads, "threads (default: OMP_NUM_THREADS or all cores); 2 or more also "
+                                                 "average the CV samples on a thread of their own while the DEM "
+                                                 "steps; the run file is the same for 1 and 2")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", run_opts.resume, "continue an interrupted run from its last checkpoint");
   run->add_option("--engine", run_opts.engine,

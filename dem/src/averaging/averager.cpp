@@ -103,6 +103,21 @@ void Averager::add_sample(std::uint64_t step, std::span<const Vec3> position_m, 
   raw_.sample_sums.insert(raw_.sample_sums.end(), scratch_.begin(), scratch_.end());
 }
 
+std::vector<double> Averager::sample_sums(const ParticleState& p) const {
+  std::vector<double> sums(cvs_.size() * sample_fields, 0.0);
+  cvs_.accumulate(p.position_m, p.velocity_m_s, p.diameter_m, p.density_kg_m3, p.fixed, sums);
+  return sums;
+}
+
+void Averager::add_sample_sums(std::uint64_t step, std::span<const double> sums) {
+  if (sums.size() != scratch_.size()) {
+    throw ssdrag::InvalidArgument("averaging: a sample's sums have " + std::to_string(sums.size()) +
+                                  " values, expected " + std::to_string(scratch_.size()));
+  }
+  raw_.sample_step.push_back(step);
+  raw_.sample_sums.insert(raw_.sample_sums.end(), sums.begin(), sums.end());
+}
+
 std::vector<std::byte> Averager::save_state() const {
   Writer w;
   w.put(kMagic);

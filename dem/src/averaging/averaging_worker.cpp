@@ -1,6 +1,7 @@
 /// \file averaging_worker.cpp
 /// \brief The averager on its own thread (see averaging_worker.hpp): a FIFO of jobs, each the steps recorded
-/// since the previous one and possibly a sample, applied in order.
+/// since the previous one and possibly a sample (a particle state, or sums the run loop computed), applied in
+/// order.
 #include "dem/averaging/averaging_worker.hpp"
 
 #include <utility>
@@ -8,8 +9,7 @@
 namespace ssdrag::dem::averaging {
 
 AveragingWorker::AveragingWorker(Averager& averager, std::size_t max_pending_samples)
-    : averager_(averager), max_pending_(max_pending_samples < 1 ? 1 : max_pending_samples),
-      thread_([this] { work(); }) {}
+    : averager_(averager), max_pending_(max_pending_samples), thread_([this] { work(); }) {}
 
 AveragingWorker::~AveragingWorker() {
   {
@@ -24,13 +24,31 @@ void AveragingWorker::add_step(std::uint64_t step, const Vec3& big_force_N, std:
   steps_.push_back({step, big_force_N, big_contacts});
 }
 
+void AveragingWorker::rethrow_if_failed() {
+  std::lock_guard lock(mutex_);
+  if (error_ != nullptr) std::rethrow_exception(error_);
+}
+
 void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
+  rethrow_if_failed();
   Job job;
   job.steps = std::move(steps_);
   steps_.clear();
-  job.has_sample = true;
   job.sample_step = step;
-  job.sample = std::move(particles);
+  bool worker_behind = true;
+  {
+    std::lock_guard lock(mutex_);
+    worker_behind = pending_samples_ >= max_pending_;
+  }
+  if (worker_behind) {
+    // Averager::sample_sums reads only the configuration: safe while the worker feeds the averager.
+    job.kind = Sample::sums;
+    job.sums = averager_.sample_sums(particles);
+    ++computed_by_caller_;
+  } else {
+    job.kind = Sample::particles;
+    job.particles = std::move(particles);
+  }
   hand_over(std::move(job));
 }
 
@@ -47,15 +65,12 @@ void AveragingWorker::drain() {
 }
 
 void AveragingWorker::hand_over(Job job) {
-  std::unique_lock lock(mutex_);
-  if (error_ != nullptr) std::rethrow_exception(error_);
-  if (job.has_sample) {
-    progress_.wait(lock, [this] { return pending_samples_ < max_pending_ || error_ != nullptr; });
+  {
+    std::lock_guard lock(mutex_);
     if (error_ != nullptr) std::rethrow_exception(error_);
-    ++pending_samples_;
+    if (job.kind == Sample::particles) ++pending_samples_;
+    queue_.push_back(std::move(job));
   }
-  queue_.push_back(std::move(job));
-  lock.unlock();
   work_ready_.notify_one();
 }
 
@@ -73,16 +88,17 @@ void AveragingWorker::work() {
     if (!skip) {
       try {
         for (const StepRecord& r : job.steps) averager_.add_step(r.step, r.force_N, r.contacts);
-        if (job.has_sample) averager_.add_sample(job.sample_step, job.sample);
+        if (job.kind == Sample::particles) averager_.add_sample(job.sample_step, job.particles);
+        if (job.kind == Sample::sums) averager_.add_sample_sums(job.sample_step, job.sums);
       } catch (...) {
         failed = std::current_exception();
       }
     }
-    const bool had_sample = job.has_sample;
+    const bool had_particles = job.kind == Sample::particles;
     job = Job{};  // free the sample outside the lock
     lock.lock();
     if (failed != nullptr && error_ == nullptr) error_ = failed;
-    if (had_sample) --pending_samples_;  // counts the queued samples and the one in progress
+    if (had_particles) --pending_samples_;
     busy_ = false;
     progress_.notify_all();
   }

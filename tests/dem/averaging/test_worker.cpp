@@ -1,9 +1,10 @@
 // The averager on a worker thread (AveragingWorker): the state it leaves is the one the same calls made
-// serially leave, byte for byte, whatever the queue depth, at the end and mid-run (checkpoints); the
-// averager's errors reach the run loop.
+// serially leave, byte for byte, whatever the queue depth (0: the caller computes every sample's sums), at the
+// end and mid-run (checkpoints); the averager's errors reach the run loop.
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -22,12 +23,18 @@ TEST(AveragingWorker, LeavesTheStateOfTheSerialCallsForAnyQueueDepth) {
   sy::feed(serial, 1, sy::steps);
   const std::vector<std::byte> expected = serial.save_state();
   ASSERT_GT(serial.series().sample_step.size(), 50u);  // the feed samples: the worker has samples to average
-  for (const std::size_t depth : {1u, 3u, 16u}) {
+  const std::size_t samples = serial.series().sample_step.size();
+  for (const std::size_t depth : {0u, 1u, 3u, 16u}) {
     av::Averager threaded(sy::config());
     {
       av::AveragingWorker worker(threaded, depth);
       sy::feed(worker, 1, sy::steps);
       worker.drain();
+      if (depth == 0) {
+        EXPECT_EQ(worker.samples_computed_by_caller(), samples);
+      }
+      std::printf("  queue depth %zu: %zu of %zu samples computed by the caller\n", depth,
+                  worker.samples_computed_by_caller(), samples);
     }
     EXPECT_EQ(threaded.save_state(), expected) << "queue depth " << depth;
     const av::Results a = serial.results(), b = threaded.results();
@@ -57,6 +64,7 @@ TEST(AveragingWorker, TheAveragersErrorReachesTheRunLoop) {
   av::Averager direct(sy::config());
   direct.add_step(10, {}, 0);
   EXPECT_THROW(direct.add_step(5, {}, 0), ssdrag::InvalidArgument);
+  EXPECT_THROW(direct.add_sample_sums(100, std::vector<double>(3)), ssdrag::InvalidArgument);  // wrong size
 
   av::Averager threaded(sy::config());
   av::AveragingWorker worker(threaded);

@@ -44,6 +44,11 @@ class Averager {
                   std::span<const double> diameter_m, std::span<const double> density_kg_m3,
                   std::span<const std::uint8_t> fixed);
 
+  /// add_sample in two parts, for a sample averaged on another thread (AveragingWorker): the sums of one
+  /// particle state (size() x sample_fields, what add_sample appends; reads only the configuration, so it may
+  /// run while another thread feeds this averager), and appending them (InvalidArgument for a wrong size).
+  [[nodiscard]] std::vector<double> sample_sums(const ParticleState& particles) const;
+  void add_sample_sums(std::uint64_t step, std::span<const double> sums);
   /// The state as bytes (checkpoint section) and back; restore_state throws InvalidArgument when the bytes do
   /// not come from an averager of the same configuration.
   [[nodiscard]] std::vector<std::byte> save_state() const;

@@ -2,15 +2,18 @@
 /// \file averaging_worker.hpp
 /// \brief The averager on a thread of its own: the run loop hands it the big particle's force every step and
 /// the particles near the CVs every `sample_every` steps, and goes on stepping while the worker computes the
-/// sphere-cube volumes of the sample (most of a sample's cost). The worker applies the calls in the order they
-/// were made, so the averager ends in the state the same calls made serially give, bit for bit.
+/// sphere-cube volumes of the sample (most of a sample's cost). When the worker falls behind (more than
+/// `max_pending_samples` samples waiting), the run loop computes the next sample's sums itself and hands over
+/// only the sums, so the two threads share the averaging whichever is the slower. Everything is applied in the
+/// order of the calls, each sample's sums by the same code: the averager ends in the state the same calls made
+/// serially give, bit for bit.
 ///
 /// Use from the run loop (one thread; `averager` must not be touched while the worker holds it):
 ///   AveragingWorker w(averager);
-///   w.add_step(s, force, contacts);  if (averager.config() ... sample due) w.add_sample(s, sim.particles_near(...));
+///   w.add_step(s, force, contacts);  if (averager.sample_due(s)) w.add_sample(s, sim.particles_near(...));
 ///   w.drain();  // before averager.save_state(), write(), results(): waits until every call has been applied
-/// A sample is copied once (moved in); at most `max_pending_samples` wait, the run loop blocks beyond that
-/// (bounded memory: a sample of the largest CV is ~10^4 particles, ~1 MB; 16 absorb the bursts of a run).
+/// Memory stays bounded: at most max_pending_samples particle states (~1 MB each for the paper's largest CV)
+/// wait; the run loop never blocks on a full queue.
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +31,8 @@ namespace ssdrag::dem::averaging {
 
 class AveragingWorker {
  public:
-  explicit AveragingWorker(Averager& averager, std::size_t max_pending_samples = 16);
+  /// max_pending_samples = 0: the run loop computes every sample's sums (the worker only applies them).
+  explicit AveragingWorker(Averager& averager, std::size_t max_pending_samples = 2);
   /// Finishes what was handed over (errors are dropped here: call drain() to see them), then joins.
   ~AveragingWorker();
   AveragingWorker(const AveragingWorker&) = delete;
@@ -36,12 +40,14 @@ class AveragingWorker {
 
   /// Averager::add_step, recorded (no synchronisation; handed over with the next sample or drain()).
   void add_step(std::uint64_t step, const Vec3& big_force_N, std::size_t big_contacts);
-  /// Averager::add_sample, queued after the steps recorded so far. Blocks while max_pending_samples wait.
-  /// Rethrows an exception the worker met since the last call.
+  /// Averager::add_sample, applied after the steps recorded so far: queued for the worker, or (worker
+  /// behind) its sums computed here. Rethrows an exception the worker met since the last call.
   void add_sample(std::uint64_t step, ParticleState particles);
   /// Waits until every call handed over has been applied to the averager; rethrows the worker's first
   /// exception (later calls are not applied after one).
   void drain();
+  /// Samples whose sums the run loop computed itself (the worker was behind).
+  [[nodiscard]] std::size_t samples_computed_by_caller() const { return computed_by_caller_; }
 
  private:
   struct StepRecord {
@@ -49,11 +55,13 @@ class AveragingWorker {
     Vec3 force_N;
     std::size_t contacts;
   };
+  enum class Sample { none, particles, sums };
   struct Job {
     std::vector<StepRecord> steps;
-    bool has_sample = false;
+    Sample kind = Sample::none;
     std::uint64_t sample_step = 0;
-    ParticleState sample;
+    ParticleState particles;    ///< kind == particles: the worker computes the sums
+    std::vector<double> sums;   ///< kind == sums: computed by the run loop
   };
   void hand_over(Job job);
   void rethrow_if_failed();
@@ -61,11 +69,12 @@ class AveragingWorker {
 
   Averager& averager_;
   std::size_t max_pending_;
+  std::size_t computed_by_caller_ = 0;
   std::vector<StepRecord> steps_;  ///< recorded by the run loop since the last hand-over
   std::mutex mutex_;
   std::condition_variable work_ready_, progress_;
   std::deque<Job> queue_;
-  std::size_t pending_samples_ = 0;
+  std::size_t pending_samples_ = 0;  ///< particle states queued or being averaged by the worker
   bool busy_ = false, stop_ = false;
   std::exception_ptr error_;
   std::thread thread_;  ///< last: started once everything above is constructed
