@@ -122,6 +122,12 @@ StreamResult place_stream(const StreamBox& box, const std::vector<Obstacle>& obs
     }
     if (!placed) { res.complete = false; break; }
   }
+  // Numbered by height (then y, x): particles near each other in space are near each other in memory, so
+  // whatever visits a region of the stream (a control volume, the neighbourhood of the big sphere) touches a
+  // few contiguous ranges instead of the whole arrays.
+  std::sort(res.centres_m.begin(), res.centres_m.end(), [](const Vec3& a, const Vec3& b) {
+    return a.z != b.z ? a.z < b.z : a.y != b.y ? a.y < b.y : a.x < b.x;
+  });
   const Vec3 e = box.hi_m - box.lo_m;
   const double sphere = std::numbers::pi / 6.0 * d * d * d;
   res.achieved_solid_fraction = static_cast<double>(res.centres_m.size()) * sphere / (e.x * e.y * e.z);

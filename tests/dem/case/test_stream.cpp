@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -80,15 +81,23 @@ TEST(Stream, ReproducibleFromTheSeed) {
 
 TEST(Stream, FixedRecipeGivesKnownFirstSphere) {
   // The recipe is specified (mt19937_64, u = (draw >> 11) 2^-53, draws x, y, z): the first candidate is
-  // always accepted, so the first centre follows from the first three draws on every platform.
+  // always accepted, so the first centre placed follows from the first three draws on every platform. The
+  // centres come back numbered by z, then y, then x.
   const StreamBox box = small_box(0.16, 1);
   std::mt19937_64 rng(1);
   const double ux = unit_interval(rng()), uy = unit_interval(rng()), uz = unit_interval(rng());
   const StreamResult r = place_stream(box);
   const double rad = 2.5e-4;
-  EXPECT_EQ(r.centres_m[0].x, (box.lo_m.x + rad) + ux * ((box.hi_m.x - rad) - (box.lo_m.x + rad)));
-  EXPECT_EQ(r.centres_m[0].y, (box.lo_m.y + rad) + uy * ((box.hi_m.y - rad) - (box.lo_m.y + rad)));
-  EXPECT_EQ(r.centres_m[0].z, (box.lo_m.z + rad) + uz * ((box.hi_m.z - rad) - (box.lo_m.z + rad)));
+  const Vec3 first{(box.lo_m.x + rad) + ux * ((box.hi_m.x - rad) - (box.lo_m.x + rad)),
+                   (box.lo_m.y + rad) + uy * ((box.hi_m.y - rad) - (box.lo_m.y + rad)),
+                   (box.lo_m.z + rad) + uz * ((box.hi_m.z - rad) - (box.lo_m.z + rad))};
+  const auto same = [&](const Vec3& c) { return c.x == first.x && c.y == first.y && c.z == first.z; };
+  EXPECT_EQ(std::count_if(r.centres_m.begin(), r.centres_m.end(), same), 1);
+  ASSERT_GT(r.centres_m.size(), 100u);
+  for (std::size_t i = 1; i < r.centres_m.size(); ++i) {
+    const Vec3 &a = r.centres_m[i - 1], &b = r.centres_m[i];
+    ASSERT_TRUE(a.z < b.z || (a.z == b.z && (a.y < b.y || (a.y == b.y && a.x < b.x)))) << "not numbered by z, y, x at " << i;
+  }
   // mt19937_64's 10000th output for the default seed is fixed by the standard ([rand.predef]).
   std::mt19937_64 std_check;
   std_check.discard(9999);
