@@ -15,7 +15,7 @@ ssdrag_set_warnings(test_dem_averaging_headers)
 ssdrag_add_gtest(test_dem_averaging
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_overlap.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_windows.cpp
-          ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_worker.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_averaging_worker.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_run_file.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_stream.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/averaging/test_plot.cpp

@@ -13,25 +13,25 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, 
 }
 
 void AveragingObserver::after_step(std::uint64_t step, const io::EngineView& sim) {
-  if (pipelined_ && !worker_) worker_ = std::make_unique<averaging::AveragingWorker>(averager_);
+  if (pipelined_ && !worker_) worker_ = std::make_unique<averaging::AveragingWorker>(*averager_);
   // config_from_case needs [big]: it is the first fixed particle (build_case's order).
   const Vec3 force = sim.fixed_force_N(0);
   const std::size_t contacts = sim.fixed_contacts(0);
   if (worker_) {
     worker_->add_step(step, force, contacts);
   } else {
-    averager_.add_step(step, force, contacts);
+    averager_->add_step(step, force, contacts);
   }
   // sample_due and config() read only the configuration, fixed at construction: safe while the worker runs.
-  if (averager_.sample_due(step)) {
+  if (averager_->sample_due(step)) {
     // Only particles that can reach into the largest CV contribute (ControlVolumes::accumulate skips the
     // others), so the sample equals the one over all particles, bit for bit.
-    const auto& cfg = averager_.config();
+    const auto& cfg = averager_->config();
     ParticleState near = sim.particles_near(cfg.centre_m, 0.5 * cfg.edges_m().back());
     if (worker_) {
       worker_->add_sample(step, std::move(near));
     } else {
-      averager_.add_sample(step, near);
+      averager_->add_sample(step, near);
     }
   }
 }

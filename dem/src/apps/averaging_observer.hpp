@@ -18,9 +18,9 @@ namespace ssdrag::dem::apps {
 
 class AveragingObserver final : public io::RunObserver {
  public:
-  /// threads >= 2: average the samples on a worker thread (started at the first step, so the observer can
-  /// still be moved into place before the run).
-  AveragingObserver(averaging::Config config, int threads) : averager_(std::move(config)), pipelined_(threads >= 2) {}
+  /// threads >= 2: average the samples on a worker thread (started at the first step).
+  AveragingObserver(averaging::Config config, int threads)
+      : averager_(std::make_unique<averaging::Averager>(std::move(config))), pipelined_(threads >= 2) {}
 
   /// The observer for a case, or nullopt when the case has nothing to average (no [averaging], no [big] or no
   /// free particle). Throws (CaseError, InvalidArgument) for invalid averaging options: call before the run.
@@ -29,23 +29,25 @@ class AveragingObserver final : public io::RunObserver {
   [[nodiscard]] std::string name() const override { return averaging::checkpoint_section; }
   void start(const CaseSpec&, const BuiltCase&, const io::EngineView&) override {}
   void after_step(std::uint64_t step, const io::EngineView& sim) override;
+  // save, restore and write first wait for the worker (and rethrow its error): they read the whole state.
   [[nodiscard]] std::vector<std::byte> save() const override {
     if (worker_) worker_->drain();
-    return averager_.save_state();
+    return averager_->save_state();
   }
   void restore(const std::vector<std::byte>& state) override {
     if (worker_) worker_->drain();
-    averager_.restore_state(state);
+    averager_->restore_state(state);
   }
   void write(std::int64_t h5_file) override {
     if (worker_) worker_->drain();
-    averager_.write(h5_file);
+    averager_->write(h5_file);
   }
 
  private:
-  averaging::Averager averager_;
+  /// On the heap: the worker holds a reference to it, which a move of the observer must not invalidate.
+  std::unique_ptr<averaging::Averager> averager_;
   bool pipelined_ = false;
-  std::unique_ptr<averaging::AveragingWorker> worker_;  ///< holds averager_ while it has work
+  std::unique_ptr<averaging::AveragingWorker> worker_;  ///< declared last: joins before averager_ goes
 };
 
 }  // namespace ssdrag::dem::apps

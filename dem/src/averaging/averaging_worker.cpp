@@ -32,8 +32,6 @@ void AveragingWorker::rethrow_if_failed() {
 void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
   rethrow_if_failed();
   Job job;
-  job.steps = std::move(steps_);
-  steps_.clear();
   job.sample_step = step;
   bool worker_behind = true;
   {
@@ -43,12 +41,14 @@ void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
   if (worker_behind) {
     // Averager::sample_sums reads only the configuration: safe while the worker feeds the averager.
     job.kind = Sample::sums;
-    job.sums = averager_.sample_sums(particles);
+    job.sums = averager_.sample_sums(particles);  // before the steps are taken: a throw here loses nothing
     ++computed_by_caller_;
   } else {
     job.kind = Sample::particles;
     job.particles = std::move(particles);
   }
+  job.steps = std::move(steps_);
+  steps_.clear();
   hand_over(std::move(job));
 }
 

@@ -132,7 +132,7 @@ TEST(Cli, RunStopResumeAndInfo) {
   EXPECT_NE(info.output.find("/force/big"), std::string::npos) << info.output;
 }
 
-/// Starts a 16000-step run on `threads` threads, sends `sig` some time after its first checkpoint appeared,
+/// Starts a 160,000-step run on `threads` threads, sends `sig` some time after its first checkpoint appeared,
 /// resumes it and compares with an uninterrupted one-thread run. Returns how the first process ended.
 int interrupt_and_resume(int sig, const char* threads = "1") {
   const ScratchDir dir;

@@ -2,8 +2,9 @@
 /// \file averaging_worker.hpp
 /// \brief The averager on a thread of its own: the run loop hands it the big particle's force every step and
 /// the particles near the CVs every `sample_every` steps, and goes on stepping while the worker computes the
-/// sphere-cube volumes of the sample (most of a sample's cost). When the worker falls behind (more than
-/// `max_pending_samples` samples waiting), the run loop computes the next sample's sums itself and hands over
+/// sphere-cube volumes of the sample (most of a sample's cost). When the worker falls behind (it holds
+/// `max_pending_samples` samples, the one in progress included), the run loop computes the next sample's sums
+/// itself and hands over
 /// only the sums, so the two threads share the averaging whichever is the slower. Everything is applied in the
 /// order of the calls, each sample's sums by the same code: the averager ends in the state the same calls made
 /// serially give, bit for bit.

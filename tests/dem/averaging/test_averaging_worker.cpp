@@ -1,6 +1,8 @@
-// The averager on a worker thread (AveragingWorker): the state it leaves is the one the same calls made
-// serially leave, byte for byte, whatever the queue depth (0: the caller computes every sample's sums), at the
-// end and mid-run (checkpoints); the averager's errors reach the run loop.
+/// \file test_averaging_worker.cpp
+/// \brief The averager on a worker thread (AveragingWorker): the state it leaves is the one the same calls
+/// made serially leave, byte for byte, whatever the queue depth (0: the caller computes every sample's sums),
+/// at the end and mid-run (checkpoints); who computes a sample follows the queue; the averager's errors reach
+/// the run loop.
 #include <gtest/gtest.h>
 
 #include <cstddef>
@@ -55,6 +57,34 @@ TEST(AveragingWorker, DrainMidRunGivesTheSerialCheckpointAndTheRunGoesOn) {
   worker.drain();
   EXPECT_EQ(threaded.save_state(), at_4321);  // what a checkpoint after step 4321 stores
   sy::feed(worker, 4322, sy::steps);
+  worker.drain();
+  EXPECT_EQ(threaded.save_state(), serial.save_state());
+}
+
+TEST(AveragingWorker, AnIdleWorkerTakesTheSampleABusyOneLeavesItToTheCaller) {
+  av::Averager serial(sy::config());
+  av::Averager threaded(sy::config());
+  av::AveragingWorker worker(threaded, 1);
+  for (std::uint64_t s = 1; s <= 300; ++s) {
+    serial.add_step(s, {0.0, 0.0, 1.0e-3}, 1);
+    worker.add_step(s, {0.0, 0.0, 1.0e-3}, 1);
+  }
+  serial.add_sample(300, sy::state(3));
+  worker.drain();  // idle: the next sample is the worker's
+  worker.add_sample(300, sy::state(3));
+  EXPECT_EQ(worker.samples_computed_by_caller(), 0u);
+  worker.drain();
+  // Three samples in a row without waiting: the first goes to the worker (idle), so at most two are left to
+  // the caller, whatever the timing.
+  for (std::uint64_t s = 301; s <= 600; ++s) {
+    serial.add_step(s, {0.0, 0.0, 2.0e-3}, 2);
+    worker.add_step(s, {0.0, 0.0, 2.0e-3}, 2);
+    if (s % 100 == 0) {
+      serial.add_sample(s, sy::state(4));
+      worker.add_sample(s, sy::state(4));
+    }
+  }
+  EXPECT_LE(worker.samples_computed_by_caller(), 2u);
   worker.drain();
   EXPECT_EQ(threaded.save_state(), serial.save_state());
 }
