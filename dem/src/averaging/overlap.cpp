@@ -81,6 +81,91 @@ const GaussLegendre<kNodes>& rule() {
   return r;
 }
 
+/// Area of the disc of radius rho (centre at the origin) within the strip v0 <= v <= v1.
+double disc_strip_area(double rho, double v0, double v1) {
+  if (rho <= 0.0) return 0.0;
+  const double lo = std::max(v0, -rho), hi = std::min(v1, rho);
+  if (hi <= lo) return 0.0;
+  return 2.0 * (chord_integral(hi, rho) - chord_integral(lo, rho));
+}
+
+/// Integral of f over [ua, ub], f smooth inside: Gauss-Legendre after u = ua + len (3t^2 - 2t^3), which
+/// smooths (u - u_k)^(3/2) at both ends.
+template <class F>
+double integrate_piece(double ua, double ub, F& f) {
+  const auto& gl = rule();
+  const double len = ub - ua;
+  if (len <= 0.0) return 0.0;
+  double piece = 0.0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kNodes); ++i) {
+    const double t = gl.t[i];
+    piece += gl.w[i] * 6.0 * t * (1.0 - t) * f(ua + len * t * t * (3.0 - 2.0 * t));
+  }
+  return piece * len;
+}
+
+/// Integral over the sorted break points br[0..nb) of a slice area f(u) of a sphere of radius R sliced along
+/// u. The slice is singular at the tips u = +-R (radius 0); a piece ending at distance e < len/4 short of a
+/// tip is graded towards that end (sub-pieces of lengths 3e, 12e, 48e, ...), so that no sub-piece is much
+/// longer than its distance to the tip (Gauss-Legendre converges slowly near a singularity outside).
+template <class F>
+double integrate_pieces(double* br, std::size_t nb, double R, F&& f) {
+  for (std::size_t i = 1; i < nb; ++i) {  // insertion sort: at most 18 points
+    for (std::size_t j = i; j > 0 && br[j] < br[j - 1]; --j) std::swap(br[j], br[j - 1]);
+  }
+  double v = 0.0;
+  for (std::size_t k = 0; k + 1 < nb; ++k) {
+    const double ua = br[k], ub = br[k + 1];
+    const double len = ub - ua;
+    if (len <= 0.0) continue;
+    const double ea = R + ua, eb = R - ub;  // distances to the tip beyond each end
+    const bool grade_a = ea > 0.0 && ea < 0.25 * len, grade_b = eb > 0.0 && eb < 0.25 * len;
+    if (!grade_a && !grade_b) {
+      v += integrate_piece(ua, ub, f);
+      continue;
+    }
+    // Sub-piece boundaries: from each graded end, e * 4^j (j >= 1) until the middle of the piece.
+    const double mid = ua + 0.5 * len;
+    double lo = ua;
+    if (grade_a) {
+      for (double d = 4.0 * ea; ua + d < mid; d *= 4.0) {
+        v += integrate_piece(lo, ua + d, f);
+        lo = ua + d;
+      }
+    }
+    double hi = ub;
+    double tail = 0.0;  // the graded sub-pieces at the b end, from ub downwards
+    if (grade_b) {
+      for (double d = 4.0 * eb; ub - d > mid; d *= 4.0) {
+        tail += integrate_piece(ub - d, hi, f);
+        hi = ub - d;
+      }
+    }
+    v += integrate_piece(lo, hi, f) + tail;
+  }
+  return v;
+}
+
+/// Sphere (radius R, centre at the origin) inside u0 <= u <= u1, v0 <= v <= v1, the third axis uncut: sliced
+/// along u, each slice is a disc cut only by the two v lines (one closed form, two asin), smooth except
+/// where its radius reaches |v0| or |v1|.
+double two_axis_volume(double u0, double u1, double v0, double v1, double R) {
+  std::array<double, 6> br{};
+  std::size_t nb = 0;
+  const double a0 = std::max(u0, -R), a1 = std::min(u1, R);
+  br[nb++] = a0;
+  br[nb++] = a1;
+  for (const double vk : {v0, v1}) {
+    if (vk * vk >= R * R) continue;
+    const double u = std::sqrt(R * R - vk * vk);
+    if (u > a0 && u < a1) br[nb++] = u;
+    if (-u > a0 && -u < a1) br[nb++] = -u;
+  }
+  return integrate_pieces(br.data(), nb, R, [&](double u) {
+    return disc_strip_area(std::sqrt(std::max(0.0, R * R - u * u)), v0, v1);
+  });
+}
+
 }  // namespace
 
 double sphere_volume(double radius_m) { return 4.0 / 3.0 * pi * radius_m * radius_m * radius_m; }
@@ -104,25 +189,44 @@ double sphere_box_volume(const Vec3& c, double R, const Box& box) {
   const std::array<double, 3> lo{box.lo.x - c.x, box.lo.y - c.y, box.lo.z - c.z};
   const std::array<double, 3> hi{box.hi.x - c.x, box.hi.y - c.y, box.hi.z - c.z};
   int cut_axes = 0;
-  int cut_axis = -1;
+  std::array<std::size_t, 3> cut{};
   for (std::size_t a = 0; a < 3; ++a) {
     if (lo[a] >= R || hi[a] <= -R || hi[a] <= lo[a]) return 0.0;  // disjoint slabs
-    if (lo[a] > -R || hi[a] < R) {
-      ++cut_axes;
-      cut_axis = static_cast<int>(a);
-    }
+    if (lo[a] > -R || hi[a] < R) cut[static_cast<std::size_t>(cut_axes++)] = a;
   }
   const double full = sphere_volume(R);
   if (cut_axes == 0) return full;
   if (cut_axes == 1) {
     // Only the two planes of one axis cut the sphere: the sphere minus one or two disjoint caps.
-    const auto a = static_cast<std::size_t>(cut_axis);
+    const std::size_t a = cut[0];
     double v = full;
     if (lo[a] > -R) v -= cap_volume(lo[a] + R, R);
     if (hi[a] < R) v -= cap_volume(R - hi[a], R);
     return std::clamp(v, 0.0, full);
   }
-  // General case: integrate the exact slice area over z, split where the slice is not smooth.
+  if (cut_axes == 2) {
+    // A particle at a CV edge (the common case after a face cut): slices along one cut axis u, the other
+    // axis v giving the lines. A v plane at distance p from the centre puts a break point at
+    // sqrt(R^2 - p^2), close to a tip when p is small (graded there): v is the axis whose nearest cutting
+    // plane is the farther, which needs the least grading.
+    const auto nearest_plane = [&](std::size_t a) {
+      double p = R;
+      if (lo[a] > -R) p = std::min(p, std::abs(lo[a]));
+      if (hi[a] < R) p = std::min(p, std::abs(hi[a]));
+      return p;
+    };
+    std::size_t u = cut[0], v = cut[1];
+    if (nearest_plane(u) > nearest_plane(v)) std::swap(u, v);
+    return std::clamp(two_axis_volume(lo[u], hi[u], lo[v], hi[v], R), 0.0, full);
+  }
+  return std::clamp(detail::sliced_along_z(lo, hi, R), 0.0, full);
+}
+
+namespace detail {
+
+double sliced_along_z(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R) {
+  // The exact slice area over z, split where the slice is not smooth (its radius reaching a face line or a
+  // rectangle corner).
   const double z0 = std::max(lo[2], -R), z1 = std::min(hi[2], R);
   std::array<double, 2 + 2 * 8> br{};
   std::size_t nb = 0;
@@ -137,24 +241,12 @@ double sphere_box_volume(const Vec3& c, double R, const Box& box) {
     if (z > z0 && z < z1) br[nb++] = z;
     if (-z > z0 && -z < z1) br[nb++] = -z;
   }
-  std::sort(br.begin(), br.begin() + static_cast<std::ptrdiff_t>(nb));
-  const auto& gl = rule();
-  double v = 0.0;
-  for (std::size_t k = 0; k + 1 < nb; ++k) {
-    const double za = br[k], zb = br[k + 1];
-    const double len = zb - za;
-    if (len <= 0.0) continue;
-    double piece = 0.0;
-    for (std::size_t i = 0; i < static_cast<std::size_t>(kNodes); ++i) {
-      // z = za + len (3t^2 - 2t^3): dz = 6 t (1 - t) len dt, smooths (z - z_k)^(3/2) at both ends.
-      const double t = gl.t[i];
-      const double z = za + len * t * t * (3.0 - 2.0 * t);
-      const double rho = std::sqrt(std::max(0.0, R * R - z * z));
-      piece += gl.w[i] * 6.0 * t * (1.0 - t) * disc_rectangle_area(rho, lo[0], hi[0], lo[1], hi[1]);
-    }
-    v += piece * len;
-  }
-  return std::clamp(v, 0.0, full);
+  return integrate_pieces(br.data(), nb, R, [&](double z) {
+    const double rho = std::sqrt(std::max(0.0, R * R - z * z));
+    return disc_rectangle_area(rho, lo[0], hi[0], lo[1], hi[1]);
+  });
 }
+
+}  // namespace detail
 
 }  // namespace ssdrag::dem::averaging

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -132,6 +133,109 @@ TEST(Overlap, RandomSpheresAgreeWithMonteCarlo) {
     const auto [mc, sigma] = monte_carlo(c, R, unit_box, 200000, static_cast<unsigned>(trial));
     EXPECT_NEAR(v, mc, 5.0 * sigma + 1e-12) << trial;
   }
+}
+
+/// Independent reference for a sphere (centre at the origin) cut by the planes of exactly two axes: the
+/// slice area along each cut axis in turn (a disc within a strip, closed form in long double), integrated by
+/// 256 Gauss-Legendre-8 panels per smooth piece after the same end-smoothing substitution -- far finer than
+/// the 24-node rule, so its own error is at rounding level. Returns the more accurate of the two slicings
+/// (the one whose break points are farther from the tips), as judged by agreement at two resolutions.
+long double edge_reference(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R) {
+  static const long double xg[8] = {-0.9602898564975362316835609L, -0.7966664774136267395915539L,
+                                    -0.5255324099163289858177390L, -0.1834346424956498049394761L,
+                                    0.1834346424956498049394761L,  0.5255324099163289858177390L,
+                                    0.7966664774136267395915539L,  0.9602898564975362316835609L};
+  static const long double wg[8] = {0.1012285362903762591525314L, 0.2223810344533744705443560L,
+                                    0.3137066458778872873379622L, 0.3626837833783619829651504L,
+                                    0.3626837833783619829651504L, 0.3137066458778872873379622L,
+                                    0.2223810344533744705443560L, 0.1012285362903762591525314L};
+  const long double r = R;
+  auto strip = [&](long double rho, long double v0, long double v1) -> long double {
+    if (rho <= 0) return 0;
+    const long double l = std::max(v0, -rho), h = std::min(v1, rho);
+    if (h <= l) return 0;
+    auto H = [&](long double x) { return 0.5L * (x * std::sqrt(std::max(0.0L, rho * rho - x * x)) + rho * rho * std::asin(x / rho)); };
+    return 2 * (H(h) - H(l));
+  };
+  std::vector<std::size_t> cut;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (lo[k] > -R || hi[k] < R) cut.push_back(k);
+  }
+  auto along = [&](std::size_t u, std::size_t v, int panels) {
+    const long double a0 = std::max<long double>(lo[u], -r), a1 = std::min<long double>(hi[u], r);
+    std::vector<long double> br{a0, a1};
+    for (const long double vk : {static_cast<long double>(lo[v]), static_cast<long double>(hi[v])}) {
+      if (vk * vk >= r * r) continue;
+      const long double q = std::sqrt(r * r - vk * vk);
+      if (q > a0 && q < a1) br.push_back(q);
+      if (-q > a0 && -q < a1) br.push_back(-q);
+    }
+    std::sort(br.begin(), br.end());
+    long double total = 0;
+    for (std::size_t k = 0; k + 1 < br.size(); ++k) {
+      const long double ua = br[k], len = br[k + 1] - br[k];
+      for (int p = 0; p < panels; ++p) {
+        for (int i = 0; i < 8; ++i) {
+          const long double t = (p + 0.5L * (xg[i] + 1)) / panels;
+          const long double x = ua + len * t * t * (3 - 2 * t);
+          total += wg[i] * 0.5L / panels * 6 * t * (1 - t) * len *
+                   strip(std::sqrt(std::max(0.0L, r * r - x * x)), lo[v], hi[v]);
+        }
+      }
+    }
+    return total;
+  };
+  const long double a = along(cut[0], cut[1], 256), a2 = along(cut[0], cut[1], 512);
+  const long double b = along(cut[1], cut[0], 256), b2 = along(cut[1], cut[0], 512);
+  return std::abs(a - a2) <= std::abs(b - b2) ? a2 : b2;
+}
+
+TEST(Overlap, EdgePathIsAccurateToRounding) {
+  // Spheres cut by the planes of exactly two axes (at a box edge) take the two-axis path (slices along a cut
+  // axis, graded near the tips). Against a much finer long-double integration: within 1e-14 of the sphere
+  // volume, planes through or 1e-3 R from the centre included; the general path (slices along z) printed
+  // for comparison.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.45, 0.45), ur(0.05, 0.5);
+  int edges = 0;
+  double worst = 0.0, worst_general = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double R = ur(rng);
+    // Near the edge of two faces, the third axis well inside; sometimes both planes of one axis cut (a box
+    // narrower than the sphere along that axis); every fourth trial a plane through or near the centre.
+    const int axis = trial % 3;
+    std::array<double, 3> c{};
+    c[static_cast<std::size_t>(axis)] = 0.5 * u(rng);
+    c[static_cast<std::size_t>((axis + 1) % 3)] = (trial & 4 ? 1.0 : -1.0) + u(rng) * R * 2.0;
+    c[static_cast<std::size_t>((axis + 2) % 3)] = (trial & 8 ? 1.0 : -1.0) + u(rng) * R * 2.0;
+    if (trial % 4 == 1) c[static_cast<std::size_t>((axis + 2) % 3)] = (trial & 8 ? 1.0 : -1.0) + 1e-3 * R * u(rng);
+    av::Box b = unit_box;
+    if (trial % 5 == 0) {
+      const double half = 0.8 * R;
+      const auto k = static_cast<std::size_t>((axis + 1) % 3);
+      (k == 0 ? b.lo.x : k == 1 ? b.lo.y : b.lo.z) = c[k] - half;
+      (k == 0 ? b.hi.x : k == 1 ? b.hi.y : b.hi.z) = c[k] + half;
+    }
+    const std::array<double, 3> lo{b.lo.x - c[0], b.lo.y - c[1], b.lo.z - c[2]};
+    const std::array<double, 3> hi{b.hi.x - c[0], b.hi.y - c[1], b.hi.z - c[2]};
+    int cut = 0;
+    bool disjoint = false;
+    for (std::size_t a = 0; a < 3; ++a) {
+      disjoint = disjoint || lo[a] >= R || hi[a] <= -R;
+      cut += (lo[a] > -R || hi[a] < R) ? 1 : 0;
+    }
+    if (disjoint || cut != 2) continue;
+    ++edges;
+    const double full = 4.0 / 3.0 * pi * R * R * R;
+    const auto ref = static_cast<double>(edge_reference(lo, hi, R));
+    const double v = av::sphere_box_volume({c[0], c[1], c[2]}, R, b);
+    worst = std::max(worst, std::abs(v - ref) / full);
+    worst_general = std::max(worst_general, std::abs(av::detail::sliced_along_z(lo, hi, R) - ref) / full);
+    EXPECT_NEAR(v, ref, 1e-14 * full) << trial;
+  }
+  EXPECT_GT(edges, 150);
+  std::printf("  %d two-axis cuts, worst error / sphere volume: %.1e (sphere_box_volume), %.1e (general slicing)\n",
+              edges, worst, worst_general);
 }
 
 TEST(Overlap, QuadraturePathIsConverged) {

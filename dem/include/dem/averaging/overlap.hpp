@@ -3,14 +3,19 @@
 /// \brief Exact volume of a sphere inside an axis-aligned box (the part of a particle that lies in a control
 /// volume), for the solids fractions of Shah & Jalali (2020), section 3.2.
 ///
-/// Method (semi-analytic, see docs/averaging.md): the box is intersected slice by slice along z. The area of
-/// a disc inside a rectangle is exact in closed form (inclusion-exclusion over four quadrant-type regions
-/// x <= a, y <= b, each integrated analytically with H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2).
-/// That area is a smooth function of z except where the slice radius equals the distance to a face line or
-/// to a rectangle corner; the z range is split there, and each smooth piece is integrated by Gauss-Legendre
-/// after a cubic change of variable that removes the (z - z_k)^(3/2) behaviour at the break points. Spheres
-/// entirely inside or outside, and spheres cut by one face only (a spherical cap, pi h^2 (3R - h) / 3), are
-/// exact closed forms. Error of the quadrature path below 1e-13 of the sphere volume (tests/dem/averaging/test_overlap.cpp).
+/// Method (semi-analytic, see docs/averaging.md): spheres entirely inside or outside, and spheres cut by one
+/// face only (a spherical cap, pi h^2 (3R - h) / 3), are exact closed forms. Otherwise the sphere is sliced:
+/// cut by the planes of two axes (at a box edge, the common case after a face cut) along one cut axis, each
+/// slice a disc between two parallel lines; cut by three (a corner) along z, each slice a disc inside a
+/// rectangle (inclusion-exclusion over four quadrant-type regions). Both slice areas are closed forms in
+/// H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2, smooth except where the slice radius equals a
+/// line's or a corner's distance; the range is split there and each piece integrated by Gauss-Legendre after
+/// a cubic change of variable that removes the (u - u_k)^(3/2) behaviour at the break points, pieces near a
+/// tip of the sphere graded towards it. Edge cuts within 5e-16 of the sphere volume of a much finer
+/// long-double integration; the z-slicing used for corners is within 1.6e-12 on those edge cuts
+/// (tests/dem/averaging/test_overlap.cpp).
+#include <array>
+
 #include "dem/vec3.hpp"
 
 namespace ssdrag::dem::averaging {
@@ -35,9 +40,15 @@ struct Box {
 /// \param centre_m sphere centre [m]
 /// \param radius_m sphere radius [m], >= 0
 /// \param box axis-aligned box with lo <= hi componentwise
-/// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; otherwise within
-/// 1e-13 x 4/3 pi R^3 of the exact value.
+/// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; at an edge within
+/// ~5e-16 x 4/3 pi R^3 of the exact value; at a corner see the method above.
 [[nodiscard]] double sphere_box_volume(const Vec3& centre_m, double radius_m, const Box& box);
+
+namespace detail {
+/// The general path of sphere_box_volume for any cut: slices along z (box [lo, hi] relative to the sphere
+/// centre, every axis overlapping [-R, R]). Exposed for the test that checks the two-axis path against it.
+[[nodiscard]] double sliced_along_z(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R);
+}  // namespace detail
 
 /// Volume of a sphere [m^3], 4/3 pi R^3.
 [[nodiscard]] double sphere_volume(double radius_m);
