@@ -35,9 +35,11 @@ mkdir -p "$OUT"
 
 wall_of() { awk '/Elapsed \(wall clock\)/ {n=split($8,a,":"); s=0; for(i=1;i<=n;i++) s=s*60+a[i]; printf "%.2f", s}' "$1"; }
 maxrss_mib() { awk '/Maximum resident set size/ {printf "%.0f", $6/1024}' "$1"; }
-same_data() {  # every top-level group of two run files identical
-  local g
-  for g in $(h5ls "$1" | awk '{print $1}'); do
+same_data() {  # every top-level group of two run files identical (and there are groups to compare)
+  local g groups
+  groups=$(h5ls "$1" | awk '{print $1}') || { echo "UNREADABLE ($1)"; return; }
+  [ -n "$groups" ] || { echo "NO GROUPS ($1)"; return; }
+  for g in $groups; do
     h5diff "$1" "$2" "/$g" "/$g" >/dev/null || { echo "DIFFERENT (/$g)"; return; }
   done
   echo identical

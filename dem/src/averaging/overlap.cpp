@@ -27,14 +27,22 @@ double quadrant_area(double a, double b, double rho) {
   const double amax = std::min(a, rho);
   if (b >= rho) return 2.0 * (chord_integral(amax, rho) - chord_integral(-rho, rho));
   const double xb = std::sqrt(std::max(0.0, rho * rho - b * b));  // where h = |b|
+  // H(+-xb) from sqrt(rho^2 - xb^2) = |b| and atan2: asin(xb / rho) is ill-conditioned when the line y = b
+  // passes near the centre (xb / rho -> 1), ~1e-16 rho / |b| per slice.
+  const double h_xb = 0.5 * (xb * std::abs(b) + rho * rho * std::atan2(xb, std::abs(b)));
+  const auto H = [&](double x) {
+    if (x == xb) return h_xb;
+    if (x == -xb) return -h_xb;  // H is odd
+    return chord_integral(x, rho);
+  };
   double area = 0.0;
   const auto outer = [&](double lo, double hi) {
     if (b < 0.0 || hi <= lo) return 0.0;
-    return 2.0 * (chord_integral(hi, rho) - chord_integral(lo, rho));
+    return 2.0 * (H(hi) - H(lo));
   };
   const auto inner = [&](double lo, double hi) {
     if (hi <= lo) return 0.0;
-    return b * (hi - lo) + chord_integral(hi, rho) - chord_integral(lo, rho);
+    return b * (hi - lo) + H(hi) - H(lo);
   };
   area += outer(-rho, std::min(amax, -xb));
   area += inner(-xb, std::min(amax, xb));
@@ -105,9 +113,10 @@ double integrate_piece(double ua, double ub, F& f) {
 }
 
 /// Integral over the sorted break points br[0..nb) of a slice area f(u) of a sphere of radius R sliced along
-/// u. The slice is singular at the tips u = +-R (radius 0); a piece ending at distance e < len/4 short of a
-/// tip is graded towards that end (sub-pieces of lengths 3e, 12e, 48e, ...), so that no sub-piece is much
-/// longer than its distance to the tip (Gauss-Legendre converges slowly near a singularity outside).
+/// u. Each piece's integrand is singular just beyond its ends: at a tip u = +-R (slice radius 0) or at the
+/// neighbouring break point. A piece whose nearest such point lies at e < len/8 beyond an end is graded
+/// towards that end (sub-piece boundaries at 4e, 16e, 64e, ... from it), so that no sub-piece is much longer
+/// than its distance to the singularity (Gauss-Legendre converges slowly near one outside the interval).
 template <class F>
 double integrate_pieces(double* br, std::size_t nb, double R, F&& f) {
   for (std::size_t i = 1; i < nb; ++i) {  // insertion sort: at most 18 points
@@ -118,8 +127,11 @@ double integrate_pieces(double* br, std::size_t nb, double R, F&& f) {
     const double ua = br[k], ub = br[k + 1];
     const double len = ub - ua;
     if (len <= 0.0) continue;
-    const double ea = R + ua, eb = R - ub;  // distances to the tip beyond each end
-    const bool grade_a = ea > 0.0 && ea < 0.25 * len, grade_b = eb > 0.0 && eb < 0.25 * len;
+    // Distances to the nearest singular point beyond each end: the tip, or the neighbouring break point.
+    double ea = R + ua, eb = R - ub;
+    if (k > 0 && ua - br[k - 1] > 0.0) ea = std::min(ea, ua - br[k - 1]);
+    if (k + 2 < nb && br[k + 2] - ub > 0.0) eb = std::min(eb, br[k + 2] - ub);
+    const bool grade_a = ea > 0.0 && ea < 0.125 * len, grade_b = eb > 0.0 && eb < 0.125 * len;
     if (!grade_a && !grade_b) {
       v += integrate_piece(ua, ub, f);
       continue;

@@ -122,9 +122,9 @@ StreamResult place_stream(const StreamBox& box, const std::vector<Obstacle>& obs
     }
     if (!placed) { res.complete = false; break; }
   }
-  // Numbered by height (then y, x): particles near each other in space are near each other in memory, so
-  // whatever visits a region of the stream (a control volume, the neighbourhood of the big sphere) touches a
-  // few contiguous ranges instead of the whole arrays.
+  // Numbered by height (ties, practically never, by y, x): whatever visits a range of heights of the stream
+  // (a control volume, the neighbourhood of the big sphere) touches a few stretches of the arrays instead of
+  // all of them.
   std::sort(res.centres_m.begin(), res.centres_m.end(), [](const Vec3& a, const Vec3& b) {
     return a.z != b.z ? a.z < b.z : a.y != b.y ? a.y < b.y : a.x < b.x;
   });

@@ -238,6 +238,54 @@ TEST(Overlap, EdgePathIsAccurateToRounding) {
               edges, worst, worst_general);
 }
 
+/// Spheres (centre at the origin) in boxes that cut them at a corner (planes of all three axes) or an edge,
+/// with planes exactly through or up to 1e-15 R from the centre, and their volumes from
+/// tests/dem/averaging/overlap_reference.py (mpmath at 34 digits, no code shared with overlap.cpp, self-checked
+/// by slicing along another axis to ~1e-28): the first 16 are corners, the last 8 edges.
+struct HardCut {
+  double R;
+  std::array<double, 3> lo, hi;
+  double volume;
+};
+const HardCut hard_cuts[] = {
+    {0x1.7a165ed76da2ap-2, {0x0.0p+0, -0x1.47311ace00000p-22, -0x1.1b90c721923a0p+0}, {0x1.1b90c721923a0p+0, 0x1.1b90c721923a0p+0, 0x1.9a785c2317620p-6}, 0x1.dbb2041e2b3c7p-6},
+    {0x1.80a948f59630ap-3, {-0x1.207ef6b830a48p-1, -0x1.207ef6b830a48p-1, -0x1.88c5300deb800p-12}, {0x1.06104120784b0p-4, 0x0.0p+0, 0x1.207ef6b830a48p-1}, 0x1.54042825993acp-8},
+    {0x1.f2723d9d8d578p-2, {-0x1.a09c72a000000p-27, -0x1.75d5ae362a01ap+0, -0x1.75d5ae362a01ap+0}, {0x1.75d5ae362a01ap+0, 0x1.4eb16afa99dd4p-4, 0x0.0p+0}, 0x1.350cae194fb90p-4},
+    {0x1.2f2641352bf4cp-2, {-0x1.c6b961cfc1ef2p-1, -0x1.c24db9251fd80p-5, -0x1.01ac5a04321f0p-5}, {0x1.d5941f74119acp-4, 0x1.c6b961cfc1ef2p-1, 0x1.c6b961cfc1ef2p-1}, 0x1.f4363de00f9e7p-6},
+    {0x1.0dd9f066f8664p-3, {-0x1.94c6e89a74996p-2, -0x1.94c6e89a74996p-2, -0x1.94c6e89a74996p-2}, {0x1.515f829000000p-26, 0x1.b20a9371f6000p-13, 0x1.739e31c000000p-27}, 0x1.3abc117678d14p-10},
+    {0x1.49cce428ce08fp-3, {-0x1.eeb3563d350d6p-2, -0x1.eeb3563d350d6p-2, -0x1.eeb3563d350d6p-2}, {0x1.be94a40000000p-32, 0x1.3c1352d1e9000p-11, 0x1.7dbc5b0000000p-29}, 0x1.2034e85ae37f5p-9},
+    {0x1.6a8c904bb44e0p-2, {-0x1.d1baed0000000p-31, -0x1.0fe96c38c73a8p+0, -0x1.0fe96c38c73a8p+0}, {0x1.0fe96c38c73a8p+0, 0x1.a495be4a2edf2p-3, 0x1.15ec5d0fa5200p-10}, 0x1.52de8894afdc0p-5},
+    {0x1.a965fbe4d6096p-2, {-0x1.4e78889565800p-14, -0x1.0334f91800000p-23, -0x1.bcf7d2ce20000p-18}, {0x1.3f0c7ceba0870p+0, 0x1.3f0c7ceba0870p+0, 0x1.3f0c7ceba0870p+0}, 0x1.339e37758637ap-5},
+    {0x1.5f3468819468cp-2, {0x0.0p+0, -0x1.07674e612f4e9p+0, -0x1.da86069784880p-7}, {0x1.07674e612f4e9p+0, 0x1.ccccbdbe94c00p-9, 0x1.07674e612f4e9p+0}, 0x1.759cd76bde96ep-6},
+    {0x1.55325a1e2561dp-2, {-0x1.28e04f2ab2900p-11, 0x0.0p+0, -0x1.ffcb872d3812cp-1}, {0x1.ffcb872d3812cp-1, 0x1.ffcb872d3812cp-1, 0x1.0412a8c000000p-26}, 0x1.3e27b0808c338p-6},
+    {0x1.c91fc8ba63f2ep-2, {-0x1.0bbd0794702acp-3, -0x1.3b633c47241e0p-3, 0x0.0p+0}, {0x1.56d7d68bcaf62p+0, 0x1.56d7d68bcaf62p+0, 0x1.56d7d68bcaf62p+0}, 0x1.928a726752239p-4},
+    {0x1.1e42ebb9d4834p-2, {-0x1.ad646196bec4ep-1, -0x1.ad646196bec4ep-1, -0x1.ad646196bec4ep-1}, {0x1.41741aafd6800p-13, 0x1.c93fda41b0000p-16, 0x1.47eef96000000p-26}, 0x1.7732103243cb2p-7},
+    {0x1.7b58c96f9b056p-2, {-0x1.1c829713b4440p+0, -0x1.1c829713b4440p+0, -0x1.05bab8785b800p-4}, {0x1.a2d7795ebbdc0p-8, 0x1.5711d0d474000p-11, 0x1.1c829713b4440p+0}, 0x1.19871a2a2b593p-5},
+    {0x1.ce8788af96c8ap-2, {-0x1.34ab319517400p-13, -0x1.5ae5a683b1168p+0, -0x1.6d03540000000p-30}, {0x1.5ae5a683b1168p+0, 0x1.5877a60e20000p-18, 0x1.5ae5a683b1168p+0}, 0x1.8b7b534bf7b74p-5},
+    {0x1.06f3f9ca4170dp-2, {-0x1.8a6df6af62294p-1, -0x1.909ba90000000p-29, -0x1.25bac218ee2e0p-6}, {0x1.429d0572d0000p-17, 0x1.8a6df6af62294p-1, 0x1.8a6df6af62294p-1}, 0x1.40eaed59488d6p-7},
+    {0x1.1b2470098e0d9p-2, {-0x1.a8b6a80e55146p-1, -0x1.3e3713cfc0000p-19, -0x1.af19244980800p-8}, {0x1.e89d006600000p-22, 0x1.a8b6a80e55146p-1, 0x1.a8b6a80e55146p-1}, 0x1.77a8dbca84f40p-7},
+    {0x1.f6e0503fc0002p-3, {-0x1.49e67776846e6p+0, -0x1.0000000000044p+1, -0x1.f1b0b90000000p-29}, {0x1.6c331112f7235p-1, -0x1.1000000000000p-45, 0x1.fffffff0727a4p+0}, 0x1.fc027c78554e1p-7},
+    {0x1.950a869a43acap-2, {-0x1.b8ccabfda1133p-1, -0x1.ffffffff26112p+0, 0x1.25dcc80eaf200p-9}, {0x1.2399aa012f766p+0, 0x1.b3ddb00000000p-33, 0x1.0049773203abcp+1}, 0x1.0731f4d28ccedp-4},
+    {0x1.4e60837d37b5ep-3, {-0x1.effb72940768fp-1, -0x1.0000003a48cf9p+1, -0x1.3c70538000000p-26}, {0x1.080246b5fc4b8p+0, -0x1.d2467c8000000p-26, 0x1.ffffffb0e3eb2p+0}, 0x1.2ab1e7e8f5a08p-8},
+    {0x1.2d166ca77efb1p-2, {-0x1.fd147b26f6de6p-1, -0x1.fffffff790bc0p+0, 0x1.42e9fb63ae000p-13}, {0x1.0175c26c8490dp+0, 0x1.0de87f0000000p-29, 0x1.00050ba7ed8ecp+1}, 0x1.b3cc7c515a1a4p-6},
+    {0x1.62ff99b4f4cf2p-3, {-0x1.39663d76604c1p+0, -0x1.000a5ead96c20p+1, 0x1.0000000000000p-52}, {0x1.8d3385133f67ep-1, -0x1.4bd5b2d841000p-12, 0x1.0000000000000p+1}, 0x1.6474f98c0d17dp-8},
+    {0x1.0c49acfad4482p-3, {-0x1.f16acb5281629p-1, -0x1.0000000000c47p+1, 0x1.5c76260202000p-13}, {0x1.074a9a56bf4ebp+0, -0x1.88e0000000000p-40, 0x1.000571d898080p+1}, 0x1.33fb376caa14bp-9},
+    {0x1.c201a423fd682p-3, {-0x1.447df48c156cdp+0, -0x1.0000000004b34p+1, -0x1.e700000000000p-45}, {0x1.770416e7d5266p-1, -0x1.2cd2000000000p-37, 0x1.fffffffffff0cp+0}, 0x1.6c0950d36a52fp-7},
+    {0x1.9b57aaa69997cp-2, {-0x1.1aecb92cb521fp+0, -0x1.bf626ec103064p+0, -0x1.c7d04ff67d800p-11}, {0x1.ca268da695bc3p-1, 0x1.027644fbf3e70p-2, 0x1.ffc705f601305p+0}, 0x1.fb2c0a523c41fp-4},
+};
+
+TEST(Overlap, HardCutsAgreeWithAHighPrecisionReference) {
+  double worst = 0.0;
+  for (const HardCut& h : hard_cuts) {
+    const av::Box b{{h.lo[0], h.lo[1], h.lo[2]}, {h.hi[0], h.hi[1], h.hi[2]}};
+    const double full = 4.0 / 3.0 * pi * h.R * h.R * h.R;
+    const double v = av::sphere_box_volume({0.0, 0.0, 0.0}, h.R, b);
+    worst = std::max(worst, std::abs(v - h.volume) / full);
+    EXPECT_NEAR(v, h.volume, 1e-15 * full) << "R " << h.R;
+  }
+  std::printf("  %zu corner and edge cuts, worst error / sphere volume %.1e\n", std::size(hard_cuts), worst);
+}
+
 TEST(Overlap, QuadraturePathIsConverged) {
   // Splitting the box into two along z must give the same total as the whole box (different break points).
   const double R = 0.4;

@@ -132,7 +132,7 @@ TEST(Cli, RunStopResumeAndInfo) {
   EXPECT_NE(info.output.find("/force/big"), std::string::npos) << info.output;
 }
 
-/// Starts a 160,000-step run on `threads` threads, sends `sig` some time after its first checkpoint appeared,
+/// Starts a 160,000-step run on `threads` threads, sends `sig` right after its first checkpoint appeared,
 /// resumes it and compares with an uninterrupted one-thread run. Returns how the first process ended.
 int interrupt_and_resume(int sig, const char* threads = "1") {
   const ScratchDir dir;
@@ -152,13 +152,15 @@ int interrupt_and_resume(int sig, const char* threads = "1") {
     _exit(127);
   }
   EXPECT_GE(pid, 0);
-  // Signal it some time after its first checkpoint appeared (mid-run on any reasonable machine).
+  // Freeze it as soon as its first checkpoint appeared (the rest of the run takes ~0.2 s), then signal it:
+  // the signal lands mid-run however late this process gets to run after the freeze.
   const auto t0 = std::chrono::steady_clock::now();
   while (!fs::exists(ck) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGSTOP);
   kill(pid, sig);
+  kill(pid, SIGCONT);
   int status = 0;
   waitpid(pid, &status, 0);
   const bool finished = WIFEXITED(status) && WEXITSTATUS(status) == 0;

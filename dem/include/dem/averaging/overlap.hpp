@@ -8,12 +8,14 @@
 /// cut by the planes of two axes (at a box edge, the common case after a face cut) along one cut axis, each
 /// slice a disc between two parallel lines; cut by three (a corner) along z, each slice a disc inside a
 /// rectangle (inclusion-exclusion over four quadrant-type regions). Both slice areas are closed forms in
-/// H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2, smooth except where the slice radius equals a
-/// line's or a corner's distance; the range is split there and each piece integrated by Gauss-Legendre after
-/// a cubic change of variable that removes the (u - u_k)^(3/2) behaviour at the break points, pieces near a
-/// tip of the sphere graded towards it. Edge cuts within 5e-16 of the sphere volume of a much finer
-/// long-double integration; the z-slicing used for corners is within 1.6e-12 on those edge cuts
-/// (tests/dem/averaging/test_overlap.cpp).
+/// H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2 (at a line's crossing of the circle from atan2, which
+/// stays accurate when the line passes near the centre), smooth except where the slice radius equals a line's
+/// or a corner's distance; the range is split there and each piece integrated by Gauss-Legendre after a cubic
+/// change of variable that removes the (u - u_k)^(3/2) behaviour at the break points, pieces graded towards a
+/// nearby singular point beyond their ends (a sphere tip, the next break point). Measured against mpmath at 34
+/// digits (tests/dem/averaging/overlap_reference.py): corners and edges with planes down to 1e-15 R from the
+/// centre within 1e-16 of the sphere volume; 300 random edge cuts within 5e-16 of a finer long-double
+/// integration (tests/dem/averaging/test_overlap.cpp).
 #include <array>
 
 #include "dem/vec3.hpp"
@@ -40,13 +42,13 @@ struct Box {
 /// \param centre_m sphere centre [m]
 /// \param radius_m sphere radius [m], >= 0
 /// \param box axis-aligned box with lo <= hi componentwise
-/// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; at an edge within
-/// ~5e-16 x 4/3 pi R^3 of the exact value; at a corner see the method above.
+/// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; otherwise within
+/// ~5e-16 x 4/3 pi R^3 of the exact value (measured, see above).
 [[nodiscard]] double sphere_box_volume(const Vec3& centre_m, double radius_m, const Box& box);
 
 namespace detail {
 /// The general path of sphere_box_volume for any cut: slices along z (box [lo, hi] relative to the sphere
-/// centre, every axis overlapping [-R, R]). Exposed for the test that checks the two-axis path against it.
+/// centre, every axis overlapping [-R, R]). Exposed for the test that compares it with the two-axis path.
 [[nodiscard]] double sliced_along_z(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R);
 }  // namespace detail
 

@@ -10,8 +10,8 @@
 /// Randomness: std::mt19937_64 seeded with the seed, each coordinate from one 64-bit draw as
 /// u = (draw >> 11) * 2^-53 in [0, 1), then lo + u * (hi - lo). Draw order: x, y, z per candidate. This
 /// mapping is written out (std::uniform_real_distribution is implementation-defined), so a seed gives the
-/// same stream with every standard library. The accepted centres are returned sorted by z, then y, then x
-/// (particle numbering follows space, so the engines' arrays are visited in contiguous ranges).
+/// same stream with every standard library. The accepted centres are returned sorted by z (ties by y, then
+/// x): particles at similar heights are near each other in the engines' arrays.
 #include <cstdint>
 #include <vector>
 
