@@ -6,7 +6,7 @@
 #   -> the paper's figures per run (tools/plot_run.py)
 #
 #   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN]
-# CAMPAIGN is a directory of case files: data/campaigns/quick (default; ~15 s on 2 cores, a
+# CAMPAIGN is a directory of case files: data/campaigns/quick (default; ~5 s on 2 cores, a
 # demonstration: its windows are too few for a reference model) or data/cases for the paper's full
 # 0.2 s cases (~30 s on 2 cores; runs resume where they stopped: rerun the same command).
 # Output: out/<campaign>/ (run files, model.toml, report/, figures/). SSDRAG_THREADS sets DEM threads.

@@ -193,8 +193,8 @@ long double edge_reference(const std::array<double, 3>& lo, const std::array<dou
 TEST(Overlap, EdgePathIsAccurateToRounding) {
   // Spheres cut by the planes of exactly two axes (at a box edge) take the two-axis path (slices along a cut
   // axis, graded near the tips). Against a much finer long-double integration: within 1e-14 of the sphere
-  // volume, planes through or 1e-3 R from the centre included; the general path (slices along z) printed
-  // for comparison.
+  // volume, planes 1e-3 R from the centre included (exactly through it: HardCuts below); the general path
+  // (slices along z) printed for comparison.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.45, 0.45), ur(0.05, 0.5);
   int edges = 0;

@@ -48,7 +48,7 @@ struct Box {
 
 namespace detail {
 /// The general path of sphere_box_volume for any cut: slices along z (box [lo, hi] relative to the sphere
-/// centre, every axis overlapping [-R, R]). Exposed for the test that compares it with the two-axis path.
+/// centre, every axis overlapping [-R, R]). Exposed for the test that prints its error beside the two-axis path's.
 [[nodiscard]] double sliced_along_z(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R);
 }  // namespace detail
 
