@@ -4,6 +4,9 @@
 // tools/bench_dem_vs_liggghts.sh (issue 6). No output files: this measures the engine alone.
 //   bench_dem_fast_case CASE.toml [--steps N | --fraction F] [--engine fast|reference] [--threads T]
 //                       [--report-every K]   (fast engine: counters to stderr every K steps)
+//   bench_dem_fast_case CASE.toml [--steps N | --fraction F] --split-report x|y
+//     (no timing: how a split of the stream by the plane through the big sphere normal to x or y would cut
+//     the fast engine's pair graph at every epoch build -- data for a two-engine spatial split)
 //   bench_dem_fast_case CASE.toml [--steps N | --fraction F] --liggghts-deck DIR
 // (--fraction F: F times the case's own step count; neither: the full case)
 // The second form writes DIR/in.deck and DIR/data.lmp: a LIGGGHTS 3.8 deck of the same case from the very
@@ -21,6 +24,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_file.hpp"
@@ -149,6 +154,81 @@ int write_liggghts_deck(const BuiltCase& bc, const CaseSpec& spec, std::uint64_t
   return 0;
 }
 
+/// --split-report AXIS: how a split of the stream by the plane through the first fixed particle normal to AXIS
+/// (x or y) would cut the epoch pair graph. At every build: the components of the listed pairs (hot and cold;
+/// pairs with fixed particles do not connect: a fixed particle transmits nothing), their members' sides,
+/// the components with members on both sides (each would be integrated by both halves), the sides' shares.
+int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
+  fast::FastSimulation sim(bc.setup);
+  std::unordered_map<std::uint64_t, bool> fixed;
+  double plane = 0.0;
+  bool have_plane = false;
+  for (const auto& q : bc.setup.particles) {
+    if (!q.fixed) continue;
+    fixed[q.id] = true;
+    if (!have_plane) plane = axis == 0 ? q.position_m.x : q.position_m.y;
+    have_plane = true;
+  }
+  std::uint64_t builds = 0, spanning_builds = 0, members = 0, redundant = 0, left = 0, hot_members = 0;
+  std::uint64_t largest_spanning = 0;
+  std::uint64_t last_epochs = ~std::uint64_t{0};
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  std::vector<std::uint32_t> parent;
+  std::vector<double> coord;
+  std::vector<std::uint8_t> hot;
+  const auto find = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (std::uint64_t k = 0; k <= steps; ++k) {
+    if (k > 0) sim.step();
+    const std::uint64_t e = sim.stats().epochs;
+    if (e == last_epochs) continue;
+    last_epochs = e;
+    ++builds;
+    index.clear(); parent.clear(); coord.clear(); hot.clear();
+    const auto node = [&](std::uint64_t id, const Vec3& x, bool h) {
+      const auto [it, fresh] = index.try_emplace(id, static_cast<std::uint32_t>(parent.size()));
+      if (fresh) { parent.push_back(it->second); coord.push_back(axis == 0 ? x.x : x.y); hot.push_back(0); }
+      if (h) hot[it->second] = 1;
+      return it->second;
+    };
+    for (const fast::ListedPair& lp : sim.listed_pairs()) {
+      const bool fa = fixed.count(lp.id_a) != 0, fb = fixed.count(lp.id_b) != 0;
+      if (fa && fb) continue;
+      if (fa || fb) { node(fa ? lp.id_b : lp.id_a, fa ? lp.position_b_m : lp.position_a_m, lp.hot); continue; }
+      const std::uint32_t a = node(lp.id_a, lp.position_a_m, lp.hot), b = node(lp.id_b, lp.position_b_m, lp.hot);
+      parent[find(a)] = find(b);
+    }
+    const std::size_t n = parent.size();
+    std::vector<std::uint8_t> sides(n, 0);  // per root: bit 0 left member, bit 1 right member
+    std::vector<std::uint32_t> size(n, 0);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t r = find(i);
+      sides[r] = static_cast<std::uint8_t>(sides[r] | (coord[i] < plane ? 1 : 2));
+      ++size[r];
+      left += coord[i] < plane ? 1 : 0;
+      hot_members += hot[i];
+    }
+    bool any = false;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (find(i) != i || sides[i] != 3) continue;
+      any = true;
+      redundant += size[i];
+      largest_spanning = std::max<std::uint64_t>(largest_spanning, size[i]);
+    }
+    members += n;
+    spanning_builds += any ? 1 : 0;
+  }
+  const auto frac = [](std::uint64_t a, std::uint64_t b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+  std::printf("split_axis=%c plane_m=%.6e builds=%llu members_per_build=%.1f hot_member_frac=%.4f "
+              "builds_with_spanning_component=%.4f redundant_member_frac=%.5f largest_spanning_component=%llu "
+              "left_member_frac=%.4f\n", axis == 0 ? 'x' : 'y', plane, static_cast<unsigned long long>(builds),
+              frac(members, builds), frac(hot_members, members), frac(spanning_builds, builds),
+              frac(redundant, members), static_cast<unsigned long long>(largest_spanning), frac(left, members));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,6 +243,7 @@ int main(int argc, char** argv) {
   double fraction = 0.0;
   std::uint64_t report_every = 0;
   std::uint64_t cv_every = 0;
+  int split_axis = -1;
   for (int a = 2; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
     if (k == "--steps") steps = std::strtoull(v.c_str(), nullptr, 10);
@@ -172,6 +253,7 @@ int main(int argc, char** argv) {
     else if (k == "--fraction") fraction = std::strtod(v.c_str(), nullptr);
     else if (k == "--report-every") report_every = std::strtoull(v.c_str(), nullptr, 10);
     else if (k == "--liggghts-cv") cv_every = std::strtoull(v.c_str(), nullptr, 10);
+    else if (k == "--split-report" && (v == "x" || v == "y")) split_axis = v == "x" ? 0 : 1;
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const CaseSpec spec = load_case(argv[1]);
@@ -180,6 +262,7 @@ int main(int argc, char** argv) {
     steps = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(bc.steps)));
   if (steps == 0) steps = bc.steps;
   if (!deck_dir.empty()) return write_liggghts_deck(bc, spec, steps, deck_dir, cv_every);
+  if (split_axis >= 0) return split_report(bc, steps, split_axis);
   if (engine == "fast") return run<fast::FastSimulation>(bc, steps, "fast", report_every);
   if (engine == "reference") return run<Simulation>(bc, steps, "reference", report_every);
   std::fprintf(stderr, "--engine must be fast or reference\n");

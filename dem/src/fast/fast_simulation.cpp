@@ -1540,6 +1540,23 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> FastSimulation::contact_pai
   return out;
 }
 
+std::vector<ListedPair> FastSimulation::listed_pairs() const {
+  const Impl& m = *impl_;
+  const auto where = [&](std::uint32_t i) {
+    if (m.slot[i] != kNone) return m.act.position(m.slot[i]);
+    return m.p.position(i) + m.p.velocity(i) * (m.dt * static_cast<double>(m.step - m.tp[i]));
+  };
+  std::vector<ListedPair> out;
+  for (const auto* list : {&m.keys, &m.cold}) {
+    for (const std::uint64_t key : *list) {
+      const std::uint32_t a = contact::key_first(key), b = contact::key_second(key);
+      if (m.alive[a] == 0 || m.alive[b] == 0) continue;
+      out.push_back({m.p.id[a], m.p.id[b], where(a), where(b), list == &m.keys});
+    }
+  }
+  return out;
+}
+
 std::uint64_t FastSimulation::neighbor_builds() const { return impl_->builds; }
 FastStats FastSimulation::stats() const {
   FastStats st = impl_->st;

@@ -59,6 +59,14 @@ struct FastStats {
   std::size_t pairs = 0;             ///< listed pairs now
 };
 
+/// A pair on the epoch's list (for diagnostics): hot pairs are evaluated every step, cold ones cannot touch
+/// before a re-heat. Positions are the particles' current ones (lazy ones extrapolated, not caught up).
+struct ListedPair {
+  std::uint64_t id_a = 0, id_b = 0;
+  Vec3 position_a_m{}, position_b_m{};
+  bool hot = true;
+};
+
 class FastSimulation {
  public:
   /// Validates the setup exactly as Simulation does and computes the initial forces.
@@ -93,6 +101,9 @@ class FastSimulation {
   [[nodiscard]] ParticleState particles_near(const Vec3& centre, double half_m) const;
   [[nodiscard]] EngineState state() const;
   [[nodiscard]] std::vector<std::pair<std::uint64_t, std::uint64_t>> contact_pairs() const;
+  /// Every pair on the current epoch's list, hot and cold (benchmarks/dem/bench_fast_case.cpp --split-report:
+  /// how a spatial split of the stream would cut the pair graph).
+  [[nodiscard]] std::vector<ListedPair> listed_pairs() const;
   [[nodiscard]] std::uint64_t neighbor_builds() const;
   [[nodiscard]] FastStats stats() const;
 
