@@ -180,11 +180,46 @@ int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
+  // Mid-epoch pair additions (promotions, re-references) that no half could take: a new pair between two
+  // particles that, at the build, belonged to different halves only (neither in a component across the
+  // plane). Each would force the epoch to be redone merged; `first_conflict_steps` sums how far into the
+  // epoch the first one came (the work a redo would throw away).
+  std::unordered_map<std::uint64_t, std::uint8_t> owners;  // id -> bit 0 left half, bit 1 right half
+  std::unordered_map<std::uint64_t, bool> listed;          // pair keys listed at the build
+  std::uint64_t conflict_epochs = 0, first_conflict_steps = 0, epoch_start = 0, epoch_steps_total = 0;
+  bool conflict = false;
+  std::uint64_t last_partial = 0;
+  const auto pair_key = [](std::uint64_t a, std::uint64_t b) { return std::min(a, b) * 0x100000000ULL + std::max(a, b); };
+  const auto side_bits = [&](const Vec3& x) -> std::uint8_t { return (axis == 0 ? x.x : x.y) < plane ? 1 : 2; };
   for (std::uint64_t k = 0; k <= steps; ++k) {
     if (k > 0) sim.step();
-    const std::uint64_t e = sim.stats().epochs;
-    if (e == last_epochs) continue;
+    const fast::FastStats st = sim.stats();
+    const std::uint64_t e = st.epochs;
+    const std::uint64_t partial = st.promotions + st.rereferences;
+    if (e == last_epochs) {
+      if (partial != last_partial && !conflict) {
+        for (const fast::ListedPair& lp : sim.listed_pairs()) {
+          if (fixed.count(lp.id_a) != 0 || fixed.count(lp.id_b) != 0) continue;
+          if (listed.count(pair_key(lp.id_a, lp.id_b)) != 0) continue;
+          const auto oa = owners.find(lp.id_a), ob = owners.find(lp.id_b);
+          const std::uint8_t a = oa != owners.end() ? oa->second : side_bits(lp.position_a_m);
+          const std::uint8_t b = ob != owners.end() ? ob->second : side_bits(lp.position_b_m);
+          if ((a & b) == 0) {
+            conflict = true;
+            ++conflict_epochs;
+            first_conflict_steps += k - epoch_start;
+            break;
+          }
+        }
+      }
+      last_partial = partial;
+      continue;
+    }
+    if (builds > 0) epoch_steps_total += k - epoch_start;
     last_epochs = e;
+    last_partial = partial;
+    epoch_start = k;
+    conflict = false;
     ++builds;
     index.clear(); parent.clear(); coord.clear(); hot.clear();
     const auto node = [&](std::uint64_t id, const Vec3& x, bool h) {
@@ -193,8 +228,11 @@ int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
       if (h) hot[it->second] = 1;
       return it->second;
     };
+    owners.clear();
+    listed.clear();
     for (const fast::ListedPair& lp : sim.listed_pairs()) {
       const bool fa = fixed.count(lp.id_a) != 0, fb = fixed.count(lp.id_b) != 0;
+      listed[pair_key(lp.id_a, lp.id_b)] = true;
       if (fa && fb) continue;
       if (fa || fb) { node(fa ? lp.id_b : lp.id_a, fa ? lp.position_b_m : lp.position_a_m, lp.hot); continue; }
       const std::uint32_t a = node(lp.id_a, lp.position_a_m, lp.hot), b = node(lp.id_b, lp.position_b_m, lp.hot);
@@ -210,6 +248,9 @@ int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
       left += coord[i] < plane ? 1 : 0;
       hot_members += hot[i];
     }
+    for (const auto& [id, i] : index) {
+      owners[id] = sides[find(i)] == 3 ? 3 : (coord[i] < plane ? 1 : 2);
+    }
     bool any = false;
     for (std::uint32_t i = 0; i < n; ++i) {
       if (find(i) != i || sides[i] != 3) continue;
@@ -223,9 +264,12 @@ int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
   const auto frac = [](std::uint64_t a, std::uint64_t b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
   std::printf("split_axis=%c plane_m=%.6e builds=%llu members_per_build=%.1f hot_member_frac=%.4f "
               "builds_with_spanning_component=%.4f redundant_member_frac=%.5f largest_spanning_component=%llu "
-              "left_member_frac=%.4f\n", axis == 0 ? 'x' : 'y', plane, static_cast<unsigned long long>(builds),
+              "left_member_frac=%.4f epochs_with_cross_half_addition=%.4f mean_steps_to_it=%.1f mean_epoch_steps=%.1f\n",
+              axis == 0 ? 'x' : 'y', plane, static_cast<unsigned long long>(builds),
               frac(members, builds), frac(hot_members, members), frac(spanning_builds, builds),
-              frac(redundant, members), static_cast<unsigned long long>(largest_spanning), frac(left, members));
+              frac(redundant, members), static_cast<unsigned long long>(largest_spanning), frac(left, members),
+              frac(conflict_epochs, builds), frac(first_conflict_steps, conflict_epochs),
+              frac(epoch_steps_total, builds > 1 ? builds - 1 : 1));
   return 0;
 }
 
