@@ -99,8 +99,7 @@ void Averager::add_sample(std::uint64_t step, std::span<const Vec3> position_m, 
                           std::span<const std::uint8_t> fixed) {
   std::fill(scratch_.begin(), scratch_.end(), 0.0);
   cvs_.accumulate(position_m, velocity_m_s, diameter_m, density_kg_m3, fixed, scratch_);
-  raw_.sample_step.push_back(step);
-  raw_.sample_sums.insert(raw_.sample_sums.end(), scratch_.begin(), scratch_.end());
+  add_sample_sums(step, scratch_);
 }
 
 std::vector<double> Averager::sample_sums(const ParticleState& p) const {

@@ -24,6 +24,12 @@ void AveragingWorker::add_step(std::uint64_t step, const Vec3& big_force_N, std:
   steps_.push_back({step, big_force_N, big_contacts});
 }
 
+std::vector<AveragingWorker::StepRecord> AveragingWorker::take_steps() {
+  std::vector<StepRecord> taken = std::move(steps_);
+  steps_.clear();  // a moved-from vector is valid but unspecified
+  return taken;
+}
+
 void AveragingWorker::rethrow_if_failed() {
   std::lock_guard lock(mutex_);
   if (error_ != nullptr) std::rethrow_exception(error_);
@@ -47,16 +53,14 @@ void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
     job.kind = Sample::particles;
     job.particles = std::move(particles);
   }
-  job.steps = std::move(steps_);
-  steps_.clear();
+  job.steps = take_steps();
   hand_over(std::move(job));
 }
 
 void AveragingWorker::drain() {
   if (!steps_.empty()) {
     Job job;
-    job.steps = std::move(steps_);
-    steps_.clear();
+    job.steps = take_steps();
     hand_over(std::move(job));
   }
   std::unique_lock lock(mutex_);

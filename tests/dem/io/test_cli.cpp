@@ -42,6 +42,19 @@ Result run(const ScratchDir& dir, const std::string& args) {
   return r;
 }
 
+/// The source tree (data/cases): SSDRAG_SOURCE_DIR if set, else the one this test was built from.
+std::string source_dir() {
+  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
+  return env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+}
+
+/// Two run files hold the same datasets, byte for byte.
+void expect_same_datasets(const std::string& a, const std::string& b) {
+  const ssdrag::dem::io::RunReader ra(a), rb(b);
+  ASSERT_EQ(ra.datasets(), rb.datasets());
+  for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+}
+
 void expect_no_run_files(const ScratchDir& dir, const std::string& out) {
   EXPECT_FALSE(fs::exists(dir.file(out)));
   EXPECT_FALSE(fs::exists(dir.file(out + ".partial")));
@@ -116,12 +129,10 @@ TEST(Cli, RunStopResumeAndInfo) {
   const Result resumed = run(dir, b + " --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
 
-  const ssdrag::dem::io::RunReader ra(dir.file("a.h5")), rb(dir.file("b.h5"));
-  ASSERT_EQ(ra.datasets(), rb.datasets());
-  for (const std::string& ds : ra.datasets()) EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
+  expect_same_datasets(dir.file("a.h5"), dir.file("b.h5"));
 
   // The averaging ran on the fly (the case has [averaging]) and can be recomputed with another window.
-  EXPECT_TRUE(ra.has("/averaging/omega"));
+  EXPECT_TRUE(ssdrag::dem::io::RunReader(dir.file("a.h5")).has("/averaging/omega"));
   const Result avg = run(dir, "average '" + dir.file("a.h5") + "' --window 5e-4 -o '" + dir.file("avg.h5") + "'");
   EXPECT_EQ(avg.code, 0) << avg.output;
   EXPECT_NE(avg.output.find("windows of 2000 steps"), std::string::npos) << avg.output;
@@ -175,11 +186,7 @@ int interrupt_and_resume(int sig, const char* threads = "1") {
   if (!finished) {
     EXPECT_NE(resumed.output.find("resuming from step"), std::string::npos) << resumed.output;
   }
-  const ssdrag::dem::io::RunReader ra(dir.file("ref.h5")), rb(out);
-  EXPECT_EQ(ra.datasets(), rb.datasets());
-  for (const std::string& ds : ra.datasets()) {
-    EXPECT_EQ(ra.raw(ds), rb.raw(ds)) << ds;
-  }
+  expect_same_datasets(dir.file("ref.h5"), out);
   return status;
 }
 
@@ -210,27 +217,22 @@ TEST(Cli, SigtermOnTwoThreadsCheckpointsTheAveragingWorkersState) {
 TEST(Cli, TwoThreadsWriteTheSameDatasetsAsOne) {
   // --threads 2 averages the samples on a worker thread while the DEM goes on; the run file must not change.
   const ScratchDir dir;
-  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
-  const std::string src = env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+  const std::string src = source_dir();
   const std::string case_file = src + "/data/cases/small_db5.toml";
   for (const char* t : {"1", "2"}) {
     const Result r = run(dir, "run '" + case_file + "' -o '" + dir.file(std::string("t") + t + ".h5") +
                                   "' -q --threads " + t);
     ASSERT_EQ(r.code, 0) << t << ": " << r.output;
   }
-  const ssdrag::dem::io::RunReader one(dir.file("t1.h5")), two(dir.file("t2.h5"));
-  ASSERT_EQ(one.datasets(), two.datasets());
+  const ssdrag::dem::io::RunReader one(dir.file("t1.h5"));
   EXPECT_TRUE(one.has("/averaging/omega"));
   EXPECT_GT(one.dims("/cv_samples/step")[0], 10u);  // the worker had samples to average
-  for (const std::string& ds : one.datasets()) {
-    EXPECT_EQ(one.raw(ds), two.raw(ds)) << ds;
-  }
+  expect_same_datasets(dir.file("t1.h5"), dir.file("t2.h5"));
 }
 
 TEST(Cli, SmallDataCasesRunInSeconds) {
   const ScratchDir dir;
-  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
-  const std::string src = env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+  const std::string src = source_dir();
   for (const char* c : {"small_db5", "small_db15_narrow", "impact_two_spheres"}) {
     const auto t0 = std::chrono::steady_clock::now();
     const Result r = run(dir, std::string("run '") + src + "/data/cases/" + c + ".toml' -o '" + dir.file(std::string(c) + ".h5") +
@@ -247,20 +249,15 @@ TEST(Cli, FastAndReferenceEnginesWriteTheSameDatasets) {
   // ssdrag-dem run --engine fast|reference: the fast path of issue 6 must reproduce the reference path bit for
   // bit through the whole program (force series, snapshots, removal totals and the on-the-fly averaging).
   const ScratchDir dir;
-  const char* env = std::getenv("SSDRAG_SOURCE_DIR");
-  const std::string src = env != nullptr ? env : SSDRAG_TEST_SOURCE_DIR;
+  const std::string src = source_dir();
   const std::string case_file = src + "/data/cases/small_db5.toml";
   for (const char* engine : {"fast", "reference"}) {
     const Result r = run(dir, "run '" + case_file + "' -o '" + dir.file(std::string(engine) + ".h5") +
                                   "' --threads 1 -q --engine " + engine);
     ASSERT_EQ(r.code, 0) << engine << ": " << r.output;
   }
-  const ssdrag::dem::io::RunReader fast(dir.file("fast.h5")), ref(dir.file("reference.h5"));
-  ASSERT_EQ(fast.datasets(), ref.datasets());
-  EXPECT_GT(fast.datasets().size(), 10u);
-  for (const std::string& ds : ref.datasets()) {
-    EXPECT_EQ(fast.raw(ds), ref.raw(ds)) << ds;
-  }
+  EXPECT_GT(ssdrag::dem::io::RunReader(dir.file("fast.h5")).datasets().size(), 10u);
+  expect_same_datasets(dir.file("fast.h5"), dir.file("reference.h5"));
   const Result bad = run(dir, "run '" + case_file + "' -o '" + dir.file("x.h5") + "' --engine quick");
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("quick"), std::string::npos) << bad.output;

@@ -64,6 +64,7 @@ class AveragingWorker {
     ParticleState particles;    ///< kind == particles: the worker computes the sums
     std::vector<double> sums;   ///< kind == sums: computed by the run loop
   };
+  std::vector<StepRecord> take_steps();  ///< the steps recorded since the last hand-over
   void hand_over(Job job);
   void rethrow_if_failed();
   void work();
