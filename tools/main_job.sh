@@ -9,14 +9,16 @@
 # CAMPAIGN is a directory of case files: data/campaigns/quick (default; ~5 s on 2 cores, a
 # demonstration: its windows are too few for a reference model) or data/cases for the paper's full
 # 0.2 s cases (~30 s on 2 cores; runs resume where they stopped: rerun the same command).
-# Output: out/<campaign>/ (run files, model.toml, report/, figures/). SSDRAG_THREADS sets DEM threads.
+# Output: out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
+# side by side: SSDRAG_JOBS runs at once (default: as many as cores, at most the runs to do), each with
+# SSDRAG_THREADS threads (default: cores / jobs); with more than one job each run's progress goes to
+# out/<campaign>/<case>.log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 campaign=${2:-data/campaigns/quick}
 name=$(basename "$campaign")
 out=out/$name
-threads=${SSDRAG_THREADS:-$(nproc)}
 mkdir -p "$out"
 
 shopt -s nullglob
@@ -24,22 +26,60 @@ cases=("$campaign"/*.toml)
 [ "$name" = cases ] && cases=("$campaign"/paper_db*.toml)
 ((${#cases[@]})) || { echo "main job: no case files in $campaign" >&2; exit 2; }
 
-runs=()
+runs=() todo=()
 for case in "${cases[@]}"; do
   run=$out/$(basename "$case" .toml).h5
+  runs+=("$run")
   if [ -f "$run" ] && [ "$run" -nt "$case" ]; then
     echo "== $case: $run is up to date"
   else
-    echo "== DEM: $case -> $run ($threads threads)"
-    "$build/dem/ssdrag-dem" run "$case" -o "$run" --threads "$threads" --resume --progress plain
+    todo+=("$case")
   fi
+done
+
+cores=$(nproc)
+jobs=${SSDRAG_JOBS:-$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))}
+((jobs >= 1)) || jobs=1
+threads=${SSDRAG_THREADS:-$(( cores / jobs > 0 ? cores / jobs : 1 ))}
+
+dem_run() {  # CASE: one DEM run into out/<campaign>/<case>.h5, resumable
+  local run=$out/$(basename "$1" .toml).h5
+  "$build/dem/ssdrag-dem" run "$1" -o "$run" --threads "$threads" --resume --progress plain
+}
+
+if ((${#todo[@]})); then
+  echo "== DEM: ${#todo[@]} runs, $jobs at a time, $threads threads each"
+  if ((jobs == 1)); then
+    for case in "${todo[@]}"; do echo "== DEM: $case"; dem_run "$case"; done
+  else
+    declare -A case_of=()
+    failed=0
+    for case in "${todo[@]}"; do
+      while (($(jobs -rp | wc -l) >= jobs)); do
+        wait -n -p done_pid || { echo "main job: DEM run ${case_of[$done_pid]} failed, see its log" >&2; failed=1; }
+        [ -n "${done_pid:-}" ] && echo "   finished: ${case_of[$done_pid]}"
+      done
+      log=$out/$(basename "$case" .toml).log
+      echo "   started: $case (log: $log)"
+      dem_run "$case" > "$log" 2>&1 &
+      case_of[$!]=$case
+    done
+    while (($(jobs -rp | wc -l) > 0)); do
+      wait -n -p done_pid || { echo "main job: DEM run ${case_of[$done_pid]} failed, see its log" >&2; failed=1; }
+      [ -n "${done_pid:-}" ] && echo "   finished: ${case_of[$done_pid]}"
+    done
+    ((failed == 0)) || exit 1
+  fi
+fi
+
+for run in "${runs[@]}"; do
+  echo "== averages: $run"
   "$build/dem/ssdrag-dem" average "$run" | sed 's/^/   /'
-  runs+=("$run")
 done
 
 echo "== calibration: ${#runs[@]} run files -> $out/model.toml"
 "$build/calibrate/ssdrag-calibrate" fit "${runs[@]}" -o "$out/model.toml" --report "$out/report" \
-  --models-dir "$out/models" --seed 1 --sem-floor 0.05
+  --models-dir "$out/models" --seed 1 --sem-floor 0.05 --max-edge-over-stream-width 1 --campaign "$name"
 
 echo "== the closure with the fitted model ($out/model.toml)"
 "$build/closure/ssdrag-closure" table --model "$out/model.toml"

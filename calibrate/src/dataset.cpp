@@ -129,6 +129,13 @@ Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules) {
         exclude("<alpha_s> = " + number(alpha) + " above alpha_s_max = " + number(*rules.alpha_s_max));
         continue;
       }
+      if (rules.max_edge_over_stream_width && run.stream_width_m &&
+          run.edge_m[e] > *rules.max_edge_over_stream_width * *run.stream_width_m) {
+        exclude("CV edge L = " + number(run.edge_m[e]) + " m above max_edge_over_stream_width = " +
+                number(*rules.max_edge_over_stream_width) + " x the stream width " + number(*run.stream_width_m) +
+                " m (the CV is not filled by the stream)");
+        continue;
+      }
       if (rules.max_relative_sem && std::isfinite(omega) && omega > 0.0 && sem / omega > *rules.max_relative_sem) {
         exclude("sem/omega = " + number(sem / omega) + " above max_relative_sem = " + number(*rules.max_relative_sem));
         continue;

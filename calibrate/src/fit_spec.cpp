@@ -141,7 +141,7 @@ void parse_fit_spec(std::string_view toml_text, std::string_view origin, FitSpec
   if (const auto* x = root["exclude"].as_table()) {
     rd.check_keys(*x, "exclude",
                   {"runs", "ratios", "delta_star_min", "delta_star_max", "alpha_s_min", "alpha_s_max",
-                   "max_relative_sem", "min_steady_windows", "require_same_materials", "skip_invalid_points", "sem_floor_relative"});
+                   "max_relative_sem", "max_edge_over_stream_width", "min_steady_windows", "require_same_materials", "skip_invalid_points", "sem_floor_relative"});
     ExclusionRules& e = spec.exclude;
     if (const auto* n = x->get("runs")) e.runs = rd.texts(*n, "exclude.runs");
     if (const auto* n = x->get("ratios")) e.ratios = rd.numbers(*n, "exclude.ratios");
@@ -150,6 +150,10 @@ void parse_fit_spec(std::string_view toml_text, std::string_view origin, FitSpec
     if (const auto* n = x->get("alpha_s_min")) e.alpha_s_min = rd.number(*n, "exclude.alpha_s_min");
     if (const auto* n = x->get("alpha_s_max")) e.alpha_s_max = rd.number(*n, "exclude.alpha_s_max");
     if (const auto* n = x->get("max_relative_sem")) e.max_relative_sem = rd.number(*n, "exclude.max_relative_sem");
+    if (const auto* n = x->get("max_edge_over_stream_width")) {
+      e.max_edge_over_stream_width = rd.number(*n, "exclude.max_edge_over_stream_width");
+      if (!(*e.max_edge_over_stream_width > 0.0)) rd.fail("exclude.max_edge_over_stream_width", "must be > 0");
+    }
     if (const auto* n = x->get("min_steady_windows")) e.min_steady_windows = rd.count(*n, "exclude.min_steady_windows");
     if (const auto* n = x->get("sem_floor_relative")) {
       e.sem_floor_relative = rd.number(*n, "exclude.sem_floor_relative");

@@ -197,6 +197,7 @@ void metadata_from_case(RunData& run) {
   run.d_big_m = *db;
   run.d_small_m = *ds;
   run.metadata_source = "case TOML ([big].diameter, [stream].diameter)";
+  if (const auto w = tbl["stream"]["width"].value<double>(); w && *w > 0.0) run.stream_width_m = *w;
   std::string mats;
   for (const char* part : {"big", "stream"}) {
     const auto name = tbl[part]["material"].value<std::string>();
@@ -249,6 +250,7 @@ void read_metadata(hid_t file, RunData& run) {
       tmp.case_text = run.case_text;
       metadata_from_case(tmp);
       run.materials = tmp.materials;
+      run.stream_width_m = tmp.stream_width_m;
     } catch (const DataError&) {
     }
   }

@@ -124,6 +124,7 @@ level = 0.9
 [exclude]
 ratios = [15.0]
 delta_star_min = 1.1
+max_edge_over_stream_width = 0.9
 require_same_materials = false
 [provenance]
 campaign = "test"
@@ -139,8 +140,17 @@ campaign = "test"
   EXPECT_TRUE(s.options_for("constant").bounds.empty());
   EXPECT_EQ(s.bootstrap.replicates, 10u);
   EXPECT_DOUBLE_EQ(*s.exclude.delta_star_min, 1.1);
+  EXPECT_DOUBLE_EQ(*s.exclude.max_edge_over_stream_width, 0.9);
   EXPECT_FALSE(s.exclude.require_same_materials);
   EXPECT_EQ(s.campaign, "test");
+  try {
+    parse_fit_spec("[exclude]\nmax_edge_over_stream_width = 0.0\n", "zero.toml", s);
+    FAIL();
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("zero.toml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("exclude.max_edge_over_stream_width"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos);
+  }
   try {
     parse_fit_spec("[exclude]\ndelta_min = 1.0\n", "bad.toml", s);
     FAIL();

@@ -61,6 +61,28 @@ TEST(Dataset, EveryExclusionIsReported) {
   EXPECT_EQ(whole, 3u);
 }
 
+TEST(Dataset, CvEdgesWiderThanTheStreamAreExcludedByRule) {
+  std::vector<RunData> r = runs();
+  // Run 0's stream is 2.7 (d_s + d_b) wide: its edges Delta* > 2.7 are not filled by the stream; run 1 gives no
+  // width (its rule does not apply); the others are wider than every CV.
+  r[0].stream_width_m = 2.7 * (r[0].d_small_m + r[0].d_big_m);
+  for (std::size_t i = 2; i < r.size(); ++i) r[i].stream_width_m = 1.0;
+  ExclusionRules rules;
+  EXPECT_TRUE(build_dataset(r, rules).exclusions.empty());  // off unless asked for
+  rules.max_edge_over_stream_width = 1.0;
+  const Dataset d = build_dataset(r, rules);
+  std::size_t expected = 0;
+  for (std::size_t e = 0; e < r[0].edges(); ++e) expected += r[0].delta_star(e) > 2.7 ? 1 : 0;
+  ASSERT_GT(expected, 0u);
+  ASSERT_EQ(d.exclusions.size(), expected);
+  for (const auto& x : d.exclusions) {
+    EXPECT_EQ(x.run, r[0].path);
+    EXPECT_GT(x.delta_star, 2.7);
+    EXPECT_NE(x.reason.find("stream width"), std::string::npos) << x.reason;
+  }
+  EXPECT_EQ(d.points.size(), 6u * 8u - expected);
+}
+
 TEST(Dataset, NoSteadyWindowsIsAnError) {
   auto r = runs();
   std::fill(r[2].steady.begin(), r[2].steady.end(), 0);

@@ -106,6 +106,8 @@ TEST(RunFile, RoundTripThroughCaseText) {
   EXPECT_EQ(back.case_hash, run.case_hash);
   EXPECT_NE(back.materials.find("glass"), std::string::npos);
   EXPECT_NE(back.materials.find("density"), std::string::npos);
+  ASSERT_TRUE(back.stream_width_m.has_value());
+  EXPECT_DOUBLE_EQ(*back.stream_width_m, 0.02);  // [stream].width of the synthetic case text
 }
 
 TEST(RunFile, DiametersFromRootAttributes) {
@@ -117,6 +119,7 @@ TEST(RunFile, DiametersFromRootAttributes) {
   const RunData back = read_run_file(path);
   EXPECT_NE(back.metadata_source.find("root attributes"), std::string::npos);
   EXPECT_DOUBLE_EQ(back.ratio(), 10.0);
+  EXPECT_FALSE(back.stream_width_m.has_value());  // no case text: the rule on CV edges does not apply
   // No case text: the hash is the file's.
   EXPECT_EQ(back.case_hash.rfind("sha256:", 0), 0u);
   EXPECT_EQ(back.case_hash.size(), 7u + 64u);
@@ -189,6 +192,8 @@ TEST(RunFile, MetadataFromThePaperCaseFiles) {
     write_run_file(run, path, opt);
     const RunData back = read_run_file(path);
     EXPECT_NEAR(back.ratio(), ratio, 1e-9) << name;
+    ASSERT_TRUE(back.stream_width_m.has_value()) << name;
+    EXPECT_DOUBLE_EQ(*back.stream_width_m, 0.02) << name;
     EXPECT_NE(back.materials.find("glass"), std::string::npos);
     if (materials.empty()) materials = back.materials;
     EXPECT_EQ(back.materials, materials) << name;

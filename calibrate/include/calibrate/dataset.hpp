@@ -30,6 +30,10 @@ struct ExclusionRules {
   std::optional<double> alpha_s_min;      ///< exclude points with <alpha_s> below
   std::optional<double> alpha_s_max;      ///< ... above
   std::optional<double> max_relative_sem; ///< exclude points with sem / omega above
+  /// Exclude points whose CV edge L exceeds this multiple of the stream's width (runs whose case text gives
+  /// [stream].width): such a CV is not filled by the stream, the inhomogeneous situation of section 3.4 of
+  /// Shah & Jalali (2020), which omega(Delta*, r, alpha_s) for a soaked big particle does not describe.
+  std::optional<double> max_edge_over_stream_width;
   /// Raise each sem to at least this fraction of its omega (guards against a block-averaging sem that came
   /// out tiny from few blocks and would dominate the weights); every raise is recorded. Off when empty.
   std::optional<double> sem_floor_relative;

@@ -25,6 +25,7 @@
 /// ratios = [15.0]
 /// delta_star_min = 1.0                  # also delta_star_max, alpha_s_min, alpha_s_max
 /// max_relative_sem = 0.5
+/// max_edge_over_stream_width = 1.0      # CV edges wider than the stream ([stream].width) are excluded
 /// min_steady_windows = 2
 /// require_same_materials = true
 /// skip_invalid_points = false           # true: bad points become exclusions instead of errors

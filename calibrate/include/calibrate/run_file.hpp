@@ -22,6 +22,7 @@
 /// The case hash is the SHA-256 of the case text when present, else of the whole file.
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,8 @@ struct RunData {
   std::string materials;            ///< canonical material description ("" when unknown)
   double d_small_m = 0.0;           ///< d_s [m]
   double d_big_m = 0.0;             ///< d_b [m]
+  /// The stream's cross-section width [m] ([stream].width of the case text); empty when the file has none.
+  std::optional<double> stream_width_m;
   std::vector<double> edge_m;       ///< CV edges L [m], size m
   std::vector<int> steady;          ///< per window, 0/1, size w
   std::vector<double> omega;        ///< per window and edge, row-major [w][m]

@@ -31,7 +31,7 @@ namespace {
 struct ExcludeFlags {
   std::vector<std::string> runs;
   std::vector<double> ratios;
-  std::optional<double> dmin, dmax, amin, amax, max_rel_sem, sem_floor;
+  std::optional<double> dmin, dmax, amin, amax, max_rel_sem, max_edge_over_width, sem_floor;
   std::optional<std::size_t> min_windows;
   bool allow_mixed = false;
   bool skip_invalid = false;
@@ -45,6 +45,9 @@ void add_exclude_flags(CLI::App* app, ExcludeFlags& x) {
   app->add_option("--alpha-min", x.amin, "exclude points with <alpha_s> below");
   app->add_option("--alpha-max", x.amax, "exclude points with <alpha_s> above");
   app->add_option("--max-rel-sem", x.max_rel_sem, "exclude points with sem/omega above");
+  app->add_option("--max-edge-over-stream-width", x.max_edge_over_width,
+                  "exclude points whose CV edge exceeds this multiple of the stream's width (case [stream].width)")
+      ->check(CLI::PositiveNumber);
   app->add_option("--min-steady-windows", x.min_windows, "steady windows a run needs (default 2)");
   app->add_option("--sem-floor", x.sem_floor, "raise each sem to at least this fraction of its omega");
   app->add_flag("--allow-mixed-materials", x.allow_mixed, "accept runs with different materials");
@@ -60,6 +63,7 @@ void apply(const ExcludeFlags& x, cal::ExclusionRules& r) {
   if (x.amin) r.alpha_s_min = x.amin;
   if (x.amax) r.alpha_s_max = x.amax;
   if (x.max_rel_sem) r.max_relative_sem = x.max_rel_sem;
+  if (x.max_edge_over_width) r.max_edge_over_stream_width = x.max_edge_over_width;
   if (x.min_windows) r.min_steady_windows = *x.min_windows;
   if (x.sem_floor) r.sem_floor_relative = x.sem_floor;
   if (x.allow_mixed) r.require_same_materials = false;
@@ -117,7 +121,7 @@ int main(int argc, char** argv) {
   std::string out_model, report_dir, spec_file, rank_by, models_dir;
   std::optional<std::uint64_t> seed;
   std::optional<std::size_t> starts, replicates;
-  std::optional<std::string> global_algo, local_algo;
+  std::optional<std::string> global_algo, local_algo, campaign;
   bool no_cv = false, no_figures = false, no_scale = false, quiet = false;
   ExcludeFlags xf;
   fit->add_option("runs", runs, "run files (HDF5, issue-4 layout)")->required()->check(CLI::ExistingFile);
@@ -127,6 +131,7 @@ int main(int argc, char** argv) {
   fit->add_option("--models-dir", models_dir, "also write every fitted form's model file here as <form>.toml");
   fit->add_option("--spec", spec_file, "fit spec (TOML); command-line options override it")->check(CLI::ExistingFile);
   fit->add_option("--seed", seed, "random seed (starts, bootstrap)");
+  fit->add_option("--campaign", campaign, "campaign name written to the model's provenance");
   fit->add_option("--starts", starts, "local starts per form");
   fit->add_option("--bootstrap", replicates, "block-bootstrap replicates (0: none)");
   fit->add_option("--global", global_algo, "NLopt global algorithm (GN_DIRECT_L, GN_MLSL_LDS, none)");
@@ -208,6 +213,7 @@ int main(int argc, char** argv) {
     cal::FitSpec spec;
     if (!spec_file.empty()) cal::load_fit_spec(spec_file, spec);
     if (!forms.empty()) spec.forms = forms;
+    if (campaign) spec.campaign = *campaign;
     if (seed) spec.fit.seed = spec.bootstrap.seed = *seed;
     if (starts) spec.fit.starts = *starts;
     if (replicates) spec.bootstrap.replicates = *replicates;
