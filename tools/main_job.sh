@@ -6,9 +6,10 @@
 #   -> the paper's figures per run (tools/plot_run.py)
 #
 #   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN]
-# CAMPAIGN is a directory of case files: data/campaigns/quick (default; ~5 s on 2 cores, a
-# demonstration: its windows are too few for a reference model) or data/cases for the paper's full
-# 0.2 s cases (~30 s on 2 cores; runs resume where they stopped: rerun the same command).
+# CAMPAIGN is a directory of case files: data/campaigns/reference (default: the nine full 0.2 s cases the
+# built-in default model was fitted to, ~1.5 min on 2 cores; the fit is compared with the built-in default
+# at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model) or
+# data/cases for the paper's three full cases. Runs resume where they stopped: rerun the same command.
 # Output: out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
 # side by side: SSDRAG_JOBS runs at once (default: as many as cores, at most the runs to do), each with
 # SSDRAG_THREADS threads (default: cores / jobs); with more than one job each run's progress goes to
@@ -16,7 +17,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
-campaign=${2:-data/campaigns/quick}
+campaign=${2:-data/campaigns/reference}
 name=$(basename "$campaign")
 out=out/$name
 mkdir -p "$out"
@@ -80,6 +81,11 @@ done
 echo "== calibration: ${#runs[@]} run files -> $out/model.toml"
 "$build/calibrate/ssdrag-calibrate" fit "${runs[@]}" -o "$out/model.toml" --report "$out/report" \
   --models-dir "$out/models" --seed 1 --sem-floor 0.05 --max-edge-over-stream-width 1 --campaign "$name"
+
+if [ "$name" = reference ]; then
+  echo "== the fit against the model built into the closure (data/models/default.toml)"
+  python3 tools/default_model.py compare "$out" | sed 's/^/   /' || echo "   (to build this fit in: python3 tools/default_model.py install $out, then rebuild)"
+fi
 
 echo "== the closure with the fitted model ($out/model.toml)"
 "$build/closure/ssdrag-closure" table --model "$out/model.toml"

@@ -152,6 +152,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
 
   {  // points.csv
     auto out = open_out(directory / "points.csv");
+    out << std::setprecision(17);  // the data themselves: round-trip exact (a refit from them gives the same model)
     out << "run,edge,ratio,delta_star,alpha_s,omega,sem,windows";
     for (const auto& o : cal.ranked) out << ",pred_" << o.fit.name() << ",z_" << o.fit.name();
     out << "\n";

@@ -8,7 +8,7 @@ int main(void) {
   ssdrag_mixture mix = {0};
   ssdrag_model *model = NULL;
   double K = -1.0, Kc = -1.0, as[3] = {0.16, 0.0, 0.1}, ab[3] = {0.05, 0.05, 0.1}, slip[3] = {0.5, 0.5, 0.0};
-  double delta[3] = {3e-3, 3e-3, 3e-3}, Kn[3];
+  double delta[3] = {3e-3, 3e-3, 3e-3}, Kn[3], omega = 0.0;
   int status;
   mix.d_s = 5e-4;
   mix.d_b = 2.5e-3;
@@ -18,9 +18,12 @@ int main(void) {
   if (ssdrag_model_default(&model) != SSDRAG_OK) return 1;
   if (ssdrag_syamlal(&mix, 0.16, 0.05, 0.5, &K) != SSDRAG_OK) return 2;
   if (fabs(K - 1.81864446388702176469e4) > 1e-9 * K) return 3; /* hand value, see test_syamlal.cpp */
-  if (ssdrag_corrected(model, &mix, 0.16, 0.05, 0.5, 3e-3, &Kc) != SSDRAG_OK || Kc != K) return 4;
+  /* Delta = d_s + d_b: Delta* = 1, r = 5; the default is a fitted model (omega != 1) */
+  if (ssdrag_omega(model, 1.0, 5.0, 0.16, &omega) != SSDRAG_OK || omega == 1.0 || !(omega > 0.0)) return 8;
+  if (ssdrag_corrected(model, &mix, 0.16, 0.05, 0.5, 3e-3, &Kc) != SSDRAG_OK) return 4;
+  if (fabs(Kc - omega * K) > 1e-14 * Kc) return 4;
   if (ssdrag_corrected_n(model, &mix, 3, as, ab, slip, delta, Kn) != SSDRAG_OK) return 5;
-  if (Kn[0] != K || Kn[1] != 0.0 || Kn[2] != 0.0) return 6;
+  if (Kn[0] != Kc || Kn[1] != 0.0 || Kn[2] != 0.0) return 6;
   status = ssdrag_syamlal(&mix, 0.7, 0.3, 0.5, &K);
   if (status != SSDRAG_ERR_INVALID_ARGUMENT || ssdrag_last_error()[0] == '\0') return 7;
   printf("C API smoke: K = %.17g, error path: %s (%s)\n", Kc, ssdrag_strerror(status), ssdrag_last_error());

@@ -1,6 +1,7 @@
 // Model files: round trip, the built-in default, and every malformed-file error naming file and key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -83,11 +84,12 @@ TEST(ModelFile, RoundTripsExactly) {
   EXPECT_EQ(r.omega({2.0, 10.0, 0.1}), m.omega({2.0, 10.0, 0.1}));
 }
 
-TEST(ModelFile, DefaultModelIsTheDocumentedPlaceholder) {
+TEST(ModelFile, DefaultModelIsTheFileUnderData) {
   const CorrectionModel& m = default_model();
-  EXPECT_EQ(m.form().name(), "constant");
-  EXPECT_EQ(m.parameters()[0], 1.0);
-  EXPECT_NE(m.provenance().note.find("uncalibrated"), std::string::npos);
+  const CorrectionModel from_file = load_model(SSDRAG_DEFAULT_MODEL_PATH);
+  EXPECT_EQ(m.form().name(), from_file.form().name());
+  EXPECT_TRUE(std::ranges::equal(m.parameters(), from_file.parameters()));
+  EXPECT_EQ(m.provenance().runs, from_file.provenance().runs);
   // the built-in text is the file under data/
   std::ifstream in(SSDRAG_DEFAULT_MODEL_PATH);
   const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

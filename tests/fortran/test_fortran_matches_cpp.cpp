@@ -84,7 +84,7 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_NE(out.at("error_message").find("alpha_s + alpha_b"), std::string::npos);
   EXPECT_EQ(num(out, "strict_status"), 2);  // SSDRAG_ERR_OUT_OF_VALIDITY
   EXPECT_EQ(num(out, "missing_file_status"), 3);
-  EXPECT_EQ(num(out, "default_omega"), 1.0);
+  EXPECT_EQ(num(out, "default_omega"), ssdrag::default_model().omega({2.0, 10.0, 0.1}));
   EXPECT_EQ(out.at("version"), ssdrag::version_string);
   std::filesystem::remove(path);
 }

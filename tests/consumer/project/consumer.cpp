@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <ssdrag/ssdrag.hpp>
 
@@ -9,6 +10,9 @@ int main() {
   mix.restitution = 0.95;
   mix.friction = 0.15;
   const double K = ssdrag::corrected_coefficient(ssdrag::default_model(), mix, 0.16, 0.05, 0.5, 3e-3);
-  std::printf("consumer_cpp: K_cg = %.12g\n", K);
-  return K > 18186.44463 && K < 18186.44464 ? 0 : 1;  // hand value 18186.4446388702
+  const double omega = ssdrag::default_model().omega({1.0, 5.0, 0.16});  // cell d_s + d_b wide: Delta* = 1, r = 5
+  const double K_sb = ssdrag::syamlal_coefficient(mix, 0.16, 0.05, 0.5);
+  std::printf("consumer_cpp: K_cg = %.12g, omega = %.6g\n", K, omega);
+  if (!(K_sb > 18186.44463 && K_sb < 18186.44464)) return 1;  // hand value 18186.4446388702
+  return omega != 1.0 && std::abs(K - omega * K_sb) < 1e-12 * K ? 0 : 2;
 }

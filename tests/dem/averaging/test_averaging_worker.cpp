@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -110,6 +111,28 @@ TEST(AveragingWorker, TheAveragersErrorReachesTheRunLoop) {
   EXPECT_THROW(worker.add_sample(100, sy::state(0)), ssdrag::InvalidArgument);
   EXPECT_THROW(worker.drain(), ssdrag::InvalidArgument);
   EXPECT_TRUE(threaded.series().sample_step.empty());
+}
+
+TEST(AveragingWorker, ASampleOutOfOrderReachesTheRunLoop) {
+  // The averager refuses a sample not after the last one, whoever computed its sums (queue depth 0: the
+  // caller; 1: the worker); on the worker that surfaces at drain().
+  for (const std::size_t depth : {0u, 1u}) {
+    av::Averager threaded(sy::config());
+    av::AveragingWorker worker(threaded, depth);
+    worker.add_step(1, {}, 0);
+    worker.add_sample(200, sy::state(0));
+    worker.drain();
+    worker.add_sample(100, sy::state(0));
+    try {
+      worker.drain();
+      FAIL() << "drain() must rethrow the averager's error (queue depth " << depth << ")";
+    } catch (const ssdrag::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("sample at step 100 given after the sample at step 200"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(threaded.series().sample_step, (std::vector<std::uint64_t>{200}));
+  }
 }
 
 }  // namespace

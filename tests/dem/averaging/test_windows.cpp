@@ -1,8 +1,11 @@
 // A synthetic run (particles placed, forces given, no DEM) whose window means, Syamlal prediction and omega
-// are known in closed form; the steady rule; block standard errors; checkpoint round trip.
+// are known in closed form; the steady rule; block standard errors; checkpoint round trip; samples out of
+// order refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem/averaging/averager.hpp"
@@ -116,6 +119,43 @@ TEST(Windows, CheckpointRoundTripIsBitIdentical) {
   EXPECT_THROW(o.restore_state(bytes), ssdrag::InvalidArgument);
   av::Averager t(sy::config());
   EXPECT_THROW(t.restore_state(std::span<const std::byte>(bytes.data(), bytes.size() / 2)), ssdrag::InvalidArgument);
+}
+
+TEST(Averager, ASampleNotAfterTheLastOneIsRefused) {
+  // Like add_step: a repeated or earlier sample would be counted twice or in the wrong window.
+  av::Averager a(sy::config());
+  a.add_sample(300, sy::state(0));
+  for (const std::uint64_t s : {300u, 200u}) {
+    try {
+      a.add_sample(s, sy::state(0));
+      FAIL() << "a sample at step " << s << " after one at step 300 must be refused";
+    } catch (const ssdrag::InvalidArgument& e) {
+      const std::string expected =
+          "sample at step " + std::to_string(s) + " given after the sample at step 300 (sample steps must increase)";
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+  // The sums path (the worker's) is refused the same way; nothing refused was recorded.
+  const std::vector<double> sums = a.sample_sums(sy::state(0));
+  EXPECT_THROW(a.add_sample_sums(300, sums), ssdrag::InvalidArgument);
+  EXPECT_EQ(a.series().sample_step, (std::vector<std::uint64_t>{300}));
+  a.add_sample_sums(400, sums);
+  EXPECT_EQ(a.series().sample_step, (std::vector<std::uint64_t>{300, 400}));
+}
+
+TEST(Averager, SampleOrderIsCheckedAfterARestore) {
+  av::Averager first(sy::config());
+  sy::feed(first, 1, 4321);  // last sample at step 4300
+  av::Averager resumed(sy::config());
+  resumed.restore_state(first.save_state());
+  EXPECT_THROW(resumed.add_sample(4300, sy::state(4)), ssdrag::InvalidArgument);
+  EXPECT_THROW(resumed.add_sample(100, sy::state(0)), ssdrag::InvalidArgument);
+  // The refusals left the state alone: the run goes on as if uninterrupted.
+  EXPECT_EQ(resumed.save_state(), first.save_state());
+  sy::feed(resumed, 4322, sy::steps);
+  av::Averager whole(sy::config());
+  sy::feed(whole, 1, sy::steps);
+  EXPECT_EQ(resumed.save_state(), whole.save_state());
 }
 
 TEST(Steady, LongestRunWithinToleranceTrimmed) {

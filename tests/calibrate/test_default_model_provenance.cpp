@@ -1,0 +1,61 @@
+// The built-in default model is what its provenance says: its case hashes are those of the campaign's case
+// files in data/, and fitting its form to its points again gives its parameters (the points are the DEM's,
+// data/models/default_points.csv; rerunning the DEM itself is the main job, too long for a test).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibrate/fit.hpp"
+#include "calibrate/hash.hpp"
+#include "default_points.hpp"
+#include "ssdrag/model_file.hpp"
+
+namespace ssdrag::calibrate {
+namespace {
+
+std::filesystem::path source_dir() {
+  const char* src = std::getenv("SSDRAG_SOURCE_DIR");
+  if (src == nullptr) throw std::runtime_error("SSDRAG_SOURCE_DIR is not set (CTest sets it)");
+  return src;
+}
+
+TEST(DefaultModelProvenance, CaseHashesAreThoseOfTheCampaignsCaseFiles) {
+  const Provenance& prov = default_model().provenance();
+  const std::filesystem::path campaign = source_dir() / "data/campaigns" / prov.campaign;
+  ASSERT_TRUE(std::filesystem::is_directory(campaign)) << campaign;
+  ASSERT_FALSE(prov.runs.empty());
+  std::size_t case_files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(campaign)) case_files += entry.path().extension() == ".toml";
+  EXPECT_EQ(prov.runs.size(), case_files);  // every case of the campaign was fitted
+  for (const std::string& run : prov.runs) {
+    // "out/<campaign>/<case>.h5 sha256:<hex>"
+    const auto space = run.find(" sha256:");
+    ASSERT_NE(space, std::string::npos) << run;
+    const std::filesystem::path case_file = campaign / std::filesystem::path(run.substr(0, space)).stem();
+    const std::filesystem::path toml = case_file.string() + ".toml";
+    ASSERT_TRUE(std::filesystem::exists(toml)) << run;
+    EXPECT_EQ(run.substr(space + 8), sha256_file_hex(toml))
+        << toml << " changed since the default model was fitted: rerun the campaign and tools/default_model.py install";
+  }
+}
+
+TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
+  const CorrectionModel& m = default_model();
+  std::vector<Observation> data;
+  for (const auto& p : test::read_reference_points(SSDRAG_DEFAULT_POINTS_PATH)) data.push_back({p.x, p.omega, p.sem});
+  FitOptions options;  // the main job's fit: default algorithms and starts, seed 1
+  options.seed = 1;
+  const FitResult fit = fit_form(m.form(), data, options);
+  ASSERT_EQ(fit.theta.size(), m.parameters().size());
+  for (std::size_t k = 0; k < fit.theta.size(); ++k) {
+    EXPECT_NEAR(fit.theta[k], m.parameters()[k], 1e-6 * std::abs(m.parameters()[k])) << m.form().parameter_names()[k];
+  }
+  EXPECT_NEAR(fit.weighted_rms, m.provenance().residual, 1e-9);
+  EXPECT_LT(fit.reduced_chi2, 1.5);
+}
+
+}  // namespace
+}  // namespace ssdrag::calibrate

@@ -1,0 +1,108 @@
+// The built-in default model (data/models/default.toml) against the DEM points it was fitted to and the
+// trends the paper reports: what a solver that links the closure without a model file relies on.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "default_points.hpp"
+#include "ssdrag/model_file.hpp"
+
+namespace ssdrag {
+namespace {
+
+const std::vector<test::ReferencePoint>& points() {
+  static const std::vector<test::ReferencePoint> p = test::read_reference_points(SSDRAG_DEFAULT_POINTS_PATH);
+  return p;
+}
+
+TEST(DefaultModel, IsAFitOfTheReferenceCampaign) {
+  const CorrectionModel& m = default_model();
+  const Provenance& prov = m.provenance();
+  EXPECT_EQ(prov.campaign, "reference");
+  EXPECT_EQ(prov.note.find("placeholder"), std::string::npos) << prov.note;
+  EXPECT_EQ(prov.runs.size(), 9u);  // data/campaigns/reference: 3 ratios x 3 stream fractions
+  ASSERT_EQ(points().size(), 51u);  // 9 runs x 6 CV edges, less the 3 CVs wider than the stream
+  // The validity box is the range of the fitted points: the model is not extrapolated silently.
+  const ValidityBox& box = m.validity();
+  auto range = [&](auto field) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& p : points()) lo = std::min(lo, field(p.x)), hi = std::max(hi, field(p.x));
+    return std::array<double, 2>{lo, hi};
+  };
+  const auto d = range([](const CorrectionPoint& x) { return x.delta_star; });
+  const auto r = range([](const CorrectionPoint& x) { return x.ratio; });
+  const auto a = range([](const CorrectionPoint& x) { return x.alpha_s; });
+  EXPECT_NEAR(box.delta_star[0], d[0], 1e-9);
+  EXPECT_NEAR(box.delta_star[1], d[1], 1e-9);
+  EXPECT_DOUBLE_EQ(box.ratio[0], r[0]);
+  EXPECT_DOUBLE_EQ(box.ratio[1], r[1]);
+  EXPECT_NEAR(box.alpha_s[0], a[0], 1e-9);  // the CSV keeps 10 significant digits
+  EXPECT_NEAR(box.alpha_s[1], a[1], 1e-9);
+}
+
+TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
+  const CorrectionModel& m = default_model();
+  double chi2 = 0.0, worst = 0.0;
+  for (const auto& p : points()) {
+    bool clamped = true;
+    const double z = (m.omega(p.x, &clamped) - p.omega) / p.sem;
+    EXPECT_FALSE(clamped) << p.run;
+    chi2 += z * z;
+    worst = std::max(worst, std::abs(z));
+  }
+  const double n = static_cast<double>(points().size());
+  const double dof = n - static_cast<double>(m.parameters().size());
+  // Measured at the fit: chi2/dof = 1.11, worst |z| = 3.3 (one of 51: d_b = 5 d_s, fraction 0.16, Delta* = 1).
+  EXPECT_LT(chi2 / dof, 1.5);
+  EXPECT_LT(worst, 3.5);
+  // The provenance residual is the weighted RMS of the same residuals, as the calibration computed it.
+  EXPECT_NEAR(m.provenance().residual, std::sqrt(chi2 / n), 1e-8);
+}
+
+TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {
+  const CorrectionModel& m = default_model();
+  const ValidityBox& box = m.validity();
+  const int k = 9;
+  auto at = [&](const std::array<double, 2>& range, int i) { return range[0] + (range[1] - range[0]) * i / (k - 1); };
+  for (int ir = 0; ir < k; ++ir) {
+    for (int ia = 0; ia < k; ++ia) {
+      const double r = at(box.ratio, ir), a = at(box.alpha_s, ia);
+      double prev = INFINITY;
+      for (int id = 0; id < k; ++id) {
+        const double w = m.omega({at(box.delta_star, id), r, a});
+        EXPECT_GT(w, 0.0);
+        EXPECT_LT(w, prev) << "r " << r << " alpha_s " << a;  // Fig. 6: omega falls with the CV size
+        prev = w;
+      }
+      // ... towards a plateau: the last eighth of the Delta* range changes omega far less than the first.
+      const double first = m.omega({at(box.delta_star, 0), r, a}) - m.omega({at(box.delta_star, 1), r, a});
+      const double last = m.omega({at(box.delta_star, k - 2), r, a}) - m.omega({at(box.delta_star, k - 1), r, a});
+      EXPECT_LT(last, 0.1 * first);
+      if (ia > 0) {
+        EXPECT_LT(m.omega({2.0, r, a}), m.omega({2.0, r, at(box.alpha_s, ia - 1)}));  // Fig. 10
+      }
+      // At a given <alpha_s>, a bigger particle needs a smaller correction (the paper's cases vary r and the
+      // stream fraction together; the reference campaign separates them).
+      if (ir > 0) {
+        EXPECT_LT(m.omega({2.0, r, a}), m.omega({2.0, at(box.ratio, ir - 1), a}));
+      }
+    }
+  }
+}
+
+TEST(DefaultModel, IsClampedToTheCampaignOutsideIt) {
+  const CorrectionModel& m = default_model();
+  bool clamped = false;
+  EXPECT_EQ(m.omega({0.5, 10.0, 0.1}, &clamped), m.omega({m.validity().delta_star[0], 10.0, 0.1}));
+  EXPECT_TRUE(clamped);
+  EXPECT_EQ(m.omega({8.0, 20.0, 0.4}, &clamped),
+            m.omega({m.validity().delta_star[1], m.validity().ratio[1], m.validity().alpha_s[1]}));
+  EXPECT_TRUE(clamped);
+}
+
+}  // namespace
+}  // namespace ssdrag
