@@ -113,6 +113,13 @@ void Averager::add_sample_sums(std::uint64_t step, std::span<const double> sums)
     throw ssdrag::InvalidArgument("averaging: a sample's sums have " + std::to_string(sums.size()) +
                                   " values, expected " + std::to_string(scratch_.size()));
   }
+  // A repeated or earlier sample would be counted twice or in the wrong window. The last step is read from the
+  // recorded series (part of the checkpoint), so the check holds after restore_state too.
+  if (!raw_.sample_step.empty() && step <= raw_.sample_step.back()) {
+    throw ssdrag::InvalidArgument("averaging: sample at step " + std::to_string(step) +
+                                  " given after the sample at step " + std::to_string(raw_.sample_step.back()) +
+                                  " (sample steps must increase)");
+  }
   raw_.sample_step.push_back(step);
   raw_.sample_sums.insert(raw_.sample_sums.end(), sums.begin(), sums.end());
 }

@@ -38,7 +38,8 @@ class Averager {
     return step > 0 && step % config_.options.sample_every == 0;
   }
   /// Samples the CV fields from the particle state after `step` (free particles = small phase,
-  /// fixed = big phase). Only particles inside the largest CV are visited beyond one box test.
+  /// fixed = big phase). Only particles inside the largest CV are visited beyond one box test. Samples in
+  /// order: InvalidArgument for a step not after the last sample's (also the one restored from a checkpoint).
   void add_sample(std::uint64_t step, const ParticleState& particles);
   void add_sample(std::uint64_t step, std::span<const Vec3> position_m, std::span<const Vec3> velocity_m_s,
                   std::span<const double> diameter_m, std::span<const double> density_kg_m3,
@@ -46,7 +47,8 @@ class Averager {
 
   /// add_sample in two parts, for a sample averaged on another thread (AveragingWorker): the sums of one
   /// particle state (size() x sample_fields, what add_sample appends; reads only the configuration, so it may
-  /// run while another thread feeds this averager), and appending them (InvalidArgument for a wrong size).
+  /// run while another thread feeds this averager), and appending them (InvalidArgument for a wrong size or a
+  /// step not after the last sample's, as add_sample).
   [[nodiscard]] std::vector<double> sample_sums(const ParticleState& particles) const;
   void add_sample_sums(std::uint64_t step, std::span<const double> sums);
   /// The state as bytes (checkpoint section) and back; restore_state throws InvalidArgument when the bytes do
