@@ -7,9 +7,10 @@
 #
 #   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN]
 # CAMPAIGN is a directory of case files: data/campaigns/reference (default: the nine full 0.2 s cases the
-# built-in default model was fitted to, ~1.5 min on 2 cores; the fit is compared with the built-in default
-# at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model) or
-# data/cases for the paper's three full cases. Runs resume where they stopped: rerun the same command.
+# built-in default model was fitted to, ~2 min on 2 cores; the fit is compared with the built-in default
+# at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model),
+# data/campaigns/narrow (section 3.4: streams narrower than the CVs, ~35 s) or data/cases for the paper's three
+# full cases. Runs resume where they stopped: rerun the same command.
 # Output: out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
 # side by side: SSDRAG_JOBS runs at once (default: as many as cores, at most the runs to do), each with
 # SSDRAG_THREADS threads (default: cores / jobs); with more than one job each run's progress goes to
@@ -23,8 +24,13 @@ out=out/$name
 mkdir -p "$out"
 
 shopt -s nullglob
-cases=("$campaign"/*.toml)
+cases=()
+for f in "$campaign"/*.toml; do [ "$(basename "$f")" = fit.toml ] || cases+=("$f"); done
 [ "$name" = cases ] && cases=("$campaign"/paper_db*.toml)
+# The campaign's fit options (ssdrag-calibrate's fit spec) live with it in fit.toml; without one: seed 1, each
+# sem raised to at least 5 % of its omega, CVs wider than the stream excluded (data/campaigns/reference/fit.toml).
+fit_options=(--seed 1 --sem-floor 0.05 --max-edge-over-stream-width 1)
+[ -f "$campaign/fit.toml" ] && fit_options=(--spec "$campaign/fit.toml")
 ((${#cases[@]})) || { echo "main job: no case files in $campaign" >&2; exit 2; }
 
 runs=() todo=()
@@ -80,11 +86,20 @@ done
 
 echo "== calibration: ${#runs[@]} run files -> $out/model.toml"
 "$build/calibrate/ssdrag-calibrate" fit "${runs[@]}" -o "$out/model.toml" --report "$out/report" \
-  --models-dir "$out/models" --seed 1 --sem-floor 0.05 --max-edge-over-stream-width 1 --campaign "$name"
+  --models-dir "$out/models" "${fit_options[@]}" --campaign "$name"
 
 if [ "$name" = reference ]; then
   echo "== the fit against the model built into the closure (data/models/default.toml)"
   python3 tools/default_model.py compare "$out" | sed 's/^/   /' || echo "   (to build this fit in: python3 tools/default_model.py install $out, then rebuild)"
+else
+  echo "== the built-in default model (data/models/default.toml) on these runs -> $out/default_model/summary.md"
+  # with the campaign's own exclusions and sem floor (fit.toml's [exclude]), as its fit
+  report_options=(--sem-floor 0.05 --max-edge-over-stream-width 1)
+  [ -f "$campaign/fit.toml" ] && report_options=(--spec "$campaign/fit.toml")
+  "$build/calibrate/ssdrag-calibrate" report data/models/default.toml "${runs[@]}" --out "$out/default_model" "${report_options[@]}" \
+    > "$out/default_model.log" 2>&1 || { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }
+  awk -F'|' '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/dof = %s on these runs (%s)\n", $3, $6, "'"$out/default_model/summary.md"'"; exit}' \
+    "$out/default_model.log"
 fi
 
 echo "== the closure with the fitted model ($out/model.toml)"

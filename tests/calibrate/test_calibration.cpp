@@ -259,6 +259,16 @@ TEST(CommandLine, SyntheticFitReportAndBadInput) {
   ASSERT_EQ(std::system(with_spec.c_str()), 0) << slurp(dir / "spec.log");
   EXPECT_NE(slurp(dir / "spec.log").find("run excluded by size ratio r = 15"), std::string::npos) << slurp(dir / "spec.log");
   EXPECT_EQ(ssdrag::load_model(dir / "spec_model.toml").form().name(), "constant");
+  // ... and its [exclude] rules in `report`, with --campaign naming the fit's campaign.
+  const std::string rep = exe + " report " + (dir / "spec_model.toml").string() + " " + runs + "/synthetic_r5_0.h5 " +
+                          runs + "/synthetic_r15_0.h5 --spec " + spec.string() + " --no-figures --out " +
+                          (dir / "rep").string() + " > " + (dir / "rep.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(rep.c_str()), 0) << slurp(dir / "rep.log");
+  EXPECT_NE(slurp(dir / "rep.log").find("run excluded by size ratio r = 15"), std::string::npos) << slurp(dir / "rep.log");
+  const std::string named = exe + " fit " + runs + "/synthetic_r5_0.h5 --spec " + spec.string() +
+                            " --campaign my-campaign -o " + (dir / "named.toml").string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(named.c_str()), 0);
+  EXPECT_EQ(ssdrag::load_model(dir / "named.toml").provenance().campaign, "my-campaign");
 
   // Too few points for the form: exit code 2 and a message naming the form.
   const std::string bad = exe + " fit " + runs + "/synthetic_r5_0.h5 --delta-max 1.3 --form filtered -o " +

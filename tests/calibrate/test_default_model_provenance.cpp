@@ -28,7 +28,9 @@ TEST(DefaultModelProvenance, CaseHashesAreThoseOfTheCampaignsCaseFiles) {
   ASSERT_TRUE(std::filesystem::is_directory(campaign)) << campaign;
   ASSERT_FALSE(prov.runs.empty());
   std::size_t case_files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(campaign)) case_files += entry.path().extension() == ".toml";
+  for (const auto& entry : std::filesystem::directory_iterator(campaign)) {
+    case_files += entry.path().extension() == ".toml" && entry.path().filename() != "fit.toml";  // fit.toml: the fit spec
+  }
   EXPECT_EQ(prov.runs.size(), case_files);  // every case of the campaign was fitted
   for (const std::string& run : prov.runs) {
     // "out/<campaign>/<case>.h5 sha256:<hex>"

@@ -152,6 +152,9 @@ int main(int argc, char** argv) {
   rep->add_option("runs", rep_runs, "run files")->required()->check(CLI::ExistingFile);
   rep->add_option("--out", rep_out, "report directory")->required();
   rep->add_flag("--no-figures", no_figures, "tables and summary only");
+  std::string rep_spec;
+  rep->add_option("--spec", rep_spec, "fit spec (TOML) whose [exclude] rules apply; options below override it")
+      ->check(CLI::ExistingFile);
   add_exclude_flags(rep, rxf);
 
   // synthetic
@@ -196,6 +199,7 @@ int main(int argc, char** argv) {
     }
     if (rep->parsed()) {
       cal::FitSpec spec;
+      if (!rep_spec.empty()) cal::load_fit_spec(rep_spec, spec);
       apply(rxf, spec.exclude);
       const ssdrag::CorrectionModel model = ssdrag::load_model(rep_model);
       const cal::Dataset data = cal::load_dataset(rep_runs, spec.exclude);
