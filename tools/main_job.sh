@@ -45,36 +45,40 @@ for case in "${cases[@]}"; do
 done
 
 cores=$(nproc)
-jobs=${SSDRAG_JOBS:-$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))}
-((jobs >= 1)) || jobs=1
-threads=${SSDRAG_THREADS:-$(( cores / jobs > 0 ? cores / jobs : 1 ))}
+parallel=${SSDRAG_JOBS:-$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))}
+((parallel >= 1)) || parallel=1
+threads=${SSDRAG_THREADS:-$(( cores / parallel > 0 ? cores / parallel : 1 ))}
 
-dem_run() {  # CASE: one DEM run into out/<campaign>/<case>.h5, resumable
-  local run=$out/$(basename "$1" .toml).h5
-  "$build/dem/ssdrag-dem" run "$1" -o "$run" --threads "$threads" --resume --progress plain
+dem_run() {  # CASE: one DEM run into out/<campaign>/<case>.h5, resumable (exec: the job's pid is the run's)
+  exec "$build/dem/ssdrag-dem" run "$1" -o "$out/$(basename "$1" .toml).h5" --threads "$threads" --resume \
+    --progress plain
 }
 
 if ((${#todo[@]})); then
-  echo "== DEM: ${#todo[@]} runs, $jobs at a time, $threads threads each"
-  if ((jobs == 1)); then
-    for case in "${todo[@]}"; do echo "== DEM: $case"; dem_run "$case"; done
+  echo "== DEM: ${#todo[@]} run(s), $parallel at a time, $threads thread(s) each"
+  if ((parallel == 1)); then
+    for case in "${todo[@]}"; do echo "== DEM: $case"; (dem_run "$case"); done
   else
     declare -A case_of=()
     failed=0
+    # Stopped or interrupted: the runs stop too (SIGTERM makes each write its checkpoint; rerun to resume).
+    trap 'echo "main job: interrupted; the runs write checkpoints: rerun the same command to resume" >&2
+          kill -TERM $(jobs -rp) 2>/dev/null; wait; exit 143' INT TERM
     for case in "${todo[@]}"; do
-      while (($(jobs -rp | wc -l) >= jobs)); do
+      while (($(jobs -rp | wc -l) >= parallel)); do
         wait -n -p done_pid || { echo "main job: DEM run ${case_of[$done_pid]} failed, see its log" >&2; failed=1; }
         [ -n "${done_pid:-}" ] && echo "   finished: ${case_of[$done_pid]}"
       done
       log=$out/$(basename "$case" .toml).log
       echo "   started: $case (log: $log)"
-      dem_run "$case" > "$log" 2>&1 &
+      dem_run "$case" >> "$log" 2>&1 &  # appended: a resumed run keeps the story
       case_of[$!]=$case
     done
     while (($(jobs -rp | wc -l) > 0)); do
       wait -n -p done_pid || { echo "main job: DEM run ${case_of[$done_pid]} failed, see its log" >&2; failed=1; }
       [ -n "${done_pid:-}" ] && echo "   finished: ${case_of[$done_pid]}"
     done
+    trap - INT TERM
     ((failed == 0)) || exit 1
   fi
 fi
