@@ -10,6 +10,17 @@ function(ssdrag_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SSDRAG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# The built-in default model's DEM points sit next to it (default.toml -> default_points.csv). The tests of
+# the shipped default (its points, trends, provenance) apply only when it is the one built in.
+string(REGEX REPLACE "\\.toml$" "_points.csv" SSDRAG_DEFAULT_POINTS_FILE "${SSDRAG_DEFAULT_MODEL_FILE}")
+get_filename_component(_ssdrag_model_real "${SSDRAG_DEFAULT_MODEL_FILE}" REALPATH)
+get_filename_component(_ssdrag_shipped_real "${PROJECT_SOURCE_DIR}/data/models/default.toml" REALPATH)
+if(_ssdrag_model_real STREQUAL _ssdrag_shipped_real)
+  set(SSDRAG_DEFAULT_MODEL_IS_SHIPPED 1)
+else()
+  set(SSDRAG_DEFAULT_MODEL_IS_SHIPPED 0)
+endif()
+
 add_subdirectory(closure)
 add_subdirectory(fortran)
 add_subdirectory(consumer)

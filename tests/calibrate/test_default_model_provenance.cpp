@@ -23,6 +23,7 @@ std::filesystem::path source_dir() {
 }
 
 TEST(DefaultModelProvenance, CaseHashesAreThoseOfTheCampaignsCaseFiles) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const Provenance& prov = default_model().provenance();
   const std::filesystem::path campaign = source_dir() / "data/campaigns" / prov.campaign;
   ASSERT_TRUE(std::filesystem::is_directory(campaign)) << campaign;
@@ -45,6 +46,7 @@ TEST(DefaultModelProvenance, CaseHashesAreThoseOfTheCampaignsCaseFiles) {
 }
 
 TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
   std::vector<Observation> data;
   for (const auto& p : test::read_reference_points(SSDRAG_DEFAULT_POINTS_PATH)) data.push_back({p.x, p.omega, p.sem});

@@ -2,10 +2,9 @@ ssdrag_add_gtest(test_closure
   SOURCES test_radial_distribution.cpp test_syamlal.cpp test_correction_forms.cpp test_corrected.cpp
           test_model_file.cpp test_c_api.cpp test_fast_math.cpp test_default_model.cpp
   LIBS ssdrag::closure)
-# The DEM points a model was fitted to sit next to it: default.toml -> default_points.csv.
-string(REGEX REPLACE "\\.toml$" "_points.csv" SSDRAG_DEFAULT_POINTS_FILE "${SSDRAG_DEFAULT_MODEL_FILE}")
 target_compile_definitions(test_closure PRIVATE SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}"
-                                                SSDRAG_DEFAULT_POINTS_PATH="${SSDRAG_DEFAULT_POINTS_FILE}")
+                                                SSDRAG_DEFAULT_POINTS_PATH="${SSDRAG_DEFAULT_POINTS_FILE}"
+                                                SSDRAG_DEFAULT_MODEL_IS_SHIPPED=${SSDRAG_DEFAULT_MODEL_IS_SHIPPED})
 # test_fast_math.cpp tests an internal header of the library
 target_include_directories(test_closure PRIVATE ${PROJECT_SOURCE_DIR}/closure/src)
 

@@ -18,6 +18,12 @@ struct ReferencePoint {
   double sem = 0.0;       ///< its standard error as fitted
 };
 
+/// In a test of the shipped default model: skip when another model was built in (-DSSDRAG_DEFAULT_MODEL_FILE);
+/// its own fit report is where that one is judged.
+#define SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT()                                                                \
+  if (!SSDRAG_DEFAULT_MODEL_IS_SHIPPED)                                                                     \
+  GTEST_SKIP() << "another default model is built in (SSDRAG_DEFAULT_MODEL_FILE): these tests are of the shipped one"
+
 /// Reads the CSV (comment lines start with '#'; header run,edge,ratio,delta_star,alpha_s,omega,sem,windows).
 inline std::vector<ReferencePoint> read_reference_points(const std::string& path) {
   std::ifstream in(path);

@@ -20,6 +20,7 @@ const std::vector<test::ReferencePoint>& points() {
 }
 
 TEST(DefaultModel, IsAFitOfTheReferenceCampaign) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
   const Provenance& prov = m.provenance();
   EXPECT_EQ(prov.campaign, "reference");
@@ -45,6 +46,7 @@ TEST(DefaultModel, IsAFitOfTheReferenceCampaign) {
 }
 
 TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
   double chi2 = 0.0, worst = 0.0;
   for (const auto& p : points()) {
@@ -64,6 +66,7 @@ TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
 }
 
 TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
   const ValidityBox& box = m.validity();
   const int k = 9;
@@ -95,6 +98,7 @@ TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {
 }
 
 TEST(DefaultModel, IsClampedToTheCampaignOutsideIt) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
   bool clamped = false;
   EXPECT_EQ(m.omega({0.5, 10.0, 0.1}, &clamped), m.omega({m.validity().delta_star[0], 10.0, 0.1}));
