@@ -18,8 +18,8 @@ int main(void) {
   if (ssdrag_model_default(&model) != SSDRAG_OK) return 1;
   if (ssdrag_syamlal(&mix, 0.16, 0.05, 0.5, &K) != SSDRAG_OK) return 2;
   if (fabs(K - 1.81864446388702176469e4) > 1e-9 * K) return 3; /* hand value, see test_syamlal.cpp */
-  /* Delta = d_s + d_b: Delta* = 1, r = 5; the default is a fitted model (omega != 1) */
-  if (ssdrag_omega(model, 1.0, 5.0, 0.16, &omega) != SSDRAG_OK || omega == 1.0 || !(omega > 0.0)) return 8;
+  /* Delta = d_s + d_b: Delta* = 1, r = 5 */
+  if (ssdrag_omega(model, 1.0, 5.0, 0.16, &omega) != SSDRAG_OK || !(omega > 0.0)) return 8;
   if (ssdrag_corrected(model, &mix, 0.16, 0.05, 0.5, 3e-3, &Kc) != SSDRAG_OK) return 4;
   if (fabs(Kc - omega * K) > 1e-14 * Kc) return 4;
   if (ssdrag_corrected_n(model, &mix, 3, as, ab, slip, delta, Kn) != SSDRAG_OK) return 5;

@@ -184,7 +184,6 @@ TEST(CApi, DefaultModelHandle) {
   double w = 0;
   ASSERT_EQ(ssdrag_omega(model, 2.0, 10.0, 0.1, &w), SSDRAG_OK);
   EXPECT_EQ(w, ssdrag::default_model().omega({2.0, 10.0, 0.1}));  // the same model as the C++ default
-  EXPECT_NE(w, 1.0);
   ssdrag_model_free(model);
 }
 

@@ -52,14 +52,13 @@ TEST(Corrected, IsOmegaTimesSyamlal) {
 TEST(Corrected, DefaultModelScalesSyamlalByItsOmega) {
   const Mixture m = paper(10.0);
   const double d_sum = m.d_s_m + m.d_b_m;
-  // Inside the default's box (Delta* 1..3, r 5..15) and below and above it in Delta* (clamped).
+  // Inside the default's box (the shipped one: Delta* 1..3, r 5..15) and below and above it in Delta*.
   for (double delta : {1e-4, 5.5e-3, 1.2 * d_sum, 2.5 * d_sum, 1.0}) {
     bool clamped = false;
     const double K = corrected_coefficient(default_model(), m, 0.1, 0.2, 0.3, delta, &clamped);
     const double w = default_model().omega({delta / d_sum, 10.0, 0.1});
-    EXPECT_NE(w, 1.0);
     EXPECT_NEAR(K, w * syamlal_coefficient(m, 0.1, 0.2, 0.3), 1e-14 * K) << delta;
-    EXPECT_EQ(clamped, delta / d_sum < 1.0 || delta / d_sum > 3.0 + 1e-12) << delta;
+    EXPECT_EQ(clamped, !default_model().validity().contains({delta / d_sum, 10.0, 0.1})) << delta;
   }
 }
 

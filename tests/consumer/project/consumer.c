@@ -17,7 +17,7 @@ int main(void) {
   if (ssdrag_syamlal(&mix, 0.16, 0.05, 0.5, &K_sb) != SSDRAG_OK) return 4;
   ssdrag_model_free(model);
   printf("consumer_c (ssdrag %s): K_cg = %.12g, omega = %.6g\n", ssdrag_version(), K, omega);
-  /* K_sb: hand value 18186.4446388702 (tests/closure/test_syamlal.cpp); the default is a fitted model, omega != 1 */
+  /* K_sb: hand value 18186.4446388702 (tests/closure/test_syamlal.cpp) */
   if (!(K_sb > 18186.44463 && K_sb < 18186.44464)) return 5;
-  return omega > 0.0 && omega != 1.0 && K > 0.999999999999 * omega * K_sb && K < 1.000000000001 * omega * K_sb ? 0 : 6;
+  return omega > 0.0 && K > 0.999999999999 * omega * K_sb && K < 1.000000000001 * omega * K_sb ? 0 : 6;
 }

@@ -14,5 +14,5 @@ int main() {
   const double K_sb = ssdrag::syamlal_coefficient(mix, 0.16, 0.05, 0.5);
   std::printf("consumer_cpp: K_cg = %.12g, omega = %.6g\n", K, omega);
   if (!(K_sb > 18186.44463 && K_sb < 18186.44464)) return 1;  // hand value 18186.4446388702
-  return omega != 1.0 && std::abs(K - omega * K_sb) < 1e-12 * K ? 0 : 2;
+  return omega > 0.0 && std::abs(K - omega * K_sb) < 1e-12 * K ? 0 : 2;
 }

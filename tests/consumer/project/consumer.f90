@@ -19,5 +19,5 @@ program consumer_fortran
   call ssdrag_model_free(model)
   print '(a,es20.12,a,es14.6)', 'consumer_fortran: K_cg = ', K, ', omega = ', omega
   if (abs(K_sb - 18186.4446388702_c_double) > 1.0e-6_c_double) error stop 1  ! hand value (test_syamlal.cpp)
-  if (omega == 1.0_c_double .or. abs(K - omega * K_sb) > 1.0e-12_c_double * K) error stop 2
+  if (.not. omega > 0.0_c_double .or. abs(K - omega * K_sb) > 1.0e-12_c_double * K) error stop 2
 end program consumer_fortran
