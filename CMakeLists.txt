@@ -18,6 +18,14 @@ option(SSDRAG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SSDRAG_BUILD_DEM "Build the internal DEM (needs HDF5)" ON)
 option(SSDRAG_BUILD_CALIBRATE "Build the calibration tool (needs NLopt, HDF5)" ON)
 option(SSDRAG_NATIVE "Compile for the build machine's CPU (-march=native); off for portable binaries" OFF)
+set(SSDRAG_SANITIZE "" CACHE STRING
+    "Instrument everything with these GCC sanitizers for checking (e.g. thread; address,undefined); not for use")
+if(SSDRAG_SANITIZE)
+  add_compile_options(-fsanitize=${SSDRAG_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SSDRAG_SANITIZE})
+  # One version of each multiversioned kernel: the ifunc resolvers would run before the sanitizer's runtime.
+  add_compile_definitions(SSDRAG_NO_MULTIVERSION)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Fresh Debian 12 machine -> installed dependencies -> Release build -> the main job or the test suite.
 #   bash tools/bootstrap.sh main   install, build, run the main job (tools/main_job.sh)
-#   bash tools/bootstrap.sh test   install, build, run the whole CTest suite
-# Environment: SSDRAG_BUILD_DIR (default build), SSDRAG_JOBS (default: all cores).
+#   bash tools/bootstrap.sh test   install, build, run the whole CTest suite, then the threaded parts
+#                                  under ThreadSanitizer (a second build in BUILD-tsan)
+# Environment: SSDRAG_BUILD_DIR (default build), SSDRAG_JOBS (default: all cores; the main job also runs
+# that many DEM runs at a time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-}
@@ -34,6 +36,13 @@ cmake --build "$build" -j "$jobs"
 
 if [ "$mode" = main ]; then
   exec bash tools/main_job.sh "$build"
-else
-  exec ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600
 fi
+ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600
+# ThreadSanitizer on what runs on two threads of its own (the averaging worker; 2-thread runs with their
+# checkpoints), in a build of its own: a data race fails the test, also in a run the test starts.
+tsan=${build}-tsan
+cmake -S . -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSSDRAG_SANITIZE=thread \
+  -DSSDRAG_BUILD_BENCHMARKS=OFF -DSSDRAG_BUILD_CALIBRATE=OFF > /dev/null
+cmake --build "$tsan" -j "$jobs" --target test_dem_averaging test_dem_cli ssdrag-dem
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir "$tsan" --output-on-failure -j "$jobs" \
+  --timeout 600 --no-tests=error -R '^(AveragingWorker|Averager|Cli\.TwoThreads|Cli\.SigtermOnTwoThreads)'

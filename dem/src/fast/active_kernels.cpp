@@ -2,8 +2,6 @@
 
 namespace ssdrag::dem::fast::kernels {
 
-#define SSDRAG_DEM_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-
 SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p) {
   const std::size_t n = a.n;
   double* __restrict x = a.x; double* __restrict y = a.y; double* __restrict z = a.z;

@@ -9,6 +9,15 @@
 
 #include "dem/vec3.hpp"
 
+/// The kernels' instruction-set versions (GCC function multi-versioning: an ifunc picks one at load time).
+/// SSDRAG_NO_MULTIVERSION (set by -DSSDRAG_SANITIZE): one baseline version, since the ifunc resolvers run
+/// before a sanitizer's runtime is set up and crash an instrumented program at start.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SSDRAG_NO_MULTIVERSION)
+#define SSDRAG_DEM_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define SSDRAG_DEM_CLONES
+#endif
+
 namespace ssdrag::dem::fast::kernels {
 
 /// The active particles' arrays (length n), as stored by FastSimulation.
