@@ -92,6 +92,14 @@ CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, cons
   prov.created = utc_now();
   prov.residual = outcome.fit.weighted_rms;
   for (const RunData& r : data.runs) prov.runs.push_back(r.path + " " + r.case_hash);
+  prov.points = outcome.fit.n;
+  if (std::isfinite(outcome.fit.reduced_chi2)) prov.reduced_chi2 = outcome.fit.reduced_chi2;
+  if (outcome.cv_run.available && std::isfinite(outcome.cv_run.weighted_rms)) {
+    prov.cv_leave_one_run_out = outcome.cv_run.weighted_rms;
+  }
+  if (outcome.cv_ratio.available && std::isfinite(outcome.cv_ratio.weighted_rms)) {
+    prov.cv_leave_one_ratio_out = outcome.cv_ratio.weighted_rms;
+  }
   std::ostringstream note;
   note.precision(4);
   note << "ssdrag-calibrate fit of form " << outcome.fit.name() << " on " << outcome.fit.n << " points from "

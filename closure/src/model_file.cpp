@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -160,13 +161,27 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
   box.alpha_s = r.interval(val, "alpha_s");
 
   const toml::table& prov = r.table(root, "provenance");
-  r.only_keys(prov, "provenance", {"campaign", "software_version", "residual", "created", "note", "runs"});
+  r.only_keys(prov, "provenance", {"campaign", "software_version", "residual", "created", "note", "runs", "points",
+                                   "reduced_chi2", "cv_leave_one_run_out", "cv_leave_one_ratio_out"});
   Provenance p;
   p.campaign = r.string(prov, "provenance", "campaign", true);
   p.software_version = r.string(prov, "provenance", "software_version", true);
   p.residual = r.number(prov, "provenance", "residual");
   p.created = r.string(prov, "provenance", "created", false);
   p.note = r.string(prov, "provenance", "note", false);
+  auto optional_number = [&](const char* key, std::optional<double>& out) {
+    if (prov.get(key) == nullptr) return;
+    out = r.number(prov, "provenance", key);
+    if (!(*out >= 0.0) || !std::isfinite(*out)) r.fail(std::string("provenance.") + key, "must be finite and >= 0");
+  };
+  optional_number("reduced_chi2", p.reduced_chi2);
+  optional_number("cv_leave_one_run_out", p.cv_leave_one_run_out);
+  optional_number("cv_leave_one_ratio_out", p.cv_leave_one_ratio_out);
+  if (const toml::node* n = prov.get("points")) {
+    const auto v = n->value_exact<int64_t>();
+    if (!v || *v < 0) r.fail("provenance.points", "must be an integer >= 0");
+    p.points = static_cast<std::size_t>(*v);
+  }
   if (const toml::node* runs = prov.get("runs")) {
     const toml::array* a = runs->as_array();
     if (a == nullptr) r.fail("provenance.runs", "must be an array of strings");
@@ -220,6 +235,10 @@ std::string format_model(const CorrectionModel& model) {
     for (const auto& s : p.runs) runs.push_back(s);
     pr.insert("runs", runs);
   }
+  if (p.points) pr.insert("points", static_cast<int64_t>(*p.points));
+  if (p.reduced_chi2) pr.insert("reduced_chi2", *p.reduced_chi2);
+  if (p.cv_leave_one_run_out) pr.insert("cv_leave_one_run_out", *p.cv_leave_one_run_out);
+  if (p.cv_leave_one_ratio_out) pr.insert("cv_leave_one_ratio_out", *p.cv_leave_one_ratio_out);
   std::ostringstream out;
   out << "# ssdrag correction model (written by ssdrag " << version_string << ")\n";
   out << "# formula: " << form.formula() << "\n\n";

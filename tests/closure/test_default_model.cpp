@@ -61,8 +61,15 @@ TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
   // Measured at the fit: chi2/dof = 1.11, worst |z| = 3.3 (one of 51: d_b = 5 d_s, fraction 0.16, Delta* = 1).
   EXPECT_LT(chi2 / dof, 1.5);
   EXPECT_LT(worst, 3.5);
-  // The provenance residual is the weighted RMS of the same residuals, as the calibration computed it.
+  // The provenance residual is the weighted RMS of the same residuals, as the calibration computed it, and its
+  // reduced chi2 the same chi2 per degree of freedom.
   EXPECT_NEAR(m.provenance().residual, std::sqrt(chi2 / n), 1e-8);
+  EXPECT_EQ(m.provenance().points, points().size());
+  ASSERT_TRUE(m.provenance().reduced_chi2.has_value());
+  EXPECT_NEAR(*m.provenance().reduced_chi2, chi2 / dof, 1e-8);
+  ASSERT_TRUE(m.provenance().cv_leave_one_run_out.has_value());
+  EXPECT_LT(*m.provenance().cv_leave_one_run_out, 2.0);  // held-out runs predicted within 2 sems RMS (1.31)
+  EXPECT_LT(*m.provenance().cv_leave_one_ratio_out, 2.0);  // held-out ratios (1.47)
 }
 
 TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {

@@ -54,15 +54,31 @@ TEST(ModelFile, ParsesAValidFile) {
   EXPECT_EQ(m.validity().ratio[1], 15.0);  // integers accepted as numbers
   EXPECT_EQ(m.provenance().campaign, "test");
   EXPECT_EQ(m.provenance().residual, 1.5);
+  EXPECT_FALSE(m.provenance().points.has_value());  // the fit-quality keys are optional
+  EXPECT_FALSE(m.provenance().reduced_chi2.has_value());
+}
+
+TEST(ModelFile, FitQualityKeysAreCheckedByName) {
+  const std::string base = replace(kValid, "residual = 1.5\n", "residual = 1.5\npoints = 51\nreduced_chi2 = 1.11\n");
+  const CorrectionModel m = parse_model(base, "quality.toml");
+  EXPECT_EQ(m.provenance().points, 51u);
+  EXPECT_EQ(m.provenance().reduced_chi2, 1.11);
+  expect_error(replace(base, "points = 51", "points = -1"), "provenance.points");
+  expect_error(replace(base, "points = 51", "points = 5.5"), "provenance.points");
+  expect_error(replace(base, "reduced_chi2 = 1.11", "reduced_chi2 = \"low\""), "provenance.reduced_chi2");
+  expect_error(replace(base, "reduced_chi2 = 1.11", "cv_leave_one_run_out = -0.5"), "provenance.cv_leave_one_run_out");
 }
 
 TEST(ModelFile, RoundTripsExactly) {
   Provenance p{"campaign \"quoted\"", "0.1.0", "2026-12-13T00:00:00Z", "a note\nwith a newline", 0.123456789012345678,
-               {"run_r5.h5 sha256:abc", "run_r10.h5 sha256:def"}};
+               {"run_r5.h5 sha256:abc", "run_r10.h5 sha256:def"}, {}, {}, {}, {}};
   ValidityBox box;
   box.delta_star = {1.0, 3.0000000000000004};
   box.ratio = {5.0, 15.0};
   box.alpha_s = {0.0612345678901234, 0.16};
+  p.points = 42;
+  p.reduced_chi2 = 1.0 / 3.0;
+  p.cv_leave_one_run_out = 1.3107;  // cv_leave_one_ratio_out stays unknown
   const std::vector<double> theta{-0.1234567890123456789, 1.0 / 3.0, 2.5e-7, 4.0};
   std::vector<double> cov(16);
   for (std::size_t i = 0; i < 16; ++i) cov[i] = 1e-3 / static_cast<double>(i + 1);
@@ -81,6 +97,10 @@ TEST(ModelFile, RoundTripsExactly) {
   EXPECT_EQ(r.provenance().created, p.created);
   EXPECT_EQ(r.provenance().residual, p.residual);
   EXPECT_EQ(r.provenance().runs, p.runs);
+  EXPECT_EQ(r.provenance().points, p.points);
+  EXPECT_EQ(r.provenance().reduced_chi2, p.reduced_chi2);
+  EXPECT_EQ(r.provenance().cv_leave_one_run_out, p.cv_leave_one_run_out);
+  EXPECT_FALSE(r.provenance().cv_leave_one_ratio_out.has_value());
   EXPECT_EQ(r.omega({2.0, 10.0, 0.1}), m.omega({2.0, 10.0, 0.1}));
 }
 

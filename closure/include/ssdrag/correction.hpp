@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -81,6 +82,11 @@ struct Provenance {
   std::string note;              ///< anything a reader must know (e.g. "uncalibrated placeholder")
   double residual = 0.0;         ///< fit residual: weighted RMS of (omega_fit - omega_data) / sem [-]
   std::vector<std::string> runs; ///< run files (with case hashes) the fit used
+  // How good the fit is, for programs comparing models (empty when not known, e.g. a hand-written model):
+  std::optional<std::size_t> points;           ///< data points fitted
+  std::optional<double> reduced_chi2;          ///< chi^2 / (points - parameters)
+  std::optional<double> cv_leave_one_run_out;  ///< weighted RMS of held-out residuals (in sems), runs left out
+  std::optional<double> cv_leave_one_ratio_out;  ///< the same, size ratios left out
 };
 
 /// \brief A correction form with its parameters, validity box and provenance. Immutable after construction
