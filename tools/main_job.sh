@@ -44,6 +44,13 @@ for case in "${cases[@]}"; do
   fi
 done
 
+# Every case to run is checked first: a bad key stops the job before any run starts, naming file and key.
+bad=0
+for case in "${todo[@]}"; do
+  "$build/dem/ssdrag-dem" check "$case" > /dev/null || bad=1
+done
+((bad == 0)) || { echo "main job: fix the case file(s) above; nothing was run" >&2; exit 2; }
+
 cores=$(nproc)
 parallel=${SSDRAG_JOBS:-$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))}
 ((parallel >= 1)) || parallel=1
