@@ -21,6 +21,12 @@ else()
   set(SSDRAG_DEFAULT_MODEL_IS_SHIPPED 0)
 endif()
 
+# The project's Python tools (standard library only).
+find_program(SSDRAG_PYTHON3 python3)
+if(SSDRAG_PYTHON3)
+  add_test(NAME tools.make_campaign COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_make_campaign.py)
+endif()
+
 add_subdirectory(closure)
 add_subdirectory(fortran)
 add_subdirectory(consumer)

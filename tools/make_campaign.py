@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""Write a campaign: one DEM case per (size ratio, stream fraction) from a base case file.
+
+  tools/make_campaign.py BASE.toml --ratios 5 10 15 --fractions 0.06 0.10 0.16 -o DIR
+
+Each case is BASE with [big].diameter = r x [stream].diameter and [stream].solid_fraction = f (every other
+key, your materials and contact included, as in BASE), named db<r>_f<100 f>.toml; DIR/fit.toml gets the
+reference campaign's fit options. Then `bash tools/main_job.sh build DIR` runs, fits and reports it. DIR must
+not exist (nothing is overwritten); it appears complete or not at all. Standard library only (Python >= 3.11).
+"""
+import argparse
+import re
+import shutil
+import sys
+import tempfile
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+FIT_SPEC = ROOT / "data/campaigns/reference/fit.toml"
+
+
+def fail(message):
+    print(f"make_campaign.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def set_key(text, section, key, value, origin):
+    """Replaces `key = ...` inside [section] (keeping a trailing comment); fails if it is not there."""
+    out, current, done = [], None, False
+    for line in text.splitlines(keepends=True):
+        m = re.match(r"\s*\[([^\]]+)\]", line)
+        if m:
+            current = m.group(1).strip()
+        elif current == section and not done:
+            k = re.match(rf"(\s*{re.escape(key)}\s*=\s*)([^#\n]*?)(\s*(#.*)?)(\n?)$", line)
+            if k:
+                line = f"{k.group(1)}{value}{k.group(3)}{k.group(5)}"
+                done = True
+        out.append(line)
+    if not done:
+        fail(f"{origin}: no key {section}.{key} to vary")
+    return "".join(out)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("base", type=Path, help="base case file (TOML, dem/README.md)")
+    ap.add_argument("--ratios", type=float, nargs="+", required=True, help="size ratios d_b/d_s (> 1)")
+    ap.add_argument("--fractions", type=float, nargs="+", required=True, help="stream solid fractions (0, 0.35]")
+    ap.add_argument("-o", "--output", type=Path, required=True, help="campaign directory to create")
+    a = ap.parse_args(argv[1:])
+    try:
+        text = a.base.read_text()
+        base = tomllib.loads(text)
+    except OSError as e:
+        fail(f"{a.base}: {e.strerror}")
+    except tomllib.TOMLDecodeError as e:
+        fail(f"{a.base}: not valid TOML: {e}")
+    d_s = base.get("stream", {}).get("diameter")
+    if not isinstance(d_s, (int, float)) or not d_s > 0:
+        fail(f"{a.base}: stream.diameter must be a positive number (the small particles' diameter, m)")
+    for r in a.ratios:
+        if not r > 1:
+            fail(f"--ratios: {r:g} is not above 1 (d_b must be bigger than d_s)")
+    for f in a.fractions:
+        if not 0 < f <= 0.35:
+            fail(f"--fractions: {f:g} is outside (0, 0.35] (what the random placement reaches)")
+    if a.output.exists():
+        fail(f"{a.output} exists: choose a new directory (nothing is overwritten)")
+    tmp = Path(tempfile.mkdtemp(prefix=a.output.name + ".", dir=a.output.resolve().parent))
+    try:
+        names = []
+        for r in a.ratios:
+            for f in a.fractions:
+                case = set_key(text, "big", "diameter", repr(r * d_s), a.base)
+                case = set_key(case, "stream", "solid_fraction", f"{f:.2f}" if round(f, 2) == f else repr(f), a.base)
+                header = (f"# Campaign case written by tools/make_campaign.py from {a.base}: d_b = {r:g} d_s, stream\n"
+                          f"# solid fraction {f:g}; everything else as in the base case.\n")
+                name = f"db{r:g}_f{round(100 * f):02d}.toml"
+                if name in names:
+                    fail(f"two cases would both be {name}: give distinct ratios and fractions")
+                names.append(name)
+                tomllib.loads(case)  # still valid TOML
+                (tmp / name).write_text(header + case)
+        shutil.copyfile(FIT_SPEC, tmp / "fit.toml")
+        tmp.rename(a.output)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    print(f"wrote {a.output}: {len(names)} cases and fit.toml; run: bash tools/main_job.sh build {a.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
