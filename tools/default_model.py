@@ -53,15 +53,22 @@ def compare(out_dir):
     worst = max(abs(a - b) / max(abs(b), 1e-300) for a, b in zip(fm["parameters"], dm["parameters"]))
     same_runs = fitted["provenance"]["runs"] == default["provenance"]["runs"]
     print(f"fitted {fm['form']} vs the built-in default: largest relative parameter difference {worst:.2e}; "
-          f"run files and case hashes {'the same' if same_runs else 'DIFFERENT'}")
+          f"run file names and case hashes {'the same' if same_runs else 'DIFFERENT'}")
     return 0 if worst < 1e-6 and same_runs else 1
 
 
 def install(out_dir):
-    model_text = (out_dir / "model.toml").read_text()
     campaign = load(out_dir / "model.toml")["provenance"]["campaign"]
+    model_text = (out_dir / "model.toml").read_text()
+    if not (ROOT / "data/campaigns" / campaign).is_dir():
+        fail(f"campaign '{campaign}' of {out_dir}/model.toml is not a directory under data/campaigns/: the built-in "
+             "default must come from a campaign kept with the project (its tests check the case files' hashes); "
+             "build another model in with -DSSDRAG_DEFAULT_MODEL_FILE instead")
     body = model_text.split("\n", 1)[1] if model_text.startswith("# ssdrag correction model") else model_text
-    rows = list(csv.DictReader(open(out_dir / "report/points.csv", newline="")))
+    try:
+        rows = list(csv.DictReader(open(out_dir / "report/points.csv", newline="")))
+    except FileNotFoundError:
+        fail(f"{out_dir}/report/points.csv: no such file (the main job writes it with the fit's report)")
     if not rows:
         fail(f"{out_dir}/report/points.csv has no points")
     tmp_model, tmp_points = MODEL.with_suffix(".toml.tmp"), POINTS.with_suffix(".csv.tmp")

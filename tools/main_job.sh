@@ -53,8 +53,9 @@ done
 
 cores=$(nproc)
 parallel=${SSDRAG_JOBS:-$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))}
-((parallel >= 1)) || parallel=1
-threads=${SSDRAG_THREADS:-$(( cores / parallel > 0 ? cores / parallel : 1 ))}
+threads=${SSDRAG_THREADS:-$(( cores / (parallel > 0 ? parallel : 1) > 0 ? cores / (parallel > 0 ? parallel : 1) : 1 ))}
+[[ $parallel =~ ^[1-9][0-9]*$ ]] || { echo "main job: SSDRAG_JOBS = '$parallel': a positive integer, please" >&2; exit 2; }
+[[ $threads =~ ^[1-9][0-9]*$ ]] || { echo "main job: SSDRAG_THREADS = '$threads': a positive integer, please" >&2; exit 2; }
 
 dem_run() {  # CASE: one DEM run into out/<campaign>/<case>.h5, resumable (exec: the job's pid is the run's)
   exec "$build/dem/ssdrag-dem" run "$1" -o "$out/$(basename "$1" .toml).h5" --threads "$threads" --resume \
@@ -63,31 +64,51 @@ dem_run() {  # CASE: one DEM run into out/<campaign>/<case>.h5, resumable (exec:
 
 if ((${#todo[@]})); then
   echo "== DEM: ${#todo[@]} run(s), $parallel at a time, $threads thread(s) each"
-  if ((parallel == 1)); then
-    for case in "${todo[@]}"; do echo "== DEM: $case"; (dem_run "$case"); done
-  else
-    declare -A case_of=()
-    failed=0
-    # Stopped or interrupted: the runs stop too (SIGTERM makes each write its checkpoint; rerun to resume).
-    trap 'echo "main job: interrupted; the runs write checkpoints: rerun the same command to resume" >&2
-          kill -TERM $(jobs -rp) 2>/dev/null; wait; exit 143' INT TERM
-    for case in "${todo[@]}"; do
-      while (($(jobs -rp | wc -l) >= parallel)); do
-        wait -n -p done_pid || { echo "main job: DEM run ${case_of[$done_pid]} failed, see its log" >&2; failed=1; }
-        [ -n "${done_pid:-}" ] && echo "   finished: ${case_of[$done_pid]}"
-      done
-      log=$out/$(basename "$case" .toml).log
+  declare -A case_of=()
+  running=0 failed=0
+  # Stopped, interrupted or hung up: the runs stop too (SIGTERM makes each write its checkpoint), then rerun.
+  stop_runs() {
+    echo "main job: stopped; the runs write checkpoints: rerun the same command to resume" >&2
+    local pids
+    pids=$(jobs -rp)
+    [ -z "$pids" ] || kill -TERM $pids 2>/dev/null || true
+    wait || true
+    exit "$1"
+  }
+  trap 'stop_runs 130' INT
+  trap 'stop_runs 143' TERM
+  trap 'stop_runs 129' HUP
+  # Waits for one run (each started run is waited for exactly once: its status is never lost).
+  reap() {
+    local pid="" rc=0
+    wait -n -p pid || rc=$?
+    running=$((running - 1))
+    local case=${case_of[${pid:-none}]:-"(unknown run)"}
+    if ((rc == 0)); then
+      echo "   finished: $case"
+    else
+      local where=""
+      ((parallel == 1)) || where=", see $out/$(basename "$case" .toml).log"
+      echo "main job: DEM run $case failed (exit $rc)$where" >&2
+      failed=1
+    fi
+  }
+  for case in "${todo[@]}"; do
+    ((running < parallel)) || reap
+    log=$out/$(basename "$case" .toml).log
+    if ((parallel == 1)); then
+      echo "== DEM: $case"
+      dem_run "$case" &  # in the background even alone, so that the traps above can stop it
+    else
       echo "   started: $case (log: $log)"
       dem_run "$case" >> "$log" 2>&1 &  # appended: a resumed run keeps the story
-      case_of[$!]=$case
-    done
-    while (($(jobs -rp | wc -l) > 0)); do
-      wait -n -p done_pid || { echo "main job: DEM run ${case_of[$done_pid]} failed, see its log" >&2; failed=1; }
-      [ -n "${done_pid:-}" ] && echo "   finished: ${case_of[$done_pid]}"
-    done
-    trap - INT TERM
-    ((failed == 0)) || exit 1
-  fi
+    fi
+    case_of[$!]=$case
+    running=$((running + 1))
+  done
+  while ((running > 0)); do reap; done
+  trap - INT TERM HUP
+  ((failed == 0)) || { echo "main job: nothing was averaged or fitted: fix the failed run(s) and rerun" >&2; exit 1; }
 fi
 
 for run in "${runs[@]}"; do
@@ -109,7 +130,8 @@ else
   [ -f "$campaign/fit.toml" ] && report_options=(--spec "$campaign/fit.toml")
   "$build/calibrate/ssdrag-calibrate" report data/models/default.toml "${runs[@]}" --out "$out/default_model" "${report_options[@]}" \
     > "$out/default_model.log" 2>&1 || { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }
-  awk -F'|' '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/dof = %s on these runs (%s)\n", $3, $6, "'"$out/default_model/summary.md"'"; exit}' \
+  awk -F'|' -v summary="$out/default_model/summary.md" \
+    '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/n = %s on these runs (%s)\n", $3, $6, summary; exit}' \
     "$out/default_model.log"
 fi
 

@@ -141,7 +141,8 @@ void parse_fit_spec(std::string_view toml_text, std::string_view origin, FitSpec
   if (const auto* x = root["exclude"].as_table()) {
     rd.check_keys(*x, "exclude",
                   {"runs", "ratios", "delta_star_min", "delta_star_max", "alpha_s_min", "alpha_s_max",
-                   "max_relative_sem", "max_edge_over_stream_width", "min_steady_windows", "require_same_materials", "skip_invalid_points", "sem_floor_relative"});
+                   "max_relative_sem", "max_edge_over_stream_width", "min_steady_windows", "require_same_materials",
+                   "skip_invalid_points", "sem_floor_relative"});
     ExclusionRules& e = spec.exclude;
     if (const auto* n = x->get("runs")) e.runs = rd.texts(*n, "exclude.runs");
     if (const auto* n = x->get("ratios")) e.ratios = rd.numbers(*n, "exclude.ratios");
