@@ -29,7 +29,7 @@ for f in "$campaign"/*.toml; do [ "$(basename "$f")" = fit.toml ] || cases+=("$f
 [ "$name" = cases ] && cases=("$campaign"/paper_db*.toml)
 # The campaign's fit options (ssdrag-calibrate's fit spec) live with it in fit.toml; without one: seed 1, each
 # sem raised to at least 5 % of its omega, CVs wider than the stream excluded (data/campaigns/reference/fit.toml).
-fit_options=(--seed 1 --sem-floor 0.05 --max-edge-over-stream-width 1)
+fit_options=(--seed 1 --sem-floor 0.05 --max-edge-over-stream-width 0.9)
 [ -f "$campaign/fit.toml" ] && fit_options=(--spec "$campaign/fit.toml")
 ((${#cases[@]})) || { echo "main job: no case files in $campaign" >&2; exit 2; }
 
@@ -52,7 +52,8 @@ done
 ((bad == 0)) || { echo "main job: fix the case file(s) above; nothing was run" >&2; exit 2; }
 
 cores=$(nproc)
-parallel=${SSDRAG_JOBS:-$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))}
+auto_parallel=$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))
+parallel=${SSDRAG_JOBS:-$(( auto_parallel > 0 ? auto_parallel : 1 ))}
 threads=${SSDRAG_THREADS:-$(( cores / (parallel > 0 ? parallel : 1) > 0 ? cores / (parallel > 0 ? parallel : 1) : 1 ))}
 [[ $parallel =~ ^[1-9][0-9]*$ ]] || { echo "main job: SSDRAG_JOBS = '$parallel': a positive integer, please" >&2; exit 2; }
 [[ $threads =~ ^[1-9][0-9]*$ ]] || { echo "main job: SSDRAG_THREADS = '$threads': a positive integer, please" >&2; exit 2; }
@@ -126,7 +127,7 @@ if [ "$name" = reference ]; then
 else
   echo "== the built-in default model (data/models/default.toml) on these runs -> $out/default_model/summary.md"
   # with the campaign's own exclusions and sem floor (fit.toml's [exclude]), as its fit
-  report_options=(--sem-floor 0.05 --max-edge-over-stream-width 1)
+  report_options=(--sem-floor 0.05 --max-edge-over-stream-width 0.9)
   [ -f "$campaign/fit.toml" ] && report_options=(--spec "$campaign/fit.toml")
   "$build/calibrate/ssdrag-calibrate" report data/models/default.toml "${runs[@]}" --out "$out/default_model" "${report_options[@]}" \
     > "$out/default_model.log" 2>&1 || { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }

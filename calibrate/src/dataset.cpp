@@ -92,6 +92,9 @@ Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules) {
 
   for (std::size_t ri = 0; ri < ds.runs.size(); ++ri) {
     const RunData& run = ds.runs[ri];
+    if (rules.max_edge_over_stream_width && !run.stream_width_m) {
+      ds.notes.push_back(run.path + ": max_edge_over_stream_width not applied (no [stream].width in its case text)");
+    }
     std::vector<std::size_t> steady;
     for (std::size_t w = 0; w < run.windows(); ++w) {
       if (run.steady[w] != 0) steady.push_back(w);

@@ -121,7 +121,12 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   f.p = f.form->parameter_count();
   f.chi2 = chi_square(*f.form, obs, f.theta);
   const auto nd = static_cast<double>(f.n), pd = static_cast<double>(f.p);
-  f.reduced_chi2 = f.n > f.p ? f.chi2 / (nd - pd) : std::nan("");
+  // Degrees of freedom: n - p on the runs the model was fitted to (same files and case hashes), n on others
+  // (nothing was fitted to them).
+  std::vector<std::string> runs;
+  for (const RunData& r : data.runs) runs.push_back(r.path + " " + r.case_hash);
+  const bool own_data = runs == model.provenance().runs;
+  f.reduced_chi2 = own_data ? (f.n > f.p ? f.chi2 / (nd - pd) : std::nan("")) : f.chi2 / nd;
   f.weighted_rms = std::sqrt(f.chi2 / nd);
   double sq = 0.0;
   for (const Observation& x : obs) sq += std::pow(f.omega(x.x) - x.omega, 2);
@@ -137,7 +142,10 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   f.at_bound.assign(f.p, false);
   f.covariance_note = "model file evaluated without refitting";
   Calibration cal;
-  cal.rank_note = "One model evaluated from its file, without refitting";
+  cal.rank_note = own_data ? "One model evaluated from its file, without refitting, on the runs it was fitted to "
+                             "(chi2/dof with n - p)"
+                           : "One model evaluated from its file, without refitting, on runs it was not fitted to "
+                             "(chi2/dof = chi2/n)";
   cal.ranked.push_back(std::move(o));
   return cal;
 }
@@ -269,6 +277,10 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       md << "- `" << e.run << "`";
       if (e.edge) md << " edge " << *e.edge << " (Delta* = " << fmt(e.delta_star) << ")";
       md << ": " << e.reason << "\n";
+    }
+    if (!data.notes.empty()) {
+      md << "\n### Rules not applied\n\n";
+      for (const std::string& n : data.notes) md << "- " << n << "\n";
     }
     if (!data.adjustments.empty()) {
       md << "\n### Adjustments\n\n";

@@ -197,7 +197,6 @@ void metadata_from_case(RunData& run) {
   run.d_big_m = *db;
   run.d_small_m = *ds;
   run.metadata_source = "case TOML ([big].diameter, [stream].diameter)";
-  if (const auto w = tbl["stream"]["width"].value<double>(); w && *w > 0.0) run.stream_width_m = *w;
   std::string mats;
   for (const char* part : {"big", "stream"}) {
     const auto name = tbl[part]["material"].value<std::string>();
@@ -250,8 +249,15 @@ void read_metadata(hid_t file, RunData& run) {
       tmp.case_text = run.case_text;
       metadata_from_case(tmp);
       run.materials = tmp.materials;
-      run.stream_width_m = tmp.stream_width_m;
     } catch (const DataError&) {
+    }
+  }
+  // The stream's width from the case text, wherever the diameters came from (the CV-width rule needs it).
+  if (!run.case_text.empty()) {
+    try {
+      const toml::table tbl = toml::parse(run.case_text);
+      if (const auto w = tbl["stream"]["width"].value<double>(); w && *w > 0.0) run.stream_width_m = *w;
+    } catch (const toml::parse_error&) {
     }
   }
   if (!(run.d_small_m > 0.0) || !(run.d_big_m > 0.0) || !std::isfinite(run.d_small_m) ||

@@ -212,6 +212,14 @@ TEST(Report, EvaluateModelFromItsFile) {
   const Calibration ev = evaluate_model(ssdrag::load_model(dir / "m.toml"), data);
   ASSERT_EQ(ev.ranked.size(), 1u);
   EXPECT_NEAR(ev.best().fit.chi2, cal.best().fit.chi2, 1e-9 * cal.best().fit.chi2);
+  // Its own runs: n - p degrees of freedom, as the fit; other runs (a subset here): n.
+  EXPECT_NEAR(ev.best().fit.reduced_chi2, cal.best().fit.reduced_chi2, 1e-9 * cal.best().fit.reduced_chi2);
+  ExclusionRules drop_one;
+  drop_one.runs = {data.runs.front().path};
+  const Dataset others = build_dataset(make_synthetic_runs(test::filtered_spec(35)), drop_one);
+  const Calibration ev2 = evaluate_model(ssdrag::load_model(dir / "m.toml"), others);
+  EXPECT_DOUBLE_EQ(ev2.best().fit.reduced_chi2, ev2.best().fit.chi2 / static_cast<double>(ev2.best().fit.n));
+  EXPECT_NE(ev2.rank_note.find("not fitted to"), std::string::npos) << ev2.rank_note;
   for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(ev.best().fit.sigma[k], cal.best().fit.sigma[k], 1e-12);
   ReportOptions ro;
   ro.figures = false;

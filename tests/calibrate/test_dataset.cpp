@@ -81,6 +81,10 @@ TEST(Dataset, CvEdgesWiderThanTheStreamAreExcludedByRule) {
     EXPECT_NE(x.reason.find("stream width"), std::string::npos) << x.reason;
   }
   EXPECT_EQ(d.points.size(), 6u * 8u - expected);
+  // Run 1 has no width: the rule is not applied to it, and the data set says so.
+  ASSERT_EQ(d.notes.size(), 1u);
+  EXPECT_NE(d.notes[0].find(r[1].path), std::string::npos) << d.notes[0];
+  EXPECT_NE(d.notes[0].find("not applied"), std::string::npos) << d.notes[0];
 }
 
 TEST(Dataset, NoSteadyWindowsIsAnError) {

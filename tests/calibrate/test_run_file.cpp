@@ -110,6 +110,18 @@ TEST(RunFile, RoundTripThroughCaseText) {
   EXPECT_DOUBLE_EQ(*back.stream_width_m, 0.02);  // [stream].width of the synthetic case text
 }
 
+TEST(RunFile, StreamWidthFromTheCaseTextWhereverTheDiametersCameFrom) {
+  const auto dir = test::scratch("width_attr");
+  const RunData run = one_run();  // with case text
+  const std::string path = (dir / "run.h5").string();
+  write_run_file(run, path);  // root attributes d_s, d_b and materials as well
+  const RunData back = read_run_file(path);
+  EXPECT_NE(back.metadata_source.find("root attributes"), std::string::npos);
+  EXPECT_FALSE(back.materials.empty());
+  ASSERT_TRUE(back.stream_width_m.has_value());
+  EXPECT_DOUBLE_EQ(*back.stream_width_m, 0.02);
+}
+
 TEST(RunFile, DiametersFromRootAttributes) {
   const auto dir = test::scratch("rootattr");
   RunData run = one_run();

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,9 +27,14 @@ TEST(DefaultModel, IsAFitOfTheReferenceCampaign) {
   const Provenance& prov = m.provenance();
   EXPECT_EQ(prov.campaign, "reference");
   EXPECT_EQ(prov.note.find("placeholder"), std::string::npos) << prov.note;
-  EXPECT_EQ(prov.runs.size(), 9u);  // data/campaigns/reference: 3 ratios x 3 stream fractions
-  ASSERT_EQ(points().size(), 51u);  // 9 runs x 6 CV edges, less the 3 CVs wider than the stream
-  // The validity box is the range of the fitted points: the model is not extrapolated silently.
+  // Its points are those it was fitted to: as many, from as many runs (9 runs x 6 CVs less the 6 CVs as wide
+  // as the stream or wider, for the shipped one; data/models/README.md).
+  ASSERT_TRUE(prov.points.has_value());
+  EXPECT_EQ(points().size(), *prov.points);
+  std::set<std::string> runs;
+  for (const auto& p : points()) runs.insert(p.run);
+  EXPECT_EQ(prov.runs.size(), runs.size());
+  // The validity box is the bounding box of the fitted points (which do not fill it: data/models/README.md).
   const ValidityBox& box = m.validity();
   auto range = [&](auto field) {
     double lo = INFINITY, hi = -INFINITY;
@@ -37,12 +44,12 @@ TEST(DefaultModel, IsAFitOfTheReferenceCampaign) {
   const auto d = range([](const CorrectionPoint& x) { return x.delta_star; });
   const auto r = range([](const CorrectionPoint& x) { return x.ratio; });
   const auto a = range([](const CorrectionPoint& x) { return x.alpha_s; });
-  EXPECT_NEAR(box.delta_star[0], d[0], 1e-9);
-  EXPECT_NEAR(box.delta_star[1], d[1], 1e-9);
+  EXPECT_NEAR(box.delta_star[0], d[0], 1e-15);
+  EXPECT_NEAR(box.delta_star[1], d[1], 1e-15);
   EXPECT_DOUBLE_EQ(box.ratio[0], r[0]);
   EXPECT_DOUBLE_EQ(box.ratio[1], r[1]);
-  EXPECT_NEAR(box.alpha_s[0], a[0], 1e-9);  // the CSV keeps 10 significant digits
-  EXPECT_NEAR(box.alpha_s[1], a[1], 1e-9);
+  EXPECT_NEAR(box.alpha_s[0], a[0], 1e-15);  // the CSV keeps 17 significant digits
+  EXPECT_NEAR(box.alpha_s[1], a[1], 1e-15);
 }
 
 TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
@@ -58,7 +65,8 @@ TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
   }
   const double n = static_cast<double>(points().size());
   const double dof = n - static_cast<double>(m.parameters().size());
-  // Measured at the fit: chi2/dof = 1.11, worst |z| = 3.3 (one of 51: d_b = 5 d_s, fraction 0.16, Delta* = 1).
+  // Measured at the fit: chi2/dof = 1.06, worst |z| = 3.1 (d_b = 5 d_s, fraction 0.16, Delta* = 1), in the sems
+  // as fitted (raised to 5 % of omega: with the DEM's own sems chi2/dof is 2.4, data/models/README.md).
   EXPECT_LT(chi2 / dof, 1.5);
   EXPECT_LT(worst, 3.5);
   // The provenance residual is the weighted RMS of the same residuals, as the calibration computed it, and its
@@ -68,8 +76,8 @@ TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
   ASSERT_TRUE(m.provenance().reduced_chi2.has_value());
   EXPECT_NEAR(*m.provenance().reduced_chi2, chi2 / dof, 1e-8);
   ASSERT_TRUE(m.provenance().cv_leave_one_run_out.has_value());
-  EXPECT_LT(*m.provenance().cv_leave_one_run_out, 2.0);  // held-out runs predicted within 2 sems RMS (1.31)
-  EXPECT_LT(*m.provenance().cv_leave_one_ratio_out, 2.0);  // held-out ratios (1.47)
+  EXPECT_LT(*m.provenance().cv_leave_one_run_out, 2.0);  // held-out runs predicted within 2 sems RMS (1.34)
+  EXPECT_LT(*m.provenance().cv_leave_one_ratio_out, 2.0);  // held-out ratios (1.77)
 }
 
 TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {

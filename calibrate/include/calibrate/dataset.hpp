@@ -57,6 +57,7 @@ struct Dataset {
   std::vector<DataPoint> points;
   std::vector<Exclusion> exclusions;
   std::vector<Exclusion> adjustments;  ///< points kept but changed (sem raised to the floor), with the reason
+  std::vector<std::string> notes;      ///< rules that could not be applied to a run, and why
 
   /// "file (edge k, Delta* = x)" for messages.
   [[nodiscard]] std::string describe(const DataPoint& p) const;

@@ -71,6 +71,7 @@ void apply(const ExcludeFlags& x, cal::ExclusionRules& r) {
 }
 
 void print_exclusions(const cal::Dataset& data) {
+  for (const auto& n : data.notes) std::cout << "  note: " << n << "\n";
   for (const auto& a : data.adjustments) {
     std::cout << "  adjusted " << a.run << " edge " << *a.edge << " (Delta* = " << a.delta_star << "): " << a.reason
               << "\n";
