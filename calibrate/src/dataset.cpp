@@ -182,6 +182,7 @@ Dataset build_dataset(std::vector<RunData> runs, const ExclusionRules& rules) {
       p.x = {dstar, ratio, alpha};
       p.omega = omega;
       p.sem = sem_used;
+      p.sem_measured = sem;
       p.window_omega.reserve(steady.size());
       for (std::size_t w : steady) p.window_omega.push_back(run.omega[w * run.edges() + e]);
       ds.points.push_back(std::move(p));

@@ -109,6 +109,24 @@ std::string ranking_table(const Calibration& cal) {
   return os.str();
 }
 
+std::string sem_floor_summary(const Dataset& data, const Calibration& cal) {
+  std::size_t raised = 0;
+  for (const DataPoint& p : data.points) raised += p.sem > p.sem_measured ? 1 : 0;
+  if (raised == 0 || cal.ranked.empty()) return "";
+  const FitResult& f = cal.best().fit;
+  double chi2 = 0.0;
+  for (const DataPoint& p : data.points) chi2 += std::pow((f.omega(p.x) - p.omega) / p.sem_measured, 2);
+  const double dof = std::isfinite(f.reduced_chi2) && f.reduced_chi2 > 0.0 ? f.chi2 / f.reduced_chi2
+                                                                           : static_cast<double>(f.n);
+  std::ostringstream os;
+  os << "The sem floor raised " << raised << " of " << data.points.size() << " points' sems; with the measured sems "
+     << f.name() << " has chi2 = " << fmt(chi2) << ", chi2/dof = " << fmt(chi2 / dof)
+     << " (against " << fmt(f.reduced_chi2) << " as fitted): "
+     << (2 * raised > data.points.size() ? "the floor acts as a model-discrepancy term on most points."
+                                         : "the floor matters on a few points.");
+  return os.str();
+}
+
 Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   const std::vector<Observation> obs = observations_of(data.points);
   FormOutcome o;
@@ -293,6 +311,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     md << "AIC = chi2 + 2p and BIC = chi2 + p ln n with chi2 the weighted sum of squares (weights 1/sem^2); "
           "CV scores are the weighted RMS of (omega_pred - omega)/sem over held-out points.\n\n"
        << ranking_table(cal);
+    if (const std::string floor = sem_floor_summary(data, cal); !floor.empty()) md << "\n" << floor << "\n";
     for (const auto& o : cal.ranked) {
       const FitResult& f = o.fit;
       md << "\n## Form `" << f.name() << "`\n\n`" << f.form->formula() << "`\n\n"

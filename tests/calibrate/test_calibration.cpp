@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "calibrate/calibration.hpp"
@@ -198,6 +200,32 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
     ++rows;
   }
   EXPECT_EQ(rows, 2u * 3u * 60u);
+}
+
+// A sem floor that raises every sem: the summary says so, with the chi2 of the measured sems (larger).
+TEST(Report, SemFloorSummaryGivesTheMeasuredChi2) {
+  ExclusionRules rules;
+  rules.sem_floor_relative = 0.2;  // far above the synthetic runs' 5 % window noise
+  const Dataset data = build_dataset(make_synthetic_runs(test::filtered_spec(36)), rules);
+  FitSpec spec = quick_spec();
+  spec.forms = {"filtered"};
+  spec.bootstrap.replicates = 0;
+  spec.cross_validation = false;
+  const Calibration cal = calibrate(data, spec);
+  double chi2 = 0.0;
+  for (const DataPoint& p : data.points) chi2 += std::pow((cal.best().fit.omega(p.x) - p.omega) / p.sem_measured, 2);
+  const double dof = static_cast<double>(data.points.size() - 4);
+  const std::string s = sem_floor_summary(data, cal);
+  EXPECT_NE(s.find("raised " + std::to_string(data.points.size()) + " of " + std::to_string(data.points.size())),
+            std::string::npos) << s;
+  std::ostringstream expect;
+  expect << std::setprecision(4) << chi2 / dof;
+  EXPECT_NE(s.find("chi2/dof = " + expect.str()), std::string::npos) << s << " (expected " << expect.str() << ")";
+  EXPECT_GT(chi2 / dof, cal.best().fit.reduced_chi2);
+  EXPECT_NE(s.find("model-discrepancy"), std::string::npos) << s;
+  // No floor: nothing to say.
+  const Dataset plain = build_dataset(make_synthetic_runs(test::filtered_spec(36)), {});
+  EXPECT_EQ(sem_floor_summary(plain, calibrate(plain, spec)), "");
 }
 
 // `report` on a model file: the model evaluated on the data has the fit's chi2, and delta-method bands.

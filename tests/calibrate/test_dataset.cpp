@@ -133,6 +133,8 @@ TEST(Dataset, SemFloorRaisesAndReports) {
   ASSERT_EQ(d.adjustments.size(), 1u);
   EXPECT_EQ(*d.adjustments[0].edge, 3u);
   EXPECT_DOUBLE_EQ(d.points[3].sem, 0.001 * d.points[3].omega);
+  EXPECT_EQ(d.points[3].sem_measured, 1e-6);  // the run's own sem is kept
+  EXPECT_EQ(d.points[2].sem_measured, d.points[2].sem);
   EXPECT_EQ(d.points.size(), 48u);
 }
 

@@ -17,7 +17,8 @@ struct DataPoint {
   std::size_t edge = 0;    ///< CV edge index in the run file
   CorrectionPoint x;       ///< Delta*, r, <alpha_s>
   double omega = 0.0;      ///< steady-period mean omega (/summary/omega_mean)
-  double sem = 0.0;        ///< its standard error (/summary/omega_sem), > 0
+  double sem = 0.0;        ///< its standard error as fitted (/summary/omega_sem, raised to the floor), > 0
+  double sem_measured = 0.0;  ///< the run file's standard error before any floor
   std::vector<double> window_omega;  ///< the steady windows' omega, in time order (for the block bootstrap)
 };
 

@@ -51,4 +51,8 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data);
 /// The ranking as a text table (also printed by the command line).
 std::string ranking_table(const Calibration& cal);
 
+/// When a sem floor raised sems: how many, and the best form's chi2/dof with the measured sems (the floor then
+/// stands for a model discrepancy, and chi2/dof near 1 is partly its doing). Empty when nothing was raised.
+std::string sem_floor_summary(const Dataset& data, const Calibration& cal);
+
 }  // namespace ssdrag::calibrate

@@ -211,6 +211,7 @@ int main(int argc, char** argv) {
       ro.model_file = rep_model;
       const auto st = cal::write_report(rep_out, data, c, spec, ro);
       std::cout << cal::ranking_table(c);
+      if (const std::string floor = cal::sem_floor_summary(data, c); !floor.empty()) std::cout << floor << "\n";
       std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
       return st.figures_ok || no_figures ? 0 : 3;
     }
@@ -237,6 +238,7 @@ int main(int argc, char** argv) {
     }
     std::cout << cal::ranking_table(c);
     if (!c.rank_note.empty()) std::cout << c.rank_note << "\n";
+    if (const std::string floor = cal::sem_floor_summary(data, c); !floor.empty()) std::cout << floor << "\n";
     std::ostringstream ranks;
     ranks << "ranked by " << cal::to_string(c.rank_by) << ":";
     for (const auto& o : c.ranked) ranks << " " << o.fit.name();
