@@ -25,6 +25,17 @@ FitSpec quick_spec() {
   return s;
 }
 
+/// Expects parse_fit_spec(text, origin) to throw SpecError whose message contains every fragment.
+void expect_spec_error(const std::string& text, const std::string& origin, std::initializer_list<const char*> parts) {
+  FitSpec s;
+  try {
+    parse_fit_spec(text, origin, s);
+    ADD_FAILURE() << "expected SpecError for " << text;
+  } catch (const SpecError& e) {
+    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::ostringstream os;
@@ -145,21 +156,9 @@ campaign = "test"
   EXPECT_DOUBLE_EQ(*s.exclude.max_edge_over_stream_width, 0.9);
   EXPECT_FALSE(s.exclude.require_same_materials);
   EXPECT_EQ(s.campaign, "test");
-  try {
-    parse_fit_spec("[exclude]\nmax_edge_over_stream_width = 0.0\n", "zero.toml", s);
-    FAIL();
-  } catch (const SpecError& e) {
-    EXPECT_NE(std::string(e.what()).find("zero.toml"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("exclude.max_edge_over_stream_width"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos);
-  }
-  try {
-    parse_fit_spec("[exclude]\ndelta_min = 1.0\n", "bad.toml", s);
-    FAIL();
-  } catch (const SpecError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("exclude.delta_min"), std::string::npos);
-  }
+  expect_spec_error("[exclude]\nmax_edge_over_stream_width = 0.0\n", "zero.toml",
+                    {"zero.toml", "exclude.max_edge_over_stream_width", "> 0"});
+  expect_spec_error("[exclude]\ndelta_min = 1.0\n", "bad.toml", {"bad.toml", "exclude.delta_min"});
   EXPECT_THROW(parse_fit_spec("[fit]\nseed = \"x\"\n", "bad.toml", s), SpecError);
   EXPECT_THROW(parse_fit_spec("[fit]\nrank_by = \"best\"\n", "bad.toml", s), SpecError);
   EXPECT_THROW(parse_fit_spec("[fit\n", "bad.toml", s), SpecError);
