@@ -91,7 +91,7 @@ CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, cons
   prov.software_version = software_version();
   prov.created = utc_now();
   prov.residual = outcome.fit.weighted_rms;
-  for (const RunData& r : data.runs) prov.runs.push_back(r.path + " " + r.case_hash);
+  prov.runs = data.provenance_runs();
   prov.points = outcome.fit.n;
   if (std::isfinite(outcome.fit.reduced_chi2)) prov.reduced_chi2 = outcome.fit.reduced_chi2;
   if (outcome.cv_run.available && std::isfinite(outcome.cv_run.weighted_rms)) {

@@ -27,6 +27,13 @@ bool same_ratio(double a, double b) { return std::abs(a - b) <= 1.0e-6 * std::ma
 
 std::string Dataset::describe(const DataPoint& p) const { return point_name(runs[p.run], p.edge); }
 
+std::vector<std::string> Dataset::provenance_runs() const {
+  std::vector<std::string> out;
+  out.reserve(runs.size());
+  for (const RunData& r : runs) out.push_back(r.path + " " + r.case_hash);
+  return out;
+}
+
 std::vector<double> Dataset::ratios() const {
   std::vector<double> out;
   for (const DataPoint& p : points) {

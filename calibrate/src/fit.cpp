@@ -253,7 +253,8 @@ FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data
 
   res.chi2 = best;
   const auto nd = static_cast<double>(res.n), pd = static_cast<double>(p);
-  res.reduced_chi2 = res.chi2 / (nd - pd);
+  res.dof = nd - pd;
+  res.reduced_chi2 = res.chi2 / res.dof;
   res.weighted_rms = std::sqrt(res.chi2 / nd);
   double sq = 0.0;
   for (const Observation& o : data) {

@@ -116,8 +116,7 @@ std::string sem_floor_summary(const Dataset& data, const Calibration& cal) {
   const FitResult& f = cal.best().fit;
   double chi2 = 0.0;
   for (const DataPoint& p : data.points) chi2 += std::pow((f.omega(p.x) - p.omega) / p.sem_measured, 2);
-  const double dof = std::isfinite(f.reduced_chi2) && f.reduced_chi2 > 0.0 ? f.chi2 / f.reduced_chi2
-                                                                           : static_cast<double>(f.n);
+  const double dof = f.dof > 0.0 ? f.dof : static_cast<double>(f.n);
   std::ostringstream os;
   os << "The sem floor raised " << raised << " of " << data.points.size() << " points' sems; with the measured sems "
      << f.name() << " has chi2 = " << fmt(chi2) << ", chi2/dof = " << fmt(chi2 / dof)
@@ -141,10 +140,9 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   const auto nd = static_cast<double>(f.n), pd = static_cast<double>(f.p);
   // Degrees of freedom: n - p on the runs the model was fitted to (same files and case hashes), n on others
   // (nothing was fitted to them).
-  std::vector<std::string> runs;
-  for (const RunData& r : data.runs) runs.push_back(r.path + " " + r.case_hash);
-  const bool own_data = runs == model.provenance().runs;
-  f.reduced_chi2 = own_data ? (f.n > f.p ? f.chi2 / (nd - pd) : std::nan("")) : f.chi2 / nd;
+  const bool own_data = data.provenance_runs() == model.provenance().runs;
+  f.dof = own_data ? nd - pd : nd;
+  f.reduced_chi2 = f.dof > 0.0 ? f.chi2 / f.dof : std::nan("");
   f.weighted_rms = std::sqrt(f.chi2 / nd);
   double sq = 0.0;
   for (const Observation& x : obs) sq += std::pow(f.omega(x.x) - x.omega, 2);

@@ -62,6 +62,9 @@ struct Dataset {
 
   /// "file (edge k, Delta* = x)" for messages.
   [[nodiscard]] std::string describe(const DataPoint& p) const;
+  /// The runs as a model's provenance names them ("file sha256:..."), in order: what a fit records and what
+  /// tells whether a model is evaluated on the runs it was fitted to.
+  [[nodiscard]] std::vector<std::string> provenance_runs() const;
   /// Distinct size ratios of the points, ascending (equal within 1e-6 relative).
   [[nodiscard]] std::vector<double> ratios() const;
   /// The validity box: the range of the points' Delta*, r and <alpha_s>.

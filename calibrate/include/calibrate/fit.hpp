@@ -67,7 +67,8 @@ struct FitResult {
   double chi2 = 0.0;
   std::size_t n = 0;               ///< points
   std::size_t p = 0;               ///< parameters
-  double reduced_chi2 = 0.0;       ///< chi2 / (n - p)
+  double dof = 0.0;                ///< degrees of freedom: n - p for a fit (n for a model on data it was not fitted to)
+  double reduced_chi2 = 0.0;       ///< chi2 / dof (NaN when dof <= 0)
   double weighted_rms = 0.0;       ///< sqrt(chi2 / n): RMS of (omega_fit - omega) / sem
   double rms = 0.0;                ///< RMS of omega_fit - omega
   double aic = 0.0;                ///< chi2 + 2 p
