@@ -27,10 +27,15 @@ shopt -s nullglob
 cases=()
 for f in "$campaign"/*.toml; do [ "$(basename "$f")" = fit.toml ] || cases+=("$f"); done
 [ "$name" = cases ] && cases=("$campaign"/paper_db*.toml)
-# The campaign's fit options (ssdrag-calibrate's fit spec) live with it in fit.toml; without one: seed 1, each
-# sem raised to at least 5 % of its omega, CVs wider than the stream excluded (data/campaigns/reference/fit.toml).
-fit_options=(--seed 1 --sem-floor 0.05 --max-edge-over-stream-width 0.9)
-[ -f "$campaign/fit.toml" ] && fit_options=(--spec "$campaign/fit.toml")
+# The campaign's fit options (ssdrag-calibrate's fit spec) live with it in fit.toml; without one, those of
+# data/campaigns/reference/fit.toml: seed 1, each sem raised to at least 5 % of its omega, CVs as wide as the
+# stream or wider excluded. `selection` (which points, with which errors) serves the fit and the report alike.
+selection=(--sem-floor 0.05 --max-edge-over-stream-width 0.9)
+fit_options=(--seed 1 "${selection[@]}")
+if [ -f "$campaign/fit.toml" ]; then
+  selection=(--spec "$campaign/fit.toml")
+  fit_options=("${selection[@]}")
+fi
 ((${#cases[@]})) || { echo "main job: no case files in $campaign" >&2; exit 2; }
 
 runs=() todo=()
@@ -126,10 +131,8 @@ if [ "$name" = reference ]; then
   python3 tools/default_model.py compare "$out" | sed 's/^/   /' || echo "   (to build this fit in: python3 tools/default_model.py install $out, then rebuild)"
 else
   echo "== the built-in default model (data/models/default.toml) on these runs -> $out/default_model/summary.md"
-  # with the campaign's own exclusions and sem floor (fit.toml's [exclude]), as its fit
-  report_options=(--sem-floor 0.05 --max-edge-over-stream-width 0.9)
-  [ -f "$campaign/fit.toml" ] && report_options=(--spec "$campaign/fit.toml")
-  "$build/calibrate/ssdrag-calibrate" report data/models/default.toml "${runs[@]}" --out "$out/default_model" "${report_options[@]}" \
+  # with the campaign's own exclusions and sem floor, as its fit
+  "$build/calibrate/ssdrag-calibrate" report data/models/default.toml "${runs[@]}" --out "$out/default_model" "${selection[@]}" \
     > "$out/default_model.log" 2>&1 || { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }
   awk -F'|' -v summary="$out/default_model/summary.md" \
     '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/n = %s on these runs (%s)\n", $3, $6, summary; exit}' \
