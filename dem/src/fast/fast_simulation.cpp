@@ -82,8 +82,7 @@ void gather(const A& src, A& dst, const std::vector<std::uint32_t>& idx) {
 
 /// c[l] += inc[l], n times, for kLanes independent lanes: additions only (nothing to contract into an FMA),
 /// so every instruction set gives the same bits; compiled for AVX-512 and AVX2 as well, picked at run time.
-SSDRAG_DEM_CLONES void add_repeatedly(double* c, const double* inc,
-                                                                                 std::uint64_t n) {
+SSDRAG_DEM_CLONES void add_repeatedly(double* c, const double* inc, std::uint64_t n) {
   alignas(64) double x[kLanes];
   alignas(64) double d[kLanes];
   for (int l = 0; l < kLanes; ++l) { x[l] = c[l]; d[l] = inc[l]; }
