@@ -14,6 +14,7 @@ add_library(ssdrag_closure
   src/radial_distribution.cpp
   src/syamlal.cpp
   src/correction.cpp
+  src/coverage.cpp
   src/correction_forms.cpp
   src/correction_kernels.cpp
   src/correction_registry.cpp

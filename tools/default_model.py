@@ -52,9 +52,14 @@ def compare(out_dir):
         return 1
     worst = max(abs(a - b) / max(abs(b), 1e-300) for a, b in zip(fm["parameters"], dm["parameters"]))
     same_runs = fitted["provenance"]["runs"] == default["provenance"]["runs"]
+    # Where the model applies: the validity box and the coverage (absent from models older than it).
+    same_box = fitted["validity"] == default["validity"]
+    same_coverage = fitted.get("coverage") == default.get("coverage")
     print(f"fitted {fm['form']} vs the built-in default: largest relative parameter difference {worst:.2e}; "
-          f"run file names and case hashes {'the same' if same_runs else 'DIFFERENT'}")
-    return 0 if worst < 1e-6 and same_runs else 1
+          f"run file names and case hashes {'the same' if same_runs else 'DIFFERENT'}; validity box "
+          f"{'the same' if same_box else 'DIFFERENT'}; coverage "
+          f"{'the same' if same_coverage else ('DIFFERENT' if 'coverage' in default else 'MISSING in the built-in default')}")
+    return 0 if worst < 1e-6 and same_runs and same_box and same_coverage else 1
 
 
 def install(out_dir):

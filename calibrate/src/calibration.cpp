@@ -118,7 +118,11 @@ CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, cons
   if (!spec.note.empty()) note << "; " << spec.note;
   prov.note = note.str();
   ValidityBox box = data.range();
-  return CorrectionModel(*outcome.fit.form, outcome.fit.theta, box, prov, outcome.fit.covariance);
+  std::vector<CorrectionPoint> where;
+  where.reserve(data.points.size());
+  for (const DataPoint& p : data.points) where.push_back(p.x);
+  return CorrectionModel(*outcome.fit.form, outcome.fit.theta, box, prov, outcome.fit.covariance,
+                         Coverage::of_points(where));
 }
 
 }  // namespace ssdrag::calibrate

@@ -287,6 +287,27 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       md << "| `" << run.path << "` | `" << run.case_hash.substr(0, 19) << "…` | " << fmt(run.d_small_m) << " | "
          << fmt(run.d_big_m) << " | " << fmt(run.ratio()) << " | " << run.metadata_source << " | " << np << " |\n";
     }
+    {  // where in the box the points are: the model's coverage (ssdrag/coverage.hpp)
+      std::vector<CorrectionPoint> xs;
+      for (const DataPoint& p : data.points) xs.push_back(p.x);
+      const Coverage c = Coverage::of_points(xs);
+      md << "\n### Coverage\n\nThe points do not fill the box. Per Delta* the range of <alpha_s> and r they "
+            "span — the model file's `[coverage]`: between two columns the ranges are linear in Delta*, and "
+            "outside them the closure says omega is an extrapolation (`covers`, `covered_cells_n`, "
+            "`ssdrag_covered_n`).\n\n| Delta* |";
+      for (double d : c.delta_star) md << " " << fmt(d) << " |";
+      md << "\n|---|";
+      for (std::size_t k = 0; k < c.delta_star.size(); ++k) md << "---|";
+      md << "\n| <alpha_s> |";
+      for (std::size_t k = 0; k < c.delta_star.size(); ++k) md << " " << fmt(c.alpha_s_min[k]) << "–" << fmt(c.alpha_s_max[k]) << " |";
+      md << "\n| r |";
+      for (std::size_t k = 0; k < c.delta_star.size(); ++k) {
+        md << " " << fmt(c.ratio_min[k]);
+        if (c.ratio_max[k] != c.ratio_min[k]) md << "–" << fmt(c.ratio_max[k]);
+        md << " |";
+      }
+      md << "\n";
+    }
     md << "\n### Exclusions\n\n";
     if (data.exclusions.empty()) md << "None.\n";
     for (const Exclusion& e : data.exclusions) {

@@ -47,12 +47,14 @@ void check_interval(const char* name, const std::array<double, 2>& iv) {
 }  // namespace
 
 CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double> theta, ValidityBox box,
-                                 Provenance provenance, std::vector<double> covariance)
+                                 Provenance provenance, std::vector<double> covariance,
+                                 std::optional<Coverage> coverage)
     : form_(&form),
       theta_(std::move(theta)),
       box_(box),
       provenance_(std::move(provenance)),
-      covariance_(std::move(covariance)) {
+      covariance_(std::move(covariance)),
+      coverage_(std::move(coverage)) {
   const std::size_t k = form.parameter_count();
   if (theta_.size() != k) {
     throw InvalidArgument("correction model: form '" + std::string(form.name()) + "' takes " + std::to_string(k) +
@@ -71,12 +73,45 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
   check_interval("delta_star", box_.delta_star);
   check_interval("ratio", box_.ratio);
   check_interval("alpha_s", box_.alpha_s);
+  if (coverage_) {
+    coverage_->validate();
+    // Inside the box, so that a covered point is never clamped (the box is what omega is evaluated on).
+    const Coverage& c = *coverage_;
+    auto outside = [&](const char* name, double v, const std::array<double, 2>& iv, const char* box_name) {
+      if (v >= iv[0] && v <= iv[1]) return;
+      std::ostringstream msg;
+      msg.precision(15);
+      msg << "coverage: " << name << " = " << v << " lies outside the validity box's " << box_name << " = [" << iv[0]
+          << ", " << iv[1] << "]";
+      throw InvalidArgument(msg.str());
+    };
+    for (std::size_t j = 0; j < c.delta_star.size(); ++j) {
+      outside("delta_star", c.delta_star[j], box_.delta_star, "delta_star");
+      outside("alpha_s_min", c.alpha_s_min[j], box_.alpha_s, "alpha_s");
+      outside("alpha_s_max", c.alpha_s_max[j], box_.alpha_s, "alpha_s");
+      outside("ratio_min", c.ratio_min[j], box_.ratio, "ratio");
+      outside("ratio_max", c.ratio_max[j], box_.ratio, "ratio");
+    }
+  }
 }
 
-double CorrectionModel::omega(const CorrectionPoint& x, bool* clamped) const {
+namespace {
+
+void check_point(const CorrectionPoint& x) {
   if (!(x.delta_star > 0.0 && x.delta_star < 1.0e300)) reject_point("delta_star", x.delta_star, "finite, > 0");
   if (!(x.ratio >= 1.0 && x.ratio < 1.0e300)) reject_point("ratio d_b/d_s", x.ratio, "finite, >= 1");
   if (!(x.alpha_s >= 0.0 && x.alpha_s < 1.0)) reject_point("alpha_s", x.alpha_s, "[0, 1)");
+}
+
+}  // namespace
+
+bool CorrectionModel::covers(const CorrectionPoint& x) const {
+  check_point(x);
+  return box_.contains(x) && (!coverage_ || coverage_->covers(x));
+}
+
+double CorrectionModel::omega(const CorrectionPoint& x, bool* clamped) const {
+  check_point(x);
   bool moved = false;
   const CorrectionPoint c = box_.clamp(x, &moved);
   if (moved && policy_ == ValidityPolicy::strict) {

@@ -111,7 +111,7 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
         << e.description();
     throw ModelFileError(msg.str());
   }
-  r.only_keys(root, "", {"model", "validity", "provenance"});
+  r.only_keys(root, "", {"model", "validity", "coverage", "provenance"});
 
   const toml::table& model = r.table(root, "model");
   r.only_keys(model, "model", {"form", "parameters", "parameter_names", "covariance"});
@@ -160,6 +160,20 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
   box.ratio = r.interval(val, "ratio");
   box.alpha_s = r.interval(val, "alpha_s");
 
+  std::optional<Coverage> coverage;
+  if (root.get("coverage") != nullptr) {
+    const toml::table& cov = r.table(root, "coverage");
+    r.only_keys(cov, "coverage", {"delta_star", "alpha_s_min", "alpha_s_max", "ratio_min", "ratio_max"});
+    auto array = [&](const char* key) {
+      const std::string full = std::string("coverage.") + key;
+      const toml::node* n = cov.get(key);
+      if (n == nullptr) r.fail(full, "missing (a [coverage] needs delta_star, alpha_s_min, alpha_s_max, ratio_min, ratio_max)");
+      return r.numbers(*n, full);
+    };
+    coverage = Coverage{array("delta_star"), array("alpha_s_min"), array("alpha_s_max"), array("ratio_min"),
+                        array("ratio_max")};
+  }
+
   const toml::table& prov = r.table(root, "provenance");
   r.only_keys(prov, "provenance", {"campaign", "software_version", "residual", "created", "note", "runs", "points",
                                    "reduced_chi2", "cv_leave_one_run_out", "cv_leave_one_ratio_out"});
@@ -192,7 +206,7 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
     }
   }
   try {
-    return CorrectionModel(*form, std::move(theta), box, std::move(p), std::move(covariance));
+    return CorrectionModel(*form, std::move(theta), box, std::move(p), std::move(covariance), std::move(coverage));
   } catch (const InvalidArgument& e) {
     throw ModelFileError(std::string(origin) + ": " + e.what());
   }
@@ -226,6 +240,17 @@ std::string format_model(const CorrectionModel& model) {
   toml::table v{{"delta_star", toml::array{b.delta_star[0], b.delta_star[1]}},
                 {"ratio", toml::array{b.ratio[0], b.ratio[1]}},
                 {"alpha_s", toml::array{b.alpha_s[0], b.alpha_s[1]}}};
+  toml::table cv;
+  if (const auto& c = model.coverage()) {
+    auto array = [](const std::vector<double>& values) {
+      toml::array a;
+      for (double x : values) a.push_back(x);
+      return a;
+    };
+    cv = toml::table{{"delta_star", array(c->delta_star)},   {"alpha_s_min", array(c->alpha_s_min)},
+                     {"alpha_s_max", array(c->alpha_s_max)}, {"ratio_min", array(c->ratio_min)},
+                     {"ratio_max", array(c->ratio_max)}};
+  }
   const Provenance& p = model.provenance();
   toml::table pr{{"campaign", p.campaign}, {"software_version", p.software_version}, {"residual", p.residual}};
   if (!p.created.empty()) pr.insert("created", p.created);
@@ -242,8 +267,13 @@ std::string format_model(const CorrectionModel& model) {
   std::ostringstream out;
   out << "# ssdrag correction model (written by ssdrag " << version_string << ")\n";
   out << "# formula: " << form.formula() << "\n\n";
-  out << toml::table{{"model", m}} << "\n\n" << toml::table{{"validity", v}} << "\n\n"
-      << toml::table{{"provenance", pr}} << "\n";
+  out << toml::table{{"model", m}} << "\n\n" << toml::table{{"validity", v}} << "\n\n";
+  if (model.coverage()) {
+    out << "# Where in the box the fit had data: per Delta* node the range of alpha_s and r of its points,\n"
+           "# linear in Delta* between nodes (outside it omega is an extrapolation; ssdrag/coverage.hpp).\n"
+        << toml::table{{"coverage", cv}} << "\n\n";
+  }
+  out << toml::table{{"provenance", pr}} << "\n";
   return out.str();
 }
 

@@ -76,6 +76,18 @@ TEST(Calibration, ModelFileRoundTripsThroughTheClosure) {
     EXPECT_DOUBLE_EQ(back.validity().delta_star[1], 5.0);
     EXPECT_DOUBLE_EQ(back.validity().ratio[0], 5.0);
     EXPECT_DOUBLE_EQ(back.validity().ratio[1], 15.0);
+    // Where in that box the fit had data: the coverage of its points, each of them covered.
+    ASSERT_TRUE(back.coverage().has_value());
+    std::vector<ssdrag::CorrectionPoint> xs;
+    for (const DataPoint& p : data.points) xs.push_back(p.x);
+    const ssdrag::Coverage expect = ssdrag::Coverage::of_points(xs);
+    EXPECT_EQ(back.coverage()->delta_star, expect.delta_star);
+    EXPECT_EQ(back.coverage()->alpha_s_min, expect.alpha_s_min);
+    EXPECT_EQ(back.coverage()->alpha_s_max, expect.alpha_s_max);
+    EXPECT_EQ(back.coverage()->ratio_min, expect.ratio_min);
+    EXPECT_EQ(back.coverage()->ratio_max, expect.ratio_max);
+    EXPECT_GE(back.coverage()->delta_star.size(), 2u);
+    for (const DataPoint& p : data.points) EXPECT_TRUE(back.covers(p.x)) << data.describe(p);
   }
 }
 

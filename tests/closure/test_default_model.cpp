@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "default_points.hpp"
+#include "ssdrag/coverage.hpp"
 #include "ssdrag/model_file.hpp"
 
 namespace ssdrag {
@@ -110,6 +111,39 @@ TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {
       }
     }
   }
+}
+
+TEST(DefaultModel, CoversItsPointsAndSaysWhereItExtrapolates) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
+  const CorrectionModel& m = default_model();
+  ASSERT_TRUE(m.coverage().has_value()) << "the shipped default carries the coverage of its points";
+  // It is the coverage of the points it was fitted to (the CSV keeps 17 digits: equal within 1e-15).
+  std::vector<CorrectionPoint> xs;
+  for (const auto& p : points()) xs.push_back(p.x);
+  const Coverage expect = Coverage::of_points(xs);
+  const Coverage& c = *m.coverage();
+  ASSERT_EQ(c.delta_star.size(), expect.delta_star.size());
+  for (std::size_t k = 0; k < c.delta_star.size(); ++k) {
+    EXPECT_NEAR(c.delta_star[k], expect.delta_star[k], 1e-15);
+    EXPECT_NEAR(c.alpha_s_min[k], expect.alpha_s_min[k], 1e-15);
+    EXPECT_NEAR(c.alpha_s_max[k], expect.alpha_s_max[k], 1e-15);
+    EXPECT_EQ(c.ratio_min[k], expect.ratio_min[k]);
+    EXPECT_EQ(c.ratio_max[k], expect.ratio_max[k]);
+  }
+  for (const auto& p : points()) EXPECT_TRUE(m.covers(p.x)) << p.run << " Delta* " << p.x.delta_star;
+  // The corners of the box without data behind them (data/models/README.md): inside the box, not covered.
+  const std::vector<CorrectionPoint> corners = {
+      {1.0, 10.0, 0.15},   // a dense cell one particle size wide (the points there: alpha_s <= 0.091)
+      {3.0, 10.0, 0.04},   // a dilute coarse cell (alpha_s >= 0.066 at Delta* >= 2)
+      {3.0, 15.0, 0.10},   // r = 15 in cells wider than 2 (d_s + d_b)
+  };
+  for (const CorrectionPoint& x : corners) {
+    EXPECT_TRUE(m.validity().contains(x));
+    EXPECT_FALSE(m.covers(x)) << x.delta_star << " " << x.ratio << " " << x.alpha_s;
+  }
+  // ... while the middle of the data is.
+  EXPECT_TRUE(m.covers({2.0, 10.0, 0.1}));
+  EXPECT_TRUE(m.covers({1.75, 12.0, 0.12}));
 }
 
 TEST(DefaultModel, IsClampedToTheCampaignOutsideIt) {

@@ -2,6 +2,7 @@
 /// \file corrected.hpp
 /// \brief The coarse-grid corrected coefficient K_cg = omega(Delta / (d_s + d_b), d_b / d_s, alpha_s) K_sb.
 #include <cstddef>
+#include <cstdint>
 
 #include "ssdrag/correction.hpp"
 #include "ssdrag/mixture.hpp"
@@ -22,5 +23,18 @@ double corrected_coefficient(const CorrectionModel& model, const Mixture& mix, d
 std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
                                     const double* alpha_s, const double* alpha_b, const double* slip_m_s,
                                     const double* delta_m, double* K);
+
+/// \brief Per cell: 1 when K_cg's omega at that cell is covered by the model's data, else 0.
+///
+/// The cell's point is the one corrected_coefficient_n evaluates, before any clamp: Delta* =
+/// delta / (d_s + d_b), r = d_b / d_s, alpha_s. A point outside the validity box is not covered; a model
+/// without a coverage covers its whole box. Cells whose K_cg is exactly 0 (alpha_s, alpha_b or slip 0:
+/// omega is not used) count as covered. Validates the cells as corrected_coefficient_n does (InvalidArgument
+/// naming the index); the validity policy is not applied (strict mode does not throw here).
+/// \param covered optional (may be null): n flags (undefined on error).
+/// \return the number of cells not covered.
+std::size_t covered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
+                            const double* alpha_b, const double* slip_m_s, const double* delta_m,
+                            std::uint8_t* covered);
 
 }  // namespace ssdrag

@@ -7,7 +7,8 @@
 ///
 /// A *form* is a functional shape omega(x; theta) registered by name (see correction_forms.hpp for the
 /// formulas and correction_registry.hpp for the registry). A *model* is a form, its parameter vector theta,
-/// its validity box and the provenance of the fit; model files are TOML (see model_file.hpp).
+/// its validity box, where in the box it had data (coverage.hpp) and the provenance of the fit; model files
+/// are TOML (see model_file.hpp).
 #include <array>
 #include <cstddef>
 #include <span>
@@ -16,14 +17,10 @@
 #include <string_view>
 #include <vector>
 
-namespace ssdrag {
+#include "ssdrag/correction_point.hpp"
+#include "ssdrag/coverage.hpp"
 
-/// One evaluation point of a correction form.
-struct CorrectionPoint {
-  double delta_star;  ///< Delta / (d_s + d_b) [-], > 0
-  double ratio;       ///< r = d_b / d_s [-], >= 1
-  double alpha_s;     ///< small-phase volume fraction in the cell [-], in [0, 1)
-};
+namespace ssdrag {
 
 /// \brief A functional form of omega with a named parameter vector. Stateless and thread-safe.
 ///
@@ -95,8 +92,10 @@ class CorrectionModel {
  public:
   /// Throws InvalidArgument if theta's length does not match the form or an entry is not finite,
   /// or if the box is empty or not finite where it matters.
+  /// A coverage, when given, must be valid (Coverage::validate) and lie inside the box.
   CorrectionModel(const CorrectionForm& form, std::vector<double> theta, ValidityBox box,
-                  Provenance provenance = {}, std::vector<double> covariance = {});
+                  Provenance provenance = {}, std::vector<double> covariance = {},
+                  std::optional<Coverage> coverage = std::nullopt);
 
   [[nodiscard]] const CorrectionForm& form() const { return *form_; }
   [[nodiscard]] std::span<const double> parameters() const { return theta_; }
@@ -104,6 +103,8 @@ class CorrectionModel {
   [[nodiscard]] const Provenance& provenance() const { return provenance_; }
   /// Row-major parameter covariance (parameter_count()^2 entries), or empty when not known.
   [[nodiscard]] std::span<const double> covariance() const { return covariance_; }
+  /// Where in the box the fit had data; empty for a model that does not say (e.g. hand-written).
+  [[nodiscard]] const std::optional<Coverage>& coverage() const { return coverage_; }
 
   [[nodiscard]] ValidityPolicy policy() const { return policy_; }
   void set_policy(ValidityPolicy policy) { policy_ = policy; }
@@ -113,12 +114,18 @@ class CorrectionModel {
   /// [0, 1)), OutOfValidity in strict mode outside the box. `clamped` (optional) reports a clamp.
   [[nodiscard]] double omega(const CorrectionPoint& x, bool* clamped = nullptr) const;
 
+  /// \brief Whether omega at x rests on the model's data: false outside the validity box, true inside it
+  /// for a model without a coverage, else Coverage::covers(x). Inputs checked as by omega(); the policy
+  /// does not apply (strict mode does not throw here).
+  [[nodiscard]] bool covers(const CorrectionPoint& x) const;
+
  private:
   const CorrectionForm* form_;
   std::vector<double> theta_;
   ValidityBox box_;
   Provenance provenance_;
   std::vector<double> covariance_;
+  std::optional<Coverage> coverage_;
   ValidityPolicy policy_ = ValidityPolicy::clamp;
 };
 

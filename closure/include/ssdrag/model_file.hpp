@@ -13,6 +13,12 @@
 /// delta_star = [1.0, 6.0]
 /// ratio = [5.0, 15.0]
 /// alpha_s = [0.0, 0.6]
+/// [coverage]                        # optional: where in the box the fit had data (ssdrag/coverage.hpp)
+/// delta_star = [1.0, 2.0, 6.0]      # nodes, strictly ascending; one entry per node in each array below
+/// alpha_s_min = [0.03, 0.06, 0.07]
+/// alpha_s_max = [0.09, 0.17, 0.17]
+/// ratio_min = [5.0, 5.0, 5.0]
+/// ratio_max = [15.0, 15.0, 10.0]
 /// [provenance]
 /// campaign = "paper-2020"
 /// software_version = "0.1.0"

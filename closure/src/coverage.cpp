@@ -1,0 +1,147 @@
+#include "ssdrag/coverage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ssdrag/corrected.hpp"
+#include "ssdrag/error.hpp"
+#include "ssdrag/syamlal.hpp"
+
+namespace ssdrag {
+namespace {
+
+constexpr double kSameDeltaStar = 1e-9;  ///< relative: CV edges that differ only by rounding are one node
+
+[[noreturn]] void reject(const std::string& what) { throw InvalidArgument("coverage: " + what); }
+
+std::string entry(const char* array, std::size_t k, double v) {
+  std::ostringstream s;
+  s.precision(15);
+  s << array << "[" << k << "] = " << v;
+  return s.str();
+}
+
+}  // namespace
+
+Coverage Coverage::of_points(std::span<const CorrectionPoint> points) {
+  if (points.empty()) reject("no points");
+  std::vector<CorrectionPoint> sorted(points.begin(), points.end());
+  for (const CorrectionPoint& p : sorted) {
+    if (!std::isfinite(p.delta_star) || !std::isfinite(p.ratio) || !std::isfinite(p.alpha_s))
+      reject("a point is not finite");
+  }
+  std::sort(sorted.begin(), sorted.end(),
+            [](const CorrectionPoint& a, const CorrectionPoint& b) { return a.delta_star < b.delta_star; });
+  Coverage c;
+  std::size_t first = 0;
+  for (std::size_t i = 1; i <= sorted.size(); ++i) {
+    const bool same = i < sorted.size() && sorted[i].delta_star - sorted[first].delta_star <=
+                                               kSameDeltaStar * std::abs(sorted[first].delta_star);
+    if (same) continue;
+    double sum = 0.0, a_lo = sorted[first].alpha_s, a_hi = a_lo, r_lo = sorted[first].ratio, r_hi = r_lo;
+    for (std::size_t k = first; k < i; ++k) {
+      sum += sorted[k].delta_star;
+      a_lo = std::min(a_lo, sorted[k].alpha_s);
+      a_hi = std::max(a_hi, sorted[k].alpha_s);
+      r_lo = std::min(r_lo, sorted[k].ratio);
+      r_hi = std::max(r_hi, sorted[k].ratio);
+    }
+    // The node is the group's smallest Delta* when that is what all of them are (no rounding in the mean).
+    const double node = sorted[first].delta_star == sorted[i - 1].delta_star
+                            ? sorted[first].delta_star
+                            : std::clamp(sum / static_cast<double>(i - first), sorted[first].delta_star,
+                                         sorted[i - 1].delta_star);  // no rounding outside the group
+    c.delta_star.push_back(node);
+    c.alpha_s_min.push_back(a_lo);
+    c.alpha_s_max.push_back(a_hi);
+    c.ratio_min.push_back(r_lo);
+    c.ratio_max.push_back(r_hi);
+    first = i;
+  }
+  return c;
+}
+
+void Coverage::validate() const {
+  const std::size_t n = delta_star.size();
+  if (n == 0) reject("delta_star is empty (need at least one node)");
+  const std::pair<const char*, const std::vector<double>*> ranges[] = {
+      {"alpha_s_min", &alpha_s_min}, {"alpha_s_max", &alpha_s_max}, {"ratio_min", &ratio_min}, {"ratio_max", &ratio_max}};
+  for (const auto& [name, v] : ranges) {
+    if (v->size() != n) {
+      reject(std::string(name) + " has " + std::to_string(v->size()) + " entries, delta_star " + std::to_string(n) +
+             " (one per node)");
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(delta_star[k] > 0.0 && std::isfinite(delta_star[k])))
+      reject(entry("delta_star", k, delta_star[k]) + " must be finite and > 0");
+    if (k > 0 && !(delta_star[k] > delta_star[k - 1]))
+      reject(entry("delta_star", k, delta_star[k]) + " must be greater than the node before it (strictly ascending)");
+    for (const auto& [name, v] : ranges) {
+      if (!std::isfinite((*v)[k])) reject(entry(name, k, (*v)[k]) + " is not finite");
+    }
+    if (!(alpha_s_min[k] <= alpha_s_max[k]))
+      reject(entry("alpha_s_min", k, alpha_s_min[k]) + " exceeds " + entry("alpha_s_max", k, alpha_s_max[k]));
+    if (!(ratio_min[k] <= ratio_max[k]))
+      reject(entry("ratio_min", k, ratio_min[k]) + " exceeds " + entry("ratio_max", k, ratio_max[k]));
+  }
+}
+
+bool Coverage::covers(const CorrectionPoint& x) const {
+  const std::size_t n = delta_star.size();
+  if (n == 0) return false;
+  auto inside = [&](std::size_t k, double t) {  // the ranges at t of the way from node k to node k + 1
+    auto at = [&](const std::vector<double>& v) { return t == 0.0 ? v[k] : v[k] + t * (v[k + 1] - v[k]); };
+    return x.alpha_s >= at(alpha_s_min) && x.alpha_s <= at(alpha_s_max) && x.ratio >= at(ratio_min) &&
+           x.ratio <= at(ratio_max);
+  };
+  // A Delta* within the nodes' tolerance of a node is that node (the same CV edge computed from other
+  // diameters), so every point a coverage was made of is covered.
+  const auto near = [&](std::size_t k) { return std::abs(x.delta_star - delta_star[k]) <= kSameDeltaStar * delta_star[k]; };
+  const auto it = std::upper_bound(delta_star.begin(), delta_star.end(), x.delta_star);
+  const auto above = static_cast<std::size_t>(it - delta_star.begin());  // first node > x
+  if (above < n && near(above)) return inside(above, 0.0);
+  if (above == 0) return false;  // below the first node
+  const std::size_t k = above - 1;
+  if (near(k) || k + 1 == n) return near(k) && inside(k, 0.0);
+  return inside(k, (x.delta_star - delta_star[k]) / (delta_star[k + 1] - delta_star[k]));
+}
+
+std::size_t covered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
+                            const double* alpha_b, const double* slip_m_s, const double* delta_m,
+                            std::uint8_t* covered) {
+  validate(mix);
+  if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || delta_m == nullptr)) {
+    throw InvalidArgument("covered_cells_n: null array pointer with n > 0");
+  }
+  const double ratio = mix.ratio();
+  if (!(ratio >= 1.0)) {
+    std::ostringstream msg;
+    msg << "mixture: d_b / d_s = " << ratio << " < 1; phase b must be the bigger particles for the correction";
+    throw InvalidArgument(msg.str());
+  }
+  const double inv_d_sum = 1.0 / (mix.d_s_m + mix.d_b_m);
+  const ValidityBox& box = model.validity();
+  const std::optional<Coverage>& cov = model.coverage();
+  std::size_t uncovered = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    validate_cell(alpha_s[i], alpha_b[i], slip_m_s[i], i);
+    if (!(delta_m[i] > 0.0 && delta_m[i] < 1.0e300)) {
+      std::ostringstream msg;
+      msg.precision(15);
+      msg << "cell " << i << ": delta = " << delta_m[i] << " m is out of range; allowed: finite, > 0";
+      throw InvalidArgument(msg.str());
+    }
+    bool ok = true;
+    if (alpha_s[i] > 0.0 && alpha_b[i] > 0.0 && slip_m_s[i] > 0.0) {  // omega is used
+      const CorrectionPoint x{delta_m[i] * inv_d_sum, ratio, alpha_s[i]};
+      ok = box.contains(x) && (!cov || cov->covers(x));
+    }
+    uncovered += ok ? 0 : 1;
+    if (covered != nullptr) covered[i] = ok ? 1 : 0;
+  }
+  return uncovered;
+}
+
+}  // namespace ssdrag
