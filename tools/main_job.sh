@@ -137,6 +137,7 @@ else
   awk -F'|' -v summary="$out/default_model/summary.md" \
     '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/n = %s on these runs (%s)\n", $3, $6, summary; exit}' \
     "$out/default_model.log"
+  grep -m1 '^the model covers' "$out/default_model.log" | sed 's/^the model/   it/' || true
 fi
 
 echo "== the closure with the fitted model ($out/model.toml)"

@@ -92,7 +92,9 @@ void clamp_into(std::vector<double>& x, std::span<const double> lo, std::span<co
 
 std::string FitResult::name() const { return form != nullptr ? std::string(form->name()) : std::string{}; }
 
-double FitResult::omega(const CorrectionPoint& x) const { return form->value(theta, x); }
+double FitResult::omega(const CorrectionPoint& x) const {
+  return form->value(theta, clamp_to ? clamp_to->clamp(x) : x);
+}
 
 std::vector<Observation> observations_of(const std::vector<DataPoint>& points) {
   std::vector<Observation> out;

@@ -136,7 +136,9 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   f.upper.assign(f.form->upper_bounds().begin(), f.form->upper_bounds().end());
   f.n = obs.size();
   f.p = f.form->parameter_count();
-  f.chi2 = chi_square(*f.form, obs, f.theta);
+  f.clamp_to = model.validity();  // the model as a solver gets it: clamped into its box
+  f.chi2 = 0.0;
+  for (const Observation& x : obs) f.chi2 += std::pow((f.omega(x.x) - x.omega) / x.sem, 2);
   const auto nd = static_cast<double>(f.n), pd = static_cast<double>(f.p);
   // Degrees of freedom: n - p on the runs the model was fitted to (same files and case hashes), n on others
   // (nothing was fitted to them).

@@ -25,8 +25,9 @@ void print_table(const ssdrag::CorrectionModel& model) {
               model.provenance().note.c_str());
   std::printf("# mixture: glass, d_s = 0.5 mm, rho = 2500 kg/m^3, e = 0.95, mu_f = 0.15, g0 Lebowitz; "
               "alpha_b = volume of one big sphere in a cube of edge Delta, slip 0.5 m/s\n");
-  std::printf("%5s %8s %8s %10s %10s %14s %8s %14s %7s\n", "r", "Delta*", "Delta[m]", "alpha_s", "alpha_b",
-              "K_sb[kg/m3s]", "omega", "K_cg[kg/m3s]", "clamped");
+  std::printf("# covered: the model had data there (its [coverage]); no: omega is an extrapolation\n");
+  std::printf("%5s %8s %8s %10s %10s %14s %8s %14s %7s %7s\n", "r", "Delta*", "Delta[m]", "alpha_s", "alpha_b",
+              "K_sb[kg/m3s]", "omega", "K_cg[kg/m3s]", "clamped", "covered");
   const double d_s = 5.0e-4;
   for (double r : {5.0, 10.0, 15.0}) {
     ssdrag::Mixture mix;
@@ -43,8 +44,9 @@ void print_table(const ssdrag::CorrectionModel& model) {
         const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, 0.5);
         bool clamped = false;
         const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, 0.5, delta, &clamped);
-        std::printf("%5.0f %8.2f %8.2e %10.4f %10.4f %14.6e %8.4f %14.6e %7s\n", r, delta_star, delta, alpha_s,
-                    alpha_b, K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no");
+        const bool covered = model.covers({delta / (mix.d_s_m + mix.d_b_m), mix.ratio(), alpha_s});
+        std::printf("%5.0f %8.2f %8.2e %10.4f %10.4f %14.6e %8.4f %14.6e %7s %7s\n", r, delta_star, delta, alpha_s,
+                    alpha_b, K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no", covered ? "yes" : "no");
       }
     }
   }
@@ -102,9 +104,12 @@ int main(int argc, char** argv) {
       bool clamped = false;
       const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, slip);
       const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, slip, delta, &clamped);
+      std::uint8_t covered = 0;
+      (void)ssdrag::covered_cells_n(model, mix, 1, &alpha_s, &alpha_b, &slip, &delta, &covered);
       std::printf("g0      = %.17g\nK_sb    = %.17g kg m^-3 s^-1\nomega   = %.17g\nK_cg    = %.17g kg m^-3 s^-1\n"
-                  "clamped = %s\n",
-                  ssdrag::g0(mix, alpha_s, alpha_b), K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no");
+                  "clamped = %s\ncovered = %s%s\n",
+                  ssdrag::g0(mix, alpha_s, alpha_b), K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no",
+                  covered != 0 ? "yes" : "no", covered != 0 ? "" : " (no data of the model's fit there: omega is an extrapolation)");
     } else if (*forms) {
       for (const ssdrag::CorrectionForm* f : ssdrag::correction_forms()) {
         std::cout << f->name() << " (";

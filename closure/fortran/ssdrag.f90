@@ -7,7 +7,7 @@
 !> slip = |u_b - u_s| [m/s], K [kg m^-3 s^-1].
 module ssdrag
   use, intrinsic :: iso_c_binding, only: c_double, c_int, c_size_t, c_ptr, c_char, c_null_ptr, c_null_char, &
-                                         c_associated, c_f_pointer
+                                         c_associated, c_f_pointer, c_loc
   use, intrinsic :: iso_fortran_env, only: error_unit
   implicit none
   private
@@ -16,6 +16,7 @@ module ssdrag
   public :: ssdrag_model_default, ssdrag_model_load, ssdrag_model_free, ssdrag_model_set_policy
   public :: ssdrag_g0, ssdrag_syamlal, ssdrag_omega, ssdrag_corrected
   public :: ssdrag_syamlal_n, ssdrag_corrected_n
+  public :: ssdrag_model_has_coverage, ssdrag_omega_covered, ssdrag_covered_n
   public :: ssdrag_last_error, ssdrag_strerror, ssdrag_version
 
   integer(c_int), parameter, public :: SSDRAG_OK = 0
@@ -123,6 +124,28 @@ module ssdrag
       real(c_double), intent(out) :: K(*)
       integer(c_size_t), intent(out) :: n_clamped
     end function
+    integer(c_int) function c_model_has_coverage(model, has) bind(c, name="ssdrag_model_has_coverage")
+      import :: c_int, c_ptr
+      type(c_ptr), value :: model
+      integer(c_int), intent(out) :: has
+    end function
+    integer(c_int) function c_omega_covered(model, delta_star, ratio, alpha_s, covered) &
+        bind(c, name="ssdrag_omega_covered")
+      import :: c_int, c_double, c_ptr
+      type(c_ptr), value :: model
+      real(c_double), value :: delta_star, ratio, alpha_s
+      integer(c_int), intent(out) :: covered
+    end function
+    integer(c_int) function c_covered_n(model, mix, n, alpha_s, alpha_b, slip, delta, covered, n_uncovered) &
+        bind(c, name="ssdrag_covered_n")
+      import :: c_int, c_double, c_size_t, c_ptr, ssdrag_mixture
+      type(c_ptr), value :: model
+      type(ssdrag_mixture), intent(in) :: mix
+      integer(c_size_t), value :: n
+      real(c_double), intent(in) :: alpha_s(*), alpha_b(*), slip(*), delta(*)
+      type(c_ptr), value :: covered  ! int[n] or NULL
+      integer(c_size_t), intent(out) :: n_uncovered
+    end function
   end interface
 
 contains
@@ -226,6 +249,7 @@ contains
     logical, intent(out), optional :: clamped
     integer, intent(out), optional :: ierr
     integer(c_int) :: c
+    c = 0  ! on failure clamped reads .false., not an unset value
     call finish(c_omega_ex(model%ptr, delta_star, ratio, alpha_s, omega, c), ierr)
     if (present(clamped)) clamped = c /= 0
   end subroutine
@@ -280,6 +304,75 @@ contains
     c = 0
     call finish(c_corrected_n_ex(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, K, c), ierr)
     if (present(n_clamped)) n_clamped = int(c)
+  end subroutine
+
+  !> `has` is .true. when the model carries a coverage (where in its validity box the fit had data).
+  subroutine ssdrag_model_has_coverage(model, has, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    logical, intent(out) :: has
+    integer, intent(out), optional :: ierr
+    integer(c_int) :: h
+    h = 0
+    call finish(c_model_has_coverage(model%ptr, h), ierr)
+    has = h /= 0
+  end subroutine
+
+  !> `covered` is .true. when omega at (delta_star, ratio, alpha_s) rests on the model's data: inside the
+  !> validity box and inside the model's coverage (a model without one covers its whole box). The validity
+  !> policy does not apply.
+  subroutine ssdrag_omega_covered(model, delta_star, ratio, alpha_s, covered, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    real(c_double), intent(in) :: delta_star, ratio, alpha_s
+    logical, intent(out) :: covered
+    integer, intent(out), optional :: ierr
+    integer(c_int) :: c
+    c = 0
+    call finish(c_omega_covered(model%ptr, delta_star, ratio, alpha_s, c), ierr)
+    covered = c /= 0
+  end subroutine
+
+  !> Per cell, whether the point ssdrag_corrected_n evaluates there is covered (as ssdrag_omega_covered);
+  !> cells with K = 0 (alpha_s, alpha_b or slip 0) count as covered. All arrays of the same size;
+  !> `covered` (optional, logical, .false. = extrapolated) is set only on success (it takes a temporary
+  !> integer array of the cells' size); `n_uncovered` receives the number of cells not covered.
+  subroutine ssdrag_covered_n(model, mix, alpha_s, alpha_b, slip, delta, covered, n_uncovered, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    type(ssdrag_mixture), intent(in) :: mix
+    real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:), delta(:)
+    logical, intent(out), optional :: covered(:)
+    integer, intent(out), optional :: n_uncovered
+    integer, intent(out), optional :: ierr
+    integer(c_int), allocatable, target :: flags(:)
+    integer(c_int) :: status
+    integer :: n
+    integer(c_size_t) :: c
+    n = size(alpha_s)
+    if (size(alpha_b) /= n .or. size(slip) /= n .or. size(delta) /= n) then
+      if (present(ierr)) then
+        ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
+        return
+      end if
+      error stop "ssdrag_covered_n: alpha_s, alpha_b, slip and delta must have the same size"
+    end if
+    if (present(covered)) then
+      if (size(covered) /= n) then
+        if (present(ierr)) then
+          ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
+          return
+        end if
+        error stop "ssdrag_covered_n: covered must have the size of alpha_s"
+      end if
+    end if
+    c = 0
+    if (present(covered)) then
+      allocate (flags(max(n, 1)))
+      status = c_covered_n(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, c_loc(flags), c)
+      if (status == SSDRAG_OK) covered = flags(1:n) /= 0
+    else
+      status = c_covered_n(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, c_null_ptr, c)
+    end if
+    call finish(status, ierr)
+    if (present(n_uncovered)) n_uncovered = int(c)
   end subroutine
 
 end module ssdrag

@@ -1,6 +1,8 @@
 // The only extern "C" code of ssdrag: converts C structs to C++ types and exceptions to status codes.
 #include "ssdrag/ssdrag.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <new>
 #include <string>
 
@@ -121,6 +123,13 @@ int ssdrag_model_validity(const ssdrag_model* model, double box[6]) {
   });
 }
 
+int ssdrag_model_has_coverage(const ssdrag_model* model, int* has) {
+  return guarded([&] {
+    require(has, "has");
+    *has = to_model(model).coverage().has_value() ? 1 : 0;
+  });
+}
+
 const char* ssdrag_last_error(void) { return last_error.c_str(); }
 
 const char* ssdrag_strerror(int status) {
@@ -188,6 +197,46 @@ int ssdrag_corrected_n_ex(const ssdrag_model* model, const ssdrag_mixture* mix, 
     const std::size_t c =
         ssdrag::corrected_coefficient_n(to_model(model), to_mixture(mix), n, alpha_s, alpha_b, slip, delta, K);
     if (n_clamped != nullptr) *n_clamped = c;
+  });
+}
+
+int ssdrag_omega_covered(const ssdrag_model* model, double delta_star, double ratio, double alpha_s, int* covered) {
+  return guarded([&] {
+    require(covered, "covered");
+    *covered = to_model(model).covers({delta_star, ratio, alpha_s}) ? 1 : 0;
+  });
+}
+
+int ssdrag_covered_n(const ssdrag_model* model, const ssdrag_mixture* mix, size_t n, const double* alpha_s,
+                     const double* alpha_b, const double* slip, const double* delta, int* covered,
+                     size_t* n_uncovered) {
+  return guarded([&] {
+    const ssdrag::CorrectionModel& m = to_model(model);
+    const ssdrag::Mixture mx = to_mixture(mix);
+    if (covered == nullptr) {
+      const std::size_t u = ssdrag::covered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
+      if (n_uncovered != nullptr) *n_uncovered = u;
+      return;
+    }
+    // The flags in blocks through a buffer on the stack (uint8 -> int); n = 0 still validates the mixture.
+    constexpr std::size_t kBlock = 256;
+    std::uint8_t flags[kBlock];
+    std::size_t u = 0, start = 0;
+    try {
+      do {
+        const std::size_t len = std::min(kBlock, n - start);
+        u += ssdrag::covered_cells_n(m, mx, len, alpha_s + start, alpha_b + start, slip + start, delta + start,
+                                     flags);
+        for (std::size_t i = 0; i < len; ++i) covered[start + i] = flags[i];
+        start += len;
+      } while (start < n);
+    } catch (const ssdrag::InvalidArgument&) {
+      // A block names its bad cell by its index in the block: the whole array again (the cells before it
+      // passed) names it by the caller's index.
+      if (start > 0) (void)ssdrag::covered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
+      throw;
+    }
+    if (n_uncovered != nullptr) *n_uncovered = u;
   });
 }
 

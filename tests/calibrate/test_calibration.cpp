@@ -264,6 +264,29 @@ TEST(Report, EvaluateModelFromItsFile) {
   ro.figures = false;
   (void)write_report(dir / "rep", data, ev, spec, ro);
   EXPECT_NE(slurp(dir / "rep" / "curves.csv").find("delta-method"), std::string::npos);
+
+  // A model evaluated where its box does not reach: omega as the closure gives it, clamped into the box
+  // (the synthetic points reach Delta* = 5; this model's box stops at 2).
+  const ssdrag::CorrectionModel fitted = ssdrag::load_model(dir / "m.toml");
+  ssdrag::ValidityBox small = fitted.validity();
+  small.delta_star = {1.0, 2.0};
+  const ssdrag::CorrectionModel boxed(fitted.form(), {fitted.parameters().begin(), fitted.parameters().end()}, small);
+  const Calibration ev3 = evaluate_model(boxed, data);
+  double chi2 = 0.0;
+  std::size_t outside = 0;
+  for (const DataPoint& p : data.points) {
+    bool clamped = false;
+    const double w = boxed.omega(p.x, &clamped);
+    EXPECT_EQ(ev3.best().fit.omega(p.x), w) << data.describe(p);
+    if (clamped) {
+      ++outside;
+      EXPECT_NE(w, boxed.form().value(boxed.parameters(), p.x)) << "the clamp changes omega at " << data.describe(p);
+    }
+    chi2 += std::pow((w - p.omega) / p.sem, 2);
+  }
+  EXPECT_GT(outside, 3u);
+  EXPECT_NEAR(ev3.best().fit.chi2, chi2, 1e-12 * chi2);
+  EXPECT_GT(ev3.best().fit.chi2, ev.best().fit.chi2);  // the clamp costs on those points
 }
 
 // The command line end to end: synthetic runs, fit, model file, report with figures (when Debian's Python

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "ssdrag/ssdrag.h"
@@ -49,9 +51,16 @@ software_version = "0.1.0"
 residual = 0.9
 )";
 
+/// A model file named after the running test (ctest -j runs the tests as parallel processes).
 struct TempModelFile {
-  std::filesystem::path path = std::filesystem::temp_directory_path() / "ssdrag_c_api_model.toml";
-  explicit TempModelFile(const std::string& text) { std::ofstream(path) << text; }
+  std::filesystem::path path;
+  explicit TempModelFile(const std::string& text) {
+    static int count = 0;
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    path = std::filesystem::temp_directory_path() /
+           ("ssdrag_c_api_" + test + "_" + std::to_string(count++) + ".toml");
+    std::ofstream(path) << text;
+  }
   ~TempModelFile() { std::filesystem::remove(path); }
 };
 
@@ -185,6 +194,260 @@ TEST(CApi, DefaultModelHandle) {
   ASSERT_EQ(ssdrag_omega(model, 2.0, 10.0, 0.1, &w), SSDRAG_OK);
   EXPECT_EQ(w, ssdrag::default_model().omega({2.0, 10.0, 0.1}));  // the same model as the C++ default
   ssdrag_model_free(model);
+}
+
+// The validity box of kModel with a hand-made coverage: at Delta* = 1, 2, 4 the alpha_s and r ranges below.
+const char* kCoverage = R"(
+[coverage]
+delta_star = [1.0, 2.0, 4.0]
+alpha_s_min = [0.03, 0.05, 0.08]
+alpha_s_max = [0.10, 0.20, 0.25]
+ratio_min = [5.0, 5.0, 8.0]
+ratio_max = [15.0, 15.0, 12.0]
+)";
+
+/// kModel with kCoverage (the [coverage] table before [provenance]).
+std::string model_with_coverage() {
+  std::string text(kModel);
+  return text.insert(text.find("[provenance]"), std::string(kCoverage).substr(1) + "\n");
+}
+
+struct ModelHandle {
+  ssdrag_model* p = nullptr;
+  ModelHandle() = default;
+  ModelHandle(const ModelHandle&) = delete;
+  ModelHandle& operator=(const ModelHandle&) = delete;
+  ~ModelHandle() { ssdrag_model_free(p); }
+};
+
+/// ssdrag_omega_covered equals CorrectionModel::covers over a grid inside, on the edges of and outside the
+/// box and the coverage; returns how many grid points were covered.
+std::size_t expect_omega_covered_matches(const ssdrag_model* model, const ssdrag::CorrectionModel& cpp) {
+  std::size_t n_covered = 0, n_points = 0;
+  for (double d : {0.5, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 3.0000000000000004, 3.5, 4.0, 4.5}) {
+    for (double r : {4.0, 5.0, 6.5, 8.0, 10.0, 12.0, 13.5, 15.0, 16.0}) {
+      for (double a : {0.0, 0.02, 0.03, 0.04, 0.05, 0.1, 0.15, 0.17722445320096428, 0.2, 0.25, 0.3, 0.35}) {
+        int covered = -1;
+        EXPECT_EQ(ssdrag_omega_covered(model, d, r, a, &covered), SSDRAG_OK) << ssdrag_last_error();
+        EXPECT_EQ(covered, cpp.covers({d, r, a}) ? 1 : 0) << d << " " << r << " " << a;
+        n_covered += covered == 1 ? 1 : 0;
+        ++n_points;
+      }
+    }
+  }
+  EXPECT_GT(n_covered, 0u);
+  EXPECT_LT(n_covered, n_points);
+  return n_covered;
+}
+
+/// Cells over Delta* (via delta), alpha_s and some alpha_b or slip 0 (K = 0); n > the C API's block of 256.
+struct Cells {
+  std::vector<double> as, ab, slip, delta;
+  explicit Cells(std::size_t n) : as(n), ab(n), slip(n), delta(n) {
+    const double d_sum = 5e-4 + 5e-3;
+    for (std::size_t i = 0; i < n; ++i) {
+      as[i] = 0.35 * static_cast<double>(i % 36) / 36.0;
+      ab[i] = i % 11 == 5 ? 0.0 : 0.1;
+      slip[i] = i % 13 == 7 ? 0.0 : 0.5;
+      delta[i] = d_sum * (0.5 + 4.5 * static_cast<double>(i % 37) / 36.0);  // Delta* in [0.5, 5]
+    }
+  }
+};
+
+/// ssdrag_covered_n equals covered_cells_n cell by cell and with an independent per-cell reference
+/// (CorrectionModel::covers at the cell's point, K = 0 cells covered); NULL outputs work.
+void expect_covered_n_matches(const ssdrag_model* model, const ssdrag::CorrectionModel& cpp) {
+  const ssdrag_mixture cm = c_mixture();
+  const ssdrag::Mixture m = cpp_mixture();
+  const std::size_t n = 1000;
+  const Cells c(n);
+  std::vector<int> covered(n, -1);
+  std::vector<std::uint8_t> ref(n, 7);
+  std::size_t n_uncovered = 12345;
+  ASSERT_EQ(ssdrag_covered_n(model, &cm, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), covered.data(),
+                             &n_uncovered),
+            SSDRAG_OK)
+      << ssdrag_last_error();
+  const std::size_t ref_uncovered =
+      ssdrag::covered_cells_n(cpp, m, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), ref.data());
+  EXPECT_EQ(n_uncovered, ref_uncovered);
+  std::size_t zeros = 0, k0 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(covered[i], static_cast<int>(ref[i])) << i;
+    const bool active = c.as[i] > 0.0 && c.ab[i] > 0.0 && c.slip[i] > 0.0;
+    const ssdrag::CorrectionPoint x{c.delta[i] * (1.0 / (m.d_s_m + m.d_b_m)), m.ratio(), c.as[i]};
+    EXPECT_EQ(covered[i], !active || cpp.covers(x) ? 1 : 0) << i;
+    zeros += covered[i] == 0 ? 1 : 0;
+    k0 += active ? 0 : 1;
+    if (c.slip[i] == 0.0) {
+      EXPECT_EQ(covered[i], 1) << i;  // K = 0: counted as covered
+    }
+  }
+  EXPECT_EQ(n_uncovered, zeros);
+  EXPECT_GT(zeros, 0u);
+  EXPECT_LT(zeros, n - k0);
+  std::vector<int> covered2(n, -1);
+  ASSERT_EQ(ssdrag_covered_n(model, &cm, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), covered2.data(),
+                             nullptr),
+            SSDRAG_OK);
+  EXPECT_EQ(covered2, covered);
+  n_uncovered = 12345;
+  ASSERT_EQ(ssdrag_covered_n(model, &cm, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), nullptr,
+                             &n_uncovered),
+            SSDRAG_OK);
+  EXPECT_EQ(n_uncovered, zeros);
+  ASSERT_EQ(ssdrag_covered_n(model, &cm, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), nullptr, nullptr),
+            SSDRAG_OK);
+  // n = 0 (arrays may be NULL), and n = 1 at a few cells
+  n_uncovered = 12345;
+  ASSERT_EQ(ssdrag_covered_n(model, &cm, 0, nullptr, nullptr, nullptr, nullptr, nullptr, &n_uncovered), SSDRAG_OK);
+  EXPECT_EQ(n_uncovered, 0u);
+  for (std::size_t i : {std::size_t{0}, std::size_t{1}, std::size_t{255}, std::size_t{256}, std::size_t{999}}) {
+    int one = -1;
+    ASSERT_EQ(ssdrag_covered_n(model, &cm, 1, &c.as[i], &c.ab[i], &c.slip[i], &c.delta[i], &one, &n_uncovered),
+              SSDRAG_OK);
+    EXPECT_EQ(one, covered[i]) << i;
+    EXPECT_EQ(n_uncovered, one == 0 ? 1u : 0u) << i;
+  }
+}
+
+TEST(CApi, CoverageOfAModelWithOne) {
+  TempModelFile file(model_with_coverage());
+  ModelHandle model;
+  ASSERT_EQ(ssdrag_model_load(file.path.c_str(), &model.p), SSDRAG_OK) << ssdrag_last_error();
+  const ssdrag::CorrectionModel cpp = ssdrag::load_model(file.path);
+  ASSERT_TRUE(cpp.coverage().has_value());
+  int has = -1;
+  ASSERT_EQ(ssdrag_model_has_coverage(model.p, &has), SSDRAG_OK);
+  EXPECT_EQ(has, 1);
+  // hand values: (Delta*, r, alpha_s) inside the coverage, on its edges, in the box but outside it, outside the box
+  struct Case {
+    double d, r, a;
+    int covered;
+  };
+  const Case cases[] = {
+      {1.5, 10.0, 0.1, 1},   // alpha_s in [0.04, 0.15] halfway between the first two nodes
+      {1.5, 10.0, 0.16, 0},  // above 0.15: in the box, not covered
+      {1.0, 10.0, 0.03, 1},  // the first node's lower alpha_s bound
+      {1.0, 10.0, 0.02, 0},  // the box's lower alpha_s bound, below the coverage
+      {2.0, 15.0, 0.2, 1},   // a node's corner
+      {2.0, 10.0, 0.2000000000000001, 0},
+      {3.0, 13.0, 0.1, 1},   // r in [6.5, 13.5] halfway between the last two nodes
+      {3.0, 14.0, 0.1, 0},
+      {4.0, 12.0, 0.25, 1},  // the last node's corner
+      {4.0, 12.5, 0.25, 0},
+      {4.5, 10.0, 0.1, 0},   // outside the box
+      {0.9, 10.0, 0.05, 0},
+  };
+  for (const Case& k : cases) {
+    int covered = -1;
+    ASSERT_EQ(ssdrag_omega_covered(model.p, k.d, k.r, k.a, &covered), SSDRAG_OK) << ssdrag_last_error();
+    EXPECT_EQ(covered, k.covered) << k.d << " " << k.r << " " << k.a;
+    EXPECT_EQ(cpp.covers({k.d, k.r, k.a}), k.covered == 1);
+  }
+  expect_omega_covered_matches(model.p, cpp);
+  expect_covered_n_matches(model.p, cpp);
+  // the validity policy does not apply: strict mode still answers outside the box
+  ASSERT_EQ(ssdrag_model_set_policy(model.p, SSDRAG_POLICY_STRICT), SSDRAG_OK);
+  int covered = -1;
+  EXPECT_EQ(ssdrag_omega_covered(model.p, 9.0, 10.0, 0.1, &covered), SSDRAG_OK) << ssdrag_last_error();
+  EXPECT_EQ(covered, 0);
+  expect_covered_n_matches(model.p, cpp);
+}
+
+TEST(CApi, CoverageOfAModelWithoutOneIsItsBox) {
+  TempModelFile file(kModel);
+  ModelHandle model;
+  ASSERT_EQ(ssdrag_model_load(file.path.c_str(), &model.p), SSDRAG_OK) << ssdrag_last_error();
+  const ssdrag::CorrectionModel cpp = ssdrag::load_model(file.path);
+  int has = -1;
+  ASSERT_EQ(ssdrag_model_has_coverage(model.p, &has), SSDRAG_OK);
+  EXPECT_EQ(has, 0);
+  const double box[6] = {1.0, 4.0, 5.0, 15.0, 0.02, 0.3};
+  for (double d : {0.9, 1.0, 2.5, 4.0, 4.1}) {
+    for (double r : {4.9, 5.0, 10.0, 15.0, 15.1}) {
+      for (double a : {0.01, 0.02, 0.1, 0.3, 0.31}) {
+        int covered = -1;
+        ASSERT_EQ(ssdrag_omega_covered(model.p, d, r, a, &covered), SSDRAG_OK);
+        const bool in_box = d >= box[0] && d <= box[1] && r >= box[2] && r <= box[3] && a >= box[4] && a <= box[5];
+        EXPECT_EQ(covered, in_box ? 1 : 0) << d << " " << r << " " << a;
+      }
+    }
+  }
+  expect_omega_covered_matches(model.p, cpp);
+  expect_covered_n_matches(model.p, cpp);
+}
+
+TEST(CApi, CoverageOfTheDefaultModel) {
+  ModelHandle model;
+  ASSERT_EQ(ssdrag_model_default(&model.p), SSDRAG_OK);
+  const ssdrag::CorrectionModel& cpp = ssdrag::default_model();
+  int has = -1;
+  ASSERT_EQ(ssdrag_model_has_coverage(model.p, &has), SSDRAG_OK);
+  EXPECT_EQ(has, cpp.coverage().has_value() ? 1 : 0);  // the shipped default has one once it is refitted
+  expect_omega_covered_matches(model.p, cpp);
+  expect_covered_n_matches(model.p, cpp);
+}
+
+TEST(CApi, CoverageErrors) {
+  TempModelFile file(model_with_coverage());
+  ModelHandle model;
+  ASSERT_EQ(ssdrag_model_load(file.path.c_str(), &model.p), SSDRAG_OK) << ssdrag_last_error();
+  const ssdrag_mixture cm = c_mixture();
+  int has = -1, covered = -1;
+  EXPECT_EQ(ssdrag_model_has_coverage(nullptr, &has), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("null pointer: model"), std::string::npos) << ssdrag_last_error();
+  EXPECT_EQ(ssdrag_model_has_coverage(model.p, nullptr), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(has, -1);
+  EXPECT_EQ(ssdrag_omega_covered(nullptr, 2.0, 10.0, 0.1, &covered), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("null pointer: model"), std::string::npos) << ssdrag_last_error();
+  EXPECT_EQ(ssdrag_omega_covered(model.p, 2.0, 10.0, 0.1, nullptr), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(ssdrag_omega_covered(model.p, std::nan(""), 10.0, 0.1, &covered), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("delta_star"), std::string::npos) << ssdrag_last_error();
+  EXPECT_EQ(ssdrag_omega_covered(model.p, 2.0, 0.5, 0.1, &covered), SSDRAG_ERR_INVALID_ARGUMENT);  // r < 1
+  EXPECT_EQ(ssdrag_omega_covered(model.p, 2.0, 10.0, -0.1, &covered), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(covered, -1);  // not written on failure
+
+  const std::size_t n = 1000;
+  Cells c(n);
+  std::vector<int> flags(n, -1);
+  std::size_t n_uncovered = 12345;
+  // a bad cell in the first block and one beyond it: the message names the caller's index
+  for (std::size_t bad : {std::size_t{3}, std::size_t{700}}) {
+    Cells b = c;
+    b.as[bad] = -0.1;
+    for (int* out : {flags.data(), static_cast<int*>(nullptr)}) {
+      EXPECT_EQ(ssdrag_covered_n(model.p, &cm, n, b.as.data(), b.ab.data(), b.slip.data(), b.delta.data(), out,
+                                 &n_uncovered),
+                SSDRAG_ERR_INVALID_ARGUMENT);
+      const std::string msg = ssdrag_last_error();
+      EXPECT_NE(msg.find("cell " + std::to_string(bad) + ": alpha_s = -0.1"), std::string::npos) << msg;
+      EXPECT_EQ(n_uncovered, 12345u);  // not written on failure
+    }
+  }
+  c.delta[300] = 0.0;
+  EXPECT_EQ(ssdrag_covered_n(model.p, &cm, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), flags.data(),
+                             &n_uncovered),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("cell 300: delta"), std::string::npos) << ssdrag_last_error();
+  c.delta[300] = 1e-2;
+  EXPECT_EQ(ssdrag_covered_n(nullptr, &cm, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), flags.data(),
+                             &n_uncovered),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("null pointer: model"), std::string::npos) << ssdrag_last_error();
+  EXPECT_EQ(ssdrag_covered_n(model.p, nullptr, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(),
+                             flags.data(), &n_uncovered),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(ssdrag_covered_n(model.p, &cm, n, nullptr, c.ab.data(), c.slip.data(), c.delta.data(), flags.data(),
+                             &n_uncovered),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("null array pointer"), std::string::npos) << ssdrag_last_error();
+  ssdrag_mixture swapped = cm;  // d_b < d_s: no correction point, even for n = 0
+  std::swap(swapped.d_s, swapped.d_b);
+  EXPECT_EQ(ssdrag_covered_n(model.p, &swapped, 0, nullptr, nullptr, nullptr, nullptr, nullptr, &n_uncovered),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("d_b / d_s"), std::string::npos) << ssdrag_last_error();
+  EXPECT_EQ(n_uncovered, 12345u);
 }
 
 }  // namespace

@@ -1,18 +1,34 @@
 !> Calls the ssdrag Fortran module as an MFiX-style code would and prints `key value` lines
-!> (17 significant digits, so values round-trip exactly). Argument 1: a model file.
+!> (17 significant digits, so values round-trip exactly). Argument 1: a model file without a coverage,
+!> argument 2: one with a coverage. The coverage results it knows by construction it also checks itself
+!> (error stop on a mismatch).
 program fortran_driver
   use, intrinsic :: iso_c_binding, only: c_double
   use ssdrag
   implicit none
   type(ssdrag_mixture) :: mix
-  type(ssdrag_model_t) :: model, default_model
+  type(ssdrag_model_t) :: model, default_model, cov_model
   real(c_double) :: g0, K, omega
   real(c_double) :: as(5), ab(5), slip(5), delta(5), Kn(5)
-  character(len=512) :: path
-  integer :: ierr, rdf, i, n_clamped
-  logical :: clamped
+  character(len=512) :: path, cov_path
+  integer :: ierr, rdf, i, n_clamped, n_uncovered
+  logical :: clamped, has, covered
+  ! coverage points (Delta*, r, alpha_s) and cells of the model with a coverage (tests/fortran/CMakeLists.txt)
+  real(c_double), parameter :: cov_pt(3, 6) = reshape([ &
+      1.5_c_double, 10.0_c_double, 0.1_c_double, &   ! inside the coverage
+      1.5_c_double, 10.0_c_double, 0.16_c_double, &  ! in the box, above the coverage's alpha_s
+      2.0_c_double, 15.0_c_double, 0.2_c_double, &   ! a node's corner (bounds included)
+      3.0_c_double, 14.0_c_double, 0.1_c_double, &   ! r above the interpolated range
+      4.0_c_double, 12.0_c_double, 0.25_c_double, &  ! the last node's corner
+      4.5_c_double, 10.0_c_double, 0.1_c_double], [3, 6])  ! outside the box
+  logical, parameter :: cov_pt_expected(6) = [.true., .false., .true., .false., .true., .false.]
+  real(c_double) :: cas(8), cab(8), cslip(8), cdelta(8)
+  logical :: cov_flags(8)
+  character(len=:), allocatable :: message
+  logical, parameter :: cov_flags_expected(8) = [.true., .false., .true., .false., .true., .false., .true., .true.]
 
   call get_command_argument(1, path)
+  call get_command_argument(2, cov_path)
   mix%d_s = 5.0e-4_c_double
   mix%d_b = 5.0e-3_c_double
   mix%rho_s = 2500.0_c_double
@@ -58,13 +74,86 @@ program fortran_driver
   call ssdrag_model_set_policy(model, SSDRAG_POLICY_STRICT)
   call ssdrag_omega(model, 9.0_c_double, 10.0_c_double, 0.1_c_double, omega, ierr=ierr)
   write (*, '(a,1x,i0)') 'strict_status', ierr
+  ! a model without a coverage covers its box; the (strict) policy does not apply
+  call ssdrag_model_has_coverage(model, has)
+  write (*, '(a,1x,l1)') 'nocov_has', has
+  call check(.not. has, 'nocov_has')
+  call ssdrag_omega_covered(model, 2.0_c_double, 10.0_c_double, 0.1_c_double, covered)
+  write (*, '(a,1x,l1)') 'nocov_in_box', covered
+  call check(covered, 'nocov_in_box')
+  call ssdrag_omega_covered(model, 9.0_c_double, 10.0_c_double, 0.1_c_double, covered, ierr)
+  write (*, '(a,1x,i0,1x,l1)') 'nocov_out_of_box', ierr, covered
+  call check(ierr == SSDRAG_OK .and. .not. covered, 'nocov_out_of_box')
   call ssdrag_model_load('/no/such/file.toml', default_model, ierr)
   write (*, '(a,1x,i0)') 'missing_file_status', ierr
 
   call ssdrag_model_default(default_model)
   call ssdrag_omega(default_model, 2.0_c_double, 10.0_c_double, 0.1_c_double, omega)
   write (*, '(a,1x,es26.17e3)') 'default_omega', omega
+  call ssdrag_model_has_coverage(default_model, has)
+  write (*, '(a,1x,l1)') 'default_has_coverage', has
+  call ssdrag_omega_covered(default_model, 1.0_c_double, 5.0_c_double, 0.1_c_double, covered)
+  write (*, '(a,1x,l1)') 'default_covered_1', covered
+  call ssdrag_omega_covered(default_model, 2.0_c_double, 10.0_c_double, 0.3_c_double, covered)
+  write (*, '(a,1x,l1)') 'default_covered_2', covered
+  call check(.not. covered, 'default_covered_2')  ! alpha_s = 0.3 lies outside the default box
+  call ssdrag_omega_covered(default_model, 2.0_c_double, 10.0_c_double, 0.1_c_double, covered)
+  write (*, '(a,1x,l1)') 'default_covered_3', covered
+  call check(covered, 'default_covered_3')  ! in the middle of the default model's data
   call ssdrag_model_free(default_model)
   call ssdrag_model_free(model)
+
+  ! a model with a hand-made coverage
+  call ssdrag_model_load(trim(cov_path), cov_model)
+  call ssdrag_model_has_coverage(cov_model, has)
+  write (*, '(a,1x,l1)') 'cov_has', has
+  call check(has, 'cov_has')
+  do i = 1, 6
+    call ssdrag_omega_covered(cov_model, cov_pt(1, i), cov_pt(2, i), cov_pt(3, i), covered)
+    write (*, '(a,i0,1x,l1)') 'cov_point_', i - 1, covered
+    call check(covered .eqv. cov_pt_expected(i), 'cov_point')
+  end do
+  ! cells at Delta* = delta / (d_s + d_b) = 1.5, 1.5, 3, 3, -, 5, -, 3.5 (r = 10); cells 5 and 7 have K = 0
+  cas = [0.1_c_double, 0.16_c_double, 0.1_c_double, 0.05_c_double, 0.16_c_double, 0.1_c_double, 0.0_c_double, &
+         0.2_c_double]
+  cab = 0.1_c_double
+  cslip = [0.5_c_double, 0.5_c_double, 0.5_c_double, 0.5_c_double, 0.0_c_double, 0.5_c_double, 0.5_c_double, &
+           0.5_c_double]
+  cdelta = 5.5e-3_c_double * [1.5_c_double, 1.5_c_double, 3.0_c_double, 3.0_c_double, 3.0_c_double, &
+                              5.0_c_double, 3.0_c_double, 3.5_c_double]
+  call ssdrag_covered_n(cov_model, mix, cas, cab, cslip, cdelta, cov_flags, n_uncovered)
+  do i = 1, 8
+    write (*, '(a,i0,1x,l1)') 'covered_n_', i - 1, cov_flags(i)
+  end do
+  write (*, '(a,1x,i0)') 'n_uncovered', n_uncovered
+  call check(all(cov_flags .eqv. cov_flags_expected), 'covered_n')
+  call check(n_uncovered == count(.not. cov_flags_expected), 'n_uncovered')
+  n_uncovered = -1
+  call ssdrag_covered_n(cov_model, mix, cas, cab, cslip, cdelta, n_uncovered=n_uncovered)
+  write (*, '(a,1x,i0)') 'n_uncovered_only', n_uncovered
+  call check(n_uncovered == count(.not. cov_flags_expected), 'n_uncovered_only')
+  call ssdrag_covered_n(cov_model, mix, cas, cab, cslip, cdelta, ierr=ierr)
+  call check(ierr == SSDRAG_OK, 'covered_n without outputs')
+  cas(4) = -0.1_c_double
+  call ssdrag_covered_n(cov_model, mix, cas, cab, cslip, cdelta, cov_flags, ierr=ierr)
+  write (*, '(a,1x,i0)') 'covered_n_error_status', ierr
+  message = ssdrag_last_error()
+  write (*, '(a,1x,a)') 'covered_n_error_message', message
+  call check(ierr == SSDRAG_ERR_INVALID_ARGUMENT, 'covered_n error status')
+  call check(index(message, 'cell 3:') > 0, 'covered_n error message')
+  call ssdrag_covered_n(cov_model, mix, cas(1:3), cab, cslip, cdelta, ierr=ierr)
+  call check(ierr == SSDRAG_ERR_INVALID_ARGUMENT, 'covered_n size mismatch')
+  call ssdrag_model_free(cov_model)
   write (*, '(a,1x,a)') 'version', ssdrag_version()
+contains
+
+  subroutine check(ok, what)
+    logical, intent(in) :: ok
+    character(len=*), intent(in) :: what
+    if (.not. ok) then
+      write (*, '(a,1x,a)') 'MISMATCH', what
+      error stop 1
+    end if
+  end subroutine
+
 end program fortran_driver

@@ -1,6 +1,7 @@
 // Runs the Fortran driver and checks each of its results bit for bit against the C++ API.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,8 +26,17 @@ software_version = "0.1.0"
 residual = 0.9
 )";
 
-std::map<std::string, std::string> run_driver(const std::string& model_path) {
-  const std::string cmd = std::string(SSDRAG_FORTRAN_DRIVER) + " " + model_path;
+// kModel with a hand-made coverage (nodes Delta* = 1, 2, 4); the driver knows which of its points it covers.
+const char* kCoverage = R"([coverage]
+delta_star = [1.0, 2.0, 4.0]
+alpha_s_min = [0.03, 0.05, 0.08]
+alpha_s_max = [0.10, 0.20, 0.25]
+ratio_min = [5.0, 5.0, 8.0]
+ratio_max = [15.0, 15.0, 12.0]
+)";
+
+std::map<std::string, std::string> run_driver(const std::string& model_path, const std::string& cov_model_path) {
+  const std::string cmd = std::string(SSDRAG_FORTRAN_DRIVER) + " " + model_path + " " + cov_model_path;
   FILE* pipe = popen(cmd.c_str(), "r");
   EXPECT_NE(pipe, nullptr);
   std::map<std::string, std::string> out;
@@ -50,8 +60,14 @@ double num(const std::map<std::string, std::string>& m, const std::string& key) 
 
 TEST(Fortran, ResultsIdenticalToCpp) {
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "ssdrag_fortran_model.toml";
+  const std::filesystem::path cov_path =
+      std::filesystem::temp_directory_path() / "ssdrag_fortran_model_coverage.toml";
   std::ofstream(path) << kModel;
-  const auto out = run_driver(path.string());
+  {
+    std::string text(kModel);
+    std::ofstream(cov_path) << text.insert(text.find("[provenance]"), std::string(kCoverage) + "\n");
+  }
+  const auto out = run_driver(path.string(), cov_path.string());
   ssdrag::Mixture mix;
   mix.d_s_m = 5e-4;
   mix.d_b_m = 5e-3;
@@ -86,7 +102,47 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_EQ(num(out, "missing_file_status"), 3);
   EXPECT_EQ(num(out, "default_omega"), ssdrag::default_model().omega({2.0, 10.0, 0.1}));
   EXPECT_EQ(out.at("version"), ssdrag::version_string);
+
+  // coverage: a model without one covers its box, whatever the policy
+  auto flag = [&](const std::string& key) {
+    const auto it = out.find(key);
+    EXPECT_NE(it, out.end()) << key;
+    return it != out.end() && it->second == "T";
+  };
+  EXPECT_EQ(out.count("MISMATCH"), 0u) << out.at("MISMATCH");
+  EXPECT_FALSE(flag("nocov_has"));
+  EXPECT_EQ(flag("nocov_in_box"), model.covers({2.0, 10.0, 0.1}));
+  EXPECT_EQ(out.at("nocov_out_of_box"), "0 F");
+  const ssdrag::CorrectionModel& dm = ssdrag::default_model();
+  EXPECT_EQ(flag("default_has_coverage"), dm.coverage().has_value());
+  EXPECT_EQ(flag("default_covered_1"), dm.covers({1.0, 5.0, 0.1}));
+  EXPECT_EQ(flag("default_covered_2"), dm.covers({2.0, 10.0, 0.3}));
+  EXPECT_EQ(flag("default_covered_3"), dm.covers({2.0, 10.0, 0.1}));
+  const ssdrag::CorrectionModel cov = ssdrag::load_model(cov_path);
+  EXPECT_TRUE(flag("cov_has"));
+  const ssdrag::CorrectionPoint pts[6] = {{1.5, 10.0, 0.1}, {1.5, 10.0, 0.16}, {2.0, 15.0, 0.2},
+                                          {3.0, 14.0, 0.1}, {4.0, 12.0, 0.25}, {4.5, 10.0, 0.1}};
+  std::size_t n_pts_covered = 0;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(flag("cov_point_" + std::to_string(i)), cov.covers(pts[i])) << i;
+    n_pts_covered += cov.covers(pts[i]) ? 1 : 0;
+  }
+  EXPECT_EQ(n_pts_covered, 3u);
+  const double cas[8] = {0.1, 0.16, 0.1, 0.05, 0.16, 0.1, 0.0, 0.2}, cab[8] = {0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
+  const double cslip[8] = {0.5, 0.5, 0.5, 0.5, 0.0, 0.5, 0.5, 0.5};
+  double cdelta[8];
+  const double dstar[8] = {1.5, 1.5, 3.0, 3.0, 3.0, 5.0, 3.0, 3.5};
+  for (int i = 0; i < 8; ++i) cdelta[i] = 5.5e-3 * dstar[i];
+  std::uint8_t ref[8];
+  const std::size_t uncovered = ssdrag::covered_cells_n(cov, mix, 8, cas, cab, cslip, cdelta, ref);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(flag("covered_n_" + std::to_string(i)), ref[i] == 1) << i;
+  EXPECT_EQ(num(out, "n_uncovered"), static_cast<double>(uncovered));
+  EXPECT_EQ(num(out, "n_uncovered_only"), static_cast<double>(uncovered));
+  EXPECT_EQ(uncovered, 3u);
+  EXPECT_EQ(num(out, "covered_n_error_status"), 1);  // SSDRAG_ERR_INVALID_ARGUMENT
+  EXPECT_NE(out.at("covered_n_error_message").find("cell 3: alpha_s = -0.1"), std::string::npos);
   std::filesystem::remove(path);
+  std::filesystem::remove(cov_path);
 }
 
 }  // namespace

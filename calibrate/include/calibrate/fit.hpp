@@ -77,8 +77,13 @@ struct FitResult {
   std::vector<StageReport> stages;
   int evaluations = 0;             ///< all stages
 
+  /// Set when a model file is evaluated (report on a model, evaluate_model): its validity box, so that omega
+  /// is the model's as the closure gives it with its default policy -- the form at x clamped into the box.
+  /// Empty for a fit (the form's own values, no clamp).
+  std::optional<ValidityBox> clamp_to;
+
   [[nodiscard]] std::string name() const;
-  /// omega at x with the fitted parameters (the form's own evaluation, no validity clamp).
+  /// omega at x with the fitted parameters (clamped into `clamp_to` when set).
   [[nodiscard]] double omega(const CorrectionPoint& x) const;
 };
 

@@ -45,7 +45,8 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
                           const FitSpec& spec, const ReportOptions& options);
 
 /// A Calibration holding one model evaluated on `data` (no refit; bands from its covariance), for
-/// `ssdrag-calibrate report MODEL.toml RUN.h5...`.
+/// `ssdrag-calibrate report MODEL.toml RUN.h5...`: omega as the closure gives it with the default policy,
+/// clamped into the model's validity box (FitResult::clamp_to).
 Calibration evaluate_model(const CorrectionModel& model, const Dataset& data);
 
 /// The ranking as a text table (also printed by the command line).

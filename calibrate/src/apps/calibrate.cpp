@@ -212,6 +212,11 @@ int main(int argc, char** argv) {
       const auto st = cal::write_report(rep_out, data, c, spec, ro);
       std::cout << cal::ranking_table(c);
       if (const std::string floor = cal::sem_floor_summary(data, c); !floor.empty()) std::cout << floor << "\n";
+      std::size_t covered = 0;
+      for (const cal::DataPoint& p : data.points) covered += model.covers(p.x) ? 1 : 0;
+      std::cout << "the model covers " << covered << " of the " << data.points.size() << " points"
+                << (model.coverage() ? "" : " (it has no [coverage]: its whole validity box counts)")
+                << "; at the others its omega is an extrapolation or clamped to its box\n";
       std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
       return st.figures_ok || no_figures ? 0 : 3;
     }

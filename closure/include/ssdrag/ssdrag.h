@@ -1,7 +1,9 @@
 /* ssdrag.h - the C API of the ssdrag closure library.
  *
  * Coarse-grid corrected Syamlal solid-solid drag for Euler-Euler solvers. Every function returns a status
- * (0 = success, see SSDRAG_* below); results go out through pointers and are written only on success.
+ * (0 = success, see SSDRAG_* below); results go out through pointers and are written only on success,
+ * except the arrays of the batched calls (K[], covered[]): on failure their contents are undefined (cells
+ * are checked and written in blocks; the block with the bad cell is not written, earlier ones may be).
  * ssdrag_last_error() gives the message of the calling thread's last failure. No C++ exception crosses
  * this boundary. SI units: diameters and delta [m], densities [kg/m^3], slip = |u_b - u_s| [m/s],
  * K [kg m^-3 s^-1] such that the force on the small phase per unit volume is K (u_b - u_s).
@@ -56,6 +58,8 @@ int ssdrag_model_set_policy(ssdrag_model *model, int policy);
 int ssdrag_model_form(const ssdrag_model *model, const char **name);
 /* Validity box: lo/hi of delta_star, ratio, alpha_s, in that order (6 numbers). */
 int ssdrag_model_validity(const ssdrag_model *model, double box[6]);
+/* *has = 1 when the model carries a coverage (where in its validity box the fit had data), else 0. */
+int ssdrag_model_has_coverage(const ssdrag_model *model, int *has);
 
 const char *ssdrag_last_error(void); /* message of this thread's last failure ("" if none) */
 const char *ssdrag_strerror(int status);
@@ -76,6 +80,18 @@ int ssdrag_corrected_n(const ssdrag_model *model, const ssdrag_mixture *mix, siz
 int ssdrag_corrected_n_ex(const ssdrag_model *model, const ssdrag_mixture *mix, size_t n,
                           const double *alpha_s, const double *alpha_b, const double *slip,
                           const double *delta, double *K, size_t *n_clamped);
+
+/* Coverage: a point is covered when omega there rests on the model's data (an interpolation, not an
+ * extrapolation): inside the validity box and, for a model with a coverage, inside it; a model without a
+ * coverage covers its whole box. The validity policy does not apply (strict mode does not fail here).
+ * *covered = 1 when (delta_star, ratio, alpha_s) is covered, else 0; inputs checked as by ssdrag_omega. */
+int ssdrag_omega_covered(const ssdrag_model *model, double delta_star, double ratio, double alpha_s, int *covered);
+/* Per cell, the point ssdrag_corrected_n evaluates (before any clamp): covered[i] = 1 or 0 (covered may be
+ * NULL; undefined on failure); *n_uncovered (may be NULL) receives the number of 0s. Cells with K = 0
+ * (alpha_s, alpha_b or slip 0) count as covered. Cells are validated as by ssdrag_corrected_n. */
+int ssdrag_covered_n(const ssdrag_model *model, const ssdrag_mixture *mix, size_t n, const double *alpha_s,
+                     const double *alpha_b, const double *slip, const double *delta, int *covered,
+                     size_t *n_uncovered);
 
 #ifdef __cplusplus
 }
