@@ -168,6 +168,9 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
       case detail::FormKernel::Kind::filtered:
         counts = fused_block(mix.rdf, kernel.filtered, m, c, len, as, ab, sl, dl, k_block);
         break;
+      case detail::FormKernel::Kind::exp_blend:
+        counts = fused_block(mix.rdf, kernel.exp_blend, m, c, len, as, ab, sl, dl, k_block);
+        break;
       case detail::FormKernel::Kind::generic:
       default: {
         // A form without a built-in kernel: clamp, the form's own value_n, then the same fused loop with

@@ -144,12 +144,76 @@ class Filtered final : public CorrectionForm {
       guess_{-1.0, 1.0, 0.0, 0.0};
 };
 
+/// Two limits -- small cells (D = 1) and the large-cell plateau -- each a power law in r and alpha_s with
+/// its own exponents and a common curvature in ln alpha_s, blended by exp(-(D - 1)/lambda).
+class Blend final : public CorrectionForm {
+ public:
+  std::string_view name() const override { return "exp_blend"; }
+  std::string_view formula() const override {
+    return "omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = omega_k (r/10)^a_k "
+           "(alpha_s/0.1)^(-b_k) exp(-c_alpha ln^2(alpha_s/0.1)), k = 1, inf";
+  }
+  std::span<const std::string_view> parameter_names() const override { return names_; }
+  std::span<const double> lower_bounds() const override { return lo_; }
+  std::span<const double> upper_bounds() const override { return hi_; }
+  std::span<const double> initial_guess() const override { return guess_; }
+
+  double value(std::span<const double> theta, const CorrectionPoint& x) const override {
+    const Parts q = parts(theta, x);
+    return q.L1 * q.P + q.Linf * (1.0 - q.P);
+  }
+
+  double value_and_gradient(std::span<const double> theta, const CorrectionPoint& x,
+                            std::span<double> gradient) const override {
+    const Parts q = parts(theta, x);
+    const double A = q.L1 * q.P, B = q.Linf * (1.0 - q.P), omega = A + B;
+    const double lam = theta[2];
+    gradient[0] = q.E1 * q.P;
+    gradient[1] = q.Einf * (1.0 - q.P);
+    gradient[2] = (q.L1 - q.Linf) * q.P * (x.delta_star - 1.0) / (lam * lam);  // dP/dlambda = P (D - 1)/lambda^2
+    gradient[3] = A * q.lr;
+    gradient[4] = B * q.lr;
+    gradient[5] = -A * q.la;
+    gradient[6] = -B * q.la;
+    gradient[7] = -omega * q.la * q.la;
+    return omega;
+  }
+
+  void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
+               const double* alpha_s, double* omega) const override {
+    detail::omega_n(detail::exp_blend_kernel(theta, ratio), n, delta_star, alpha_s, omega);
+  }
+
+ private:
+  struct Parts {
+    double lr, la, P, E1, Einf, L1, Linf;  // E_k = L_k / omega_k
+  };
+  static Parts parts(std::span<const double> theta, const CorrectionPoint& x) {
+    Parts q{};
+    q.lr = std::log(x.ratio / ratio_ref);
+    q.la = log_alpha(x.alpha_s);
+    q.P = std::exp(-(x.delta_star - 1.0) / theta[2]);
+    const double curve = theta[7] * q.la * q.la;
+    q.E1 = std::exp(theta[3] * q.lr - theta[5] * q.la - curve);
+    q.Einf = std::exp(theta[4] * q.lr - theta[6] * q.la - curve);
+    q.L1 = theta[0] * q.E1;
+    q.Linf = theta[1] * q.Einf;
+    return q;
+  }
+  static constexpr std::array<std::string_view, 8> names_{"omega_1", "omega_inf", "lambda", "a_1",
+                                                          "a_inf",   "b_1",       "b_inf",  "c_alpha"};
+  static constexpr std::array<double, 8> lo_{0.01, 0.01, 0.05, -3.0, -3.0, -3.0, -3.0, -1.0};
+  static constexpr std::array<double, 8> hi_{10.0, 10.0, 20.0, 3.0, 3.0, 3.0, 3.0, 1.0};
+  static constexpr std::array<double, 8> guess_{1.0, 0.7, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+};
+
 }  // namespace
 
 std::unique_ptr<CorrectionForm> make_constant() { return std::make_unique<Constant>(); }
 std::unique_ptr<CorrectionForm> make_exp_plateau() { return std::make_unique<Plateau<true>>(); }
 std::unique_ptr<CorrectionForm> make_power_plateau() { return std::make_unique<Plateau<false>>(); }
 std::unique_ptr<CorrectionForm> make_filtered() { return std::make_unique<Filtered>(); }
+std::unique_ptr<CorrectionForm> make_exp_blend() { return std::make_unique<Blend>(); }
 
 }  // namespace ssdrag::forms
 
@@ -170,6 +234,9 @@ FormKernel form_kernel(const CorrectionForm& form, std::span<const double> theta
   } else if (dynamic_cast<const Filtered*>(&form) != nullptr) {
     k.kind = FormKernel::Kind::filtered;
     k.filtered = filtered_kernel(theta, ratio);
+  } else if (dynamic_cast<const Blend*>(&form) != nullptr) {
+    k.kind = FormKernel::Kind::exp_blend;
+    k.exp_blend = exp_blend_kernel(theta, ratio);
   }
   return k;
 }

@@ -16,7 +16,8 @@ struct Registry {
   std::vector<std::unique_ptr<CorrectionForm>> owned;
   std::vector<const CorrectionForm*> forms;
   Registry() {
-    for (auto make : {forms::make_constant, forms::make_exp_plateau, forms::make_power_plateau, forms::make_filtered}) {
+    for (auto make : {forms::make_constant, forms::make_exp_plateau, forms::make_power_plateau, forms::make_filtered,
+                      forms::make_exp_blend}) {
       owned.push_back(make());
       forms.push_back(owned.back().get());
     }

@@ -12,6 +12,7 @@
 #include "calibrate/fit_spec.hpp"
 #include "calibrate/report.hpp"
 #include "helpers.hpp"
+#include "ssdrag/correction_registry.hpp"
 #include "ssdrag/model_file.hpp"
 
 using namespace ssdrag::calibrate;
@@ -52,7 +53,7 @@ TEST(Calibration, ModelFileRoundTripsThroughTheClosure) {
   const Dataset data = load_dataset(paths, {});
   FitSpec spec = quick_spec();
   const Calibration cal = calibrate(data, spec);
-  ASSERT_EQ(cal.ranked.size(), 4u);  // every registered form
+  ASSERT_EQ(cal.ranked.size(), ssdrag::correction_forms().size());  // every registered form
   EXPECT_EQ(cal.best().fit.name(), "filtered");
   for (std::size_t i = 1; i < cal.ranked.size(); ++i) EXPECT_LE(cal.ranked[i - 1].score, cal.ranked[i].score);
   for (const FormOutcome& o : cal.ranked) {

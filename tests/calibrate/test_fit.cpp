@@ -89,6 +89,7 @@ TEST(Fit, EveryRegisteredFormFitsItsOwnData) {
     if (s.form == "constant") s.theta = {0.8};
     if (s.form == "exp_plateau") s.theta = {1.0, 0.65, 1.2, 0.2, 0.1};
     if (s.form == "power_plateau") s.theta = {1.0, 0.55, 1.1, 0.2, 0.1};
+    if (s.form == "exp_blend") s.theta = {1.0, 0.6, 1.0, 0.2, 0.1, 0.1, 0.3, 0.05};
     const Dataset d = synthetic_dataset(s);
     const auto obs = observations_of(d.points);
     const FitResult f = fit_form(*form, obs, {});

@@ -15,7 +15,7 @@ namespace {
 TEST(CorrectionForms, RegistryHasTheDocumentedForms) {
   std::vector<std::string> names;
   for (const CorrectionForm* f : correction_forms()) names.emplace_back(f->name());
-  EXPECT_EQ(names, (std::vector<std::string>{"constant", "exp_plateau", "power_plateau", "filtered"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"constant", "exp_plateau", "power_plateau", "filtered", "exp_blend"}));
   for (const CorrectionForm* f : correction_forms()) {
     EXPECT_EQ(f->lower_bounds().size(), f->parameter_count());
     EXPECT_EQ(f->upper_bounds().size(), f->parameter_count());
@@ -30,7 +30,7 @@ TEST(CorrectionForms, RegistryHasTheDocumentedForms) {
     (void)correction_form("exp-plateau");
     FAIL();
   } catch (const UnknownName& e) {
-    EXPECT_NE(std::string(e.what()).find("valid forms are: constant, exp_plateau, power_plateau, filtered"),
+    EXPECT_NE(std::string(e.what()).find("valid forms are: constant, exp_plateau, power_plateau, filtered, exp_blend"),
               std::string::npos);
   }
 }
@@ -46,6 +46,9 @@ TEST(CorrectionForms, HandValues) {
   const std::vector<double> filtered{-0.5, 0.8, 0.4, 0.6};
   EXPECT_NEAR(correction_form("filtered").value(filtered, x), 0.710262047310917273914740322057, 1e-14);
   EXPECT_EQ(correction_form("constant").value(std::vector<double>{0.37}, x), 0.37);
+  // 1.2 1.5^0.3 1.6^-0.2 e^(-0.1 ln^2 1.6) e^-1.25 + 0.7 1.5^-0.2 1.6^-0.5 e^(-0.1 ln^2 1.6) (1 - e^-1.25)
+  const std::vector<double> blend{1.2, 0.7, 0.8, 0.3, -0.2, 0.2, 0.5, 0.1};
+  EXPECT_NEAR(correction_form("exp_blend").value(blend, x), 0.701855689635168360977839522244, 1e-14);
 }
 
 TEST(CorrectionForms, ShapesTheFormsPromise) {
@@ -57,6 +60,20 @@ TEST(CorrectionForms, ShapesTheFormsPromise) {
     EXPECT_NEAR(f.value(p, {1e6, forms::ratio_ref, forms::alpha_ref}), 0.6, 1e-3) << name;
     EXPECT_GT(f.value(p, {2.0, 15.0, 0.1}), f.value(p, {2.0, 5.0, 0.1})) << name;   // grows with r
     EXPECT_LT(f.value(p, {2.0, 10.0, 0.2}), f.value(p, {2.0, 10.0, 0.05})) << name;  // falls with alpha_s
+  }
+  // exp_blend: omega_1 at D = 1 and omega_inf far away at the reference point; exp_plateau when both limits
+  // share a_ratio and b_alpha and c_alpha = 0
+  const CorrectionForm& blend = correction_form("exp_blend");
+  const std::vector<double> b{1.0, 0.6, 0.7, 0.4, 0.2, 0.1, 0.5, 0.05};
+  EXPECT_NEAR(blend.value(b, {1.0, forms::ratio_ref, forms::alpha_ref}), 1.0, 1e-15);
+  EXPECT_NEAR(blend.value(b, {1e6, forms::ratio_ref, forms::alpha_ref}), 0.6, 1e-15);
+  EXPECT_NEAR(blend.value(b, {1.0, 15.0, 0.1}), std::pow(1.5, 0.4), 1e-15);  // small cells: a_1
+  EXPECT_NEAR(blend.value(b, {1e6, 10.0, 0.2}), 0.6 * std::pow(2.0, -0.5) * std::exp(-0.05 * std::log(2.0) * std::log(2.0)),
+              1e-15);  // the plateau: b_inf and the curvature
+  const std::vector<double> nested{1.0, 0.6, 0.7, 0.4, 0.4, 0.3, 0.3, 0.0};
+  for (const CorrectionPoint& x : {CorrectionPoint{1.3, 5.0, 0.03}, CorrectionPoint{2.5, 15.0, 0.25}}) {
+    const double w = blend.value(nested, x);
+    EXPECT_NEAR(w, correction_form("exp_plateau").value(p, x), 1e-14 * w);
   }
   // filtered: exactly 1 at D = 1, bounded in (0, 1] for D >= 1
   const CorrectionForm& f = correction_form("filtered");

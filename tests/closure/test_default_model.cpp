@@ -133,8 +133,8 @@ TEST(DefaultModel, CoversItsPointsAndSaysWhereItExtrapolates) {
   for (const auto& p : points()) EXPECT_TRUE(m.covers(p.x)) << p.run << " Delta* " << p.x.delta_star;
   // The corners of the box without data behind them (data/models/README.md): inside the box, not covered.
   const std::vector<CorrectionPoint> corners = {
-      {1.0, 10.0, 0.15},   // a dense cell one particle size wide (the points there: alpha_s <= 0.091)
-      {3.0, 10.0, 0.04},   // a dilute coarse cell (alpha_s >= 0.066 at Delta* >= 2)
+      {1.0, 10.0, 0.15},   // a dense cell one particle size wide (the points there: alpha_s <= 0.119)
+      {3.0, 10.0, 0.025},  // a dilute coarse cell (alpha_s >= 0.032 at Delta* >= 2)
       {3.0, 15.0, 0.10},   // r = 15 in cells wider than 2 (d_s + d_b)
   };
   for (const CorrectionPoint& x : corners) {

@@ -23,7 +23,7 @@ def run(*args):
 
 with tempfile.TemporaryDirectory() as tmp:
     out = pathlib.Path(tmp) / "grid"
-    r = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, 10, 15, "--fractions", 0.06, 0.10, 0.16, "-o", out)
+    r = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, 10, 15, "--fractions", 0.03, 0.06, 0.10, 0.16, 0.25, "-o", out)
     check(r.returncode == 0, f"grid: exit {r.returncode}: {r.stderr}")
     reference = ROOT / "data/campaigns/reference"
     names = sorted(p.name for p in reference.glob("*.toml"))

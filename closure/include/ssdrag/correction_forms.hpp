@@ -20,6 +20,12 @@
 ///     f(D) = 1 - exp(-(D - 1) / lambda)                      (0 at D = 1, rising to 1)
 ///     h = 1 / (1 + exp(-z)),  z = h_0 - a_ratio ln(r / r_ref) + b_alpha ln(a / alpha_ref)
 ///   so 0 < omega <= 1 for D >= 1: the correction vanishes on the finest grid and saturates on coarse ones.
+/// - `exp_blend` (theta = [omega_1, omega_inf, lambda, a_1, a_inf, b_1, b_inf, c_alpha]): two limits, small
+///   cells and the plateau, each with its own dependence on r and alpha_s, blended by the exponential approach:
+///     omega = L_1 P + L_inf (1 - P),  P = exp(-(D - 1) / lambda),
+///     L_k = omega_k (r / r_ref)^a_k (a / alpha_ref)^(-b_k) exp(-c_alpha ln^2(a / alpha_ref)),  k = 1, inf.
+///   exp_plateau is the case a_1 = a_inf, b_1 = b_inf, c_alpha = 0. The DEM finds the alpha_s exponent larger
+///   in large cells than in small ones and steeper at high alpha_s (c_alpha > 0): data/models/README.md.
 ///
 /// The power laws and plateaus are positive for D >= 1 inside the default parameter bounds; for D < 1
 /// (cells finer than d_s + d_b) the forms extrapolate, and models clamp D into their validity box.
@@ -37,5 +43,6 @@ std::unique_ptr<CorrectionForm> make_constant();
 std::unique_ptr<CorrectionForm> make_exp_plateau();
 std::unique_ptr<CorrectionForm> make_power_plateau();
 std::unique_ptr<CorrectionForm> make_filtered();
+std::unique_ptr<CorrectionForm> make_exp_blend();
 
 }  // namespace ssdrag::forms

@@ -46,14 +46,30 @@ struct FilteredOmega {
   }
 };
 
+/// omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = W_k exp(-(b_k + c l) l) with
+/// l = ln(max(a, floor)/alpha_ref) and W_k = omega_k (r / r_ref)^a_k precomputed.
+struct BlendOmega {
+  double W1, Winf, inv_lambda, b1, binf, c;
+  double operator()(double D, double alpha_s) const {
+    constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
+    const double a = alpha_s > floor ? alpha_s : floor;
+    const double l = fast_log(a * inv_ref);
+    const double P = fast_exp((1.0 - D) * inv_lambda);
+    const double L1 = W1 * fast_exp(-(b1 + c * l) * l);
+    const double Linf = Winf * fast_exp(-(binf + c * l) * l);
+    return L1 * P + Linf * (1.0 - P);
+  }
+};
+
 /// A built-in form's kernel with its constants for one (theta, r), or `generic` for any other form
 /// (evaluated through CorrectionForm::value_n).
 struct FormKernel {
-  enum class Kind { generic, constant, exp_plateau, power_plateau, filtered } kind = Kind::generic;
+  enum class Kind { generic, constant, exp_plateau, power_plateau, filtered, exp_blend } kind = Kind::generic;
   ConstantOmega constant{};
   PlateauOmega<true> exp_plateau{};
   PlateauOmega<false> power_plateau{};
   FilteredOmega filtered{};
+  BlendOmega exp_blend{};
 };
 
 /// The kernel of `form` at parameters theta and size ratio r (implemented next to the forms).
@@ -62,6 +78,7 @@ FormKernel form_kernel(const CorrectionForm& form, std::span<const double> theta
 PlateauOmega<true> exp_plateau_kernel(std::span<const double> theta, double ratio);
 PlateauOmega<false> power_plateau_kernel(std::span<const double> theta, double ratio);
 FilteredOmega filtered_kernel(std::span<const double> theta, double ratio);
+BlendOmega exp_blend_kernel(std::span<const double> theta, double ratio);
 
 /// omega[i] = kernel(delta_star[i], alpha_s[i]) for the built-in forms.
 void omega_n(const PlateauOmega<true>& w, std::size_t n, const double* delta_star, const double* alpha_s,
@@ -69,5 +86,6 @@ void omega_n(const PlateauOmega<true>& w, std::size_t n, const double* delta_sta
 void omega_n(const PlateauOmega<false>& w, std::size_t n, const double* delta_star, const double* alpha_s,
              double* omega);
 void omega_n(const FilteredOmega& w, std::size_t n, const double* delta_star, const double* alpha_s, double* omega);
+void omega_n(const BlendOmega& w, std::size_t n, const double* delta_star, const double* alpha_s, double* omega);
 
 }  // namespace ssdrag::detail
