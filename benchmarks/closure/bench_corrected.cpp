@@ -38,7 +38,9 @@ ssdrag::Mixture paper_mixture() {
   return m;
 }
 
+/// A model of `form` with every term active; "default": the built-in default model (what a solver gets).
 ssdrag::CorrectionModel model_for(const std::string& form) {
+  if (form == "default") return ssdrag::default_model();
   const ssdrag::CorrectionForm& f = ssdrag::correction_form(form);
   std::vector<double> theta(f.initial_guess().begin(), f.initial_guess().end());
   for (std::size_t k = 0; k < theta.size(); ++k) theta[k] += 0.1 * static_cast<double>(k + 1);  // all terms active
@@ -108,4 +110,6 @@ BENCHMARK_CAPTURE(BM_Corrected, constant, std::string("constant"))->Arg(kSmall)-
 BENCHMARK_CAPTURE(BM_Corrected, exp_plateau, std::string("exp_plateau"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, power_plateau, std::string("power_plateau"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, filtered, std::string("filtered"))->Arg(kSmall)->Arg(kLarge);
+BENCHMARK_CAPTURE(BM_Corrected, exp_blend, std::string("exp_blend"))->Arg(kSmall)->Arg(kLarge);
+BENCHMARK_CAPTURE(BM_Corrected, default, std::string("default"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_MAIN();

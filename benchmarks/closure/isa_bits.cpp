@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 #include "ssdrag/ssdrag.hpp"
 int main() {
@@ -11,8 +12,10 @@ int main() {
   std::mt19937_64 g(3); std::uniform_real_distribution<double> u(0, 1);
   for (std::size_t i = 0; i < n; ++i) { as[i] = 0.3 * u(g); ab[i] = 0.2 * u(g); sl[i] = u(g); dl[i] = 3e-4 + 3e-2 * u(g); }
   ssdrag::Mixture m; m.d_s_m = 5e-4; m.d_b_m = 5e-3; m.rho_s_kg_m3 = m.rho_b_kg_m3 = 2500; m.restitution = 0.9; m.friction = 0.1;
-  for (const char* f : {"constant", "exp_plateau", "power_plateau", "filtered"}) {
-    const auto& form = ssdrag::correction_form(f);
+  for (const ssdrag::CorrectionForm* fp : ssdrag::correction_forms()) {  // every registered form
+    const auto& form = *fp;
+    const std::string name(form.name());
+    const char* f = name.c_str();
     std::vector<double> th(form.initial_guess().begin(), form.initial_guess().end());
     for (std::size_t k = 0; k < th.size(); ++k) th[k] += 0.13 * (k + 1);
     ssdrag::ValidityBox box; box.delta_star = {0.5, 40.0}; box.ratio = {5, 15}; box.alpha_s = {0.001, 0.3};
