@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write a campaign: one DEM case per (size ratio, stream fraction) from a base case file.
 
-  tools/make_campaign.py BASE.toml --ratios 5 10 15 --fractions 0.06 0.10 0.16 -o DIR
+  tools/make_campaign.py BASE.toml --ratios 5 10 15 --fractions 0.03 0.06 0.10 0.16 0.25 -o DIR
 
 Each case is BASE with [big].diameter = r x [stream].diameter and [stream].solid_fraction = f (every other
 key, your materials and contact included, as in BASE), named db<r>_f<100 f>.toml; DIR/fit.toml gets the
@@ -47,7 +47,7 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("base", type=Path, help="base case file (TOML, dem/README.md)")
     ap.add_argument("--ratios", type=float, nargs="+", required=True, help="size ratios d_b/d_s (> 1)")
-    ap.add_argument("--fractions", type=float, nargs="+", required=True, help="stream solid fractions (0, 0.35]")
+    ap.add_argument("--fractions", type=float, nargs="+", required=True, help="stream solid fractions (0, 0.33]")
     ap.add_argument("-o", "--output", type=Path, required=True, help="campaign directory to create")
     a = ap.parse_args(argv[1:])
     try:
@@ -64,8 +64,9 @@ def main(argv):
         if not r > 1:
             fail(f"--ratios: {r:g} is not above 1 (d_b must be bigger than d_s)")
     for f in a.fractions:
-        if not 0 < f <= 0.35:
-            fail(f"--fractions: {f:g} is outside (0, 0.35] (what the random placement reaches)")
+        if not 0 < f <= 0.33:
+            fail(f"--fractions: {f:g} is outside (0, 0.33] (what the random placement reaches with the default "
+                 "[stream].max_attempts: 0.35 stops at 0.34)")
     if a.output.exists():
         fail(f"{a.output} exists: choose a new directory (nothing is overwritten)")
     tmp = Path(tempfile.mkdtemp(prefix=a.output.name + ".", dir=a.output.resolve().parent))
