@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(ssdrag
-  VERSION 0.1.0
+  VERSION 0.2.0
   DESCRIPTION "Coarse-grid corrected solid-solid drag (Syamlal) for Euler-Euler solvers, with the DEM and calibration behind it"
   LANGUAGES C CXX Fortran)
 

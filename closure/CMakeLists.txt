@@ -23,9 +23,12 @@ add_library(ssdrag_closure
   src/c_api.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_model_text.cpp)
 add_library(ssdrag::closure ALIAS ssdrag_closure)
+# Before 1.0 a minor version may change the C++ ABI (0.2.0 did: CorrectionModel gained a coverage), so the
+# soname carries major.minor; the C API only grows.
+set(SSDRAG_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 set_target_properties(ssdrag_closure PROPERTIES
   OUTPUT_NAME ssdrag EXPORT_NAME closure
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  VERSION ${PROJECT_VERSION} SOVERSION ${SSDRAG_SOVERSION})
 target_include_directories(ssdrag_closure PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
@@ -45,7 +48,7 @@ add_library(ssdrag_fortran fortran/ssdrag.f90)
 add_library(ssdrag::fortran ALIAS ssdrag_fortran)
 set_target_properties(ssdrag_fortran PROPERTIES
   OUTPUT_NAME ssdrag_fortran EXPORT_NAME fortran
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  VERSION ${PROJECT_VERSION} SOVERSION ${SSDRAG_SOVERSION}
   Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fortran_modules)
 target_include_directories(ssdrag_fortran PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/fortran_modules>

@@ -20,7 +20,8 @@ for isa in default v3 v4; do
       -fopenmp-simd -ffp-contract=off -DSSDRAG_NO_MULTIVERSION $M -c $S/closure/src/$f.cpp -o $T/$isa/$f.o
   done
   others=$(ls $O/src/*.o | grep -vE '/(syamlal|corrected|correction_kernels|correction_forms)\.cpp\.o$')
-  c++ -shared -Wl,-soname,libssdrag.so.0 -o $T/$isa/libssdrag.so.0 $T/$isa/*.o $others $O/default_model_text.cpp.o \
+  soname=$(basename "$(readlink "$B/closure/libssdrag.so")")
+  c++ -shared -Wl,-soname,$soname -o $T/$isa/$soname $T/$isa/*.o $others $O/default_model_text.cpp.o \
     -ltomlplusplus
   LD_LIBRARY_PATH=$T/$isa $T/isa_bits > $T/$isa.txt
 done

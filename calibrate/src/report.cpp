@@ -207,9 +207,14 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
           xs.push_back({d, r, interpolate(prof, d)});
           if (!(d1 > d0)) break;
         }
+        // A model evaluated from its file is clamped into its box (FitResult::clamp_to): its band as well.
+        std::vector<CorrectionPoint> at = xs;
+        if (o.fit.clamp_to) {
+          for (CorrectionPoint& x : at) x = o.fit.clamp_to->clamp(x);
+        }
         const bool boot = o.bootstrap.theta.size() >= 2;
-        const std::vector<Band> band = boot ? omega_band(o.fit, o.bootstrap, xs)
-                                            : omega_band_delta(*o.fit.form, o.fit.theta, o.fit.covariance, xs,
+        const std::vector<Band> band = boot ? omega_band(o.fit, o.bootstrap, at)
+                                            : omega_band_delta(*o.fit.form, o.fit.theta, o.fit.covariance, at,
                                                                spec.bootstrap.level);
         for (std::size_t i = 0; i < xs.size(); ++i) {
           out << o.fit.name() << "," << r << "," << xs[i].delta_star << "," << xs[i].alpha_s << ","
@@ -294,9 +299,10 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       for (const DataPoint& p : data.points) xs.push_back(p.x);
       const Coverage c = Coverage::of_points(xs);
       md << "\n### Coverage\n\nThe points do not fill the box. Per Delta* the range of <alpha_s> and r they "
-            "span — the model file's `[coverage]`: between two columns the ranges are linear in Delta*, and "
-            "outside them the closure says omega is an extrapolation (`covers`, `covered_cells_n`, "
-            "`ssdrag_covered_n`).\n\n| Delta* |";
+            "span — what a fit of them writes as its model file's `[coverage]`"
+         << (options.model_file.empty() ? "" : " (these are the runs' points, not the evaluated model's coverage)")
+         << ": between two columns the ranges are linear in Delta*, and outside them the closure says omega is "
+            "an extrapolation (`covers`, `uncovered_cells_n`, `ssdrag_covered_n`).\n\n| Delta* |";
       for (double d : c.delta_star) md << " " << fmt(d) << " |";
       md << "\n|---|";
       for (std::size_t k = 0; k < c.delta_star.size(); ++k) md << "---|";

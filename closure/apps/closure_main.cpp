@@ -44,7 +44,8 @@ void print_table(const ssdrag::CorrectionModel& model) {
         const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, 0.5);
         bool clamped = false;
         const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, 0.5, delta, &clamped);
-        const bool covered = model.covers({delta / (mix.d_s_m + mix.d_b_m), mix.ratio(), alpha_s});
+        const double slip = 0.5;
+        const bool covered = ssdrag::uncovered_cells_n(model, mix, 1, &alpha_s, &alpha_b, &slip, &delta, nullptr) == 0;
         std::printf("%5.0f %8.2f %8.2e %10.4f %10.4f %14.6e %8.4f %14.6e %7s %7s\n", r, delta_star, delta, alpha_s,
                     alpha_b, K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no", covered ? "yes" : "no");
       }
@@ -105,7 +106,7 @@ int main(int argc, char** argv) {
       const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, slip);
       const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, slip, delta, &clamped);
       std::uint8_t covered = 0;
-      (void)ssdrag::covered_cells_n(model, mix, 1, &alpha_s, &alpha_b, &slip, &delta, &covered);
+      (void)ssdrag::uncovered_cells_n(model, mix, 1, &alpha_s, &alpha_b, &slip, &delta, &covered);
       std::printf("g0      = %.17g\nK_sb    = %.17g kg m^-3 s^-1\nomega   = %.17g\nK_cg    = %.17g kg m^-3 s^-1\n"
                   "clamped = %s\ncovered = %s%s\n",
                   ssdrag::g0(mix, alpha_s, alpha_b), K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no",

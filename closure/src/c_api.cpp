@@ -214,7 +214,7 @@ int ssdrag_covered_n(const ssdrag_model* model, const ssdrag_mixture* mix, size_
     const ssdrag::CorrectionModel& m = to_model(model);
     const ssdrag::Mixture mx = to_mixture(mix);
     if (covered == nullptr) {
-      const std::size_t u = ssdrag::covered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
+      const std::size_t u = ssdrag::uncovered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
       if (n_uncovered != nullptr) *n_uncovered = u;
       return;
     }
@@ -225,7 +225,7 @@ int ssdrag_covered_n(const ssdrag_model* model, const ssdrag_mixture* mix, size_
     try {
       do {
         const std::size_t len = std::min(kBlock, n - start);
-        u += ssdrag::covered_cells_n(m, mx, len, alpha_s + start, alpha_b + start, slip + start, delta + start,
+        u += ssdrag::uncovered_cells_n(m, mx, len, alpha_s + start, alpha_b + start, slip + start, delta + start,
                                      flags);
         for (std::size_t i = 0; i < len; ++i) covered[start + i] = flags[i];
         start += len;
@@ -233,7 +233,7 @@ int ssdrag_covered_n(const ssdrag_model* model, const ssdrag_mixture* mix, size_
     } catch (const ssdrag::InvalidArgument&) {
       // A block names its bad cell by its index in the block: the whole array again (the cells before it
       // passed) names it by the caller's index.
-      if (start > 0) (void)ssdrag::covered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
+      if (start > 0) (void)ssdrag::uncovered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
       throw;
     }
     if (n_uncovered != nullptr) *n_uncovered = u;

@@ -77,15 +77,15 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
     coverage_->validate();
     // Inside the box, so that a covered point is never clamped (the box is what omega is evaluated on).
     const Coverage& c = *coverage_;
-    auto outside = [&](const char* name, double v, const std::array<double, 2>& iv, const char* box_name) {
-      if (v >= iv[0] && v <= iv[1]) return;
-      std::ostringstream msg;
-      msg.precision(15);
-      msg << "coverage: " << name << " = " << v << " lies outside the validity box's " << box_name << " = [" << iv[0]
-          << ", " << iv[1] << "]";
-      throw InvalidArgument(msg.str());
-    };
     for (std::size_t j = 0; j < c.delta_star.size(); ++j) {
+      auto outside = [&](const char* name, double v, const std::array<double, 2>& iv, const char* box_name) {
+        if (v >= iv[0] && v <= iv[1]) return;
+        std::ostringstream msg;
+        msg.precision(15);
+        msg << "coverage: " << name << "[" << j << "] = " << v << " lies outside the validity box's " << box_name
+            << " = [" << iv[0] << ", " << iv[1] << "]";
+        throw InvalidArgument(msg.str());
+      };
       outside("delta_star", c.delta_star[j], box_.delta_star, "delta_star");
       outside("alpha_s_min", c.alpha_s_min[j], box_.alpha_s, "alpha_s");
       outside("alpha_s_max", c.alpha_s_max[j], box_.alpha_s, "alpha_s");
@@ -107,7 +107,9 @@ void check_point(const CorrectionPoint& x) {
 
 bool CorrectionModel::covers(const CorrectionPoint& x) const {
   check_point(x);
-  return box_.contains(x) && (!coverage_ || coverage_->covers(x));
+  // With a coverage it decides alone: it lies inside the box, and its node tolerance also applies at the
+  // first and last node (a cell of exactly d_s + d_b computes Delta* = 1 - 1 ulp from some diameters).
+  return coverage_ ? coverage_->covers(x) : box_.contains(x);
 }
 
 double CorrectionModel::omega(const CorrectionPoint& x, bool* clamped) const {

@@ -26,11 +26,16 @@ std::string entry(const char* array, std::size_t k, double v) {
 
 Coverage Coverage::of_points(std::span<const CorrectionPoint> points) {
   if (points.empty()) reject("no points");
-  std::vector<CorrectionPoint> sorted(points.begin(), points.end());
-  for (const CorrectionPoint& p : sorted) {
-    if (!std::isfinite(p.delta_star) || !std::isfinite(p.ratio) || !std::isfinite(p.alpha_s))
-      reject("a point is not finite");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const CorrectionPoint& p = points[i];
+    if (!std::isfinite(p.delta_star) || !std::isfinite(p.ratio) || !std::isfinite(p.alpha_s)) {
+      std::ostringstream msg;
+      msg << "point " << i << " is not finite (delta_star = " << p.delta_star << ", ratio = " << p.ratio
+          << ", alpha_s = " << p.alpha_s << ")";
+      reject(msg.str());
+    }
   }
+  std::vector<CorrectionPoint> sorted(points.begin(), points.end());
   std::sort(sorted.begin(), sorted.end(),
             [](const CorrectionPoint& a, const CorrectionPoint& b) { return a.delta_star < b.delta_star; });
   Coverage c;
@@ -90,30 +95,37 @@ void Coverage::validate() const {
 
 bool Coverage::covers(const CorrectionPoint& x) const {
   const std::size_t n = delta_star.size();
-  if (n == 0) return false;
+  if (n == 0 || alpha_s_min.size() != n || alpha_s_max.size() != n || ratio_min.size() != n || ratio_max.size() != n)
+    return false;  // not a valid coverage (validate() says why)
   auto inside = [&](std::size_t k, double t) {  // the ranges at t of the way from node k to node k + 1
     auto at = [&](const std::vector<double>& v) { return t == 0.0 ? v[k] : v[k] + t * (v[k + 1] - v[k]); };
     return x.alpha_s >= at(alpha_s_min) && x.alpha_s <= at(alpha_s_max) && x.ratio >= at(ratio_min) &&
            x.ratio <= at(ratio_max);
   };
   // A Delta* within the nodes' tolerance of a node is that node (the same CV edge computed from other
-  // diameters), so every point a coverage was made of is covered.
+  // diameters), so every point a coverage was made of is covered -- when two nodes are that close, either's
+  // ranges will do.
   const auto near = [&](std::size_t k) { return std::abs(x.delta_star - delta_star[k]) <= kSameDeltaStar * delta_star[k]; };
   const auto it = std::upper_bound(delta_star.begin(), delta_star.end(), x.delta_star);
   const auto above = static_cast<std::size_t>(it - delta_star.begin());  // first node > x
-  if (above < n && near(above)) return inside(above, 0.0);
-  if (above == 0) return false;  // below the first node
+  bool at_node = false;
+  for (const std::size_t k : {above, above - 1}) {  // above - 1 wraps to SIZE_MAX when above = 0
+    if (k < n && near(k)) {
+      if (inside(k, 0.0)) return true;
+      at_node = true;
+    }
+  }
+  if (at_node || above == 0 || above == n) return false;  // at a node but outside its ranges, or beyond the nodes
   const std::size_t k = above - 1;
-  if (near(k) || k + 1 == n) return near(k) && inside(k, 0.0);
   return inside(k, (x.delta_star - delta_star[k]) / (delta_star[k + 1] - delta_star[k]));
 }
 
-std::size_t covered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
-                            const double* alpha_b, const double* slip_m_s, const double* delta_m,
-                            std::uint8_t* covered) {
+std::size_t uncovered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
+                              const double* alpha_b, const double* slip_m_s, const double* delta_m,
+                              std::uint8_t* covered) {
   validate(mix);
   if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || delta_m == nullptr)) {
-    throw InvalidArgument("covered_cells_n: null array pointer with n > 0");
+    throw InvalidArgument("uncovered_cells_n: null array pointer with n > 0");
   }
   const double ratio = mix.ratio();
   if (!(ratio >= 1.0)) {
@@ -122,8 +134,7 @@ std::size_t covered_cells_n(const CorrectionModel& model, const Mixture& mix, st
     throw InvalidArgument(msg.str());
   }
   const double inv_d_sum = 1.0 / (mix.d_s_m + mix.d_b_m);
-  const ValidityBox& box = model.validity();
-  const std::optional<Coverage>& cov = model.coverage();
+
   std::size_t uncovered = 0;
   for (std::size_t i = 0; i < n; ++i) {
     validate_cell(alpha_s[i], alpha_b[i], slip_m_s[i], i);
@@ -136,7 +147,7 @@ std::size_t covered_cells_n(const CorrectionModel& model, const Mixture& mix, st
     bool ok = true;
     if (alpha_s[i] > 0.0 && alpha_b[i] > 0.0 && slip_m_s[i] > 0.0) {  // omega is used
       const CorrectionPoint x{delta_m[i] * inv_d_sum, ratio, alpha_s[i]};
-      ok = box.contains(x) && (!cov || cov->covers(x));
+      ok = model.covers(x);  // x is valid: the cell checks above
     }
     uncovered += ok ? 0 : 1;
     if (covered != nullptr) covered[i] = ok ? 1 : 0;

@@ -28,6 +28,10 @@ MixtureConstants mixture_constants(const Mixture& mix) {
 }  // namespace detail
 
 void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t index) {
+  // The checks first: callers run this on every cell, the message only on a bad one.
+  if (alpha_s >= 0.0 && alpha_s < 1.0 && alpha_b >= 0.0 && alpha_b < 1.0 && alpha_s + alpha_b < 1.0 &&
+      slip_m_s >= 0.0 && slip_m_s < 1.0e300)
+    return;
   std::ostringstream msg;
   msg.precision(15);
   msg << "cell " << index << ": ";
@@ -37,10 +41,8 @@ void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t 
     msg << "alpha_b = " << alpha_b << " is out of range; allowed: [0, 1)";
   } else if (!(alpha_s + alpha_b < 1.0)) {
     msg << "alpha_s + alpha_b = " << alpha_s + alpha_b << " leaves no void; allowed: alpha_s + alpha_b < 1";
-  } else if (!(slip_m_s >= 0.0 && slip_m_s < 1.0e300)) {
-    msg << "slip |u_b - u_s| = " << slip_m_s << " m/s is out of range; allowed: finite, >= 0";
   } else {
-    return;
+    msg << "slip |u_b - u_s| = " << slip_m_s << " m/s is out of range; allowed: finite, >= 0";
   }
   throw InvalidArgument(msg.str());
 }

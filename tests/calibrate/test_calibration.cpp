@@ -271,7 +271,8 @@ TEST(Report, EvaluateModelFromItsFile) {
   const ssdrag::CorrectionModel fitted = ssdrag::load_model(dir / "m.toml");
   ssdrag::ValidityBox small = fitted.validity();
   small.delta_star = {1.0, 2.0};
-  const ssdrag::CorrectionModel boxed(fitted.form(), {fitted.parameters().begin(), fitted.parameters().end()}, small);
+  const ssdrag::CorrectionModel boxed(fitted.form(), {fitted.parameters().begin(), fitted.parameters().end()}, small,
+                                      fitted.provenance(), {fitted.covariance().begin(), fitted.covariance().end()});
   const Calibration ev3 = evaluate_model(boxed, data);
   double chi2 = 0.0;
   std::size_t outside = 0;
@@ -288,6 +289,28 @@ TEST(Report, EvaluateModelFromItsFile) {
   EXPECT_GT(outside, 3u);
   EXPECT_NEAR(ev3.best().fit.chi2, chi2, 1e-12 * chi2);
   EXPECT_GT(ev3.best().fit.chi2, ev.best().fit.chi2);  // the clamp costs on those points
+  // The report's curves and their bands are the clamped model's: omega inside its own band everywhere.
+  (void)write_report(dir / "rep3", data, ev3, spec, ro);
+  std::istringstream curves(slurp(dir / "rep3" / "curves.csv"));
+  std::string line;
+  std::getline(curves, line);  // header: form,ratio,delta_star,alpha_s,omega,lo,hi,band
+  std::size_t rows = 0, beyond_box = 0, wide = 0, past_one = 0;
+  while (std::getline(curves, line)) {
+    std::vector<double> v;
+    std::istringstream fields(line.substr(line.find(',') + 1));
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::atof(f.c_str()));
+    ASSERT_GE(v.size(), 6u) << line;
+    ++rows;
+    beyond_box += v[1] > 2.0 ? 1 : 0;
+    EXPECT_LE(v[4], v[3] + 1e-12) << line;  // lo <= omega <= hi
+    EXPECT_GE(v[5], v[3] - 1e-12) << line;
+    if (v[1] > 1.0) {  // filtered is 1 at Delta* = 1 whatever its parameters: no band there
+      ++past_one;
+      wide += v[5] > v[4] ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(wide, past_one) << "every band beyond Delta* = 1 has a width (the model's covariance)";
+  EXPECT_GT(beyond_box, 10u) << "the curves reach beyond the box (Delta* > 2) out of " << rows;
 }
 
 // The command line end to end: synthetic runs, fit, model file, report with figures (when Debian's Python

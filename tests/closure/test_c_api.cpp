@@ -254,7 +254,7 @@ struct Cells {
   }
 };
 
-/// ssdrag_covered_n equals covered_cells_n cell by cell and with an independent per-cell reference
+/// ssdrag_covered_n equals uncovered_cells_n cell by cell and with an independent per-cell reference
 /// (CorrectionModel::covers at the cell's point, K = 0 cells covered); NULL outputs work.
 void expect_covered_n_matches(const ssdrag_model* model, const ssdrag::CorrectionModel& cpp) {
   const ssdrag_mixture cm = c_mixture();
@@ -269,7 +269,7 @@ void expect_covered_n_matches(const ssdrag_model* model, const ssdrag::Correctio
             SSDRAG_OK)
       << ssdrag_last_error();
   const std::size_t ref_uncovered =
-      ssdrag::covered_cells_n(cpp, m, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), ref.data());
+      ssdrag::uncovered_cells_n(cpp, m, n, c.as.data(), c.ab.data(), c.slip.data(), c.delta.data(), ref.data());
   EXPECT_EQ(n_uncovered, ref_uncovered);
   std::size_t zeros = 0, k0 = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -384,7 +384,9 @@ TEST(CApi, CoverageOfTheDefaultModel) {
   const ssdrag::CorrectionModel& cpp = ssdrag::default_model();
   int has = -1;
   ASSERT_EQ(ssdrag_model_has_coverage(model.p, &has), SSDRAG_OK);
-  EXPECT_EQ(has, cpp.coverage().has_value() ? 1 : 0);  // the shipped default has one once it is refitted
+  // Whether the built-in model file has a [coverage] table (the shipped default has: a fit writes one).
+  EXPECT_EQ(has, ssdrag::default_model_text().find("\n[coverage]") != std::string_view::npos ? 1 : 0);
+  EXPECT_EQ(has, cpp.coverage().has_value() ? 1 : 0);
   expect_omega_covered_matches(model.p, cpp);
   expect_covered_n_matches(model.p, cpp);
 }

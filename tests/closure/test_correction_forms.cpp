@@ -48,7 +48,7 @@ TEST(CorrectionForms, HandValues) {
   EXPECT_EQ(correction_form("constant").value(std::vector<double>{0.37}, x), 0.37);
   // 1.2 1.5^0.3 1.6^-0.2 e^(-0.1 ln^2 1.6) e^-1.25 + 0.7 1.5^-0.2 1.6^-0.5 e^(-0.1 ln^2 1.6) (1 - e^-1.25)
   const std::vector<double> blend{1.2, 0.7, 0.8, 0.3, -0.2, 0.2, 0.5, 0.1};
-  EXPECT_NEAR(correction_form("exp_blend").value(blend, x), 0.701855689635168360977839522244, 1e-14);
+  EXPECT_NEAR(correction_form("exp_blend").value(blend, x), 0.701855689635168419575282322492, 1e-14);
 }
 
 TEST(CorrectionForms, ShapesTheFormsPromise) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,22 @@ TEST(Coverage, InterpolatesTheRangesLinearlyBetweenNodes) {
   EXPECT_FALSE(c.covers({2.0, 10.0, 0.04}));
 }
 
+TEST(Coverage, EveryPointItWasMadeOfIsCoveredEvenWhenNodesAreWithinTheTolerance) {
+  // Delta* 1, 1 + 0.8e-9, 1 + 1.6e-9: the first two make one node, the third another 1.2e-9 away; the middle
+  // point is within the tolerance of both nodes and must be judged by its own one's ranges.
+  const std::vector<CorrectionPoint> pts = {{1.0, 10.0, 0.05}, {1.0 + 0.8e-9, 10.0, 0.20}, {1.0 + 1.6e-9, 10.0, 0.06}};
+  const Coverage c = Coverage::of_points(pts);
+  ASSERT_EQ(c.delta_star.size(), 2u);
+  for (const CorrectionPoint& p : pts) EXPECT_TRUE(c.covers(p)) << p.delta_star - 1.0 << " " << p.alpha_s;
+  EXPECT_FALSE(c.covers({1.0 + 0.8e-9, 10.0, 0.21}));  // outside both nodes' ranges
+}
+
+TEST(Coverage, ArraysOfDifferentLengthsCoverNothing) {
+  Coverage c = two_nodes();
+  c.alpha_s_max.pop_back();
+  EXPECT_FALSE(c.covers({1.0, 10.0, 0.05}));  // no out-of-bounds read; validate() says why
+}
+
 TEST(Coverage, OneNodeCoversOnlyItsDeltaStar) {
   const Coverage c{{1.5}, {0.05}, {0.1}, {10.0}, {10.0}};
   EXPECT_NO_THROW(c.validate());
@@ -143,7 +160,7 @@ TEST(CorrectionModelCoverage, MustLieInsideTheValidityBox) {
     (void)constant_model(two_nodes(), box);
     ADD_FAILURE() << "a coverage reaching r = 15 was accepted in a box up to r = 12";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("ratio_max = 15 lies outside the validity box's ratio = [5, 12]"),
+    EXPECT_NE(std::string(e.what()).find("ratio_max[0] = 15 lies outside the validity box's ratio = [5, 12]"),
               std::string::npos)
         << e.what();
   }
@@ -206,7 +223,7 @@ TEST(CoveredCells, AreTheCellsWhoseOmegaPointIsCoveredAndZeroKCellsCount) {
   as.push_back(0.15); ab.push_back(0.1); slip.push_back(0.0); delta.push_back(10 * dsum); expect.push_back(true);
   std::vector<std::uint8_t> flags(as.size(), 7);
   const std::size_t n_out =
-      covered_cells_n(model, mix, as.size(), as.data(), ab.data(), slip.data(), delta.data(), flags.data());
+      uncovered_cells_n(model, mix, as.size(), as.data(), ab.data(), slip.data(), delta.data(), flags.data());
   std::size_t zeros = 0, ones = 0;
   for (std::size_t i = 0; i < as.size(); ++i) {
     EXPECT_EQ(flags[i], expect[i] ? 1 : 0) << "cell " << i;
@@ -216,7 +233,34 @@ TEST(CoveredCells, AreTheCellsWhoseOmegaPointIsCoveredAndZeroKCellsCount) {
   EXPECT_EQ(n_out, zeros);
   EXPECT_GT(zeros, 10u);  // the grid reaches outside the coverage...
   EXPECT_GT(ones, 10u);   // ... and inside it
-  EXPECT_EQ(covered_cells_n(model, mix, as.size(), as.data(), ab.data(), slip.data(), delta.data(), nullptr), n_out);
+  EXPECT_EQ(uncovered_cells_n(model, mix, as.size(), as.data(), ab.data(), slip.data(), delta.data(), nullptr), n_out);
+}
+
+TEST(CoveredCells, AClampedCellIsNeverCoveredAndACellOfExactlyOneDiameterSumIs) {
+  const CorrectionModel model = constant_model(two_nodes());
+  const Mixture mix = glass_mixture(10.0);
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t clamped_cells = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double a = 0.25 * u(g), b = 0.05 + 0.2 * u(g), slip = 0.5, delta = (0.5 + 3.0 * u(g)) * 11e-3;
+    bool clamped = false;
+    (void)corrected_coefficient(model, mix, a, b, slip, delta, &clamped);
+    std::uint8_t flag = 7;
+    (void)uncovered_cells_n(model, mix, 1, &a, &b, &slip, &delta, &flag);
+    if (clamped) {
+      ++clamped_cells;
+      EXPECT_EQ(flag, 0) << "alpha_s " << a << " delta " << delta;
+    }
+  }
+  EXPECT_GT(clamped_cells, 2000u);
+  // Delta = d_s + d_b computes Delta* = 1 - 1 ulp for these diameters: still the first node's cell.
+  Mixture m7 = glass_mixture(10.0);
+  m7.d_s_m = 0.7e-3;
+  m7.d_b_m = 7e-3;
+  const double delta = m7.d_s_m + m7.d_b_m, a = 0.05, b = 0.1, slip = 0.5;
+  ASSERT_LT(delta * (1.0 / (m7.d_s_m + m7.d_b_m)), 1.0);
+  EXPECT_EQ(uncovered_cells_n(model, m7, 1, &a, &b, &slip, &delta, nullptr), 0u);
 }
 
 TEST(CoveredCells, ValidateTheCellsAndTheMixture) {
@@ -225,22 +269,22 @@ TEST(CoveredCells, ValidateTheCellsAndTheMixture) {
   std::vector<double> as(5, 0.05), ab(5, 0.1), slip(5, 0.3), delta(5, 0.015);
   as[3] = -0.1;
   try {
-    (void)covered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr);
+    (void)uncovered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr);
     ADD_FAILURE() << "no error for alpha_s = -0.1";
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("cell 3: alpha_s = -0.1"), std::string::npos) << e.what();
   }
   as[3] = 0.05;
   delta[4] = 0.0;
-  EXPECT_THROW((void)covered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr),
+  EXPECT_THROW((void)uncovered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr),
                InvalidArgument);
   delta[4] = 0.015;
-  EXPECT_THROW((void)covered_cells_n(model, glass_mixture(0.5), 5, as.data(), ab.data(), slip.data(), delta.data(),
+  EXPECT_THROW((void)uncovered_cells_n(model, glass_mixture(0.5), 5, as.data(), ab.data(), slip.data(), delta.data(),
                                      nullptr),
                InvalidArgument);  // phase b must be the bigger one
-  EXPECT_THROW((void)covered_cells_n(model, mix, 5, nullptr, ab.data(), slip.data(), delta.data(), nullptr),
+  EXPECT_THROW((void)uncovered_cells_n(model, mix, 5, nullptr, ab.data(), slip.data(), delta.data(), nullptr),
                InvalidArgument);
-  EXPECT_EQ(covered_cells_n(model, mix, 0, nullptr, nullptr, nullptr, nullptr, nullptr), 0u);
+  EXPECT_EQ(uncovered_cells_n(model, mix, 0, nullptr, nullptr, nullptr, nullptr, nullptr), 0u);
 }
 
 const char* kModelText = R"(
@@ -316,7 +360,7 @@ TEST(ModelFileCoverage, MalformedCoverageNamesFileAndKey) {
   expect_file_error(with(t, "delta_star = [1.0, 2.0]", "delta_star = [2.0, 1.0]"),
                     "delta_star[1] = 1 must be greater than the node before it");
   expect_file_error(with(t, "alpha_s_max = [0.09, 0.17]", "alpha_s_max = [0.09, 0.25]"),
-                    "alpha_s_max = 0.25 lies outside the validity box's alpha_s = [0.03, 0.2]");
+                    "alpha_s_max[1] = 0.25 lies outside the validity box's alpha_s = [0.03, 0.2]");
   const std::string no_table = t.substr(0, t.find("[coverage]")) + t.substr(t.find("[provenance]"));
   expect_file_error("coverage = 1\n" + no_table, "key 'coverage': must be a table");
 }

@@ -13,7 +13,7 @@ program fortran_driver
   character(len=512) :: path, cov_path
   integer :: ierr, rdf, i, n_clamped, n_uncovered
   logical :: clamped, has, covered
-  ! coverage points (Delta*, r, alpha_s) and cells of the model with a coverage (tests/fortran/CMakeLists.txt)
+  ! coverage points (Delta*, r, alpha_s) and cells of the model with a coverage (written by tests/fortran/test_fortran_matches_cpp.cpp)
   real(c_double), parameter :: cov_pt(3, 6) = reshape([ &
       1.5_c_double, 10.0_c_double, 0.1_c_double, &   ! inside the coverage
       1.5_c_double, 10.0_c_double, 0.16_c_double, &  ! in the box, above the coverage's alpha_s

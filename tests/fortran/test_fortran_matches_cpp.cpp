@@ -134,7 +134,7 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   const double dstar[8] = {1.5, 1.5, 3.0, 3.0, 3.0, 5.0, 3.0, 3.5};
   for (int i = 0; i < 8; ++i) cdelta[i] = 5.5e-3 * dstar[i];
   std::uint8_t ref[8];
-  const std::size_t uncovered = ssdrag::covered_cells_n(cov, mix, 8, cas, cab, cslip, cdelta, ref);
+  const std::size_t uncovered = ssdrag::uncovered_cells_n(cov, mix, 8, cas, cab, cslip, cdelta, ref);
   for (int i = 0; i < 8; ++i) EXPECT_EQ(flag("covered_n_" + std::to_string(i)), ref[i] == 1) << i;
   EXPECT_EQ(num(out, "n_uncovered"), static_cast<double>(uncovered));
   EXPECT_EQ(num(out, "n_uncovered_only"), static_cast<double>(uncovered));

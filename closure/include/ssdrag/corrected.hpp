@@ -33,8 +33,8 @@ std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture&
 /// naming the index); the validity policy is not applied (strict mode does not throw here).
 /// \param covered optional (may be null): n flags (undefined on error).
 /// \return the number of cells not covered.
-std::size_t covered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
-                            const double* alpha_b, const double* slip_m_s, const double* delta_m,
-                            std::uint8_t* covered);
+std::size_t uncovered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
+                              const double* alpha_b, const double* slip_m_s, const double* delta_m,
+                              std::uint8_t* covered);
 
 }  // namespace ssdrag

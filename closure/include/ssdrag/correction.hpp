@@ -11,8 +11,8 @@
 /// are TOML (see model_file.hpp).
 #include <array>
 #include <cstddef>
-#include <span>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -114,9 +114,10 @@ class CorrectionModel {
   /// [0, 1)), OutOfValidity in strict mode outside the box. `clamped` (optional) reports a clamp.
   [[nodiscard]] double omega(const CorrectionPoint& x, bool* clamped = nullptr) const;
 
-  /// \brief Whether omega at x rests on the model's data: false outside the validity box, true inside it
-  /// for a model without a coverage, else Coverage::covers(x). Inputs checked as by omega(); the policy
-  /// does not apply (strict mode does not throw here).
+  /// \brief Whether omega at x rests on the model's data: for a model with a coverage Coverage::covers(x)
+  /// (which lies inside the validity box; a Delta* within 1e-9 of its first or last node counts, although
+  /// omega there is clamped by that much), for a model without one whether x is inside the box. Inputs
+  /// checked as by omega(); the policy does not apply (strict mode does not throw here).
   [[nodiscard]] bool covers(const CorrectionPoint& x) const;
 
  private:

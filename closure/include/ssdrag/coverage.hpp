@@ -35,7 +35,8 @@ struct Coverage {
   /// the nodes are finite, > 0 and strictly ascending, and each range is finite with min <= max.
   void validate() const;
 
-  /// Whether x is covered (see the file comment). x must be finite.
+  /// Whether x is covered (see the file comment). x must be finite; the coverage valid (validate(): false
+  /// for arrays of different lengths, unspecified for unsorted nodes).
   [[nodiscard]] bool covers(const CorrectionPoint& x) const;
 };
 
