@@ -6,6 +6,7 @@
 // and compare cells_per_s of BM_Corrected/<form>/<n> with BM_StreamBound/<n> for the same n.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -87,6 +88,21 @@ void BM_Corrected(benchmark::State& state, const std::string& form) {
   set_counters(state, n);
 }
 
+/// The coverage check of the same cells (uncovered_cells_n), for the built-in default: a diagnostic pass.
+void BM_Covered(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Cells c(n);
+  std::vector<std::uint8_t> flags(n);
+  const ssdrag::CorrectionModel& model = ssdrag::default_model();
+  const ssdrag::Mixture mix = paper_mixture();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ssdrag::uncovered_cells_n(model, mix, n, c.alpha_s.data(), c.alpha_b.data(),
+                                                       c.slip.data(), c.delta.data(), flags.data()));
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, n);
+}
+
 void BM_Syamlal(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   Cells c(n);
@@ -112,4 +128,5 @@ BENCHMARK_CAPTURE(BM_Corrected, power_plateau, std::string("power_plateau"))->Ar
 BENCHMARK_CAPTURE(BM_Corrected, filtered, std::string("filtered"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, exp_blend, std::string("exp_blend"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, default, std::string("default"))->Arg(kSmall)->Arg(kLarge);
+BENCHMARK(BM_Covered)->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_MAIN();

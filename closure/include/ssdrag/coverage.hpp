@@ -10,7 +10,11 @@
 /// points there span; between two nodes both ranges are interpolated linearly in Delta*. A point
 /// (Delta*, r, alpha_s) is covered when Delta* lies within the nodes and alpha_s and r lie in the
 /// (interpolated) ranges, bounds included; a Delta* within 1e-9 (relative) of a node counts as that node.
-/// Nothing else is widened: a point is covered when the data bracket it this way.
+/// Nothing else is widened: a point is covered when the data bracket it this way. What it cannot say: at a
+/// node the alpha_s range is the union over the node's ratios (for the reference campaign the per-ratio ranges
+/// nearly coincide; a campaign whose ratios see different alpha_s would be over-claimed), an r between two
+/// fitted ratios counts as covered (leave-one-ratio-out cross-validation tells how well that works), and a gap
+/// inside a range is invisible.
 #include <cstddef>
 #include <span>
 #include <vector>
