@@ -75,7 +75,7 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
   check_interval("alpha_s", box_.alpha_s);
   if (coverage_) {
     coverage_->validate();
-    // Inside the box, so that a covered point is never clamped (the box is what omega is evaluated on).
+    // Inside the box, so that a covered point is not clamped (beyond the 1e-9 node tolerance of Coverage).
     const Coverage& c = *coverage_;
     for (std::size_t j = 0; j < c.delta_star.size(); ++j) {
       auto outside = [&](const char* name, double v, const std::array<double, 2>& iv, const char* box_name) {
