@@ -10,6 +10,9 @@ Reads points.csv, curves.csv and forms.csv written by `ssdrag-calibrate fit --re
   omega_vs_alpha  omega against <alpha_s> (Fig. 10), data and the best form at the data points
   residuals       normalised residuals (omega - omega_fit)/sem of the best form against Delta*, r, <alpha_s>
   parity          omega_fit against omega, with sem error bars
+  coverage        where the points are in (Delta*, <alpha_s>), coloured by omega, marked by r: the validity box
+                  (their bounding box) and the coverage a fit of them writes (per Delta* the range of their
+                  <alpha_s>, linear in Delta* between) -- outside it the model extrapolates
 Needs matplotlib (Debian: python3-matplotlib); only the standard library otherwise.
 """
 import csv
@@ -121,6 +124,41 @@ def main(out_dir):
     ax.set_aspect("equal")
     ax.legend(fontsize=7)
     save(fig, out_dir, "parity")
+
+    # coverage
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    xs = sorted((num(p, "delta_star"), num(p, "alpha_s")) for p in points)
+    nodes = []  # [Delta*, alpha_min, alpha_max], Delta* equal within 1e-9 (relative) as one node, as the closure
+    for d, a in xs:
+        if nodes and d - nodes[-1][0] <= 1e-9 * nodes[-1][0]:
+            nodes[-1][1], nodes[-1][2] = min(nodes[-1][1], a), max(nodes[-1][2], a)
+        else:
+            nodes.append([d, a, a])
+    ax.fill_between([n[0] for n in nodes], [n[1] for n in nodes], [n[2] for n in nodes], color="tab:green",
+                    alpha=0.15, lw=0, label="coverage of these points (what a fit of them writes)")
+    d_lo, d_hi = xs[0][0], xs[-1][0]
+    a_lo, a_hi = min(a for _, a in xs), max(a for _, a in xs)
+    ax.plot([d_lo, d_hi, d_hi, d_lo, d_lo], [a_lo, a_lo, a_hi, a_hi, a_lo], "k--", lw=0.8,
+            label="their bounding box (a fit's validity box)")
+    markers = ["o", "s", "^", "D", "v", "P", "X"]
+    w_all = [num(p, "omega") for p in points]
+    sc = None
+    for i, r in enumerate(ratios):
+        pts = [p for p in points if num(p, "ratio") == r]
+        sc = ax.scatter([num(p, "delta_star") for p in pts], [num(p, "alpha_s") for p in pts],
+                        c=[num(p, "omega") for p in pts], cmap="viridis", vmin=min(w_all), vmax=max(w_all),
+                        marker=markers[i % len(markers)], s=28, edgecolors="k", linewidths=0.4, label=f"r = {r:g}")
+    if sc is not None:
+        fig.colorbar(sc, ax=ax, label=r"$\omega$ (DEM)")
+    ax.set_xlabel(r"$\Delta^* = L/(d_s+d_b)$")
+    ax.set_ylabel(r"$\langle\alpha_s\rangle$ in the CV")
+    ax.set_title("where the points are")
+    leg = ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)  # below: the plot is full
+    for h in getattr(leg, "legend_handles", None) or leg.legendHandles:  # the markers' shape, not one omega's colour
+        if hasattr(h, "set_array"):
+            h.set_array(None)
+            h.set_facecolor("lightgrey")
+    save(fig, out_dir, "coverage")
 
 
 if __name__ == "__main__":

@@ -267,7 +267,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     status.figures_ok = (rc == 0);
     status.figures_message = "ran: " + cmd + (rc == 0 ? "" : " -> failed (exit " + std::to_string(rc) + "), see plot.log");
     if (status.figures_ok) {
-      for (const char* f : {"omega_vs_delta", "omega_vs_alpha", "residuals", "parity"}) {
+      for (const char* f : {"omega_vs_delta", "omega_vs_alpha", "residuals", "parity", "coverage"}) {
         for (const char* ext : {".png", ".svg"}) status.files.push_back((directory / (std::string(f) + ext)).string());
       }
     }

@@ -339,7 +339,7 @@ TEST(CommandLine, SyntheticFitReportAndBadInput) {
   EXPECT_NE(slurp(dir / "fit.log").find("GN_DIRECT_L"), std::string::npos);
   if (figures) {
     for (const char* f : {"omega_vs_delta.png", "omega_vs_delta.svg", "omega_vs_alpha.png", "residuals.svg",
-                          "parity.png"}) {
+                          "parity.png", "coverage.png", "coverage.svg"}) {
       EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
     }
   }
