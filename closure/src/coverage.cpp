@@ -99,15 +99,16 @@ bool Coverage::covers(const CorrectionPoint& x) const {
     return false;  // not a valid coverage (validate() says why)
   auto inside = [&](std::size_t k, double t) {  // the ranges at t of the way from node k to node k + 1
     auto at = [&](const std::vector<double>& v) { return t == 0.0 ? v[k] : v[k] + t * (v[k + 1] - v[k]); };
-    return x.alpha_s >= at(alpha_s_min) && x.alpha_s <= at(alpha_s_max) && x.ratio >= at(ratio_min) &&
-           x.ratio <= at(ratio_max);
+    // & rather than &&: on a field of cells the outcome is hard to predict, four compares are cheaper
+    return (x.alpha_s >= at(alpha_s_min)) & (x.alpha_s <= at(alpha_s_max)) & (x.ratio >= at(ratio_min)) &
+           (x.ratio <= at(ratio_max));
   };
   // A Delta* within the nodes' tolerance of a node is that node (the same CV edge computed from other
   // diameters), so every point a coverage was made of is covered -- when two nodes are that close, either's
   // ranges will do.
   const auto near = [&](std::size_t k) { return std::abs(x.delta_star - delta_star[k]) <= kSameDeltaStar * delta_star[k]; };
-  const auto it = std::upper_bound(delta_star.begin(), delta_star.end(), x.delta_star);
-  const auto above = static_cast<std::size_t>(it - delta_star.begin());  // first node > x
+  std::size_t above = 0;  // the first node > x (std::upper_bound; a branch-free count over the few nodes)
+  for (const double d : delta_star) above += d <= x.delta_star ? 1 : 0;
   bool at_node = false;
   for (const std::size_t k : {above, above - 1}) {  // above - 1 wraps to SIZE_MAX when above = 0
     if (k < n && near(k)) {
