@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <new>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "ssdrag/corrected.hpp"
 #include "ssdrag/error.hpp"
@@ -127,6 +130,28 @@ int ssdrag_model_has_coverage(const ssdrag_model* model, int* has) {
   return guarded([&] {
     require(has, "has");
     *has = to_model(model).coverage().has_value() ? 1 : 0;
+  });
+}
+
+int ssdrag_model_coverage(const ssdrag_model* model, size_t capacity, size_t* n_nodes, double* delta_star,
+                          double* alpha_s_min, double* alpha_s_max, double* ratio_min, double* ratio_max) {
+  return guarded([&] {
+    require(n_nodes, "n_nodes");
+    const std::optional<ssdrag::Coverage>& c = to_model(model).coverage();
+    const std::size_t n = c ? c->delta_star.size() : 0;
+    double* const out[] = {delta_star, alpha_s_min, alpha_s_max, ratio_min, ratio_max};
+    const bool none = std::all_of(std::begin(out), std::end(out), [](const double* p) { return p == nullptr; });
+    if (!none) {
+      if (std::any_of(std::begin(out), std::end(out), [](const double* p) { return p == nullptr; }))
+        throw ssdrag::InvalidArgument("ssdrag_model_coverage: either all five arrays or none (to ask for the size)");
+      if (capacity < n)
+        throw ssdrag::InvalidArgument("ssdrag_model_coverage: capacity = " + std::to_string(capacity) +
+                                      " entries, the coverage has " + std::to_string(n) + " nodes");
+      const std::vector<double>* in[] = {&c->delta_star, &c->alpha_s_min, &c->alpha_s_max, &c->ratio_min,
+                                         &c->ratio_max};
+      for (int a = 0; a < 5 && n > 0; ++a) std::copy(in[a]->begin(), in[a]->end(), out[a]);
+    }
+    *n_nodes = n;
   });
 }
 

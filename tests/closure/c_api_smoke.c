@@ -10,7 +10,7 @@ int main(void) {
   double K = -1.0, Kc = -1.0, as[3] = {0.16, 0.0, 0.1}, ab[3] = {0.05, 0.05, 0.1}, slip[3] = {0.5, 0.5, 0.0};
   double delta[3] = {3e-3, 3e-3, 3e-3}, Kn[3], omega = 0.0;
   int status, has = -1, covered = -1, covered_n[3] = {-1, -1, -1};
-  size_t n_uncovered = 99;
+  size_t n_uncovered = 99, n_nodes = 99;
   mix.d_s = 5e-4;
   mix.d_b = 2.5e-3;
   mix.rho_s = mix.rho_b = 2500.0;
@@ -31,6 +31,9 @@ int main(void) {
   if (ssdrag_covered_n(model, &mix, 3, as, ab, slip, delta, covered_n, &n_uncovered) != SSDRAG_OK) return 11;
   /* cells 1 and 2 have K = 0: covered */
   if (covered_n[1] != 1 || covered_n[2] != 1 || n_uncovered != (size_t)(covered_n[0] == 0)) return 12;
+  /* the number of coverage nodes: none exactly when the model has no coverage */
+  if (ssdrag_model_coverage(model, 0, &n_nodes, NULL, NULL, NULL, NULL, NULL) != SSDRAG_OK || (n_nodes > 0) != (has == 1))
+    return 13;
   status = ssdrag_syamlal(&mix, 0.7, 0.3, 0.5, &K);
   if (status != SSDRAG_ERR_INVALID_ARGUMENT || ssdrag_last_error()[0] == '\0') return 7;
   printf("C API smoke: K = %.17g, error path: %s (%s)\n", Kc, ssdrag_strerror(status), ssdrag_last_error());

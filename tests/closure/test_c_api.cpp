@@ -355,6 +355,54 @@ TEST(CApi, CoverageOfAModelWithOne) {
   expect_covered_n_matches(model.p, cpp);
 }
 
+TEST(CApi, CoverageNodesAreTheModelFilesAndTheSizeCanBeAskedFirst) {
+  TempModelFile file(model_with_coverage());
+  ModelHandle model;
+  ASSERT_EQ(ssdrag_model_load(file.path.c_str(), &model.p), SSDRAG_OK) << ssdrag_last_error();
+  std::size_t n = 99;
+  ASSERT_EQ(ssdrag_model_coverage(model.p, 0, &n, nullptr, nullptr, nullptr, nullptr, nullptr), SSDRAG_OK);
+  ASSERT_EQ(n, 3u);  // kCoverage's nodes 1, 2, 4
+  std::vector<double> d(n), amin(n), amax(n), rmin(n), rmax(n);
+  ASSERT_EQ(ssdrag_model_coverage(model.p, n, &n, d.data(), amin.data(), amax.data(), rmin.data(), rmax.data()),
+            SSDRAG_OK);
+  EXPECT_EQ(d, (std::vector<double>{1.0, 2.0, 4.0}));
+  EXPECT_EQ(amin, (std::vector<double>{0.03, 0.05, 0.08}));
+  EXPECT_EQ(amax, (std::vector<double>{0.10, 0.20, 0.25}));
+  EXPECT_EQ(rmin, (std::vector<double>{5.0, 5.0, 8.0}));
+  EXPECT_EQ(rmax, (std::vector<double>{15.0, 15.0, 12.0}));
+  // Too small, some arrays missing, no count: errors that say what is wrong; nothing written.
+  std::size_t m = 77;
+  EXPECT_EQ(ssdrag_model_coverage(model.p, 2, &m, d.data(), amin.data(), amax.data(), rmin.data(), rmax.data()),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("capacity = 2 entries, the coverage has 3 nodes"), std::string::npos)
+      << ssdrag_last_error();
+  EXPECT_EQ(m, 77u);
+  EXPECT_EQ(ssdrag_model_coverage(model.p, 3, &m, d.data(), nullptr, amax.data(), rmin.data(), rmax.data()),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("all five arrays or none"), std::string::npos) << ssdrag_last_error();
+  EXPECT_EQ(ssdrag_model_coverage(model.p, 3, nullptr, d.data(), amin.data(), amax.data(), rmin.data(), rmax.data()),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  // A model without a coverage has none; the built-in one has the C++ model's.
+  TempModelFile plain(kModel);
+  ModelHandle without;
+  ASSERT_EQ(ssdrag_model_load(plain.path.c_str(), &without.p), SSDRAG_OK) << ssdrag_last_error();
+  ASSERT_EQ(ssdrag_model_coverage(without.p, 0, &n, nullptr, nullptr, nullptr, nullptr, nullptr), SSDRAG_OK);
+  EXPECT_EQ(n, 0u);
+  ModelHandle builtin;
+  ASSERT_EQ(ssdrag_model_default(&builtin.p), SSDRAG_OK);
+  ASSERT_EQ(ssdrag_model_coverage(builtin.p, 0, &n, nullptr, nullptr, nullptr, nullptr, nullptr), SSDRAG_OK);
+  const auto& cpp = ssdrag::default_model().coverage();
+  ASSERT_EQ(n, cpp ? cpp->delta_star.size() : 0u);
+  d.resize(n), amin.resize(n), amax.resize(n), rmin.resize(n), rmax.resize(n);
+  if (n > 0) {
+    ASSERT_EQ(ssdrag_model_coverage(builtin.p, n, &n, d.data(), amin.data(), amax.data(), rmin.data(), rmax.data()),
+              SSDRAG_OK);
+    EXPECT_EQ(d, cpp->delta_star);
+    EXPECT_EQ(amax, cpp->alpha_s_max);
+    EXPECT_EQ(rmax, cpp->ratio_max);
+  }
+}
+
 TEST(CApi, CoverageOfAModelWithoutOneIsItsBox) {
   TempModelFile file(kModel);
   ModelHandle model;

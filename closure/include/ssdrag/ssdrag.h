@@ -60,6 +60,12 @@ int ssdrag_model_form(const ssdrag_model *model, const char **name);
 int ssdrag_model_validity(const ssdrag_model *model, double box[6]);
 /* *has = 1 when the model carries a coverage (where in its validity box the fit had data), else 0. */
 int ssdrag_model_has_coverage(const ssdrag_model *model, int *has);
+/* The coverage's nodes (coverage.hpp): *n_nodes receives their number (0 for a model without a coverage).
+ * The five arrays (all NULL to ask for the number only, else all of at least `capacity` entries) receive per
+ * node delta_star (ascending) and the alpha_s and r range of its points. capacity < *n_nodes with arrays
+ * is an error that names the size needed. */
+int ssdrag_model_coverage(const ssdrag_model *model, size_t capacity, size_t *n_nodes, double *delta_star,
+                          double *alpha_s_min, double *alpha_s_max, double *ratio_min, double *ratio_max);
 
 const char *ssdrag_last_error(void); /* message of this thread's last failure ("" if none) */
 const char *ssdrag_strerror(int status);
