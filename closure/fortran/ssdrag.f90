@@ -16,7 +16,7 @@ module ssdrag
   public :: ssdrag_model_default, ssdrag_model_load, ssdrag_model_free, ssdrag_model_set_policy
   public :: ssdrag_g0, ssdrag_syamlal, ssdrag_omega, ssdrag_corrected
   public :: ssdrag_syamlal_n, ssdrag_corrected_n
-  public :: ssdrag_model_has_coverage, ssdrag_omega_covered, ssdrag_covered_n
+  public :: ssdrag_model_has_coverage, ssdrag_model_coverage, ssdrag_omega_covered, ssdrag_covered_n
   public :: ssdrag_last_error, ssdrag_strerror, ssdrag_version
 
   integer(c_int), parameter, public :: SSDRAG_OK = 0
@@ -128,6 +128,14 @@ module ssdrag
       import :: c_int, c_ptr
       type(c_ptr), value :: model
       integer(c_int), intent(out) :: has
+    end function
+    integer(c_int) function c_model_coverage(model, capacity, n_nodes, delta_star, alpha_s_min, alpha_s_max, &
+                                             ratio_min, ratio_max) bind(c, name="ssdrag_model_coverage")
+      import :: c_int, c_size_t, c_ptr
+      type(c_ptr), value :: model
+      integer(c_size_t), value :: capacity
+      integer(c_size_t), intent(out) :: n_nodes
+      type(c_ptr), value :: delta_star, alpha_s_min, alpha_s_max, ratio_min, ratio_max  ! double[capacity] or NULL
     end function
     integer(c_int) function c_omega_covered(model, delta_star, ratio, alpha_s, covered) &
         bind(c, name="ssdrag_omega_covered")
@@ -315,6 +323,25 @@ contains
     h = 0
     call finish(c_model_has_coverage(model%ptr, h), ierr)
     has = h /= 0
+  end subroutine
+
+  !> The coverage's nodes: per node delta_star (ascending) and the alpha_s and r range of its points, in
+  !> arrays allocated here (size 0 for a model without a coverage).
+  subroutine ssdrag_model_coverage(model, delta_star, alpha_s_min, alpha_s_max, ratio_min, ratio_max, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    real(c_double), allocatable, target, intent(out) :: delta_star(:), alpha_s_min(:), alpha_s_max(:), &
+                                                        ratio_min(:), ratio_max(:)
+    integer, intent(out), optional :: ierr
+    integer(c_size_t) :: n
+    integer(c_int) :: status
+    n = 0
+    status = c_model_coverage(model%ptr, 0_c_size_t, n, c_null_ptr, c_null_ptr, c_null_ptr, c_null_ptr, c_null_ptr)
+    if (status == SSDRAG_OK) then
+      allocate (delta_star(n), alpha_s_min(n), alpha_s_max(n), ratio_min(n), ratio_max(n))
+      if (n > 0) status = c_model_coverage(model%ptr, n, n, c_loc(delta_star), c_loc(alpha_s_min), &
+                                           c_loc(alpha_s_max), c_loc(ratio_min), c_loc(ratio_max))
+    end if
+    call finish(status, ierr)
   end subroutine
 
   !> `covered` is .true. when omega at (delta_star, ratio, alpha_s) rests on the model's data: inside the

@@ -23,6 +23,7 @@ program fortran_driver
       4.5_c_double, 10.0_c_double, 0.1_c_double], [3, 6])  ! outside the box
   logical, parameter :: cov_pt_expected(6) = [.true., .false., .true., .false., .true., .false.]
   real(c_double) :: cas(8), cab(8), cslip(8), cdelta(8)
+  real(c_double), allocatable :: nodes(:), amin(:), amax(:), rmin(:), rmax(:)
   logical :: cov_flags(8)
   character(len=:), allocatable :: message
   logical, parameter :: cov_flags_expected(8) = [.true., .false., .true., .false., .true., .false., .true., .true.]
@@ -108,6 +109,12 @@ program fortran_driver
   call ssdrag_model_has_coverage(cov_model, has)
   write (*, '(a,1x,l1)') 'cov_has', has
   call check(has, 'cov_has')
+  call ssdrag_model_coverage(cov_model, nodes, amin, amax, rmin, rmax)
+  write (*, '(a,1x,i0)') 'cov_nodes', size(nodes)
+  write (*, '(a,1x,es24.16)') 'cov_node_last', nodes(size(nodes))
+  write (*, '(a,1x,es24.16)') 'cov_rmin_last', rmin(size(rmin))
+  call check(size(nodes) == 3 .and. nodes(3) == 4.0_c_double .and. rmin(3) == 8.0_c_double .and. &
+             amax(2) == 0.2_c_double, 'cov_nodes')
   do i = 1, 6
     call ssdrag_omega_covered(cov_model, cov_pt(1, i), cov_pt(2, i), cov_pt(3, i), covered)
     write (*, '(a,i0,1x,l1)') 'cov_point_', i - 1, covered

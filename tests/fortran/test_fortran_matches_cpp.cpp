@@ -120,6 +120,10 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_EQ(flag("default_covered_3"), dm.covers({2.0, 10.0, 0.1}));
   const ssdrag::CorrectionModel cov = ssdrag::load_model(cov_path);
   EXPECT_TRUE(flag("cov_has"));
+  ASSERT_TRUE(cov.coverage().has_value());
+  EXPECT_EQ(num(out, "cov_nodes"), static_cast<double>(cov.coverage()->delta_star.size()));
+  EXPECT_EQ(num(out, "cov_node_last"), cov.coverage()->delta_star.back());
+  EXPECT_EQ(num(out, "cov_rmin_last"), cov.coverage()->ratio_min.back());
   const ssdrag::CorrectionPoint pts[6] = {{1.5, 10.0, 0.1}, {1.5, 10.0, 0.16}, {2.0, 15.0, 0.2},
                                           {3.0, 14.0, 0.1}, {4.0, 12.0, 0.25}, {4.5, 10.0, 0.1}};
   std::size_t n_pts_covered = 0;
