@@ -300,7 +300,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       const Coverage c = Coverage::of_points(xs);
       md << "\n### Coverage\n\nThe points do not fill the box. Per Delta* the range of <alpha_s> and r they "
             "span — what a fit of them writes as its model file's `[coverage]`"
-         << (options.model_file.empty() ? "" : " (these are the runs' points, not the evaluated model's coverage)")
+         << (cal.best().fit.clamp_to ? " (these are the runs' points, not the evaluated model's coverage)" : "")
          << ": between two columns the ranges are linear in Delta*, and outside them the closure says omega is "
             "an extrapolation (`covers`, `uncovered_cells_n`, `ssdrag_covered_n`).\n\n| Delta* |";
       for (double d : c.delta_star) md << " " << fmt(d) << " |";

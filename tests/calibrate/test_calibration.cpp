@@ -192,6 +192,20 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   EXPECT_NE(md.find("leave-one-ratio-out cross-validation"), std::string::npos);
   EXPECT_NE(md.find("GN_DIRECT_L"), std::string::npos);
   EXPECT_NE(md.find("| 1 | filtered |"), std::string::npos);
+  // Where the points are: the coverage a fit of them writes, one column per Delta* of the data.
+  ASSERT_NE(md.find("### Coverage"), std::string::npos);
+  EXPECT_EQ(md.find("not the evaluated model's coverage"), std::string::npos);  // a fit's report: it is the model's
+  {
+    std::vector<ssdrag::CorrectionPoint> xs;
+    for (const DataPoint& p : data.points) xs.push_back(p.x);
+    std::string header = "| Delta* |";
+    for (double d : ssdrag::Coverage::of_points(xs).delta_star) {
+      std::ostringstream os;
+      os << std::setprecision(4) << d;
+      header += " " + os.str() + " |";
+    }
+    EXPECT_NE(md.find(header + "\n"), std::string::npos) << header;
+  }
   // The band of the curves brackets the curve.
   std::ifstream curves(dir / "curves.csv");
   std::string line;
@@ -291,6 +305,7 @@ TEST(Report, EvaluateModelFromItsFile) {
   EXPECT_GT(ev3.best().fit.chi2, ev.best().fit.chi2);  // the clamp costs on those points
   // The report's curves and their bands are the clamped model's: omega inside its own band everywhere.
   (void)write_report(dir / "rep3", data, ev3, spec, ro);
+  EXPECT_NE(slurp(dir / "rep3" / "summary.md").find("not the evaluated model's coverage"), std::string::npos);
   std::istringstream curves(slurp(dir / "rep3" / "curves.csv"));
   std::string line;
   std::getline(curves, line);  // header: form,ratio,delta_star,alpha_s,omega,lo,hi,band
