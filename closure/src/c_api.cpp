@@ -2,13 +2,13 @@
 #include "ssdrag/ssdrag.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <iterator>
 #include <new>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "detail/uncovered_cells.hpp"
 #include "ssdrag/corrected.hpp"
 #include "ssdrag/error.hpp"
 #include "ssdrag/model_file.hpp"
@@ -236,31 +236,8 @@ int ssdrag_covered_n(const ssdrag_model* model, const ssdrag_mixture* mix, size_
                      const double* alpha_b, const double* slip, const double* delta, int* covered,
                      size_t* n_uncovered) {
   return guarded([&] {
-    const ssdrag::CorrectionModel& m = to_model(model);
-    const ssdrag::Mixture mx = to_mixture(mix);
-    if (covered == nullptr) {
-      const std::size_t u = ssdrag::uncovered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
-      if (n_uncovered != nullptr) *n_uncovered = u;
-      return;
-    }
-    // The flags in blocks through a buffer on the stack (uint8 -> int); n = 0 still validates the mixture.
-    constexpr std::size_t kBlock = 256;
-    std::uint8_t flags[kBlock];
-    std::size_t u = 0, start = 0;
-    try {
-      do {
-        const std::size_t len = std::min(kBlock, n - start);
-        u += ssdrag::uncovered_cells_n(m, mx, len, alpha_s + start, alpha_b + start, slip + start, delta + start,
-                                     flags);
-        for (std::size_t i = 0; i < len; ++i) covered[start + i] = flags[i];
-        start += len;
-      } while (start < n);
-    } catch (const ssdrag::InvalidArgument&) {
-      // A block names its bad cell by its index in the block: the whole array again (the cells before it
-      // passed) names it by the caller's index.
-      if (start > 0) (void)ssdrag::uncovered_cells_n(m, mx, n, alpha_s, alpha_b, slip, delta, nullptr);
-      throw;
-    }
+    const std::size_t u =
+        ssdrag::detail::uncovered_cells_n(to_model(model), to_mixture(mix), n, alpha_s, alpha_b, slip, delta, covered);
     if (n_uncovered != nullptr) *n_uncovered = u;
   });
 }

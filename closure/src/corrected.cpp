@@ -7,20 +7,35 @@
 #include <algorithm>
 #include <sstream>
 
+#include "detail/cell_checks.hpp"
 #include "detail/correction_kernels.hpp"
 #include "detail/syamlal_kernel.hpp"
 #include "ssdrag/error.hpp"
 #include "ssdrag/syamlal.hpp"
 
 namespace ssdrag {
-namespace {
+namespace detail {
 
-[[noreturn]] void reject_delta(double delta_m, std::size_t index) {
+void reject_delta(double delta_m, std::size_t index) {
   std::ostringstream msg;
   msg.precision(15);
   msg << "cell " << index << ": delta = " << delta_m << " m is out of range; allowed: finite, > 0";
   throw InvalidArgument(msg.str());
 }
+
+double correction_ratio(const Mixture& mix) {
+  const double ratio = mix.ratio();
+  if (!(ratio >= 1.0)) {
+    std::ostringstream msg;
+    msg << "mixture: d_b / d_s = " << ratio << " < 1; phase b must be the bigger particles for the correction";
+    throw InvalidArgument(msg.str());
+  }
+  return ratio;
+}
+
+}  // namespace detail
+
+namespace {
 
 [[noreturn]] void reject_outside(const CorrectionModel& model, std::size_t index, double delta_star, double ratio,
                                  double alpha_s) {
@@ -129,12 +144,7 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
   }
   const ValidityBox& box = model.validity();
   const bool strict = model.policy() == ValidityPolicy::strict;
-  const double ratio = mix.ratio();
-  if (!(ratio >= 1.0)) {
-    std::ostringstream msg;
-    msg << "mixture: d_b / d_s = " << ratio << " < 1; phase b must be the bigger particles for the correction";
-    throw InvalidArgument(msg.str());
-  }
+  const double ratio = detail::correction_ratio(mix);
   const double ratio_c = std::clamp(ratio, box.ratio[0], box.ratio[1]);
   const double inv_d_sum = 1.0 / (mix.d_s_m + mix.d_b_m);
   const BoxConstants c{inv_d_sum, box.delta_star[0], box.delta_star[1], box.alpha_s[0], box.alpha_s[1],
@@ -190,7 +200,7 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
     if (counts.bad != 0.0) {
       for (std::size_t i = 0; i < len; ++i) {
         validate_cell(as[i], ab[i], sl[i], start + i);
-        if (!(dl[i] > 0.0 && dl[i] < 1.0e300)) reject_delta(dl[i], start + i);
+        if (!(dl[i] > 0.0 && dl[i] < 1.0e300)) detail::reject_delta(dl[i], start + i);
       }
     }
     const auto clamped = static_cast<std::size_t>(counts.clamped);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "detail/cell_checks.hpp"
+#include "detail/uncovered_cells.hpp"
 #include "ssdrag/corrected.hpp"
 #include "ssdrag/error.hpp"
 #include "ssdrag/syamlal.hpp"
@@ -121,30 +123,21 @@ bool Coverage::covers(const CorrectionPoint& x) const {
   return inside(k, (x.delta_star - delta_star[k]) / (delta_star[k + 1] - delta_star[k]));
 }
 
-std::size_t uncovered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
-                              const double* alpha_b, const double* slip_m_s, const double* delta_m,
-                              std::uint8_t* covered) {
+namespace {
+
+template <class Flag>
+std::size_t uncovered_cells(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
+                            const double* alpha_b, const double* slip_m_s, const double* delta_m, Flag* covered) {
   validate(mix);
   if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || delta_m == nullptr)) {
     throw InvalidArgument("uncovered_cells_n: null array pointer with n > 0");
   }
-  const double ratio = mix.ratio();
-  if (!(ratio >= 1.0)) {
-    std::ostringstream msg;
-    msg << "mixture: d_b / d_s = " << ratio << " < 1; phase b must be the bigger particles for the correction";
-    throw InvalidArgument(msg.str());
-  }
+  const double ratio = detail::correction_ratio(mix);
   const double inv_d_sum = 1.0 / (mix.d_s_m + mix.d_b_m);
-
   std::size_t uncovered = 0;
   for (std::size_t i = 0; i < n; ++i) {
     validate_cell(alpha_s[i], alpha_b[i], slip_m_s[i], i);
-    if (!(delta_m[i] > 0.0 && delta_m[i] < 1.0e300)) {
-      std::ostringstream msg;
-      msg.precision(15);
-      msg << "cell " << i << ": delta = " << delta_m[i] << " m is out of range; allowed: finite, > 0";
-      throw InvalidArgument(msg.str());
-    }
+    if (!(delta_m[i] > 0.0 && delta_m[i] < 1.0e300)) detail::reject_delta(delta_m[i], i);
     bool ok = true;
     if (alpha_s[i] > 0.0 && alpha_b[i] > 0.0 && slip_m_s[i] > 0.0) {  // omega is used
       const CorrectionPoint x{delta_m[i] * inv_d_sum, ratio, alpha_s[i]};
@@ -154,6 +147,20 @@ std::size_t uncovered_cells_n(const CorrectionModel& model, const Mixture& mix, 
     if (covered != nullptr) covered[i] = ok ? 1 : 0;
   }
   return uncovered;
+}
+
+}  // namespace
+
+std::size_t uncovered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n, const double* alpha_s,
+                              const double* alpha_b, const double* slip_m_s, const double* delta_m,
+                              std::uint8_t* covered) {
+  return uncovered_cells(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, covered);
+}
+
+std::size_t detail::uncovered_cells_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                      const double* alpha_s, const double* alpha_b, const double* slip_m_s,
+                                      const double* delta_m, int* covered) {
+  return uncovered_cells(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, covered);
 }
 
 }  // namespace ssdrag
