@@ -3,7 +3,7 @@
 
 Usage: /usr/bin/python3 plot_report.py REPORT_DIR
 
-Reads points.csv, curves.csv and forms.csv written by `ssdrag-calibrate fit --report DIR` (or
+Reads points.csv, curves.csv, forms.csv and coverage.csv written by `ssdrag-calibrate fit --report DIR` (or
 `ssdrag-calibrate report`) and writes, as PNG and SVG:
   omega_vs_delta  omega against Delta* per size ratio, data with sem error bars, every form's curve, the best
                   form's band (the paper's Fig. 6 with the model on it)
@@ -127,17 +127,12 @@ def main(out_dir):
 
     # coverage
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    xs = sorted((num(p, "delta_star"), num(p, "alpha_s")) for p in points)
-    nodes = []  # [Delta*, alpha_min, alpha_max], Delta* equal within 1e-9 (relative) as one node, as the closure
-    for d, a in xs:
-        if nodes and d - nodes[-1][0] <= 1e-9 * nodes[-1][0]:
-            nodes[-1][1], nodes[-1][2] = min(nodes[-1][1], a), max(nodes[-1][2], a)
-        else:
-            nodes.append([d, a, a])
-    ax.fill_between([n[0] for n in nodes], [n[1] for n in nodes], [n[2] for n in nodes], color="tab:green",
-                    alpha=0.15, lw=0, label="coverage of these points (what a fit of them writes)")
-    d_lo, d_hi = xs[0][0], xs[-1][0]
-    a_lo, a_hi = min(a for _, a in xs), max(a for _, a in xs)
+    nodes = read_csv(os.path.join(out_dir, "coverage.csv"))  # the calibration's Coverage::of_points
+    ax.fill_between([num(n, "delta_star") for n in nodes], [num(n, "alpha_s_min") for n in nodes],
+                    [num(n, "alpha_s_max") for n in nodes], color="tab:green", alpha=0.15, lw=0,
+                    label="coverage of these points (what a fit of them writes)")
+    d_lo, d_hi = min(num(p, "delta_star") for p in points), max(num(p, "delta_star") for p in points)
+    a_lo, a_hi = min(num(p, "alpha_s") for p in points), max(num(p, "alpha_s") for p in points)
     ax.plot([d_lo, d_hi, d_hi, d_lo, d_lo], [a_lo, a_lo, a_hi, a_hi, a_lo], "k--", lw=0.8,
             label="their bounding box (a fit's validity box)")
     markers = ["o", "s", "^", "D", "v", "P", "X"]

@@ -175,6 +175,12 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
   if (ec) throw DataError("cannot create report directory " + directory.string() + ": " + ec.message());
   ReportStatus status;
   const std::vector<double> ratios = data.ratios();
+  // Where in the box the points are: the coverage a fit of them writes (ssdrag/coverage.hpp).
+  const Coverage coverage = [&] {
+    std::vector<CorrectionPoint> xs;
+    for (const DataPoint& p : data.points) xs.push_back(p.x);
+    return Coverage::of_points(xs);
+  }();
 
   {  // points.csv
     auto out = open_out(directory / "points.csv");
@@ -252,6 +258,15 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     }
     status.files.push_back((directory / "parameters.csv").string());
   }
+  {  // coverage.csv (the summary's table and the coverage figure)
+    auto out = open_out(directory / "coverage.csv");
+    out << std::setprecision(17) << "delta_star,alpha_s_min,alpha_s_max,ratio_min,ratio_max\n";
+    for (std::size_t k = 0; k < coverage.delta_star.size(); ++k) {
+      out << coverage.delta_star[k] << "," << coverage.alpha_s_min[k] << "," << coverage.alpha_s_max[k] << ","
+          << coverage.ratio_min[k] << "," << coverage.ratio_max[k] << "\n";
+    }
+    status.files.push_back((directory / "coverage.csv").string());
+  }
 
   // Figures first, so the summary can say whether they exist.
   if (options.figures) {
@@ -294,10 +309,8 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       md << "| `" << run.path << "` | `" << run.case_hash.substr(0, 19) << "…` | " << fmt(run.d_small_m) << " | "
          << fmt(run.d_big_m) << " | " << fmt(run.ratio()) << " | " << run.metadata_source << " | " << np << " |\n";
     }
-    {  // where in the box the points are: the model's coverage (ssdrag/coverage.hpp)
-      std::vector<CorrectionPoint> xs;
-      for (const DataPoint& p : data.points) xs.push_back(p.x);
-      const Coverage c = Coverage::of_points(xs);
+    {
+      const Coverage& c = coverage;
       md << "\n### Coverage\n\nThe points do not fill the box. Per Delta* the range of <alpha_s> and r they "
             "span — what a fit of them writes as its model file's `[coverage]`"
          << (cal.best().fit.clamp_to ? " (these are the runs' points, not the evaluated model's coverage)" : "")

@@ -186,7 +186,8 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   ReportOptions ro;
   ro.figures = false;
   const ReportStatus st = write_report(dir, data, cal, spec, ro);
-  for (const char* f : {"points.csv", "curves.csv", "forms.csv", "summary.md"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  for (const char* f : {"points.csv", "curves.csv", "forms.csv", "coverage.csv", "summary.md"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
   const std::string md = slurp(dir / "summary.md");
   EXPECT_NE(md.find("## Ranking"), std::string::npos);
   EXPECT_NE(md.find("leave-one-ratio-out cross-validation"), std::string::npos);
