@@ -37,6 +37,27 @@ void expect_spec_error(const std::string& text, const std::string& origin, std::
   }
 }
 
+/// The rows of a report's curves.csv as numbers: ratio, delta_star, alpha_s, omega, lo, hi (the form's name and
+/// the band's kind dropped).
+std::vector<std::vector<double>> curve_rows(const fs::path& file) {
+  std::ifstream curves(file);
+  std::string line;
+  std::getline(curves, line);  // header: form,ratio,delta_star,alpha_s,omega,lo,hi,band
+  std::vector<std::vector<double>> rows;
+  while (std::getline(curves, line)) {
+    std::stringstream ss(line);
+    std::string form, cell;
+    std::getline(ss, form, ',');
+    std::vector<double> v;
+    while (std::getline(ss, cell, ',')) {
+      if (cell == "bootstrap" || cell == "delta-method") break;
+      v.push_back(std::stod(cell));
+    }
+    rows.push_back(std::move(v));
+  }
+  return rows;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::ostringstream os;
@@ -199,28 +220,15 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   {
     std::vector<ssdrag::CorrectionPoint> xs;
     for (const DataPoint& p : data.points) xs.push_back(p.x);
-    std::string header = "| Delta* |";
-    for (double d : ssdrag::Coverage::of_points(xs).delta_star) {
-      std::ostringstream os;
-      os << std::setprecision(4) << d;
-      header += " " + os.str() + " |";
-    }
-    EXPECT_NE(md.find(header + "\n"), std::string::npos) << header;
+    std::ostringstream header;
+    header << std::setprecision(4) << "| Delta* |";
+    for (double d : ssdrag::Coverage::of_points(xs).delta_star) header << " " << d << " |";
+    header << "\n";
+    EXPECT_NE(md.find(header.str()), std::string::npos) << header.str();
   }
   // The band of the curves brackets the curve.
-  std::ifstream curves(dir / "curves.csv");
-  std::string line;
-  std::getline(curves, line);
   std::size_t rows = 0;
-  while (std::getline(curves, line)) {
-    std::stringstream ss(line);
-    std::string form, cell;
-    std::getline(ss, form, ',');
-    std::vector<double> v;
-    while (std::getline(ss, cell, ',')) {
-      if (cell == "bootstrap" || cell == "delta-method") break;
-      v.push_back(std::stod(cell));
-    }
+  for (const std::vector<double>& v : curve_rows(dir / "curves.csv")) {
     ASSERT_EQ(v.size(), 6u);
     EXPECT_LE(v[4], v[3] + 1e-12);
     EXPECT_GE(v[5], v[3] - 1e-12);
@@ -307,19 +315,13 @@ TEST(Report, EvaluateModelFromItsFile) {
   // The report's curves and their bands are the clamped model's: omega inside its own band everywhere.
   (void)write_report(dir / "rep3", data, ev3, spec, ro);
   EXPECT_NE(slurp(dir / "rep3" / "summary.md").find("not the evaluated model's coverage"), std::string::npos);
-  std::istringstream curves(slurp(dir / "rep3" / "curves.csv"));
-  std::string line;
-  std::getline(curves, line);  // header: form,ratio,delta_star,alpha_s,omega,lo,hi,band
   std::size_t rows = 0, beyond_box = 0, wide = 0, past_one = 0;
-  while (std::getline(curves, line)) {
-    std::vector<double> v;
-    std::istringstream fields(line.substr(line.find(',') + 1));
-    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::atof(f.c_str()));
-    ASSERT_GE(v.size(), 6u) << line;
+  for (const std::vector<double>& v : curve_rows(dir / "rep3" / "curves.csv")) {
+    ASSERT_GE(v.size(), 6u);
     ++rows;
     beyond_box += v[1] > 2.0 ? 1 : 0;
-    EXPECT_LE(v[4], v[3] + 1e-12) << line;  // lo <= omega <= hi
-    EXPECT_GE(v[5], v[3] - 1e-12) << line;
+    EXPECT_LE(v[4], v[3] + 1e-12) << "Delta* " << v[1];  // lo <= omega <= hi
+    EXPECT_GE(v[5], v[3] - 1e-12) << "Delta* " << v[1];
     if (v[1] > 1.0) {  // filtered is 1 at Delta* = 1 whatever its parameters: no band there
       ++past_one;
       wide += v[5] > v[4] ? 1 : 0;
