@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "hand_made_coverage.hpp"
 #include "ssdrag/ssdrag.h"
 #include "ssdrag/ssdrag.hpp"
 
@@ -196,21 +197,8 @@ TEST(CApi, DefaultModelHandle) {
   ssdrag_model_free(model);
 }
 
-// The validity box of kModel with a hand-made coverage: at Delta* = 1, 2, 4 the alpha_s and r ranges below.
-const char* kCoverage = R"(
-[coverage]
-delta_star = [1.0, 2.0, 4.0]
-alpha_s_min = [0.03, 0.05, 0.08]
-alpha_s_max = [0.10, 0.20, 0.25]
-ratio_min = [5.0, 5.0, 8.0]
-ratio_max = [15.0, 15.0, 12.0]
-)";
-
-/// kModel with kCoverage (the [coverage] table before [provenance]).
-std::string model_with_coverage() {
-  std::string text(kModel);
-  return text.insert(text.find("[provenance]"), std::string(kCoverage).substr(1) + "\n");
-}
+/// kModel with the hand-made coverage (nodes Delta* = 1, 2, 4: hand_made_coverage.hpp).
+std::string model_with_coverage() { return ssdrag::test::with_hand_made_coverage(kModel); }
 
 struct ModelHandle {
   ssdrag_model* p = nullptr;
@@ -361,7 +349,7 @@ TEST(CApi, CoverageNodesAreTheModelFilesAndTheSizeCanBeAskedFirst) {
   ASSERT_EQ(ssdrag_model_load(file.path.c_str(), &model.p), SSDRAG_OK) << ssdrag_last_error();
   std::size_t n = 99;
   ASSERT_EQ(ssdrag_model_coverage(model.p, 0, &n, nullptr, nullptr, nullptr, nullptr, nullptr), SSDRAG_OK);
-  ASSERT_EQ(n, 3u);  // kCoverage's nodes 1, 2, 4
+  ASSERT_EQ(n, 3u);  // the hand-made coverage's nodes 1, 2, 4
   std::vector<double> d(n), amin(n), amax(n), rmin(n), rmax(n);
   ASSERT_EQ(ssdrag_model_coverage(model.p, n, &n, d.data(), amin.data(), amax.data(), rmin.data(), rmax.data()),
             SSDRAG_OK);

@@ -7,3 +7,5 @@ ssdrag_set_warnings(fortran_driver)
 ssdrag_add_gtest(test_fortran SOURCES test_fortran_matches_cpp.cpp LIBS ssdrag::closure)
 target_compile_definitions(test_fortran PRIVATE SSDRAG_FORTRAN_DRIVER="$<TARGET_FILE:fortran_driver>")
 add_dependencies(test_fortran fortran_driver)
+# hand_made_coverage.hpp: the [coverage] table the driver's checks are written for, shared with the C API tests
+target_include_directories(test_fortran PRIVATE ${PROJECT_SOURCE_DIR}/tests/closure)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "hand_made_coverage.hpp"
 #include "ssdrag/ssdrag.hpp"
 
 namespace {
@@ -24,15 +25,6 @@ alpha_s = [0.02, 0.3]
 campaign = "fortran test"
 software_version = "0.1.0"
 residual = 0.9
-)";
-
-// kModel with a hand-made coverage (nodes Delta* = 1, 2, 4); the driver knows which of its points it covers.
-const char* kCoverage = R"([coverage]
-delta_star = [1.0, 2.0, 4.0]
-alpha_s_min = [0.03, 0.05, 0.08]
-alpha_s_max = [0.10, 0.20, 0.25]
-ratio_min = [5.0, 5.0, 8.0]
-ratio_max = [15.0, 15.0, 12.0]
 )";
 
 std::map<std::string, std::string> run_driver(const std::string& model_path, const std::string& cov_model_path) {
@@ -64,8 +56,8 @@ TEST(Fortran, ResultsIdenticalToCpp) {
       std::filesystem::temp_directory_path() / "ssdrag_fortran_model_coverage.toml";
   std::ofstream(path) << kModel;
   {
-    std::string text(kModel);
-    std::ofstream(cov_path) << text.insert(text.find("[provenance]"), std::string(kCoverage) + "\n");
+    // the driver knows which of its points the hand-made coverage (nodes Delta* = 1, 2, 4) covers
+    std::ofstream(cov_path) << ssdrag::test::with_hand_made_coverage(kModel);
   }
   const auto out = run_driver(path.string(), cov_path.string());
   ssdrag::Mixture mix;
