@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <string>
@@ -38,6 +39,17 @@ double down(double x) { return std::nextafter(x, -INFINITY); }
 /// Just beyond the 1e-9 (relative) within which a Delta* counts as its node.
 double past(double node) { return node * (1.0 + 2e-9); }
 double before(double node) { return node * (1.0 - 2e-9); }
+
+/// Expects f() to throw E with a message holding every fragment.
+template <class E, class F>
+void expect_error(F f, std::initializer_list<std::string> fragments) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one naming '" << *fragments.begin() << "'";
+  } catch (const E& e) {
+    for (const std::string& fragment : fragments) EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
 
 TEST(Coverage, OfPointsMakesOneNodePerDeltaStarWithTheRangesOfItsPoints) {
   // 1.5 and 1.5000000000000002 are the same CV edge from different diameters: one node.
@@ -123,12 +135,7 @@ TEST(Coverage, OneNodeCoversOnlyItsDeltaStar) {
 }
 
 void expect_invalid(const Coverage& c, const std::string& fragment) {
-  try {
-    c.validate();
-    ADD_FAILURE() << "no error; expected one naming '" << fragment << "'";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  expect_error<InvalidArgument>([&] { c.validate(); }, {fragment});
 }
 
 TEST(Coverage, ValidateNamesTheBadArrayAndEntry) {
@@ -156,14 +163,9 @@ TEST(Coverage, ValidateNamesTheBadArrayAndEntry) {
 TEST(CorrectionModelCoverage, MustLieInsideTheValidityBox) {
   ValidityBox box = wide_box();
   box.ratio = {5.0, 12.0};
-  try {
-    (void)constant_model(two_nodes(), box);
-    ADD_FAILURE() << "a coverage reaching r = 15 was accepted in a box up to r = 12";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("ratio_max[0] = 15 lies outside the validity box's ratio = [5, 12]"),
-              std::string::npos)
-        << e.what();
-  }
+  // a coverage reaching r = 15 in a box up to r = 12
+  expect_error<InvalidArgument>([&] { (void)constant_model(two_nodes(), box); },
+                                {"ratio_max[0] = 15 lies outside the validity box's ratio = [5, 12]"});
   Coverage bad = two_nodes();
   bad.alpha_s_min[1] = 0.2;  // invalid coverage: the model refuses it too
   EXPECT_THROW((void)constant_model(bad), InvalidArgument);
@@ -268,12 +270,9 @@ TEST(CoveredCells, ValidateTheCellsAndTheMixture) {
   const Mixture mix = glass_mixture(10.0);
   std::vector<double> as(5, 0.05), ab(5, 0.1), slip(5, 0.3), delta(5, 0.015);
   as[3] = -0.1;
-  try {
-    (void)uncovered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr);
-    ADD_FAILURE() << "no error for alpha_s = -0.1";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("cell 3: alpha_s = -0.1"), std::string::npos) << e.what();
-  }
+  expect_error<InvalidArgument>(
+      [&] { (void)uncovered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr); },
+      {"cell 3: alpha_s = -0.1"});
   as[3] = 0.05;
   delta[4] = 0.0;
   EXPECT_THROW((void)uncovered_cells_n(model, mix, 5, as.data(), ab.data(), slip.data(), delta.data(), nullptr),
@@ -330,14 +329,7 @@ TEST(ModelFileCoverage, RoundTripsBitForBit) {
 }
 
 void expect_file_error(const std::string& text, const std::string& fragment) {
-  try {
-    (void)parse_model(text, "cov.toml");
-    ADD_FAILURE() << "no error; expected one naming '" << fragment << "'";
-  } catch (const ModelFileError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("cov.toml"), std::string::npos) << what;
-    EXPECT_NE(what.find(fragment), std::string::npos) << what;
-  }
+  expect_error<ModelFileError>([&] { (void)parse_model(text, "cov.toml"); }, {fragment, "cov.toml"});
 }
 
 std::string with(std::string text, const std::string& from, const std::string& to) {
