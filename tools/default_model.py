@@ -44,6 +44,17 @@ def load(path):
         fail(f"{path}: not a valid model file: {e}")
 
 
+def same_numbers(a, b, rel=1e-9):
+    """Two TOML values equal, floats within a relative `rel` (tables and arrays element by element)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_numbers(a[k], b[k], rel) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_numbers(x, y, rel) for x, y in zip(a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) <= rel * max(abs(a), abs(b))
+    return a == b
+
+
 def compare(out_dir):
     fitted, default = load(out_dir / "model.toml"), load(MODEL)
     fm, dm = fitted["model"], default["model"]
@@ -52,9 +63,11 @@ def compare(out_dir):
         return 1
     worst = max(abs(a - b) / max(abs(b), 1e-300) for a, b in zip(fm["parameters"], dm["parameters"]))
     same_runs = fitted["provenance"]["runs"] == default["provenance"]["runs"]
-    # Where the model applies: the validity box and the coverage (absent from models older than it).
-    same_box = fitted["validity"] == default["validity"]
-    same_coverage = fitted.get("coverage") == default.get("coverage")
+    # Where the model applies: the validity box and the coverage (absent from models older than it). Their
+    # numbers are the data's alpha_s extremes, which move in the last digits with the floating-point details
+    # of the averaging (libm, compiler, the overlap formulas): the same within a relative 1e-9.
+    same_box = same_numbers(fitted["validity"], default["validity"])
+    same_coverage = same_numbers(fitted.get("coverage"), default.get("coverage"))
     print(f"fitted {fm['form']} vs the built-in default: largest relative parameter difference {worst:.2e}; "
           f"run file names and case hashes {'the same' if same_runs else 'DIFFERENT'}; validity box "
           f"{'the same' if same_box else 'DIFFERENT'}; coverage "

@@ -89,14 +89,6 @@ const GaussLegendre<kNodes>& rule() {
   return r;
 }
 
-/// Area of the disc of radius rho (centre at the origin) within the strip v0 <= v <= v1.
-double disc_strip_area(double rho, double v0, double v1) {
-  if (rho <= 0.0) return 0.0;
-  const double lo = std::max(v0, -rho), hi = std::min(v1, rho);
-  if (hi <= lo) return 0.0;
-  return 2.0 * (chord_integral(hi, rho) - chord_integral(lo, rho));
-}
-
 /// Integral of f over [ua, ub], f smooth inside: Gauss-Legendre after u = ua + len (3t^2 - 2t^3), which
 /// smooths (u - u_k)^(3/2) at both ends.
 template <class F>
@@ -158,24 +150,55 @@ double integrate_pieces(double* br, std::size_t nb, double R, F&& f) {
   return v;
 }
 
-/// Sphere (radius R, centre at the origin) inside u0 <= u <= u1, v0 <= v <= v1, the third axis uncut: sliced
-/// along u, each slice is a disc cut only by the two v lines (one closed form, two asin), smooth except
-/// where its radius reaches |v0| or |v1|.
-double two_axis_volume(double u0, double u1, double v0, double v1, double R) {
-  std::array<double, 6> br{};
-  std::size_t nb = 0;
-  const double a0 = std::max(u0, -R), a1 = std::min(u1, R);
-  br[nb++] = a0;
-  br[nb++] = a1;
-  for (const double vk : {v0, v1}) {
-    if (vk * vk >= R * R) continue;
-    const double u = std::sqrt(R * R - vk * vk);
-    if (u > a0 && u < a1) br[nb++] = u;
-    if (-u > a0 && -u < a1) br[nb++] = -u;
+/// Volume of the ball of radius R where u >= t (one plane): a cap of height R - t, the whole ball for t <= -R.
+double above_plane(double t, double R) { return cap_volume(R - t, R); }
+
+/// Volume of the ball of radius R (centre at the origin) where u >= a and v >= b (two perpendicular planes).
+/// With c = sqrt(R^2 - a^2 - b^2) (the planes' common line leaves the ball at w = +-c), the slices along u
+/// integrated in closed form (docs/averaging.md):
+///   W = (2 R^3 atan2(R c, a b) - b (3R^2 - b^2) atan2(c, a) - a (3R^2 - a^2) atan2(c, b) + 2 a b c) / 3,
+/// valid when a >= 0 or b >= 0 (each slice then a disc segment); both planes past the centre are reduced to
+/// that by mirroring one, {v >= b} = ball minus {v >= -b} mirrored. Angles come from atan2 only (asin and
+/// acos lose digits near +-1, where a plane passes near the centre or the corner near the surface).
+double quarter_volume(double a, double b, double R) {
+  if (a >= R || b >= R) return 0.0;
+  if (a <= -R) return above_plane(b, R);
+  if (b <= -R) return above_plane(a, R);
+  if (a < 0.0 && b < 0.0) return above_plane(a, R) - quarter_volume(a, -b, R);
+  const double c2 = R * R - a * a - b * b;
+  if (!(c2 > 0.0)) {
+    // The planes' line misses the ball: one plane decides (the one with the non-negative offset when the
+    // other is past the centre), or the corner lies outside (both non-negative: nothing).
+    if (a < 0.0) return above_plane(b, R);
+    if (b < 0.0) return above_plane(a, R);
+    return 0.0;
   }
-  return integrate_pieces(br.data(), nb, R, [&](double u) {
-    return disc_strip_area(std::sqrt(std::max(0.0, R * R - u * u)), v0, v1);
-  });
+  const double c = std::sqrt(c2);
+  const double w = 2.0 * R * R * R * std::atan2(R * c, a * b) - b * (3.0 * R * R - b * b) * std::atan2(c, a) -
+                   a * (3.0 * R * R - a * a) * std::atan2(c, b) + 2.0 * a * b * c;
+  return std::max(0.0, w / 3.0);
+}
+
+/// A cut axis' slab [lo, hi] as half-spaces {u >= t} with signs: one when only one plane cuts the ball (the
+/// slab mirrored to u >= t if it is the upper plane), two when both do ({u >= lo} minus {u >= hi}).
+struct HalfSpaces {
+  std::array<double, 2> t{}, sign{};
+  int n = 0;
+};
+HalfSpaces half_spaces(double lo, double hi, double R) {
+  if (lo <= -R) return {{-hi, 0.0}, {1.0, 0.0}, 1};
+  if (hi >= R) return {{lo, 0.0}, {1.0, 0.0}, 1};
+  return {{lo, hi}, {1.0, -1.0}, 2};
+}
+
+/// Sphere (radius R, centre at the origin) inside u0 <= u <= u1, v0 <= v <= v1, the third axis uncut: a sum of
+/// quarter volumes, one for a particle at a CV edge (one plane of each axis cuts it).
+double two_axis_volume(double u0, double u1, double v0, double v1, double R) {
+  const HalfSpaces u = half_spaces(u0, u1, R), v = half_spaces(v0, v1, R);
+  double volume = 0.0;
+  for (int i = 0; i < u.n; ++i)
+    for (int j = 0; j < v.n; ++j) volume += u.sign[i] * v.sign[j] * quarter_volume(u.t[i], v.t[j], R);
+  return volume;
 }
 
 }  // namespace
@@ -217,18 +240,8 @@ double sphere_box_volume(const Vec3& c, double R, const Box& box) {
     return std::clamp(v, 0.0, full);
   }
   if (cut_axes == 2) {
-    // A particle at a CV edge (the common case after a face cut): slices along one cut axis u, the other
-    // axis v giving the lines. A v plane at distance p from the centre puts a break point at
-    // sqrt(R^2 - p^2), close to a tip when p is small (graded there): v is the axis whose nearest cutting
-    // plane is the farther, which needs the least grading.
-    const auto nearest_plane = [&](std::size_t a) {
-      double p = R;
-      if (lo[a] > -R) p = std::min(p, std::abs(lo[a]));
-      if (hi[a] < R) p = std::min(p, std::abs(hi[a]));
-      return p;
-    };
-    std::size_t u = cut[0], v = cut[1];
-    if (nearest_plane(u) > nearest_plane(v)) std::swap(u, v);
+    // A particle at a CV edge (the common case after a face cut): closed form.
+    const std::size_t u = cut[0], v = cut[1];
     return std::clamp(two_axis_volume(lo[u], hi[u], lo[v], hi[v], R), 0.0, full);
   }
   return std::clamp(detail::sliced_along_z(lo, hi, R), 0.0, full);

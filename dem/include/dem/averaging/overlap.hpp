@@ -3,19 +3,20 @@
 /// \brief Exact volume of a sphere inside an axis-aligned box (the part of a particle that lies in a control
 /// volume), for the solids fractions of Shah & Jalali (2020), section 3.2.
 ///
-/// Method (semi-analytic, see docs/averaging.md): spheres entirely inside or outside, and spheres cut by one
-/// face only (a spherical cap, pi h^2 (3R - h) / 3), are exact closed forms. Otherwise the sphere is sliced:
-/// cut by the planes of two axes (at a box edge, the common case after a face cut) along one cut axis, each
-/// slice a disc between two parallel lines; cut by three (a corner) along z, each slice a disc inside a
-/// rectangle (inclusion-exclusion over four quadrant-type regions). Both slice areas are closed forms in
-/// H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2 (at a line's crossing of the circle from atan2, which
-/// stays accurate when the line passes near the centre), smooth except where the slice radius equals a line's
-/// or a corner's distance; the range is split there and each piece integrated by Gauss-Legendre after a cubic
-/// change of variable that removes the (u - u_k)^(3/2) behaviour at the break points, pieces graded towards a
-/// nearby singular point beyond their ends (a sphere tip, the next break point). Measured against mpmath at 34
-/// digits (tests/dem/averaging/overlap_reference.py): corners and edges with planes down to 1e-15 R from the
-/// centre within 1e-16 of the sphere volume; 300 random edge cuts within 5e-16 of a finer long-double
-/// integration (tests/dem/averaging/test_overlap.cpp).
+/// Method (docs/averaging.md): spheres entirely inside or outside, cut by one face only (a spherical cap,
+/// pi h^2 (3R - h) / 3) and cut by the planes of two axes (at a box edge, the common case after a face cut) are
+/// closed forms; the last a sum of "quarter" volumes {u >= a, v >= b} of the ball,
+/// (2 R^3 atan2(R c, a b) - b (3R^2 - b^2) atan2(c, a) - a (3R^2 - a^2) atan2(c, b) + 2 a b c) / 3 with
+/// c = sqrt(R^2 - a^2 - b^2), one of them for a particle at a CV edge. Cut by the planes of all three axes (a
+/// corner) the sphere is sliced along z, each slice a disc inside a rectangle (inclusion-exclusion over four
+/// quadrant-type regions), a closed form in H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2 (at a
+/// line's crossing of the circle from atan2, which stays accurate when the line passes near the centre),
+/// smooth except where the slice radius equals a line's or a corner's distance; the range is split there and
+/// each piece integrated by Gauss-Legendre after a cubic change of variable that removes the (u - u_k)^(3/2)
+/// behaviour at the break points, pieces graded towards a nearby singular point beyond their ends (a sphere
+/// tip, the next break point). Measured against mpmath at 34 digits (tests/dem/averaging/overlap_reference.py):
+/// corners and edges with planes down to 1e-15 R from the centre within 1.0e-16 of the sphere volume; 300
+/// random edge cuts within 4.2e-16 of a finer long-double integration (tests/dem/averaging/test_overlap.cpp).
 #include <array>
 
 #include "dem/vec3.hpp"

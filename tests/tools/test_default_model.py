@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""tools/default_model.py compare: a campaign's fit matches the built-in default when its parameters agree
+within 1e-6 and its validity box and coverage within a relative 1e-9 (the data's alpha_s extremes move in
+their last digits with the averaging's floating-point details), and is reported different beyond that.
+Run by CTest."""
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+TOOL = ROOT / "tools/default_model.py"
+DEFAULT = (ROOT / "data/models/default.toml").read_text()
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+
+
+def scale_first_coverage_min(text, factor):
+    """The model text with the first alpha_s_min of [coverage] multiplied by factor."""
+    head, tail = text.split("[coverage]", 1)
+    m = re.search(r"alpha_s_min = \[ ([0-9.e+-]+)", tail)
+    value = float(m.group(1)) * factor
+    return head + "[coverage]" + tail[: m.start(1)] + repr(value) + tail[m.end(1):]
+
+
+def compare(model_text):
+    with tempfile.TemporaryDirectory() as tmp:
+        (pathlib.Path(tmp) / "model.toml").write_text(model_text)
+        return subprocess.run([sys.executable, str(TOOL), "compare", tmp], capture_output=True, text=True)
+
+
+r = compare(DEFAULT)
+check(r.returncode == 0 and "coverage the same" in r.stdout and "difference 0.00e+00" in r.stdout,
+      f"the default against itself: exit {r.returncode}: {r.stdout} {r.stderr}")
+r = compare(scale_first_coverage_min(DEFAULT, 1.0 + 1e-12))
+check(r.returncode == 0 and "coverage the same" in r.stdout, f"coverage 1e-12 off: exit {r.returncode}: {r.stdout}")
+r = compare(scale_first_coverage_min(DEFAULT, 1.0 + 1e-6))
+check(r.returncode == 1 and "coverage DIFFERENT" in r.stdout, f"coverage 1e-6 off: exit {r.returncode}: {r.stdout}")
+box_off = DEFAULT.replace("ratio = [ 5.0, 15.0 ]", "ratio = [ 5.0, 14.0 ]", 1)
+check(box_off != DEFAULT, "the default has no validity ratio [5, 15] to change")
+r = compare(box_off)
+check(r.returncode == 1 and "validity box DIFFERENT" in r.stdout, f"box changed: exit {r.returncode}: {r.stdout}")
+r = compare(DEFAULT.replace("[coverage]", "[coverage_gone]", 1))
+check(r.returncode == 1 and "coverage DIFFERENT" in r.stdout, f"no coverage: exit {r.returncode}: {r.stdout}")
+
+for f in failures:
+    print("FAIL:", f)
+print(f"{'FAILED' if failures else 'ok'}: default_model compare ({len(failures)} failures)")
+sys.exit(1 if failures else 0)
