@@ -26,6 +26,7 @@ find_program(SSDRAG_PYTHON3 python3)
 if(SSDRAG_PYTHON3)
   add_test(NAME tools.make_campaign COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_make_campaign.py)
   add_test(NAME tools.default_model COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_default_model.py)
+  add_test(NAME tools.order_runs COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_order_runs.py)
 endif()
 
 add_subdirectory(closure)

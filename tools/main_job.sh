@@ -7,12 +7,13 @@
 #
 #   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN]
 # CAMPAIGN is a directory of case files: data/campaigns/reference (default: the fifteen full 0.2 s cases the
-# built-in default model was fitted to, ~4 min on 2 cores; the fit is compared with the built-in default
+# built-in default model was fitted to, ~3 min on 2 cores; the fit is compared with the built-in default
 # at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model),
 # data/campaigns/narrow (section 3.4: streams narrower than the CVs, ~35 s) or data/cases for the paper's three
 # full cases. Runs resume where they stopped: rerun the same command.
 # Output: out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
-# side by side: SSDRAG_JOBS runs at once (default: as many as cores, at most the runs to do), each with
+# side by side, the longest expected first (tools/order_runs.py): SSDRAG_JOBS runs at once (default: as many
+# as cores, at most the runs to do), each with
 # SSDRAG_THREADS threads (default: cores / jobs); with more than one job each run's progress goes to
 # out/<campaign>/<case>.log.
 set -euo pipefail
@@ -55,6 +56,12 @@ for case in "${todo[@]}"; do
   "$build/dem/ssdrag-dem" check "$case" > /dev/null || bad=1
 done
 ((bad == 0)) || { echo "main job: fix the case file(s) above; nothing was run" >&2; exit 2; }
+# Longest expected run first (tools/order_runs.py), so that it does not run alone at the end.
+# Without python3 (or if it fails) the runs keep the file-name order.
+if ((${#todo[@]} > 1)) && ordered=$(python3 tools/order_runs.py "${todo[@]}" 2>/dev/null); then
+  mapfile -t reordered <<< "$ordered"
+  ((${#reordered[@]} == ${#todo[@]})) && todo=("${reordered[@]}")
+fi
 
 cores=$(nproc)
 auto_parallel=$(( ${#todo[@]} < cores ? ${#todo[@]} : cores ))
