@@ -188,6 +188,7 @@ struct FastSimulation::Impl {
   std::vector<std::uint64_t> near_bits;  ///< candidates of export_near by setup index (bit set)
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
+  std::vector<std::size_t> insert_at;  ///< merge_keys: where each added key goes among the listed ones
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
 
   /// The setup without its particle list (kept in `p` instead: no second copy of 100 B per particle).
@@ -945,26 +946,48 @@ struct FastSimulation::Impl {
     merge_keys();
   }
 
-  /// keys += add_keys (sorted, unique; new pairs start with a zero spring), and the local indices.
+  /// keys += add_keys (sorted, unique; new pairs start with a zero spring), with their local indices. In place:
+  /// a partial build adds a few pairs to up to thousands (dense streams), so the listed pairs move up in blocks
+  /// and keep their local indices (admit only appends to the active arrays) instead of being copied one by one
+  /// and re-indexed.
   void merge_keys() {
-    new_keys.clear();
-    new_spring.clear();
-    std::size_t a = 0, b = 0;
-    while (a < keys.size() || b < add_keys.size()) {
-      if (b == add_keys.size() || (a < keys.size() && keys[a] <= add_keys[b])) {
-        if (b < add_keys.size() && keys[a] == add_keys[b]) ++b;
-        new_keys.push_back(keys[a]);
-        new_spring.push_back(spring[a]);
-        ++a;
-      } else {
-        new_keys.push_back(add_keys[b]);
-        new_spring.push_back(Vec3{});
-        ++b;
-      }
+    insert_at.clear();
+    std::size_t kept = 0, at = 0;
+    for (const std::uint64_t key : add_keys) {  // the keys not listed yet, and where each goes
+      at = static_cast<std::size_t>(std::lower_bound(keys.begin() + static_cast<std::ptrdiff_t>(at), keys.end(), key) -
+                                    keys.begin());
+      if (at < keys.size() && keys[at] == key) continue;
+      add_keys[kept++] = key;
+      insert_at.push_back(at);
     }
-    keys.swap(new_keys);
-    spring.swap(new_spring);
-    set_pairs_local();
+    add_keys.resize(kept);
+    if (kept == 0) return;
+    const std::size_t n = keys.size(), np = n + kept;
+    keys.resize(np);
+    spring.resize(np);
+    pa.resize(np);
+    pb.resize(np);
+    std::size_t end = n;  // the old pairs [insert_at[i], end) move up by i + 1, the new one i goes below them
+    for (std::size_t i = kept; i-- > 0;) {
+      const std::size_t from = insert_at[i];
+      const auto up = [&](auto& v) {
+        std::move_backward(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(end),
+                           v.begin() + static_cast<std::ptrdiff_t>(end + i + 1));
+      };
+      up(keys);
+      up(spring);
+      up(pa);
+      up(pb);
+      const std::size_t q = from + i;
+      keys[q] = add_keys[i];
+      spring[q] = Vec3{};
+      pa[q] = slot[contact::key_first(add_keys[i])];
+      pb[q] = slot[contact::key_second(add_keys[i])];
+      end = from;
+    }
+    touch.assign(np, 0);
+    touching.resize(np);
+    for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
   }
 
   /// Installs new_keys / new_act (sorted) as the pair list and active set at step s, the start of an epoch:
