@@ -28,7 +28,13 @@ done
 [ -x /usr/bin/time ] || { echo "/usr/bin/time not found: apt-get install -y time" >&2; exit 1; }
 command -v h5diff >/dev/null || { echo "h5diff not found: apt-get install -y hdf5-tools" >&2; exit 1; }
 
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_BUILD_CALIBRATE=OFF >/dev/null
+# A new build directory without the calibration (not needed here); an existing one (--build-dir build) keeps
+# its options: configuring it with SSDRAG_BUILD_CALIBRATE=OFF would drop the calibration from it.
+if [ -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S . -B "$BUILD" >/dev/null
+else
+  cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_BUILD_CALIBRATE=OFF >/dev/null
+fi
 cmake --build "$BUILD" -j2 --target ssdrag-dem >/dev/null
 DEM="$ROOT/$BUILD/dem/ssdrag-dem"
 mkdir -p "$OUT"

@@ -35,7 +35,13 @@ done
 command -v liggghts >/dev/null || { echo "liggghts not found: apt-get install -y liggghts" >&2; exit 1; }
 [ -x /usr/bin/time ] || { echo "/usr/bin/time not found: apt-get install -y time" >&2; exit 1; }
 
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_BUILD_CALIBRATE=OFF >/dev/null
+# A new build directory without the calibration (not needed here); an existing one (--build-dir build) keeps
+# its options: configuring it with SSDRAG_BUILD_CALIBRATE=OFF would drop the calibration from it.
+if [ -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S . -B "$BUILD" >/dev/null
+else
+  cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_BUILD_CALIBRATE=OFF >/dev/null
+fi
 cmake --build "$BUILD" -j2 --target bench_dem_fast_case >/dev/null
 BENCH="$ROOT/$BUILD/benchmarks/dem/bench_dem_fast_case"
 mkdir -p "$OUT"
