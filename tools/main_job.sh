@@ -13,9 +13,8 @@
 # full cases. Runs resume where they stopped: rerun the same command.
 # Output: out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
 # side by side, the longest expected first (tools/order_runs.py): SSDRAG_JOBS runs at once (default: as many
-# as cores, at most the runs to do), each with
-# SSDRAG_THREADS threads (default: cores / jobs); with more than one job each run's progress goes to
-# out/<campaign>/<case>.log.
+# as cores, at most the runs to do), each with SSDRAG_THREADS threads (default: cores / jobs); with more than
+# one job each run's progress goes to out/<campaign>/<case>.log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
