@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Prints case files longest expected DEM run first, one per line: the main job starts its parallel runs in
 this order, so that the longest does not start last and run alone at the end (longest-processing-time-first
-scheduling; on the reference campaign's 15 runs on 2 cores, measured run times: 209 s in file-name order,
-173 s in this order, 173 s the lower bound).
+scheduling; the reference campaign's 15 runs on 2 cores, from their measured run times: 209 s in file-name
+order, 173 s in this order, 173 s the lower bound; the whole main job measured 3 min 53 s -> 3 min 00 s).
 
   tools/order_runs.py CASE.toml...
 
