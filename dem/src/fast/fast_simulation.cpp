@@ -985,9 +985,7 @@ struct FastSimulation::Impl {
       pb[q] = slot[contact::key_second(add_keys[i])];
       end = from;
     }
-    touch.assign(np, 0);
-    touching.resize(np);
-    for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
+    size_pair_outputs(np);
   }
 
   /// Installs new_keys / new_act (sorted) as the pair list and active set at step s, the start of an epoch:
@@ -1117,6 +1115,13 @@ struct FastSimulation::Impl {
     return a;
   }
 
+  /// The per-pair outputs of the force evaluation sized for np listed pairs (touch cleared).
+  void size_pair_outputs(std::size_t np) {
+    touch.assign(np, 0);
+    touching.resize(np);
+    for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
+  }
+
   /// Local indices of the pairs (keys ascending: each particle's pairs in ascending partner index, the
   /// reference's summation order) and per-pair outputs.
   void set_pairs_local() {
@@ -1127,9 +1132,7 @@ struct FastSimulation::Impl {
       pa[q] = slot[contact::key_first(keys[q])];
       pb[q] = slot[contact::key_second(keys[q])];
     }
-    touch.assign(np, 0);
-    touching.resize(np);
-    for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
+    size_pair_outputs(np);
   }
 
   // ---------------------------------------------------------------- per step
