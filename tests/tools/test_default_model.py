@@ -9,15 +9,10 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+from tool_checks import ROOT, check, finish
+
 TOOL = ROOT / "tools/default_model.py"
 DEFAULT = (ROOT / "data/models/default.toml").read_text()
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
 
 
 def scale_first_coverage_min(text, factor):
@@ -48,7 +43,4 @@ check(r.returncode == 1 and "validity box DIFFERENT" in r.stdout, f"box changed:
 r = compare(DEFAULT.replace("[coverage]", "[coverage_gone]", 1))
 check(r.returncode == 1 and "coverage DIFFERENT" in r.stdout, f"no coverage: exit {r.returncode}: {r.stdout}")
 
-for f in failures:
-    print("FAIL:", f)
-print(f"{'FAILED' if failures else 'ok'}: default_model compare ({len(failures)} failures)")
-sys.exit(1 if failures else 0)
+finish("default_model compare")

@@ -7,14 +7,9 @@ import sys
 import tempfile
 import tomllib
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+from tool_checks import ROOT, check, finish
+
 TOOL = ROOT / "tools/make_campaign.py"
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
 
 
 def run(*args):
@@ -49,7 +44,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(not (pathlib.Path(tmp) / "bad2").exists(), "missing key: wrote output")
     check(not any(p.name.startswith("bad2.") for p in pathlib.Path(tmp).iterdir()), "missing key: left a temporary")
 
-for f in failures:
-    print("FAIL:", f)
-print(f"{'FAILED' if failures else 'ok'}: make_campaign ({len(failures)} failures)")
-sys.exit(1 if failures else 0)
+finish("make_campaign")

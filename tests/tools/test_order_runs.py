@@ -7,14 +7,9 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+from tool_checks import ROOT, check, finish
+
 TOOL = ROOT / "tools/order_runs.py"
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
 
 
 def order(paths):
@@ -40,7 +35,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check([pathlib.Path(p).name for p in got] == ["db10_f25.toml", "db5_f03.toml", "broken.toml", "explicit.toml"],
           f"mixed: {got}")
 
-for f in failures:
-    print("FAIL:", f)
-print(f"{'FAILED' if failures else 'ok'}: order_runs ({len(failures)} failures)")
-sys.exit(1 if failures else 0)
+finish("order_runs")
