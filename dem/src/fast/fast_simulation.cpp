@@ -16,10 +16,8 @@
 #include "dem/contact/effective.hpp"
 #include "dem/contact/history.hpp"
 #include "dem/detail/free_flight.hpp"
-#include "dem/detail/parallel.hpp"
 #include "dem/detail/particle_setup.hpp"
 #include "dem/detail/validate.hpp"
-#include "dem/integrate/velocity_verlet.hpp"
 #include "dem/particles.hpp"
 #include "ssdrag/error.hpp"
 
@@ -59,8 +57,6 @@ constexpr int kLanes = 64;
 /// jumps within binades, ~0.1 us per axis) instead of the addition loop (~0.05 ns per addition and lane).
 constexpr std::uint64_t kJumpAfterSteps = 2048;
 constexpr std::uint32_t kNone = 0xffffffffu;
-/// Pair loops and per-particle sums this long run on all threads.
-constexpr std::size_t kMinParallelPairs = 4096;
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
 
@@ -1173,19 +1169,10 @@ struct FastSimulation::Impl {
       ++act_contacts[i];
       ++act_contacts[j];
     };
-    // Pairs are independent and the sums run in a fixed order, so the results do not depend on the thread
-    // count. Explicit branches: an OpenMP `if` clause would still fork/join.
-    const int nt = setup.threads;
-    const auto m = static_cast<std::int64_t>(nt_pairs);
-    if (nt > 1 && nt_pairs >= kMinParallelPairs) {
-#pragma omp parallel for schedule(static) num_threads(nt)
-      for (std::int64_t e = 0; e < m; ++e) pair(touching[static_cast<std::size_t>(e)]);
-      for (std::size_t e = 0; e < nt_pairs; ++e) add(touching[e]);
-    } else {
-      for (std::size_t e = 0; e < nt_pairs; ++e) {
-        pair(touching[e]);
-        add(touching[e]);
-      }
+    // On the calling thread, like the whole step (see advance()); the sums in ascending pair order.
+    for (std::size_t e = 0; e < nt_pairs; ++e) {
+      pair(touching[e]);
+      add(touching[e]);
     }
     read_fixed_contacts();
   }
@@ -1285,58 +1272,47 @@ struct FastSimulation::Impl {
     return why;
   }
 
-  // The reference integrator (integrate/velocity_verlet.cpp) on the active particles: its OpenMP version for
-  // large active sets, the vectorised kernel with the same expressions (same bits) otherwise, since the
-  // OpenMP region would still cost a fork/join per use (~1 us, most of a step here).
-  void half_kick_active() {
-    if (detail::go_parallel(setup.threads, act.size())) {
-      integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, setup.threads);
-    } else {
-      kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2);
-    }
-  }
+  // The reference integrator's second half kick (integrate/velocity_verlet.cpp) on the active particles: the
+  // vectorised kernel with the same expressions (same bits), on the calling thread whatever the thread count
+  // (see advance()).
+  void half_kick_active() { kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2); }
 
+  // Every step runs on the calling thread: a step is a few microseconds of work for a few hundred active
+  // particles (paper cases) to ~200 us for ~10^4 (dense streams), and OpenMP regions per step (kick, drift,
+  // pair loop) made a dense d_b = 15 d_s run 1.8-2.6x slower on two threads than on one, even at nice -20
+  // beside another process (libgomp's barrier spinning; measured in session 7, docs/PERFORMANCE.md "Threads").
   void advance() {
     const std::uint64_t s = step + 1;
-    const bool parallel = detail::go_parallel(setup.threads, act.size());
+    kernels::FirstHalfParams fp;
+    fp.half_dt_s = 0.5 * dt;
+    fp.dt_s = dt;
+    fp.g_m_s2 = setup.body_acceleration_m_s2;
+    fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
+
+    fp.v0_m_s = v0;
+    fp.tau_s = dt * static_cast<double>(s - epoch_step);
+    const double step_growth = 0.25 * kColdMarginInSkins * skin;
+    fp.max_step2 = step_growth * step_growth;
+    fp.lo_m = setup.bounds.lo;
+    fp.hi_m = setup.bounds.hi;
+    const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
     int why = 0;
-    bool check_paths = false;
-    if (parallel) {
-      integrate::half_kick(act, 0.5 * dt, setup.body_acceleration_m_s2, setup.threads);
-      integrate::drift(act, dt, setup.threads);
+    if (fh.outside) {
       remove_outside(s);
       why = epoch_over(s);
     } else {
-      kernels::FirstHalfParams fp;
-      fp.half_dt_s = 0.5 * dt;
-      fp.dt_s = dt;
-      fp.g_m_s2 = setup.body_acceleration_m_s2;
-      fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
-
-      fp.v0_m_s = v0;
-      fp.tau_s = dt * static_cast<double>(s - epoch_step);
-      const double step_growth = 0.25 * kColdMarginInSkins * skin;
-      fp.max_step2 = step_growth * step_growth;
-      fp.lo_m = setup.bounds.lo;
-      fp.hi_m = setup.bounds.hi;
-      const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
-      if (fh.outside) {
-        remove_outside(s);
-        why = epoch_over(s);
-      } else {
-        why = (s >= deadline || fh.too_fast ? kFull : 0) | (fh.cruiser_deflected ? kDeflected : 0) |
-              (fh.moved_far ? kMovedFar : 0);
-      }
-      if (fh.too_fast) why |= kFull;
-      check_paths = fh.deviated || fh.outside;
+      why = (s >= deadline || fh.too_fast ? kFull : 0) | (fh.cruiser_deflected ? kDeflected : 0) |
+            (fh.moved_far ? kMovedFar : 0);
     }
+    if (fh.too_fast) why |= kFull;
+    const bool check_paths = fh.deviated || fh.outside;
     if ((why & kFull) != 0 || ((why & kDeflected) != 0 && !kPromote)) {
       rebuild(s);
     } else {
       if ((why & kDeflected) != 0) promote(s);
       if ((why & kMovedFar) != 0 && !rereference(s)) {
         rebuild(s);
-      } else if (check_paths || parallel || (why & kMovedFar) != 0) {
+      } else if (check_paths || (why & kMovedFar) != 0) {
         reheat(s);
       }
     }

@@ -212,7 +212,8 @@ TEST(FastPath, TwoThreadsSameAsOne) {
 }
 
 TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
-  // ~1700 particles with random velocities: all active, > 4096 pairs, the parallel loops run.
+  // ~1700 particles with random velocities: all active, > 4096 pairs, on two threads (the fast engine steps on
+  // the calling thread whatever the count, the reference threads its loops of >= 2048 items; both must agree).
   SimulationSetup s = stress(1728, 2.0, 1.2, 0, 19, 1.0);
   s.threads = 2;
   compare(s, 300, 100);
