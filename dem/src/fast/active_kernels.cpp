@@ -1,5 +1,7 @@
 #include "active_kernels.hpp"
 
+#include <algorithm>
+
 namespace ssdrag::dem::fast::kernels {
 
 SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p) {
@@ -22,28 +24,37 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
   const double* __restrict dv2 = a.dev2;
   const double tau = p.tau_s, max_step2 = p.max_step2 / (dt * dt);
   int outside = 0, far = 0, deflected = 0, deviated = 0, fast = 0;
-#pragma omp simd reduction(| : outside, far, deflected, deviated, fast)
-  for (std::size_t i = 0; i < n; ++i) {
-    // integrate::half_kick, then integrate::drift.
-    const double vxi = vx[i] + h * (fx[i] * im[i] + gx * fr[i]);
-    const double vyi = vy[i] + h * (fy[i] * im[i] + gy * fr[i]);
-    const double vzi = vz[i] + h * (fz[i] * im[i] + gz * fr[i]);
-    vx[i] = vxi; vy[i] = vyi; vz[i] = vzi;
-    wx[i] += h * tx[i] * ii[i];
-    wy[i] += h * ty[i] * ii[i];
-    wz[i] += h * tz[i] * ii[i];
-    const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
-    x[i] = xi; y[i] = yi; z[i] = zi;
-    const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
-    outside |= (fr[i] != 0.0 && !in) ? 1 : 0;
-    const double dx = xi - rx[i] - sx, dy = yi - ry[i] - sy, dz = zi - rz[i] - sz;
-    far |= (dx * dx + dy * dy + dz * dz > al[i]) ? 1 : 0;
-    deflected |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
-    // Deviation from the reference path x_ref + v_ref t, and how fast it can grow (|v - v_ref| dt).
-    const double ex = xi - rx[i] - qx[i] * tau, ey = yi - ry[i] - qy[i] * tau, ez = zi - rz[i] - qz[i] * tau;
-    deviated |= (ex * ex + ey * ey + ez * ez > dv2[i]) ? 1 : 0;
-    const double wx_ = vxi - qx[i], wy_ = vyi - qy[i], wz_ = vzi - qz[i];
-    fast |= (dv2[i] < 1.0e300 && wx_ * wx_ + wy_ * wy_ + wz_ * wz_ > max_step2) ? 1 : 0;
+  std::uint8_t* __restrict dev_block = a.deviated_block;
+  // In blocks, so that a re-heat (a scan of every active particle for deviations) visits only the blocks
+  // where one occurred: with ~10^4 active particles in dense streams that scan was ~10 % of a run.
+  for (std::size_t b0 = 0; b0 < n; b0 += kDeviationBlock) {
+    const std::size_t b1 = std::min(n, b0 + kDeviationBlock);
+    int dev = 0;
+#pragma omp simd reduction(| : outside, far, deflected, dev, fast)
+    for (std::size_t i = b0; i < b1; ++i) {
+      // integrate::half_kick, then integrate::drift.
+      const double vxi = vx[i] + h * (fx[i] * im[i] + gx * fr[i]);
+      const double vyi = vy[i] + h * (fy[i] * im[i] + gy * fr[i]);
+      const double vzi = vz[i] + h * (fz[i] * im[i] + gz * fr[i]);
+      vx[i] = vxi; vy[i] = vyi; vz[i] = vzi;
+      wx[i] += h * tx[i] * ii[i];
+      wy[i] += h * ty[i] * ii[i];
+      wz[i] += h * tz[i] * ii[i];
+      const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
+      x[i] = xi; y[i] = yi; z[i] = zi;
+      const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
+      outside |= (fr[i] != 0.0 && !in) ? 1 : 0;
+      const double dx = xi - rx[i] - sx, dy = yi - ry[i] - sy, dz = zi - rz[i] - sz;
+      far |= (dx * dx + dy * dy + dz * dz > al[i]) ? 1 : 0;
+      deflected |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
+      // Deviation from the reference path x_ref + v_ref t, and how fast it can grow (|v - v_ref| dt).
+      const double ex = xi - rx[i] - qx[i] * tau, ey = yi - ry[i] - qy[i] * tau, ez = zi - rz[i] - qz[i] * tau;
+      dev |= (ex * ex + ey * ey + ez * ez > dv2[i]) ? 1 : 0;
+      const double wx_ = vxi - qx[i], wy_ = vyi - qy[i], wz_ = vzi - qz[i];
+      fast |= (dv2[i] < 1.0e300 && wx_ * wx_ + wy_ * wy_ + wz_ * wz_ > max_step2) ? 1 : 0;
+    }
+    dev_block[b0 / kDeviationBlock] = static_cast<std::uint8_t>(dev);
+    deviated |= dev;
   }
   FirstHalf out;
   out.outside = outside != 0;

@@ -32,7 +32,13 @@ struct ActiveArrays {
   const double* allow2;              ///< squared co-moving displacement allowed in the epoch [m^2]
   const double *rvx, *rvy, *rvz;     ///< velocity of the reference path (the one at the epoch start)
   const double* dev2;                ///< squared deviation from the reference path allowed [m^2] (or inf)
+  /// kick_drift_check's output, ceil(n / kDeviationBlock) entries: 1 where a particle of the block left its
+  /// reference path by more than its allowance (so a re-heat visits those blocks only), else 0.
+  std::uint8_t* deviated_block = nullptr;
 };
+
+/// Particles per entry of ActiveArrays::deviated_block.
+inline constexpr std::size_t kDeviationBlock = 64;
 
 /// What the first half of a step found.
 struct FirstHalf {
@@ -54,7 +60,8 @@ struct FirstHalfParams {
   Vec3 lo_m, hi_m;  ///< bounds
 };
 
-/// Half kick, drift, and the checks of the step (bounds, displacement, deflected cruisers), in one pass.
+/// Half kick, drift, and the checks of the step (bounds, displacement, deflected cruisers, deviations: also
+/// per block in a.deviated_block), in one pass.
 FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
 
 /// The second half kick.

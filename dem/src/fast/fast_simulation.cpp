@@ -148,6 +148,8 @@ struct FastSimulation::Impl {
   std::vector<double> act_allow2;             ///< per active particle: (h - margin)^2
   std::vector<double> rvx, rvy, rvz;          ///< per active particle: velocity of its reference path
   std::vector<double> act_dev2;               ///< per active particle: d^2 if it has cold pairs, else +inf
+  std::vector<std::uint8_t> dev_block;        ///< the step's kick_drift_check: a deviation in this block
+  std::size_t dev_block_n = 0;                ///< active particles when dev_block was written
   // Cold pairs of the epoch (keys ascending), whether re-heated, and each particle's cold pairs (CSR over
   // the particles that have any; cold_slot: setup index -> row).
   std::vector<std::uint64_t> cold;
@@ -804,19 +806,27 @@ struct FastSimulation::Impl {
 
   /// Active particles that left their reference path by more than d: their cold pairs become hot (the
   /// partners join the active set), before this step's force evaluation.
-  void reheat(std::uint64_t s) {
+  void reheat(std::uint64_t s, bool flagged_blocks_only) {
     const double tau = dt * static_cast<double>(s - epoch_step);
     add_keys.clear();
     newcomers.clear();
     const std::size_t n = act_idx.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
+    auto check = [&](std::size_t k) {
+      if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) return;
       const double ex = act.x[k] - refx[k] - rvx[k] * tau, ey = act.y[k] - refy[k] - rvy[k] * tau,
                    ez = act.z[k] - refz[k] - rvz[k] * tau;
-      if (!(ex * ex + ey * ey + ez * ez > act_dev2[k])) continue;
+      if (!(ex * ex + ey * ey + ez * ez > act_dev2[k])) return;
       act_dev2[k] = std::numeric_limits<double>::infinity();
       heat(act_idx[k]);
+    };
+    // The kernel's test, in the same order: skipping the blocks where it found no deviation skips only
+    // particles this test rejects. Particles appended since (promotions) are all checked.
+    const std::size_t checked = flagged_blocks_only ? std::min(dev_block_n, n) : 0;
+    for (std::size_t b0 = 0; b0 < checked; b0 += kernels::kDeviationBlock) {
+      if (dev_block[b0 / kernels::kDeviationBlock] == 0) continue;
+      for (std::size_t k = b0; k < std::min(checked, b0 + kernels::kDeviationBlock); ++k) check(k);
     }
+    for (std::size_t k = checked; k < n; ++k) check(k);
     if (add_keys.empty()) return;
     ++st.reheats;
     admit(s);
@@ -1295,7 +1305,11 @@ struct FastSimulation::Impl {
     fp.max_step2 = step_growth * step_growth;
     fp.lo_m = setup.bounds.lo;
     fp.hi_m = setup.bounds.hi;
-    const kernels::FirstHalf fh = kernels::kick_drift_check(view(), fp);
+    kernels::ActiveArrays av = view();
+    dev_block.resize((av.n + kernels::kDeviationBlock - 1) / kernels::kDeviationBlock);
+    av.deviated_block = dev_block.data();
+    dev_block_n = av.n;
+    const kernels::FirstHalf fh = kernels::kick_drift_check(av, fp);
     int why = 0;
     if (fh.outside) {
       remove_outside(s);
@@ -1313,7 +1327,7 @@ struct FastSimulation::Impl {
       if ((why & kMovedFar) != 0 && !rereference(s)) {
         rebuild(s);
       } else if (check_paths || (why & kMovedFar) != 0) {
-        reheat(s);
+        reheat(s, (why & kMovedFar) == 0);  // a re-reference moved paths the kernel did not see
       }
     }
     evaluate_forces(dt);
