@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace ssdrag::dem::averaging {
@@ -201,6 +202,103 @@ double two_axis_volume(double u0, double u1, double v0, double v1, double R) {
   return volume;
 }
 
+/// Angle [rad] subtended at the centre of the circle where the ball meets the plane u = p (radius rho,
+/// rho^2 = R^2 - p^2), by its arc in the quadrant v >= q, w >= r whose corner lies inside the circle
+/// (D^2 = rho^2 - q^2 - r^2 > 0). The arc runs from (q, d_q) to (d_r, r), d_q = sqrt(rho^2 - q^2) and
+/// d_r = sqrt(rho^2 - r^2), so Delta = pi/2 - atan(q / d_q) - atan(r / d_r) = atan2(d_q d_r - q r, q d_r + r d_q)
+/// by the tangent's addition theorem. d_q d_r - q r vanishes as the corner nears the circle; there (q r >= 0)
+/// it is taken as rho^2 D^2 / (d_q d_r + q r), a quotient of sums of positive terms, so no digits are lost.
+double arc_angle(double rho2, double q, double r, double d_q, double d_r, double D2) {
+  const double sine = q * r >= 0.0 ? rho2 * D2 / (d_q * d_r + q * r) : d_q * d_r - q * r;
+  return std::atan2(sine, q * d_r + r * d_q);
+}
+
+/// Volume of the ball of radius R (centre at the origin) where u >= a, v >= b, w >= c, the corner (a, b, c)
+/// inside the ball (any signs). The boundary is three plane faces and a spherical triangle whose sides are
+/// arcs of small circles, and the divergence theorem with the field r/3 (div = 1, r.n = R on the sphere,
+/// -a on the face u = a) gives
+///   V = (R S - a A_a - b A_b - c A_c) / 3,
+/// S the spherical triangle's area and A_a the face on u = a: the disc of radius rho_a = sqrt(R^2 - a^2) in
+/// the quadrant v >= b, w >= c, rho_a^2 Delta_a / 2 + b c - (b d_ab + c d_ac) / 2 (shoelace formula over the
+/// corner, the arc's ends and the arc), d_ab = sqrt(R^2 - a^2 - b^2) where the edge u = a, v = b meets the
+/// sphere. Gauss-Bonnet: S / R^2 = theta_ab + theta_ac + theta_bc - pi - (a Delta_a + b Delta_b + c Delta_c) / R,
+/// theta_ab = atan2(R d_ab, a b) the triangle's angle on the edge u = a, v = b (the angle between the planes'
+/// normals projected on the tangent plane), a / (R rho_a) the geodesic curvature of the arc on u = a (length
+/// rho_a Delta_a). Collected (docs/averaging.md):
+///   3 V = R^3 (theta_ab + theta_ac + theta_bc - pi) - sum over the planes of a (3R^2 - a^2) Delta_a / 2
+///         + a b d_ab + a c d_ac + b c d_bc - 3 a b c.
+double octant_corner_inside(double a, double b, double c, double D2, double R) {
+  const double R2 = R * R, a2 = a * a, b2 = b * b, c2 = c * c;
+  const double d_ab = std::sqrt(std::max(0.0, R2 - a2 - b2)), d_ac = std::sqrt(std::max(0.0, R2 - a2 - c2)),
+               d_bc = std::sqrt(std::max(0.0, R2 - b2 - c2));
+  const double angles = std::atan2(R * d_ab, a * b) + std::atan2(R * d_ac, a * c) + std::atan2(R * d_bc, b * c);
+  const double arcs = a * (3.0 * R2 - a2) * arc_angle(R2 - a2, b, c, d_ab, d_ac, D2) +
+                      b * (3.0 * R2 - b2) * arc_angle(R2 - b2, a, c, d_ab, d_bc, D2) +
+                      c * (3.0 * R2 - c2) * arc_angle(R2 - c2, a, b, d_ac, d_bc, D2);
+  const double v = R2 * R * (angles - pi) - 0.5 * arcs + a * b * d_ab + a * c * d_ac + b * c * d_bc - 3.0 * a * b * c;
+  return std::max(0.0, v / 3.0);
+}
+
+constexpr double unconstrained = -std::numeric_limits<double>::infinity();
+
+/// Volume of the ball where u >= t[0], v >= t[1], w >= t[2], each offset >= 0 or `unconstrained`, the corner
+/// outside the ball when all three are finite: the ball, a cap, a quarter, or nothing.
+double nonnegative_part(const std::array<double, 3>& t, double R) {
+  const auto unbounded = [](double x) { return x == unconstrained; };
+  if (unbounded(t[0]) && unbounded(t[1])) return above_plane(t[2], R);  // the whole ball if t[2] too
+  if (unbounded(t[0]) && unbounded(t[2])) return above_plane(t[1], R);
+  if (unbounded(t[1]) && unbounded(t[2])) return above_plane(t[0], R);
+  if (unbounded(t[0])) return quarter_volume(t[1], t[2], R);
+  if (unbounded(t[1])) return quarter_volume(t[0], t[2], R);
+  if (unbounded(t[2])) return quarter_volume(t[0], t[1], R);
+  return 0.0;
+}
+
+/// Volume of the ball of radius R (centre at the origin) where u >= a, v >= b and w >= c (an "octant", the
+/// three planes of a box corner). With the corner inside the ball one closed form covers every sign. With
+/// it outside, a negative offset's half-space is the ball minus its mirror image ({w >= c} = ball minus
+/// {w >= -c} mirrored); expanded over the negative offsets (inclusion-exclusion) the octant is a signed sum
+/// of parts with non-negative offsets only -- the ball, caps, quarters -- each small when its planes are far
+/// from the centre, so no two large terms cancel.
+double octant_volume(double a, double b, double c, double R) {
+  const double D2 = R * R - a * a - b * b - c * c;  // the corner's squared depth inside the sphere
+  if (D2 > 0.0) return octant_corner_inside(a, b, c, D2, R);
+  const std::array<double, 3> t{a, b, c};
+  double volume = 0.0;
+  for (unsigned mirrored = 0; mirrored < 8; ++mirrored) {
+    // Bit k set: axis k's half-space replaced by its mirror image, with a minus sign; clear: by the whole
+    // ball. Only negative offsets take part; the others are kept as they are (in the term with their bit clear).
+    std::array<double, 3> s{};
+    double sign = 1.0;
+    bool term = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const bool bit = ((mirrored >> k) & 1U) != 0U;
+      if (t[k] >= 0.0) {
+        s[k] = t[k];
+        term = term && !bit;
+      } else {
+        s[k] = bit ? -t[k] : unconstrained;
+        sign = bit ? -sign : sign;
+      }
+    }
+    if (term) volume += sign * nonnegative_part(s, R);
+  }
+  return volume;
+}
+
+/// Sphere (radius R, centre at the origin) inside the box [lo, hi], every axis cut: a sum of octant volumes,
+/// one for a particle at a CV corner (one plane of each axis cuts it), up to eight.
+double three_axis_volume(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R) {
+  const HalfSpaces x = half_spaces(lo[0], hi[0], R), y = half_spaces(lo[1], hi[1], R),
+                   z = half_spaces(lo[2], hi[2], R);
+  double volume = 0.0;
+  for (int i = 0; i < x.n; ++i)
+    for (int j = 0; j < y.n; ++j)
+      for (int k = 0; k < z.n; ++k)
+        volume += x.sign[i] * y.sign[j] * z.sign[k] * octant_volume(x.t[i], y.t[j], z.t[k], R);
+  return volume;
+}
+
 }  // namespace
 
 double sphere_volume(double radius_m) { return 4.0 / 3.0 * pi * radius_m * radius_m * radius_m; }
@@ -244,7 +342,8 @@ double sphere_box_volume(const Vec3& c, double R, const Box& box) {
     const std::size_t u = cut[0], v = cut[1];
     return std::clamp(two_axis_volume(lo[u], hi[u], lo[v], hi[v], R), 0.0, full);
   }
-  return std::clamp(detail::sliced_along_z(lo, hi, R), 0.0, full);
+  // A particle at a CV corner: closed form.
+  return std::clamp(three_axis_volume(lo, hi, R), 0.0, full);
 }
 
 namespace detail {

@@ -4,19 +4,22 @@
 /// volume), for the solids fractions of Shah & Jalali (2020), section 3.2.
 ///
 /// Method (docs/averaging.md): spheres entirely inside or outside, cut by one face only (a spherical cap,
-/// pi h^2 (3R - h) / 3) and cut by the planes of two axes (at a box edge, the common case after a face cut) are
-/// closed forms; the last a sum of "quarter" volumes {u >= a, v >= b} of the ball,
-/// (2 R^3 atan2(R c, a b) - b (3R^2 - b^2) atan2(c, a) - a (3R^2 - a^2) atan2(c, b) + 2 a b c) / 3 with
-/// c = sqrt(R^2 - a^2 - b^2), one of them for a particle at a CV edge. Cut by the planes of all three axes (a
-/// corner) the sphere is sliced along z, each slice a disc inside a rectangle (inclusion-exclusion over four
-/// quadrant-type regions), a closed form in H(x) = (x sqrt(rho^2 - x^2) + rho^2 asin(x / rho)) / 2 (at a
-/// line's crossing of the circle from atan2, which stays accurate when the line passes near the centre),
-/// smooth except where the slice radius equals a line's or a corner's distance; the range is split there and
-/// each piece integrated by Gauss-Legendre after a cubic change of variable that removes the (u - u_k)^(3/2)
-/// behaviour at the break points, pieces graded towards a nearby singular point beyond their ends (a sphere
-/// tip, the next break point). Measured against mpmath at 34 digits (tests/dem/averaging/overlap_reference.py):
-/// corners and edges with planes down to 1e-15 R from the centre within 1.0e-16 of the sphere volume; 300
+/// pi h^2 (3R - h) / 3), cut by the planes of two axes (at a box edge, the common case after a face cut) and
+/// by the planes of all three (at a corner) are closed forms. An edge is a sum of "quarter" volumes
+/// {u >= a, v >= b} of the ball,
+///   W = (2 R^3 atan2(R c, a b) - b (3R^2 - b^2) atan2(c, a) - a (3R^2 - a^2) atan2(c, b) + 2 a b c) / 3
+/// with c = sqrt(R^2 - a^2 - b^2), one of them for a particle at a CV edge. A corner is a sum of "octant"
+/// volumes {u >= a, v >= b, w >= c}, one for a particle at a CV corner: with the corner inside the ball (any
+/// signs), by the divergence theorem with the field r/3 and Gauss-Bonnet for the spherical triangle,
+///   O = (R^3 (theta_ab + theta_ac + theta_bc - pi) - sum_a a (3R^2 - a^2) Delta_a / 2
+///        + a b d_ab + a c d_ac + b c d_bc - 3 a b c) / 3,
+/// d_ab = sqrt(R^2 - a^2 - b^2), theta_ab = atan2(R d_ab, a b), Delta_a the angle of the arc on u = a (one
+/// atan2); with it outside, by inclusion-exclusion a sum of caps and quarters. Every angle from atan2.
+/// Measured against mpmath at 34 digits (tests/dem/averaging/overlap_reference.py): 24 corners and edges with
+/// planes down to 1e-15 R from the centre within 1.0e-16 of the sphere volume, 83 random corner cuts (planes
+/// near the centre and the surface, the corner point or an edge line near the sphere) within 3.2e-16; 300
 /// random edge cuts within 4.2e-16 of a finer long-double integration (tests/dem/averaging/test_overlap.cpp).
+/// The slicing along z that corners took before (detail::sliced_along_z) is kept as an independent check.
 #include <array>
 
 #include "dem/vec3.hpp"
@@ -48,8 +51,11 @@ struct Box {
 [[nodiscard]] double sphere_box_volume(const Vec3& centre_m, double radius_m, const Box& box);
 
 namespace detail {
-/// The general path of sphere_box_volume for any cut: slices along z (box [lo, hi] relative to the sphere
-/// centre, every axis overlapping [-R, R]). Exposed for the test that prints its error beside the two-axis path's.
+/// The former path of sphere_box_volume for corners, valid for any cut: slices along z, each slice a disc
+/// inside a rectangle (closed form), integrated by Gauss-Legendre over the pieces where the slice is smooth,
+/// graded towards nearby singular points (box [lo, hi] relative to the sphere centre, every axis overlapping
+/// [-R, R]). Within ~1e-16 of the sphere volume for most cuts, up to ~2e-13 when a corner or an edge line lies
+/// near the sphere. Kept as an independent check of the closed forms (tests/dem/averaging/test_overlap.cpp).
 [[nodiscard]] double sliced_along_z(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R);
 }  // namespace detail
 
