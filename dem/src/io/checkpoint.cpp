@@ -38,6 +38,13 @@ ParticleState get_particles(ByteReader& r) {
 
 }  // namespace
 
+std::size_t serialized_size(const ParticleState& p) {
+  return ByteWriter::size_of_vector(p.id) + ByteWriter::size_of_vector(p.material) +
+         ByteWriter::size_of_vector(p.diameter_m) + ByteWriter::size_of_vector(p.density_kg_m3) +
+         ByteWriter::size_of_vector(p.fixed) + ByteWriter::size_of_vector(p.position_m) +
+         ByteWriter::size_of_vector(p.velocity_m_s) + ByteWriter::size_of_vector(p.angular_velocity_rad_s);
+}
+
 std::vector<std::byte> serialize_checkpoint(const Checkpoint& c) {
   ByteWriter w;
   for (const char ch : magic) w.put(ch);
@@ -47,6 +54,11 @@ std::vector<std::byte> serialize_checkpoint(const Checkpoint& c) {
   w.put(c.threads);
   w.put_string(c.created_utc);
   const EngineState& e = c.engine;
+  std::size_t size = serialized_size(e.particles) + ByteWriter::size_of_vector(e.force_N) +
+                     ByteWriter::size_of_vector(e.torque_N_m) + ByteWriter::size_of_vector(e.history) +
+                     ByteWriter::size_of_vector(e.extra) + ByteWriter::size_of_vector(c.writer.interval_sum) + 256;
+  for (const auto& [name, data] : c.sections) size += 2 * sizeof(std::uint64_t) + name.size() + data.size();
+  w.reserve_more(size);
   put_particles(w, e.particles);
   w.put_vector(e.force_N);
   w.put_vector(e.torque_N_m);

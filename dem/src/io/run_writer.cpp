@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "dem/io/bytes.hpp"
+#include "dem/io/checkpoint.hpp"
 #include "h5.hpp"
 
 namespace ssdrag::dem::io {
@@ -211,6 +212,7 @@ void RunWriter::write_snapshot(std::uint64_t step, double time_s, const Particle
     return out;
   };
   ByteWriter w;
+  w.reserve_more(sizeof snapshot_magic + sizeof step + sizeof time_s + serialized_size(p));
   for (const char c : snapshot_magic) w.put(c);
   w.put(step);
   w.put(time_s);

@@ -40,6 +40,13 @@ class ByteWriter {
     const auto* p = reinterpret_cast<const std::byte*>(s.data());
     buf_.insert(buf_.end(), p, p + s.size());
   }
+  /// Room for n more bytes: a checkpoint (~20 MB for the paper's d_b = 5 d_s case) then grows in one
+  /// allocation instead of ~25 doublings that copy it and touch fresh pages each time.
+  void reserve_more(std::size_t n) { buf_.reserve(buf_.size() + n); }
+  template <class T>
+  [[nodiscard]] static std::size_t size_of_vector(const std::vector<T>& v) {
+    return sizeof(std::uint64_t) + v.size() * sizeof(T);
+  }
   [[nodiscard]] const std::vector<std::byte>& bytes() const { return buf_; }
   [[nodiscard]] std::vector<std::byte>& bytes() { return buf_; }
 

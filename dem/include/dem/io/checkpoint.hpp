@@ -41,6 +41,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c);
 
 /// The serialised form (for tests and for embedding).
 [[nodiscard]] std::vector<std::byte> serialize_checkpoint(const Checkpoint& c);
+/// Bytes the particle arrays of p take in a checkpoint or snapshot (each array: its length, then its data).
+[[nodiscard]] std::size_t serialized_size(const ParticleState& p);
 [[nodiscard]] Checkpoint deserialize_checkpoint(const std::vector<std::byte>& bytes, const std::string& what);
 
 }  // namespace ssdrag::dem::io
