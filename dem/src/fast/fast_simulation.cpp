@@ -1298,7 +1298,6 @@ struct FastSimulation::Impl {
     fp.dt_s = dt;
     fp.g_m_s2 = setup.body_acceleration_m_s2;
     fp.shift_m = v0 * (dt * static_cast<double>(s - epoch_step));
-
     fp.v0_m_s = v0;
     fp.tau_s = dt * static_cast<double>(s - epoch_step);
     const double step_growth = 0.25 * kColdMarginInSkins * skin;
