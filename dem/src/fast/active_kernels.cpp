@@ -4,7 +4,12 @@
 
 namespace ssdrag::dem::fast::kernels {
 
-SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p) {
+namespace {
+
+/// kick_drift_check for a fixed value of p.pending_kick (a template, so the vectorised loop has no select).
+/// Inlined into each instruction-set version of kick_drift_check.
+template <bool kPendingKick>
+[[gnu::always_inline]] inline FirstHalf first_half(const ActiveArrays& a, const FirstHalfParams& p) {
   const std::size_t n = a.n;
   double* __restrict x = a.x; double* __restrict y = a.y; double* __restrict z = a.z;
   double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
@@ -32,14 +37,18 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
     int dev = 0;
 #pragma omp simd reduction(| : outside, far, deflected, dev, fast)
     for (std::size_t i = b0; i < b1; ++i) {
-      // integrate::half_kick, then integrate::drift.
-      const double vxi = vx[i] + h * (fx[i] * im[i] + gx * fr[i]);
-      const double vyi = vy[i] + h * (fy[i] * im[i] + gy * fr[i]);
-      const double vzi = vz[i] + h * (fz[i] * im[i] + gz * fr[i]);
+      // integrate::half_kick (twice with a pending kick: the previous step's second half kick, then this
+      // step's first, both with the same force -- the same two roundings), then integrate::drift.
+      const double kx = h * (fx[i] * im[i] + gx * fr[i]), ky = h * (fy[i] * im[i] + gy * fr[i]),
+                   kz = h * (fz[i] * im[i] + gz * fr[i]);
+      const double kwx = h * tx[i] * ii[i], kwy = h * ty[i] * ii[i], kwz = h * tz[i] * ii[i];
+      const double vxi = (kPendingKick ? vx[i] + kx : vx[i]) + kx;
+      const double vyi = (kPendingKick ? vy[i] + ky : vy[i]) + ky;
+      const double vzi = (kPendingKick ? vz[i] + kz : vz[i]) + kz;
       vx[i] = vxi; vy[i] = vyi; vz[i] = vzi;
-      wx[i] += h * tx[i] * ii[i];
-      wy[i] += h * ty[i] * ii[i];
-      wz[i] += h * tz[i] * ii[i];
+      wx[i] = (kPendingKick ? wx[i] + kwx : wx[i]) + kwx;
+      wy[i] = (kPendingKick ? wy[i] + kwy : wy[i]) + kwy;
+      wz[i] = (kPendingKick ? wz[i] + kwz : wz[i]) + kwz;
       const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
       x[i] = xi; y[i] = yi; z[i] = zi;
       const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
@@ -65,24 +74,10 @@ SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstH
   return out;
 }
 
-SSDRAG_DEM_CLONES void half_kick(const ActiveArrays& a, double half_dt_s, const Vec3& g_m_s2) {
-  const std::size_t n = a.n;
-  double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
-  double* __restrict wx = a.wx; double* __restrict wy = a.wy; double* __restrict wz = a.wz;
-  const double* __restrict fx = a.fx; const double* __restrict fy = a.fy; const double* __restrict fz = a.fz;
-  const double* __restrict tx = a.tx; const double* __restrict ty = a.ty; const double* __restrict tz = a.tz;
-  const double* __restrict im = a.inv_mass; const double* __restrict ii = a.inv_inertia;
-  const double* __restrict fr = a.free_flag;
-  const double h = half_dt_s, gx = g_m_s2.x, gy = g_m_s2.y, gz = g_m_s2.z;
-#pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += h * (fx[i] * im[i] + gx * fr[i]);
-    vy[i] += h * (fy[i] * im[i] + gy * fr[i]);
-    vz[i] += h * (fz[i] * im[i] + gz * fr[i]);
-    wx[i] += h * tx[i] * ii[i];
-    wy[i] += h * ty[i] * ii[i];
-    wz[i] += h * tz[i] * ii[i];
-  }
+}  // namespace
+
+SSDRAG_DEM_CLONES FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p) {
+  return p.pending_kick ? first_half<true>(a, p) : first_half<false>(a, p);
 }
 
 SSDRAG_DEM_CLONES void clear_sums(const ActiveArrays& a, std::uint32_t* contacts) {

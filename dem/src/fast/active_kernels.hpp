@@ -58,14 +58,14 @@ struct FirstHalfParams {
   double tau_s;     ///< time since the epoch start
   double max_step2; ///< squared largest deviation growth per step [m^2]
   Vec3 lo_m, hi_m;  ///< bounds
+  /// The previous step's second half kick was not applied (FastSimulation defers it into this pass: one
+  /// sweep over the active arrays per step instead of two); the forces are still that step's.
+  bool pending_kick = false;
 };
 
-/// Half kick, drift, and the checks of the step (bounds, displacement, deflected cruisers, deviations: also
-/// per block in a.deviated_block), in one pass.
+/// [The previous step's second half kick, if pending,] the half kick, drift, and the checks of the step
+/// (bounds, displacement, deflected cruisers, deviations: also per block in a.deviated_block), in one pass.
 FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
-
-/// The second half kick.
-void half_kick(const ActiveArrays& a, double half_dt_s, const Vec3& g_m_s2);
 
 /// Sets f, t to zero and contacts[k] to 0 for every active particle.
 void clear_sums(const ActiveArrays& a, std::uint32_t* contacts);

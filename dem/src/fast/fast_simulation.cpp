@@ -148,6 +148,7 @@ struct FastSimulation::Impl {
   std::vector<double> act_allow2;             ///< per active particle: (h - margin)^2
   std::vector<double> rvx, rvy, rvz;          ///< per active particle: velocity of its reference path
   std::vector<double> act_dev2;               ///< per active particle: d^2 if it has cold pairs, else +inf
+  bool kick_pending = false;                  ///< the last step's second half kick is not yet applied (advance)
   std::vector<std::uint8_t> dev_block;        ///< the step's kick_drift_check: a deviation in this block
   std::size_t dev_block_n = 0;                ///< active particles when dev_block was written
   // Cold pairs of the epoch (keys ascending), whether re-heated, and each particle's cold pairs (CSR over
@@ -1282,11 +1283,6 @@ struct FastSimulation::Impl {
     return why;
   }
 
-  // The reference integrator's second half kick (integrate/velocity_verlet.cpp) on the active particles: the
-  // vectorised kernel with the same expressions (same bits), on the calling thread whatever the thread count
-  // (see advance()).
-  void half_kick_active() { kernels::half_kick(view(), 0.5 * dt, setup.body_acceleration_m_s2); }
-
   // Every step runs on the calling thread: a step is a few microseconds of work for a few hundred active
   // particles (paper cases) to ~200 us for ~10^4 (dense streams), and OpenMP regions per step (kick, drift,
   // pair loop) made a dense d_b = 15 d_s run 1.8-2.6x slower on two threads than on one, even at nice -20
@@ -1304,6 +1300,8 @@ struct FastSimulation::Impl {
     fp.max_step2 = step_growth * step_growth;
     fp.lo_m = setup.bounds.lo;
     fp.hi_m = setup.bounds.hi;
+    fp.pending_kick = kick_pending;
+    kick_pending = false;
     kernels::ActiveArrays av = view();
     dev_block.resize((av.n + kernels::kDeviationBlock - 1) / kernels::kDeviationBlock);
     av.deviated_block = dev_block.data();
@@ -1330,7 +1328,10 @@ struct FastSimulation::Impl {
       }
     }
     evaluate_forces(dt);
-    half_kick_active();
+    // The reference integrator's second half kick (integrate/velocity_verlet.cpp) on the active particles is
+    // left to the next step's kernel (the same expressions, so the same bits); until then vel() and ang()
+    // add it for whoever reads the state.
+    kick_pending = true;
     step = s;
     st.active_steps += act_idx.size() - n_inert;
     st.pair_steps += keys.size();
@@ -1362,9 +1363,22 @@ struct FastSimulation::Impl {
 
   // Current values of particle i.
   [[nodiscard]] Vec3 pos(std::uint32_t i) const { return slot[i] == kNone ? p.position(i) : act.position(slot[i]); }
-  [[nodiscard]] Vec3 vel(std::uint32_t i) const { return slot[i] == kNone ? p.velocity(i) : act.velocity(slot[i]); }
+  [[nodiscard]] Vec3 vel(std::uint32_t i) const {
+    const std::uint32_t k = slot[i];
+    if (k == kNone) return p.velocity(i);
+    if (!kick_pending) return act.velocity(k);
+    const double hd = 0.5 * dt;  // the kernel's expressions (kick_drift_check): the same bits
+    const Vec3& g = setup.body_acceleration_m_s2;
+    const double im = act.inv_mass_kg[k], fr = act_free[k];
+    return {act.vx[k] + hd * (act.fx[k] * im + g.x * fr), act.vy[k] + hd * (act.fy[k] * im + g.y * fr),
+            act.vz[k] + hd * (act.fz[k] * im + g.z * fr)};
+  }
   [[nodiscard]] Vec3 ang(std::uint32_t i) const {
-    return slot[i] == kNone ? p.angular_velocity(i) : act.angular_velocity(slot[i]);
+    const std::uint32_t k = slot[i];
+    if (k == kNone) return p.angular_velocity(i);
+    if (!kick_pending) return act.angular_velocity(k);
+    const double hd = 0.5 * dt, ii = act.inv_inertia_kg_m2[k];
+    return {act.wx[k] + hd * act.tx[k] * ii, act.wy[k] + hd * act.ty[k] * ii, act.wz[k] + hd * act.tz[k] * ii};
   }
   [[nodiscard]] Vec3 force(std::uint32_t i) const { return slot[i] == kNone ? p.force(i) : act.force(slot[i]); }
   [[nodiscard]] Vec3 torque(std::uint32_t i) const { return slot[i] == kNone ? p.torque(i) : act.torque(slot[i]); }
