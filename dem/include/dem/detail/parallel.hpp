@@ -1,6 +1,7 @@
 #pragma once
 /// \file parallel.hpp
-/// \brief When the engine opens an OpenMP region. Results never depend on this (every parallel loop writes
+/// \brief When the reference engine opens an OpenMP region (the fast engine steps on one thread: see
+/// FastSimulation::Impl::advance). Results never depend on this (every parallel loop writes
 /// disjoint outputs, sums run in a fixed order), so the threshold is purely a cost decision: below it the
 /// fork/join and barrier cost more than the loop, and on a loaded machine spinning threads can be slower
 /// than one thread by an order of magnitude.
