@@ -64,7 +64,8 @@ struct FirstHalfParams {
 };
 
 /// [The previous step's second half kick, if pending,] the half kick, drift, and the checks of the step
-/// (bounds, displacement, deflected cruisers, deviations: also per block in a.deviated_block), in one pass.
+/// (bounds, displacement, deflected cruisers, deviations: also per block in a.deviated_block), in one sweep
+/// over blocks of kDeviationBlock particles (per block the kicks and drift, then the checks).
 FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
 
 /// Sets f, t to zero and contacts[k] to 0 for every active particle.
