@@ -13,7 +13,11 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, 
 }
 
 void AveragingObserver::after_step(std::uint64_t step, const io::EngineView& sim) {
-  if (pipelined_ && !worker_) worker_ = std::make_unique<averaging::AveragingWorker>(*averager_);
+  if (pipelined_ && !worker_) {
+    // Samples the worker takes itself queue up to kLaterSamples (~1 MB each at most for the paper's cases):
+    // the engine's thread waits only when the worker is that far behind.
+    worker_ = std::make_unique<averaging::AveragingWorker>(*averager_, sim.samples_later() ? kLaterSamples : 2);
+  }
   // config_from_case needs [big]: it is the first fixed particle (build_case's order).
   const Vec3 force = sim.fixed_force_N(0);
   const std::size_t contacts = sim.fixed_contacts(0);
@@ -27,7 +31,14 @@ void AveragingObserver::after_step(std::uint64_t step, const io::EngineView& sim
     // Only particles that can reach into the largest CV contribute (ControlVolumes::accumulate skips the
     // others), so the sample equals the one over all particles, bit for bit.
     const auto& cfg = averager_->config();
-    ParticleState near = sim.particles_near(cfg.centre_m, 0.5 * cfg.edges_m().back());
+    const double half = 0.5 * cfg.edges_m().back();
+    if (worker_ && sim.samples_later()) {
+      // The worker takes the sample too (the fast engine leaves it the lazy particles): the engine's thread
+      // goes on stepping.
+      worker_->add_sample_later(step, sim.particles_near_later(cfg.centre_m, half));
+      return;
+    }
+    ParticleState near = sim.particles_near(cfg.centre_m, half);
     if (worker_) {
       worker_->add_sample(step, std::move(near));
     } else {

@@ -46,6 +46,7 @@ class AveragingObserver final : public io::RunObserver {
  private:
   /// On the heap: the worker holds a reference to it, which a move of the observer must not invalidate.
   std::unique_ptr<averaging::Averager> averager_;
+  static constexpr std::size_t kLaterSamples = 8;
   bool pipelined_ = false;
   std::unique_ptr<averaging::AveragingWorker> worker_;  ///< declared last: joins before averager_ goes
 };

@@ -4,6 +4,7 @@
 /// order.
 #include "dem/averaging/averaging_worker.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace ssdrag::dem::averaging {
@@ -57,6 +58,20 @@ void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
   hand_over(std::move(job));
 }
 
+void AveragingWorker::add_sample_later(std::uint64_t step, std::function<ParticleState()> take) {
+  rethrow_if_failed();
+  Job job;
+  job.sample_step = step;
+  job.kind = Sample::later;
+  job.take = std::move(take);
+  {
+    std::unique_lock lock(mutex_);
+    progress_.wait(lock, [this] { return pending_samples_ < std::max<std::size_t>(max_pending_, 1) || error_ != nullptr; });
+  }
+  job.steps = take_steps();
+  hand_over(std::move(job));
+}
+
 void AveragingWorker::drain() {
   if (!steps_.empty()) {
     Job job;
@@ -72,7 +87,7 @@ void AveragingWorker::hand_over(Job job) {
   {
     std::lock_guard lock(mutex_);
     if (error_ != nullptr) std::rethrow_exception(error_);
-    if (job.kind == Sample::particles) ++pending_samples_;
+    if (job.kind == Sample::particles || job.kind == Sample::later) ++pending_samples_;
     queue_.push_back(std::move(job));
   }
   work_ready_.notify_one();
@@ -93,12 +108,13 @@ void AveragingWorker::work() {
       try {
         for (const StepRecord& r : job.steps) averager_.add_step(r.step, r.force_N, r.contacts);
         if (job.kind == Sample::particles) averager_.add_sample(job.sample_step, job.particles);
+        if (job.kind == Sample::later) averager_.add_sample(job.sample_step, job.take());
         if (job.kind == Sample::sums) averager_.add_sample_sums(job.sample_step, job.sums);
       } catch (...) {
         failed = std::current_exception();
       }
     }
-    const bool had_particles = job.kind == Sample::particles;
+    const bool had_particles = job.kind == Sample::particles || job.kind == Sample::later;
     job = Job{};  // free the sample outside the lock
     lock.lock();
     if (failed != nullptr && error_ == nullptr) error_ = failed;

@@ -1,10 +1,13 @@
 #include "dem/fast/fast_simulation.hpp"
 
 #include "active_kernels.hpp"
+#include "free_flight_catch_up.hpp"
+#include "later_sampler.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -15,7 +18,6 @@
 #include "dem/contact/contact_model.hpp"
 #include "dem/contact/effective.hpp"
 #include "dem/contact/history.hpp"
-#include "dem/detail/free_flight.hpp"
 #include "dem/detail/particle_setup.hpp"
 #include "dem/detail/validate.hpp"
 #include "dem/particles.hpp"
@@ -50,12 +52,6 @@ constexpr double kFixedHalfSkinInSkins = 3.5;
 constexpr double kMarginPerMinDiameter = 2.0e-6;
 /// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
 constexpr std::uint64_t kMaxEpochSteps = 1000;
-/// Lanes of the catch-up kernel (independent addition chains kept in flight). 64: a stream along one axis puts
-/// all additions on that axis, and 8 AVX-512 chains hide the add latency (16 lanes: the run ~4 % slower).
-constexpr int kLanes = 64;
-/// Lazy particles further behind than this many steps are brought up to date by detail::repeated_add (exact
-/// jumps within binades, ~0.1 us per axis) instead of the addition loop (~0.05 ns per addition and lane).
-constexpr std::uint64_t kJumpAfterSteps = 2048;
 constexpr std::uint32_t kNone = 0xffffffffu;
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
@@ -74,19 +70,6 @@ template <class A>
 void gather(const A& src, A& dst, const std::vector<std::uint32_t>& idx) {
   dst.resize(idx.size());
   for (std::size_t k = 0; k < idx.size(); ++k) dst[k] = src[idx[k]];
-}
-
-/// c[l] += inc[l], n times, for kLanes independent lanes: additions only (nothing to contract into an FMA),
-/// so every instruction set gives the same bits; compiled for AVX-512 and AVX2 as well, picked at run time.
-SSDRAG_DEM_CLONES void add_repeatedly(double* c, const double* inc, std::uint64_t n) {
-  alignas(64) double x[kLanes];
-  alignas(64) double d[kLanes];
-  for (int l = 0; l < kLanes; ++l) { x[l] = c[l]; d[l] = inc[l]; }
-  for (std::uint64_t k = 0; k < n; ++k) {
-#pragma omp simd
-    for (int l = 0; l < kLanes; ++l) x[l] += d[l];
-  }
-  for (int l = 0; l < kLanes; ++l) c[l] = x[l];
 }
 
 }  // namespace
@@ -183,8 +166,11 @@ struct FastSimulation::Impl {
   std::int64_t ncg_dim[3] = {1, 1, 1};
   std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
   std::vector<std::uint32_t> far_slots;
-  std::vector<std::uint32_t> gap_count, sorted_gap;
-  std::vector<std::uint64_t> near_bits;  ///< candidates of export_near by setup index (bit set)
+  FreeFlightCatchUp catcher;
+  std::vector<std::uint64_t> near_bits;  ///< candidates of near_candidates by setup index (bit set)
+  std::vector<std::uint64_t> cruiser_bits;  ///< cruiser[i] as a bit per particle (what export_near_later copies)
+  std::shared_ptr<LaterSampler> sampler;    ///< made by the first export_near_later; used on the sampling thread
+  std::vector<std::uint64_t> handed_tp;      ///< the tp of a lazy particle's last state handed to the sampler
   std::vector<std::uint32_t> deflected, gone, newcomers;
   std::vector<std::uint64_t> add_keys;
   std::vector<std::size_t> insert_at;  ///< merge_keys: where each added key goes among the listed ones
@@ -248,53 +234,6 @@ struct FastSimulation::Impl {
 
   // ---------------------------------------------------------------- lazy advance (catch-up)
 
-  /// Brings lazy particles ids[0..m) (m <= kLanes) to step s with the reference's arithmetic: the zero-force
-  /// kicks (v += 0, w += 0: only turns -0 into +0) and s - tp additions x += dt v per axis.
-  void catch_up_chunk(const std::uint32_t* ids, int m, std::uint64_t s) {
-    alignas(64) double c[3][kLanes], inc[3][kLanes];
-    std::uint64_t n[kLanes];
-    std::uint64_t nmin = std::numeric_limits<std::uint64_t>::max();
-    bool any_nonzero[3] = {false, false, false};
-    for (int l = 0; l < kLanes; ++l) {
-      if (l < m) {
-        const std::uint32_t i = ids[l];
-        // A free particle's kick with F = 0 and g = 0: v += h (0 * (1/m) + 0) = v + 0.
-        p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
-        p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
-        c[0][l] = p.x[i]; c[1][l] = p.y[i]; c[2][l] = p.z[i];
-        inc[0][l] = dt * p.vx[i]; inc[1][l] = dt * p.vy[i]; inc[2][l] = dt * p.vz[i];
-        n[l] = s - tp[i];
-        nmin = std::min(nmin, n[l]);
-      } else {
-        c[0][l] = c[1][l] = c[2][l] = 0.0;
-        inc[0][l] = inc[1][l] = inc[2][l] = 0.0;
-        n[l] = 0;
-      }
-      for (int a = 0; a < 3; ++a) any_nonzero[a] = any_nonzero[a] || inc[a][l] != 0.0;
-    }
-    for (int l = m; l < kLanes; ++l) n[l] = nmin;
-    for (int a = 0; a < 3; ++a) {
-      double* ca = c[a];
-      const double* ia = inc[a];
-      if (!any_nonzero[a]) {
-        // x + 0 repeated equals x + 0 once (only -0 becomes +0); any n >= 1 gives the same result.
-        for (int l = 0; l < kLanes; ++l) if (n[l] > 0) ca[l] += ia[l];
-        continue;
-      }
-      add_repeatedly(ca, ia, nmin);
-      for (int l = 0; l < m; ++l) {
-        double v = ca[l];
-        for (std::uint64_t k = nmin; k < n[l]; ++k) v += ia[l];
-        ca[l] = v;
-      }
-    }
-    for (int l = 0; l < m; ++l) {
-      const std::uint32_t i = ids[l];
-      p.x[i] = c[0][l]; p.y[i] = c[1][l]; p.z[i] = c[2][l];
-      tp[i] = s;
-    }
-  }
-
   /// sx, sy, sz of the listed particles at step s (after scatter_active: active ones are in p at step s).
   void set_build_positions(const std::vector<std::uint32_t>& list, std::uint64_t s) {
     for (const std::uint32_t i : list) {
@@ -303,55 +242,19 @@ struct FastSimulation::Impl {
     }
   }
 
-  /// Brings lazy particle i to step s: the zero-force kicks, then s - tp additions per axis, by exact jumps.
-  void jump(std::uint32_t i, std::uint64_t s) {
-    p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
-    p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
-    const std::uint64_t n = s - tp[i];
-    p.x[i] = detail::repeated_add(p.x[i], dt * p.vx[i], n);
-    p.y[i] = detail::repeated_add(p.y[i], dt * p.vy[i], n);
-    p.z[i] = detail::repeated_add(p.z[i], dt * p.vz[i], n);
-    tp[i] = s;
-  }
-
   /// Catches up every lazy particle in `list` (active ones are skipped) to step s.
   void catch_up(const std::vector<std::uint32_t>& list, std::uint64_t s) {
     scratch.clear();
     for (const std::uint32_t i : list) {
       if (alive[i] != 0 && slot[i] == kNone && tp[i] < s) scratch.push_back(i);
     }
-    if (scratch.empty()) return;
-    std::uint64_t total = 0;
-    for (const std::uint32_t i : scratch) total += s - tp[i];
-    st.caught_up_steps += total;
-    // Far behind: exact jumps, one particle at a time (moved to the front). The others are ordered by their
-    // gap (a counting sort: gaps <= kJumpAfterSteps), so that the lanes of a chunk need the same additions.
-    const auto mid = std::partition(scratch.begin(), scratch.end(),
-                                    [&](std::uint32_t i) { return s - tp[i] > kJumpAfterSteps; });
-    const auto far = static_cast<std::size_t>(mid - scratch.begin());
-    for (std::size_t k = 0; k < far; ++k) jump(scratch[k], s);
-    if (scratch.size() - far > 1) {
-      gap_count.assign(kJumpAfterSteps + 2, 0);
-      for (std::size_t k = far; k < scratch.size(); ++k) ++gap_count[s - tp[scratch[k]] + 1];
-      for (std::size_t g = 0; g + 1 < gap_count.size(); ++g) gap_count[g + 1] += gap_count[g];
-      sorted_gap.resize(scratch.size() - far);
-      for (std::size_t k = far; k < scratch.size(); ++k) sorted_gap[gap_count[s - tp[scratch[k]]]++] = scratch[k];
-      std::copy(sorted_gap.begin(), sorted_gap.end(), scratch.begin() + static_cast<std::ptrdiff_t>(far));
-    }
-    const auto chunks = static_cast<std::int64_t>((scratch.size() - far + kLanes - 1) / kLanes);
-    const int nt = setup.threads;
-    auto chunk = [&](std::int64_t c) {
-      const auto first = far + static_cast<std::size_t>(c) * kLanes;
-      const int m = static_cast<int>(std::min<std::size_t>(kLanes, scratch.size() - first));
-      catch_up_chunk(scratch.data() + first, m, s);
-    };
-    // Threads only for long catch-ups (the first build, exports): a fork/join costs more than short ones.
-    if (nt > 1 && chunks >= 64 && total >= (std::uint64_t{1} << 24)) {
-#pragma omp parallel for schedule(dynamic, 8) num_threads(nt)
-      for (std::int64_t c = 0; c < chunks; ++c) chunk(c);
-    } else {
-      for (std::int64_t c = 0; c < chunks; ++c) chunk(c);
-    }
+    st.caught_up_steps += catcher.run(free_flight(), scratch, s, dt, setup.threads);
+  }
+
+  /// The lazy state of every particle (setup index), for the catch-up.
+  [[nodiscard]] FreeFlightArrays free_flight() {
+    return {p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(),
+            p.wx.data(), p.wy.data(), p.wz.data(), tp.data()};
   }
 
   // ---------------------------------------------------------------- co-moving grid
@@ -389,6 +292,7 @@ struct FastSimulation::Impl {
 
   /// Cruiser i stops being one (deflected, too close to another, or removed).
   void drop_cruiser(std::uint32_t i) {
+    cruiser_bits[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
     if (cruiser[i] != 0 && cell_pos[i] != kNone) cq_live[cell_pos[i]] = 0;
     cruiser[i] = 0;
   }
@@ -1338,11 +1242,14 @@ struct FastSimulation::Impl {
   }
 
   void finish_setup() {
+    cruiser_bits.assign((p.size() + 63) / 64, 0);
     for (std::uint32_t i = 0; i < p.size(); ++i) {
       if (p.fixed[i] != 0) continue;
       if (lazy_ok && p.fx[i] == 0.0 && p.fy[i] == 0.0 && p.fz[i] == 0.0 && p.tx[i] == 0.0 && p.ty[i] == 0.0 &&
-          p.tz[i] == 0.0 && p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z)
+          p.tz[i] == 0.0 && p.vx[i] == v0.x && p.vy[i] == v0.y && p.vz[i] == v0.z) {
         cruiser[i] = 1;
+        cruiser_bits[i >> 6] |= std::uint64_t{1} << (i & 63);
+      }
     }
     for (std::uint32_t i = 0; i < p.size(); ++i) {
       if (cruiser[i] == 0) nc.push_back(i);
@@ -1393,18 +1300,106 @@ struct FastSimulation::Impl {
     return state_of(ids);
   }
 
-  /// See FastSimulation::particles_near. Candidates: active particles, lazy non-cruisers by their free-flight
-  /// position, lazy cruisers from the co-moving grid; the candidates are brought up to date exactly and
-  /// tested on their exact positions.
+  /// See FastSimulation::particles_near: the candidates brought up to date exactly and tested on their exact
+  /// positions.
   [[nodiscard]] ParticleState export_near(const Vec3& c, double half) {
+    near_candidates(c, half, true);
+    catch_up(near_ids, step);
+    std::size_t kept = 0;
+    for (const std::uint32_t i : near_ids) {
+      if (max_distance(pos(i), c) < half + p.radius_m[i]) near_ids[kept++] = i;
+    }
+    near_ids.resize(kept);
+    return state_of(near_ids);
+  }
+
+  /// See FastSimulation::particles_near_later: the active particles near the cube and copies of the lazy
+  /// non-cruisers that may be near, handed over now; the lazy cruisers are the sampler's (made at the first
+  /// call from the cruisers as they are now).
+  [[nodiscard]] std::function<ParticleState()> export_near_later(const Vec3& c, double half) {
+    if (!sampler) {
+      sampler = make_sampler();
+      handed_tp.assign(p.size(), std::numeric_limits<std::uint64_t>::max());
+    }
+    near_candidates(c, half, false);
+    auto ho = std::make_shared<NearHandover>();
+    ho->step = step;
+    ho->centre_m = c;
+    ho->half_m = half;
+    std::size_t n_new = 0;
+    for (const std::uint32_t i : near_ids) {
+      if (slot[i] == kNone) {
+        ho->lazy_index.push_back(i);
+        ho->lazy_tp.push_back(tp[i]);
+        if (handed_tp[i] != tp[i]) ++n_new;
+      } else if (max_distance(pos(i), c) < half + p.radius_m[i]) {
+        ho->active_index.push_back(i);
+      }
+    }
+    ho->active = state_of(ho->active_index);
+    // A lazy particle's state at its tp is its state at that step, whenever read: only new ones are copied.
+    ho->lazy_new.resize(n_new);
+    std::size_t k = 0;
+    for (const std::uint32_t i : ho->lazy_index) {
+      if (handed_tp[i] == tp[i]) continue;
+      copy_lazy(i, ho->lazy_new, k++);
+      handed_tp[i] = tp[i];
+    }
+    ho->lazy_cruisers = cruiser_bits;
+    for (const std::uint32_t i : act_idx) ho->lazy_cruisers[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+    return [sm = sampler, ho]() { return sm->finish(*ho); };
+  }
+
+  /// Lazy particle i's free-flight state (valid at tp[i]) into entry k of f.
+  void copy_lazy(std::uint32_t i, FreeFlightCopies& f, std::size_t k) const {
+    f.index[k] = i;
+    f.id[k] = p.id[i];
+    f.material[k] = p.material[i];
+    f.fixed[k] = p.fixed[i];
+    f.radius_m[k] = p.radius_m[i];
+    f.density_kg_m3[k] = setup.materials[p.material[i]].density_kg_m3;
+    f.x[k] = p.x[i]; f.y[k] = p.y[i]; f.z[k] = p.z[i];
+    f.vx[k] = p.vx[i]; f.vy[k] = p.vy[i]; f.vz[k] = p.vz[i];
+    f.wx[k] = p.wx[i]; f.wy[k] = p.wy[i]; f.wz[k] = p.wz[i];
+    f.tp[k] = tp[i];
+  }
+
+  /// The sampler of export_near_later, with a copy of the cruisers now (lazy ones at their tp, active ones at
+  /// this step).
+  [[nodiscard]] std::shared_ptr<LaterSampler> make_sampler() const {
+    std::size_t n = 0;
+    for (std::uint32_t i = 0; i < p.size(); ++i) n += cruiser[i] != 0 && alive[i] != 0 ? 1 : 0;
+    FreeFlightCopies cs;
+    cs.resize(n);
+    std::size_t k = 0;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (cruiser[i] == 0 || alive[i] == 0) continue;
+      copy_lazy(i, cs, k);
+      const std::uint32_t a = slot[i];
+      if (a != kNone) {
+        // An active cruiser's force is zero (else it is dropped at its next kick, before it can be lazy again):
+        // its pending half kick adds +0, which its last kick did already.
+        cs.x[k] = act.x[a]; cs.y[k] = act.y[a]; cs.z[k] = act.z[a];
+        cs.vx[k] = act.vx[a]; cs.vy[k] = act.vy[a]; cs.vz[k] = act.vz[a];
+        cs.wx[k] = act.wx[a]; cs.wy[k] = act.wy[a]; cs.wz[k] = act.wz[a];
+        cs.tp[k] = step;
+      }
+      ++k;
+    }
+    return std::make_shared<LaterSampler>(std::move(cs), p.size(), v0, dt, margin);
+  }
+
+  /// near_ids := candidates for the particles whose sphere reaches into the cube of half-edge `half` around c
+  /// (max |x - c| < half + R), ascending setup index, not brought up to date: active particles, lazy
+  /// non-cruisers by their free-flight position, and (if `lazy_cruisers`) lazy cruisers from the co-moving
+  /// grid.
+  void near_candidates(const Vec3& c, double half, bool lazy_cruisers) {
     double r_max = 0.0;
     for (std::size_t k = 0; k < fixed_index.size(); ++k) r_max = std::max(r_max, p.radius_m[fixed_index[k]]);
     r_max = std::max(r_max, r_cruiser_max);
     for (const std::uint32_t i : nc) r_max = std::max(r_max, p.radius_m[i]);
     const double reach = half + r_max + 2.0 * margin;  // margin: extrapolation and grid rounding
-    auto near = [&](double x, double y, double z) {
-      return std::max({std::abs(x - c.x), std::abs(y - c.y), std::abs(z - c.z)}) < reach;
-    };
+    auto near = [&](double x, double y, double z) { return max_distance({x, y, z}, c) < reach; };
     near_ids.clear();
     for (std::size_t k = 0; k < act_idx.size(); ++k) {
       if (alive[act_idx[k]] != 0 && near(act.x[k], act.y[k], act.z[k])) near_ids.push_back(act_idx[k]);
@@ -1414,11 +1409,13 @@ struct FastSimulation::Impl {
       const double t = dt * static_cast<double>(step - tp[i]);
       if (near(p.x[i] + p.vx[i] * t, p.y[i] + p.vy[i] * t, p.z[i] + p.vz[i] * t)) near_ids.push_back(i);
     }
-    const Vec3 shift = v0 * (dt * static_cast<double>(step));
-    for_cruisers_near(c.x - shift.x, c.y - shift.y, c.z - shift.z, reach + rounding_bound(step),
-                      [&](std::uint32_t j, double, double, double, double) {
-                        if (slot[j] == kNone) near_ids.push_back(j);
-                      });
+    if (lazy_cruisers) {
+      const Vec3 shift = v0 * (dt * static_cast<double>(step));
+      for_cruisers_near(c.x - shift.x, c.y - shift.y, c.z - shift.z, reach + rounding_bound(step),
+                        [&](std::uint32_t j, double, double, double, double) {
+                          if (slot[j] == kNone) near_ids.push_back(j);
+                        });
+    }
     // Ascending setup index (the order of particles()), without sorting: a bit per particle.
     near_bits.assign((p.size() + 63) / 64, 0);
     for (const std::uint32_t i : near_ids) near_bits[i >> 6] |= std::uint64_t{1} << (i & 63);
@@ -1427,14 +1424,12 @@ struct FastSimulation::Impl {
       for (std::uint64_t b = near_bits[w]; b != 0; b &= b - 1)
         near_ids.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(b))));
     }
-    catch_up(near_ids, step);
-    std::size_t kept = 0;
-    for (const std::uint32_t i : near_ids) {
-      const Vec3 d = pos(i) - c;
-      if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < half + p.radius_m[i]) near_ids[kept++] = i;
-    }
-    near_ids.resize(kept);
-    return state_of(near_ids);
+  }
+
+  /// max |x - c| over the axes (the cube test).
+  static double max_distance(const Vec3& x, const Vec3& c) {
+    const Vec3 d = x - c;
+    return std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
   }
 
   /// The particles `ids` as a ParticleState, filled by index (a sample holds ~10^4: no push_back per field).
@@ -1533,6 +1528,9 @@ Vec3 FastSimulation::removed_momentum_kg_m_s() const { return impl_->removed_mom
 ParticleState FastSimulation::particles() const { return impl_->export_particles(); }
 ParticleState FastSimulation::particles_near(const Vec3& centre, double half_m) const {
   return impl_->export_near(centre, half_m);
+}
+std::function<ParticleState()> FastSimulation::particles_near_later(const Vec3& centre, double half_m) const {
+  return impl_->export_near_later(centre, half_m);
 }
 
 EngineState FastSimulation::state() const {

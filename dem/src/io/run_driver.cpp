@@ -127,6 +127,14 @@ class View final : public EngineView {
       return near_subset(sim_.particles(), centre, half_m);
     }
   }
+  std::function<ParticleState()> particles_near_later(const Vec3& centre, double half_m) const override {
+    if constexpr (requires { sim_.particles_near_later(centre, half_m); }) {
+      return sim_.particles_near_later(centre, half_m);
+    } else {
+      return EngineView::particles_near_later(centre, half_m);
+    }
+  }
+  bool samples_later() const override { return requires { sim_.particles_near_later(Vec3{}, 0.0); }; }
 
  private:
   const Sim& sim_;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dem/averaging/averager.hpp"
@@ -44,6 +45,57 @@ TEST(AveragingWorker, LeavesTheStateOfTheSerialCallsForAnyQueueDepth) {
     ASSERT_EQ(a.F_dem.size(), b.F_dem.size());
     for (std::size_t k = 0; k < a.F_dem.size(); ++k) EXPECT_EQ(a.F_dem[k], b.F_dem[k]) << k;
   }
+}
+
+/// Feeds a worker its samples as functions it calls itself (add_sample_later), as the fast engine does.
+struct LaterSink {
+  av::AveragingWorker& worker;
+  std::size_t taken_on_worker = 0;
+  void add_step(std::uint64_t s, const ssdrag::dem::Vec3& f, std::size_t c) { worker.add_step(s, f, c); }
+  void add_sample(std::uint64_t s, ssdrag::dem::ParticleState p) {
+    worker.add_sample_later(s, [this, p = std::move(p), caller = std::this_thread::get_id()] {
+      if (std::this_thread::get_id() != caller) ++taken_on_worker;
+      return p;
+    });
+  }
+};
+
+TEST(AveragingWorker, SamplesTheWorkerTakesItselfLeaveTheStateOfTheSerialCalls) {
+  av::Averager serial(sy::config());
+  sy::feed(serial, 1, sy::steps);
+  const std::vector<std::byte> expected = serial.save_state();
+  const std::size_t samples = serial.series().sample_step.size();
+  for (const std::size_t depth : {0u, 1u, 8u}) {  // 0: one at a time, like 1
+    av::Averager threaded(sy::config());
+    std::size_t on_worker = 0;
+    {
+      av::AveragingWorker worker(threaded, depth);
+      LaterSink sink{worker};
+      sy::feed(sink, 1, sy::steps);
+      worker.drain();
+      on_worker = sink.taken_on_worker;
+      EXPECT_EQ(worker.samples_computed_by_caller(), 0u) << depth;
+    }
+    EXPECT_EQ(on_worker, samples) << "every sample taken on the worker, queue depth " << depth;
+    EXPECT_EQ(threaded.save_state(), expected) << "queue depth " << depth;
+  }
+}
+
+TEST(AveragingWorker, AnErrorTakingASampleReachesTheRunLoop) {
+  av::Averager threaded(sy::config());
+  av::AveragingWorker worker(threaded);
+  worker.add_step(1, {}, 0);
+  worker.add_sample_later(100, []() -> ssdrag::dem::ParticleState {
+    throw ssdrag::InvalidArgument("the sample could not be taken");
+  });
+  try {
+    worker.drain();
+    FAIL() << "drain() must rethrow the error of the sample's function";
+  } catch (const ssdrag::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("could not be taken"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(worker.add_sample_later(200, [] { return sy::state(0); }), ssdrag::InvalidArgument);
+  EXPECT_TRUE(threaded.series().sample_step.empty());
 }
 
 TEST(AveragingWorker, DrainMidRunGivesTheSerialCheckpointAndTheRunGoesOn) {

@@ -6,14 +6,21 @@
 // result is known (zero forces). Any difference, even one ulp, is a bug (e.g. a missed contact).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
+#include <deque>
+#include <functional>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_file.hpp"
 #include "dem/fast/fast_simulation.hpp"
 #include "dem/simulation.hpp"
+#include "ssdrag/error.hpp"
 #include "test_support.hpp"
 
 namespace ssdrag::dem::test {
@@ -241,6 +248,107 @@ TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   FastSimulation fst(s);
   fst.advance(2000);
   EXPECT_GE(fst.stats().reheats, 1u);
+}
+
+/// The particles of `all` whose sphere reaches into the cube (what particles_near promises), in order.
+ParticleState in_cube(const ParticleState& all, const Vec3& c, double half) {
+  ParticleState out;
+  for (std::size_t i = 0; i < all.id.size(); ++i) {
+    const Vec3 d = all.position_m[i] - c;
+    if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) >= half + 0.5 * all.diameter_m[i]) continue;
+    out.id.push_back(all.id[i]);
+    out.material.push_back(all.material[i]);
+    out.diameter_m.push_back(all.diameter_m[i]);
+    out.density_kg_m3.push_back(all.density_kg_m3[i]);
+    out.fixed.push_back(all.fixed[i]);
+    out.position_m.push_back(all.position_m[i]);
+    out.velocity_m_s.push_back(all.velocity_m_s[i]);
+    out.angular_velocity_rad_s.push_back(all.angular_velocity_rad_s[i]);
+  }
+  return out;
+}
+
+void expect_same_sample(const ParticleState& a, const ParticleState& b, const std::string& what) {
+  ASSERT_EQ(a.id, b.id) << what;
+  EXPECT_EQ(a.material, b.material) << what;
+  EXPECT_EQ(a.fixed, b.fixed) << what;
+  for (std::size_t i = 0; i < a.id.size(); ++i) {
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.diameter_m[i]), std::bit_cast<std::uint64_t>(b.diameter_m[i])) << what;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.density_kg_m3[i]), std::bit_cast<std::uint64_t>(b.density_kg_m3[i])) << what;
+    ASSERT_TRUE(same(a.position_m[i], b.position_m[i])) << what << ", id " << a.id[i];
+    ASSERT_TRUE(same(a.velocity_m_s[i], b.velocity_m_s[i])) << what << ", id " << a.id[i];
+    ASSERT_TRUE(same(a.angular_velocity_rad_s[i], b.angular_velocity_rad_s[i])) << what << ", id " << a.id[i];
+  }
+}
+
+/// Three engines in lockstep: the reference, a fast one sampled now (particles_near) and a fast one sampled
+/// later (particles_near_later, each function called `lag` samples after it was made, while its engine steps
+/// on). Every `every` steps each cube is sampled; both samples must equal the reference's particles in the
+/// cube bit for bit, and sampling must not change either engine's forces. Returns the particles sampled.
+std::size_t compare_samples(const SimulationSetup& s, std::uint64_t steps, std::uint64_t every, std::size_t lag,
+                            const std::vector<std::pair<Vec3, double>>& cubes) {
+  Simulation ref(s);
+  FastSimulation now(s), later(s);
+  struct Pending {
+    std::function<ParticleState()> take;
+    ParticleState expected;
+    std::string what;
+  };
+  std::deque<Pending> queue;
+  std::size_t sampled = 0;
+  const auto finish_one = [&]() {
+    Pending& q = queue.front();
+    expect_same_sample(q.take(), q.expected, q.what + " (later)");
+    sampled += q.expected.id.size();
+    queue.pop_front();
+  };
+  for (std::uint64_t k = 1; k <= steps && !::testing::Test::HasFailure(); ++k) {
+    ref.step(); now.step(); later.step();
+    if (!same(ref.fixed_force_N(0), now.fixed_force_N(0)) || !same(ref.fixed_force_N(0), later.fixed_force_N(0))) {
+      ADD_FAILURE() << "force differs at step " << k;
+      break;
+    }
+    if (k % every != 0) continue;
+    const ParticleState all = ref.particles();
+    for (std::size_t q = 0; q < cubes.size(); ++q) {
+      const auto& [c, half] = cubes[q];
+      const std::string what = "step " + std::to_string(k) + ", cube " + std::to_string(q);
+      ParticleState expected = in_cube(all, c, half);
+      expect_same_sample(now.particles_near(c, half), expected, what + " (now)");
+      queue.push_back({later.particles_near_later(c, half), std::move(expected), what});
+    }
+    while (queue.size() > lag * cubes.size()) finish_one();
+  }
+  while (!queue.empty() && !::testing::Test::HasFailure()) finish_one();
+  return sampled;
+}
+
+TEST(FastPath, SamplesTakenLaterAreTheSamplesOfTheirStep) {
+  // The cubes cut through the stream block (a face, an edge and a corner of it), one holds the big sphere; the
+  // samples hold cruisers, scattered non-cruisers (lazy and active) and the fixed sphere.
+  const std::vector<std::pair<Vec3, double>> cubes = {
+      {{0.0, 0.0, 0.0}, 3.75e-3}, {{1.0e-3, 0.0, 2.5e-3}, 1.0e-3}, {{-1.2e-3, 1.1e-3, 3.0e-3}, 0.8e-3}};
+  EXPECT_GT(compare_samples(stress(343, 0.5, 1.1, 0, 3, 0.0), 6000, 100, 3, cubes), 10000u);  // dense
+  EXPECT_GT(compare_samples(stress(216, 5.0, 1.5, 12, 5, 0.0), 3000, 37, 2, cubes), 3000u);   // fast, rebels
+  EXPECT_GT(compare_samples(stress(125, 2.0, 1.3, 6, 7, 0.5), 2000, 50, 1, cubes), 1000u);    // no cruisers
+  // The paper's small case, the averaging's own cube (3 (d_s + d_b), around the big sphere).
+  const SimulationSetup small = small_case();
+  EXPECT_GT(compare_samples(small, 8000, 100, 4, {{{0.0, 0.0, 0.0}, 0.5 * 3.0 * 3.0e-3}}), 1000u);
+}
+
+TEST(FastPath, SamplesTakenLaterMustBeFinishedInOrder) {
+  FastSimulation fst(stress(216, 0.5, 1.5, 0, 5, 0.0));
+  fst.advance(10);
+  auto first = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
+  fst.advance(10);
+  auto second = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
+  EXPECT_FALSE(second().id.empty());
+  try {
+    (void)first();
+    FAIL() << "a sample of an earlier step after a later one must be refused";
+  } catch (const ssdrag::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("sample of step 10 after one of step 20"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FastPath, MostParticleStepsAreSkippedInADiluteStream) {

@@ -12,6 +12,7 @@
 /// Use from the run loop (one thread; `averager` must not be touched while the worker holds it):
 ///   AveragingWorker w(averager);
 ///   w.add_step(s, force, contacts);  if (averager.sample_due(s)) w.add_sample(s, sim.particles_near(...));
+///   (or w.add_sample_later(s, sim.particles_near_later(...)): the worker takes the sample too)
 ///   w.drain();  // before averager.save_state(), write(), results(): waits until every call has been applied
 /// Memory stays bounded: at most max_pending_samples particle states (~1 MB each for the paper's largest CV)
 /// wait; the run loop never blocks on a full queue.
@@ -20,6 +21,7 @@
 #include <cstdint>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -44,6 +46,10 @@ class AveragingWorker {
   /// Averager::add_sample, applied after the steps recorded so far: queued for the worker, or (worker
   /// behind) its sums computed here. Rethrows an exception the worker met since the last call.
   void add_sample(std::uint64_t step, ParticleState particles);
+  /// The same with a sample the worker takes itself (EngineView::particles_near_later, for an engine that
+  /// leaves most of a sample's work to it): queued, after waiting while the worker holds max_pending_samples
+  /// (the caller cannot take such a sample itself: the functions must run in order, on one thread).
+  void add_sample_later(std::uint64_t step, std::function<ParticleState()> take);
   /// Waits until every call handed over has been applied to the averager; rethrows the worker's first
   /// exception (later calls are not applied after one).
   void drain();
@@ -56,12 +62,13 @@ class AveragingWorker {
     Vec3 force_N;
     std::size_t contacts;
   };
-  enum class Sample { none, particles, sums };
+  enum class Sample { none, particles, later, sums };
   struct Job {
     std::vector<StepRecord> steps;
     Sample kind = Sample::none;
     std::uint64_t sample_step = 0;
     ParticleState particles;    ///< kind == particles: the worker computes the sums
+    std::function<ParticleState()> take;  ///< kind == later: the worker takes the sample, then the sums
     std::vector<double> sums;   ///< kind == sums: computed by the run loop
   };
   std::vector<StepRecord> take_steps();  ///< the steps recorded since the last hand-over

@@ -33,6 +33,7 @@
 /// unseen. With a body force (gravity) nothing is in free flight: every particle is active (no speed-up).
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -99,6 +100,13 @@ class FastSimulation {
   /// half_m + R), in the order of particles(). Only those are brought up to date: a control-volume sampler
   /// costs what the cube holds, not the whole stream.
   [[nodiscard]] ParticleState particles_near(const Vec3& centre, double half_m) const;
+  /// particles_near in two parts, for a sampler on another thread: what only the engine can give (active
+  /// particles, lazy non-cruisers) is copied now; the stream's lazy cruisers, most of a large cube's particles
+  /// and of its cost, are left to the returned function, which gives exactly what particles_near gives now
+  /// (the same particles, the same bits) whenever it is called, while the engine goes on. The functions share
+  /// a copy of the cruisers (made at the first call; src/fast/later_sampler.hpp): call each once, in the
+  /// order they were made, one at a time; particles_near and the engine may run meanwhile.
+  [[nodiscard]] std::function<ParticleState()> particles_near_later(const Vec3& centre, double half_m) const;
   [[nodiscard]] EngineState state() const;
   [[nodiscard]] std::vector<std::pair<std::uint64_t, std::uint64_t>> contact_pairs() const;
   /// Every pair on the current epoch's list, hot and cold (benchmarks/dem/bench_fast_case.cpp --split-report:

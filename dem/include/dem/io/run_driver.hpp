@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +37,15 @@ class EngineView {
   /// max |x - centre| < half_m + R, possibly a few more), in the order of particles(). What a sampler of
   /// control volumes needs; the fast engine finds them without bringing the whole stream up to date.
   [[nodiscard]] virtual ParticleState particles_near(const Vec3& centre, double half_m) const = 0;
+  /// The same sample for another thread: a function that gives what particles_near gives now, when called
+  /// later, while the run goes on (call each once, in the order they were made, one at a time). By default the
+  /// sample is taken now; the fast engine leaves most of a large cube's work to the function
+  /// (FastSimulation::particles_near_later).
+  [[nodiscard]] virtual std::function<ParticleState()> particles_near_later(const Vec3& centre, double half_m) const {
+    return [taken = std::make_shared<const ParticleState>(particles_near(centre, half_m))] { return *taken; };
+  }
+  /// true: particles_near_later leaves most of a sample's work to its function (worth handing to a thread).
+  [[nodiscard]] virtual bool samples_later() const { return false; }
 };
 
 /// Something that follows a run step by step and writes its results into the same run file (the on-the-fly
