@@ -78,19 +78,24 @@ void AveragingWorker::drain() {
     job.steps = take_steps();
     hand_over(std::move(job));
   }
+  work_ready_.notify_one();  // samples may be queued without a wake-up (hand_over)
   std::unique_lock lock(mutex_);
   progress_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_ != nullptr; });
   if (error_ != nullptr) std::rethrow_exception(error_);
 }
 
 void AveragingWorker::hand_over(Job job) {
+  bool wake = true;
   {
     std::lock_guard lock(mutex_);
     if (error_ != nullptr) std::rethrow_exception(error_);
     if (job.kind == Sample::particles || job.kind == Sample::later) ++pending_samples_;
+    // Samples the worker takes itself wake it only once half its queue is full: waking a sleeping thread is a
+    // system call (~10 us on this VM, measured as 2 % of a 2-thread run when woken for every sample).
+    if (job.kind == Sample::later) wake = pending_samples_ >= std::max<std::size_t>(1, max_pending_ / 2);
     queue_.push_back(std::move(job));
   }
-  work_ready_.notify_one();
+  if (wake) work_ready_.notify_one();
 }
 
 void AveragingWorker::work() {

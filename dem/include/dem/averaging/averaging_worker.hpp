@@ -4,8 +4,9 @@
 /// the particles near the CVs every `sample_every` steps, and goes on stepping while the worker computes the
 /// sphere-cube volumes of the sample (most of a sample's cost). When the worker falls behind (it holds
 /// `max_pending_samples` samples, the one in progress included), the run loop computes the next sample's sums
-/// itself and hands over
-/// only the sums, so the two threads share the averaging whichever is the slower. Everything is applied in the
+/// itself and hands over only the sums, so the two threads share the averaging whichever is the slower. A
+/// sample the worker takes itself (add_sample_later: a function it calls, which gives the particles) cannot be
+/// shared that way: the run loop waits for room instead. Everything is applied in the
 /// order of the calls, each sample's sums by the same code: the averager ends in the state the same calls made
 /// serially give, bit for bit.
 ///
@@ -15,7 +16,7 @@
 ///   (or w.add_sample_later(s, sim.particles_near_later(...)): the worker takes the sample too)
 ///   w.drain();  // before averager.save_state(), write(), results(): waits until every call has been applied
 /// Memory stays bounded: at most max_pending_samples particle states (~1 MB each for the paper's largest CV)
-/// wait; the run loop never blocks on a full queue.
+/// or sample functions wait; the run loop blocks on a full queue only for the latter.
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
