@@ -10,6 +10,7 @@ ssdrag_add_gtest(test_dem_io
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/test_run_file.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/io/test_checkpoint_progress.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/io/test_resume.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/io/test_background_files.cpp
   LIBS ssdrag::dem)
 
 if(TARGET ssdrag-dem)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "dem/case/case_error.hpp"
@@ -149,7 +150,8 @@ RunReport run_with(const RunOptions& o) {
 
   const RunPaths paths = RunPaths::for_output(o.output_path);
   const std::size_t k = b.fixed_ids.size();
-  RunWriter writer(paths, k, c.output.force_every);
+  // With two threads or more, snapshots and checkpoints are serialised and written on a thread of their own.
+  RunWriter writer(paths, k, c.output.force_every, o.threads >= 2);
   const std::uint64_t checkpoint_every = o.checkpoint_every.value_or(c.output.checkpoint_every);
   const std::uint64_t case_hash = fnv1a64(c.text);
 
@@ -209,7 +211,10 @@ RunReport run_with(const RunOptions& o) {
     ck.writer = writer.position();
     ck.sections = sections;
     for (const RunObserver* obs : o.observers) ck.sections.emplace_back(obs->name(), obs->save());
-    write_checkpoint(paths.checkpoint, ck);
+    // After the snapshots handed over before it (the writer keeps the order): never ahead of what it counts.
+    writer.write_file(paths.checkpoint, [ck = std::make_shared<const Checkpoint>(std::move(ck))] {
+      return serialize_checkpoint(*ck);
+    });
   };
 
   std::size_t next_snapshot = static_cast<std::size_t>(writer.position().snapshots);
@@ -242,6 +247,7 @@ RunReport run_with(const RunOptions& o) {
     progress.update(s, sim->time_s());
     if (o.interrupt != nullptr && o.interrupt->load() && s != b.steps) {
       if (s % checkpoint_every != 0) checkpoint();
+      writer.wait_for_files();  // the checkpoint is on disk before the run reports itself interrupted
       progress.finish(s, sim->time_s());
       report.result = RunResult::interrupted;
       report.last_step = s;

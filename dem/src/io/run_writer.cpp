@@ -7,6 +7,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -107,9 +108,9 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-RunWriter::RunWriter(RunPaths paths, std::size_t fixed_count, std::uint64_t force_every)
-    : paths_(std::move(paths)), fixed_count_(fixed_count), force_every_(std::max<std::uint64_t>(force_every, 1)),
-      interval_sum_(4 * fixed_count, 0.0) {}
+RunWriter::RunWriter(RunPaths paths, std::size_t fixed_count, std::uint64_t force_every, bool background_files)
+    : paths_(std::move(paths)), files_(background_files), fixed_count_(fixed_count),
+      force_every_(std::max<std::uint64_t>(force_every, 1)), interval_sum_(4 * fixed_count, 0.0) {}
 
 RunWriter::~RunWriter() {
   if (fd_ >= 0) ::close(fd_);
@@ -201,34 +202,44 @@ WriterPosition RunWriter::position() const {
   return WriterPosition{records_, snapshots_, interval_steps_, interval_sum_};
 }
 
-void RunWriter::write_snapshot(std::uint64_t step, double time_s, const ParticleState& p) {
-  const std::size_t n = p.id.size();
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
-  const auto sorted = [&order](const auto& v) {
-    std::remove_cvref_t<decltype(v)> out(v.size());
-    for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[order[i]];
-    return out;
-  };
-  ByteWriter w;
-  w.reserve_more(sizeof snapshot_magic + sizeof step + sizeof time_s + serialized_size(p));
-  for (const char c : snapshot_magic) w.put(c);
-  w.put(step);
-  w.put(time_s);
-  w.put_vector(sorted(p.id));
-  w.put_vector(sorted(p.material));
-  w.put_vector(sorted(p.diameter_m));
-  w.put_vector(sorted(p.density_kg_m3));
-  w.put_vector(sorted(p.fixed));
-  w.put_vector(sorted(p.position_m));
-  w.put_vector(sorted(p.velocity_m_s));
-  w.put_vector(sorted(p.angular_velocity_rad_s));
-  write_file_atomically(paths_.snapshot(snapshots_), w.bytes());
+void RunWriter::write_snapshot(std::uint64_t step, double time_s, ParticleState particles) {
+  auto p = std::make_shared<const ParticleState>(std::move(particles));
+  files_.write(paths_.snapshot(snapshots_), [p, step, time_s] {
+    const std::size_t n = p->id.size();
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&p](std::size_t a, std::size_t b) { return p->id[a] < p->id[b]; });
+    const auto sorted = [&order](const auto& v) {
+      std::remove_cvref_t<decltype(v)> out(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[order[i]];
+      return out;
+    };
+    ByteWriter w;
+    w.reserve_more(sizeof snapshot_magic + sizeof step + sizeof time_s + serialized_size(*p));
+    for (const char c : snapshot_magic) w.put(c);
+    w.put(step);
+    w.put(time_s);
+    w.put_vector(sorted(p->id));
+    w.put_vector(sorted(p->material));
+    w.put_vector(sorted(p->diameter_m));
+    w.put_vector(sorted(p->density_kg_m3));
+    w.put_vector(sorted(p->fixed));
+    w.put_vector(sorted(p->position_m));
+    w.put_vector(sorted(p->velocity_m_s));
+    w.put_vector(sorted(p->angular_velocity_rad_s));
+    return std::move(w.bytes());
+  });
   ++snapshots_;
 }
 
+void RunWriter::write_file(std::string path, std::function<std::vector<std::byte>()> make_bytes) {
+  files_.write(std::move(path), std::move(make_bytes));
+}
+
+void RunWriter::wait_for_files() { files_.wait(); }
+
 void RunWriter::abandon_as_if_killed() {
+  files_.wait();  // as if killed after the files handed over reached the disk
   if (fd_ < 0) return;
   // A crash can leave any prefix of the buffered bytes on disk, even a torn record: keep all but half a record.
   const std::size_t rec = record_doubles();
@@ -240,6 +251,7 @@ void RunWriter::abandon_as_if_killed() {
 
 void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
                          const std::function<void(std::int64_t)>& extra) {
+  files_.wait();  // the snapshots are read back below
   sync();
   ::close(fd_);
   fd_ = -1;

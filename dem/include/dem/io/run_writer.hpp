@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/io/background_files.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/simulation.hpp"
 #include "dem/vec3.hpp"
@@ -68,7 +69,8 @@ struct RunTotals {
 class RunWriter {
  public:
   /// `fixed_count` fixed particles are recorded per force sample; `force_every` steps per sample.
-  RunWriter(RunPaths paths, std::size_t fixed_count, std::uint64_t force_every);
+  /// background_files: snapshots and write_file() are written on a thread of their own (BackgroundFiles).
+  RunWriter(RunPaths paths, std::size_t fixed_count, std::uint64_t force_every, bool background_files = false);
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
@@ -84,8 +86,13 @@ class RunWriter {
   void add_step(double time_s, std::span<const Vec3> force_N, std::span<const std::size_t> contacts);
   /// Emits the unfinished interval (mean over the steps it holds), if any. Called once at the end.
   void flush_interval(double time_s);
-  /// Writes snapshot number position().snapshots (particles sorted by id) atomically.
-  void write_snapshot(std::uint64_t step, double time_s, const ParticleState& particles);
+  /// Writes snapshot number position().snapshots (particles sorted by id) atomically (now, or in the
+  /// background after the files handed over before).
+  void write_snapshot(std::uint64_t step, double time_s, ParticleState particles);
+  /// Writes another file of the run (a checkpoint) atomically, in order with the snapshots.
+  void write_file(std::string path, std::function<std::vector<std::byte>()> make_bytes);
+  /// Waits until every snapshot and file handed over is on disk (rethrows a write's error).
+  void wait_for_files();
   /// Makes every force record emitted so far durable (write + fsync). Call before writing a checkpoint.
   void sync();
   [[nodiscard]] WriterPosition position() const;
@@ -108,6 +115,7 @@ class RunWriter {
   void write_buffer();
 
   RunPaths paths_;
+  BackgroundFiles files_;
   std::size_t fixed_count_;
   std::uint64_t force_every_;
   int fd_ = -1;
