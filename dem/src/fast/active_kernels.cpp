@@ -122,4 +122,28 @@ SSDRAG_DEM_CLONES std::size_t touching_pairs(std::size_t np, const std::uint32_t
   return m;
 }
 
+SSDRAG_DEM_CLONES void moved_far_flags(std::size_t n, const double* x, const double* y, const double* z,
+                                       const double* refx, const double* refy, const double* refz,
+                                       const double* allow2, const Vec3& shift, std::uint8_t* far) {
+  const double sx = shift.x, sy = shift.y, sz = shift.z;
+  std::uint8_t* __restrict out = far;
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = x[k] - refx[k] - sx, dy = y[k] - refy[k] - sy, dz = z[k] - refz[k] - sz;
+    out[k] = dx * dx + dy * dy + dz * dz > allow2[k] ? 1 : 0;
+  }
+}
+
+SSDRAG_DEM_CLONES void within_reach(std::size_t n, double xi, double yi, double zi, double ri, double hi,
+                                    const double* x, const double* y, const double* z, const double* r,
+                                    const double* h, std::uint8_t* near) {
+  std::uint8_t* __restrict out = near;
+#pragma omp simd
+  for (std::size_t m = 0; m < n; ++m) {
+    const double ex = xi - x[m], ey = yi - y[m], ez = zi - z[m];
+    const double cut = ri + r[m] + hi + h[m] + 0.0;
+    out[m] = ex * ex + ey * ey + ez * ez < cut * cut ? 1 : 0;
+  }
+}
+
 }  // namespace ssdrag::dem::fast::kernels

@@ -77,4 +77,16 @@ std::size_t touching_pairs(std::size_t np, const std::uint32_t* pa, const std::u
                            const double* y, const double* z, const double* radius, std::uint8_t* touch,
                            std::uint32_t* touching);
 
+/// far[k] = 1 where active particle k moved more than its allowance in the co-moving frame (kick_drift_check's
+/// displacement test, same rounding), else 0: what a re-reference looks for, over all n.
+void moved_far_flags(std::size_t n, const double* x, const double* y, const double* z, const double* refx,
+                     const double* refy, const double* refz, const double* allow2, const Vec3& shift_m,
+                     std::uint8_t* far);
+
+/// near[m] = 1 where particle m (radius r[m], half-skin h[m]) lies within the list reach of a particle at
+/// (xi, yi, zi) with radius ri and half-skin hi: |x_i - x_m| < ri + r[m] + hi + h[m] (a re-reference's pair test,
+/// same rounding), else 0.
+void within_reach(std::size_t n, double xi, double yi, double zi, double ri, double hi, const double* x,
+                  const double* y, const double* z, const double* r, const double* h, std::uint8_t* near);
+
 }  // namespace ssdrag::dem::fast::kernels

@@ -166,6 +166,8 @@ struct FastSimulation::Impl {
   std::int64_t ncg_dim[3] = {1, 1, 1};
   std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
   std::vector<std::uint32_t> far_slots;
+  std::vector<std::uint8_t> hit;        ///< rereference: per active particle, moved far / within reach
+  std::vector<double> act_r, act_h;     ///< rereference: per active particle, radius and half-skin
   FreeFlightCatchUp catcher;
   std::vector<std::uint64_t> near_bits;  ///< candidates of near_candidates by setup index (bit set)
   std::vector<std::uint64_t> cruiser_bits;  ///< cruiser[i] as a bit per particle (what export_near_later copies)
@@ -763,14 +765,25 @@ struct FastSimulation::Impl {
   bool rereference(std::uint64_t s) {
     const double tau = dt * static_cast<double>(s - epoch_step);
     const Vec3 shift_e = v0 * tau;
+    const std::size_t n = act_idx.size();
+    // moved_far for every active particle as one vectorised pass (dense streams have ~10^4 of them).
+    hit.resize(n);
+    kernels::moved_far_flags(n, act.x.data(), act.y.data(), act.z.data(), refx.data(), refy.data(), refz.data(),
+                             act_allow2.data(), shift_e, hit.data());
     far_slots.clear();
-    for (std::size_t k = 0; k < act_idx.size(); ++k) {
-      if (alive[act_idx[k]] == 0) continue;
-      if (!moved_far(k, shift_e)) continue;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (hit[k] == 0 || alive[act_idx[k]] == 0) continue;
       if (act_cruiser[k] != 0.0 || act.fixed[k] != 0) return false;
       far_slots.push_back(static_cast<std::uint32_t>(k));
     }
     if (far_slots.empty()) return true;
+    // Radius and half-skin of every active particle, for the pair test against each far one below.
+    act_r.resize(n);
+    act_h.resize(n);
+    for (std::size_t m = 0; m < n; ++m) {
+      act_r[m] = p.radius_m[act_idx[m]];
+      act_h[m] = hskin(act_idx[m]);
+    }
     ++st.rereferences;
     add_keys.clear();
     newcomers.clear();
@@ -783,6 +796,7 @@ struct FastSimulation::Impl {
       const double hn = std::clamp(norm(act.velocity(k) - v0) * dt * kEpochTargetSteps, 0.5 * skin,
                                    kMaxHalfSkinInSkins * skin);
       half_skin[i] = hn;
+      act_h[k] = hn;  // its h for the far particles after it
       const double xi = act.x[k], yi = act.y[k], zi = act.z[k];
       auto test = [&](std::uint32_t j, double xj, double yj, double zj, double hj, double extra) {
         const double ex = xi - xj, ey = yi - yj, ez = zi - zj;
@@ -793,11 +807,14 @@ struct FastSimulation::Impl {
         }
         return false;
       };
-      // (a) active particles
-      for (std::size_t m = 0; m < act_idx.size(); ++m) {
+      // (a) active particles: test's expression over all of them as one vectorised pass, then the hits
+      kernels::within_reach(n, xi, yi, zi, ri, hn, act.x.data(), act.y.data(), act.z.data(), act_r.data(),
+                            act_h.data(), hit.data());
+      for (std::size_t m = 0; m < n; ++m) {
+        if (hit[m] == 0) continue;
         const std::uint32_t j = act_idx[m];
         if (m == k || alive[j] == 0 || (p.fixed[j] != 0 && act.fixed[k] != 0)) continue;
-        test(j, act.x[m], act.y[m], act.z[m], hskin(j), 0.0);
+        add_keys.push_back(i < j ? pair_key(i, j) : pair_key(j, i));
       }
       // (b) lazy cruisers, co-moving
       const double cut_c = ri + r_cruiser_max + hn + 0.5 * skin + margin;
