@@ -101,18 +101,17 @@ SSDRAG_DEM_CLONES void clear_sums(const ActiveArrays& a, std::uint32_t* contacts
 
 SSDRAG_DEM_CLONES std::size_t touching_pairs(std::size_t np, const std::uint32_t* pa, const std::uint32_t* pb,
                                              const double* x, const double* y, const double* z,
-                                             const double* radius, std::uint8_t* touch,
+                                             const double* contact2, std::uint8_t* touch,
                                              std::uint32_t* touching) {
   const std::uint32_t* __restrict ia = pa; const std::uint32_t* __restrict ib = pb;
   std::uint8_t* __restrict t = touch;
 #pragma omp simd
   for (std::size_t q = 0; q < np; ++q) {
     const std::uint32_t i = ia[q], j = ib[q];
-    // contact::make_geometry: d = p_i - p_j, r2 = dot(d, d), touching iff r2 < (R_i + R_j)^2.
+    // contact::make_geometry: d = p_i - p_j, r2 = dot(d, d), touching iff r2 < (R_i + R_j)^2 (per pair).
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     const double r2 = dx * dx + dy * dy + dz * dz;
-    const double radsum = radius[i] + radius[j];
-    t[q] = (r2 < radsum * radsum) ? 1 : 0;
+    t[q] = (r2 < contact2[q]) ? 1 : 0;
   }
   std::size_t m = 0;
   for (std::size_t q = 0; q < np; ++q) {

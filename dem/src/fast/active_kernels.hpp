@@ -71,10 +71,11 @@ FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
 /// Sets f, t to zero and contacts[k] to 0 for every active particle.
 void clear_sums(const ActiveArrays& a, std::uint32_t* contacts);
 
-/// touch[q] = 1 for listed pairs whose spheres overlap (the test of contact::make_geometry, same rounding),
-/// 0 otherwise; the indices of the touching pairs are written to touching (ascending), their count returned.
+/// touch[q] = 1 for listed pairs whose spheres overlap (the test of contact::make_geometry, same rounding;
+/// contact2[q] = (R_a + R_b)^2 of pair q, computed as it does), 0 otherwise; the indices of the touching pairs
+/// are written to touching (ascending), their count returned.
 std::size_t touching_pairs(std::size_t np, const std::uint32_t* pa, const std::uint32_t* pb, const double* x,
-                           const double* y, const double* z, const double* radius, std::uint8_t* touch,
+                           const double* y, const double* z, const double* contact2, std::uint8_t* touch,
                            std::uint32_t* touching);
 
 /// far[k] = 1 where active particle k moved more than its allowance in the co-moving frame (kick_drift_check's

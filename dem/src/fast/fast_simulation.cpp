@@ -123,6 +123,7 @@ struct FastSimulation::Impl {
   // Pair list (keys of setup indices, i < j; local indices into act).
   std::vector<std::uint64_t> keys;
   std::vector<std::uint32_t> pa, pb;
+  std::vector<double> contact2;  ///< per pair: (R_a + R_b)^2, the touching test's bound [m^2]
   std::vector<Vec3> spring;
   std::vector<std::uint8_t> touch;
   std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
@@ -895,6 +896,7 @@ struct FastSimulation::Impl {
     spring.resize(np);
     pa.resize(np);
     pb.resize(np);
+    contact2.resize(np);
     std::size_t end = n;  // the old pairs [insert_at[i], end) move up by i + 1, the new one i goes below them
     for (std::size_t i = kept; i-- > 0;) {
       const std::size_t from = insert_at[i];
@@ -906,11 +908,13 @@ struct FastSimulation::Impl {
       up(spring);
       up(pa);
       up(pb);
+      up(contact2);
       const std::size_t q = from + i;
       keys[q] = add_keys[i];
       spring[q] = Vec3{};
       pa[q] = slot[contact::key_first(add_keys[i])];
       pb[q] = slot[contact::key_second(add_keys[i])];
+      contact2[q] = contact_bound2(pa[q], pb[q]);
       end = from;
     }
     size_pair_outputs(np);
@@ -1050,15 +1054,23 @@ struct FastSimulation::Impl {
     for (auto* v : {&pfx, &pfy, &pfz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->resize(np);
   }
 
+  /// (R_a + R_b)^2 of active particles a, b: contact::make_geometry's bound, with its rounding.
+  [[nodiscard]] double contact_bound2(std::uint32_t a, std::uint32_t b) const {
+    const double radsum = act.radius_m[a] + act.radius_m[b];
+    return radsum * radsum;
+  }
+
   /// Local indices of the pairs (keys ascending: each particle's pairs in ascending partner index, the
   /// reference's summation order) and per-pair outputs.
   void set_pairs_local() {
     const std::size_t np = keys.size();
     pa.resize(np);
     pb.resize(np);
+    contact2.resize(np);
     for (std::size_t q = 0; q < np; ++q) {
       pa[q] = slot[contact::key_first(keys[q])];
       pb[q] = slot[contact::key_second(keys[q])];
+      contact2[q] = contact_bound2(pa[q], pb[q]);
     }
     size_pair_outputs(np);
   }
@@ -1073,7 +1085,7 @@ struct FastSimulation::Impl {
     const kernels::ActiveArrays av = view();
     kernels::clear_sums(av, act_contacts.data());
     const std::size_t nt_pairs = kernels::touching_pairs(np, pa.data(), pb.data(), act.x.data(), act.y.data(),
-                                                         act.z.data(), act.radius_m.data(), touch.data(),
+                                                         act.z.data(), contact2.data(), touch.data(),
                                                          touching.data());
     for (std::size_t q = 0; q < np; ++q) {
       if (touch[q] == 0) spring[q] = Vec3{};  // reference rule: springs are zero while apart
