@@ -13,6 +13,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -250,21 +251,30 @@ TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   EXPECT_GE(fst.stats().reheats, 1u);
 }
 
-/// The particles of `all` whose sphere reaches into the cube (what particles_near promises), in order.
+/// The particles of `all` whose sphere reaches into the cube (what particles_near promises), in order: the
+/// test's own oracle, written without the engine's code.
 ParticleState in_cube(const ParticleState& all, const Vec3& c, double half) {
-  ParticleState out;
+  std::vector<std::size_t> keep;
   for (std::size_t i = 0; i < all.id.size(); ++i) {
-    const Vec3 d = all.position_m[i] - c;
-    if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) >= half + 0.5 * all.diameter_m[i]) continue;
-    out.id.push_back(all.id[i]);
-    out.material.push_back(all.material[i]);
-    out.diameter_m.push_back(all.diameter_m[i]);
-    out.density_kg_m3.push_back(all.density_kg_m3[i]);
-    out.fixed.push_back(all.fixed[i]);
-    out.position_m.push_back(all.position_m[i]);
-    out.velocity_m_s.push_back(all.velocity_m_s[i]);
-    out.angular_velocity_rad_s.push_back(all.angular_velocity_rad_s[i]);
+    const double r = 0.5 * all.diameter_m[i];
+    const Vec3& x = all.position_m[i];
+    if (std::abs(x.x - c.x) < half + r && std::abs(x.y - c.y) < half + r && std::abs(x.z - c.z) < half + r)
+      keep.push_back(i);
   }
+  const auto pick = [&keep](const auto& v) {
+    std::remove_cvref_t<decltype(v)> out;
+    for (const std::size_t i : keep) out.push_back(v[i]);
+    return out;
+  };
+  ParticleState out;
+  out.id = pick(all.id);
+  out.material = pick(all.material);
+  out.diameter_m = pick(all.diameter_m);
+  out.density_kg_m3 = pick(all.density_kg_m3);
+  out.fixed = pick(all.fixed);
+  out.position_m = pick(all.position_m);
+  out.velocity_m_s = pick(all.velocity_m_s);
+  out.angular_velocity_rad_s = pick(all.angular_velocity_rad_s);
   return out;
 }
 
