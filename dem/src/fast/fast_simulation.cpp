@@ -168,7 +168,7 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
   std::vector<std::uint32_t> far_slots;
   std::vector<std::uint8_t> hit;        ///< rereference: per active particle, moved far / within reach
-  std::vector<double> act_r, act_h;     ///< rereference: per active particle, radius and half-skin
+  std::vector<double> act_h;            ///< rereference: per active particle, half-skin
   FreeFlightCatchUp catcher;
   std::vector<std::uint64_t> near_bits;  ///< candidates of near_candidates by setup index (bit set)
   std::vector<std::uint64_t> cruiser_bits;  ///< cruiser[i] as a bit per particle (what export_near_later copies)
@@ -767,10 +767,7 @@ struct FastSimulation::Impl {
     const double tau = dt * static_cast<double>(s - epoch_step);
     const Vec3 shift_e = v0 * tau;
     const std::size_t n = act_idx.size();
-    // moved_far for every active particle as one vectorised pass (dense streams have ~10^4 of them).
-    hit.resize(n);
-    kernels::moved_far_flags(n, act.x.data(), act.y.data(), act.z.data(), refx.data(), refy.data(), refz.data(),
-                             act_allow2.data(), shift_e, hit.data());
+    flag_moved_far(s);  // one vectorised pass (dense streams have ~10^4 active particles)
     far_slots.clear();
     for (std::size_t k = 0; k < n; ++k) {
       if (hit[k] == 0 || alive[act_idx[k]] == 0) continue;
@@ -778,13 +775,9 @@ struct FastSimulation::Impl {
       far_slots.push_back(static_cast<std::uint32_t>(k));
     }
     if (far_slots.empty()) return true;
-    // Radius and half-skin of every active particle, for the pair test against each far one below.
-    act_r.resize(n);
+    // Half-skin of every active particle, for the pair test against each far one below.
     act_h.resize(n);
-    for (std::size_t m = 0; m < n; ++m) {
-      act_r[m] = p.radius_m[act_idx[m]];
-      act_h[m] = hskin(act_idx[m]);
-    }
+    for (std::size_t m = 0; m < n; ++m) act_h[m] = hskin(act_idx[m]);
     ++st.rereferences;
     add_keys.clear();
     newcomers.clear();
@@ -809,7 +802,7 @@ struct FastSimulation::Impl {
         return false;
       };
       // (a) active particles: test's expression over all of them as one vectorised pass, then the hits
-      kernels::within_reach(n, xi, yi, zi, ri, hn, act.x.data(), act.y.data(), act.z.data(), act_r.data(),
+      kernels::within_reach(n, xi, yi, zi, ri, hn, act.x.data(), act.y.data(), act.z.data(), act.radius_m.data(),
                             act_h.data(), hit.data());
       for (std::size_t m = 0; m < n; ++m) {
         if (hit[m] == 0) continue;
@@ -1185,25 +1178,24 @@ struct FastSimulation::Impl {
     set_pairs_local();
   }
 
-  /// 0: the epoch goes on; 1: full build needed; 2: only active cruisers changed velocity (promote).
-  /// Active particle k has moved more than its allowance in the co-moving frame (shift: v0 t since the epoch
-  /// start); the kernel's test, kernels::kick_drift_check.
-  [[nodiscard]] bool moved_far(std::size_t k, const Vec3& shift) const {
-    const double dx = act.x[k] - refx[k] - shift.x, dy = act.y[k] - refy[k] - shift.y, dz = act.z[k] - refz[k] - shift.z;
-    return dx * dx + dy * dy + dz * dz > act_allow2[k];
+  /// hit[k] := 1 where active particle k moved more than its allowance in the co-moving frame since the epoch
+  /// start at step s (kick_drift_check's test), else 0.
+  void flag_moved_far(std::uint64_t s) {
+    const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
+    hit.resize(act_idx.size());
+    kernels::moved_far_flags(act_idx.size(), act.x.data(), act.y.data(), act.z.data(), refx.data(), refy.data(),
+                             refz.data(), act_allow2.data(), shift, hit.data());
   }
 
   /// What the epoch needs at step s (the kernel's checks, over the arrays as they are): kFull (deadline, or a
   /// path deviation growing too fast), kDeflected (an active cruiser changed velocity), kMovedFar.
   static constexpr int kFull = 1, kDeflected = 2, kMovedFar = 4;
-  [[nodiscard]] int epoch_over(std::uint64_t s) const {
+  [[nodiscard]] int epoch_over(std::uint64_t s) {
     if (s >= deadline) return kFull;
-    const Vec3 shift = v0 * (dt * static_cast<double>(s - epoch_step));
     const std::size_t n = act_idx.size();
     int why = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (moved_far(k, shift)) why |= kMovedFar;
-    }
+    flag_moved_far(s);
+    if (std::find(hit.begin(), hit.end(), std::uint8_t{1}) != hit.end()) why |= kMovedFar;
     const double growth = 0.25 * kColdMarginInSkins * skin / dt;
     for (std::size_t k = 0; k < n; ++k) {
       if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) continue;
