@@ -5,21 +5,10 @@
 #include "dem/averaging/averaging_worker.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <utility>
 
 namespace ssdrag::dem::averaging {
-
-AveragingWorker::AveragingWorker(Averager& averager, std::size_t max_pending_samples)
-    : averager_(averager), max_pending_(max_pending_samples), thread_([this] { work(); }) {}
-
-AveragingWorker::~AveragingWorker() {
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  work_ready_.notify_one();
-  thread_.join();
-}
 
 void AveragingWorker::add_step(std::uint64_t step, const Vec3& big_force_N, std::size_t big_contacts) {
   steps_.push_back({step, big_force_N, big_contacts});
@@ -31,21 +20,11 @@ std::vector<AveragingWorker::StepRecord> AveragingWorker::take_steps() {
   return taken;
 }
 
-void AveragingWorker::rethrow_if_failed() {
-  std::lock_guard lock(mutex_);
-  if (error_ != nullptr) std::rethrow_exception(error_);
-}
-
 void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
-  rethrow_if_failed();
+  worker_.rethrow_if_failed();
   Job job;
   job.sample_step = step;
-  bool worker_behind = true;
-  {
-    std::lock_guard lock(mutex_);
-    worker_behind = pending_samples_ >= max_pending_;
-  }
-  if (worker_behind) {
+  if (worker_.pending() >= max_pending_) {
     // Averager::sample_sums reads only the configuration: safe while the worker feeds the averager.
     job.kind = Sample::sums;
     job.sums = averager_.sample_sums(particles);  // before the steps are taken: a throw here loses nothing
@@ -59,17 +38,16 @@ void AveragingWorker::add_sample(std::uint64_t step, ParticleState particles) {
 }
 
 void AveragingWorker::add_sample_later(std::uint64_t step, std::function<ParticleState()> take) {
-  rethrow_if_failed();
+  worker_.rethrow_if_failed();
   Job job;
   job.sample_step = step;
   job.kind = Sample::later;
   job.take = std::move(take);
-  {
-    std::unique_lock lock(mutex_);
-    progress_.wait(lock, [this] { return pending_samples_ < std::max<std::size_t>(max_pending_, 1) || error_ != nullptr; });
-  }
+  worker_.wait_below(max_pending_);
   job.steps = take_steps();
-  hand_over(std::move(job));
+  // Woken only once half its queue is full: waking a sleeping thread is a system call (~10 us on this VM,
+  // measured as 2 % of a 2-thread run when woken for every sample).
+  hand_over(std::move(job), std::max<std::size_t>(1, max_pending_ / 2));
 }
 
 void AveragingWorker::drain() {
@@ -78,55 +56,20 @@ void AveragingWorker::drain() {
     job.steps = take_steps();
     hand_over(std::move(job));
   }
-  work_ready_.notify_one();  // samples may be queued without a wake-up (hand_over)
-  std::unique_lock lock(mutex_);
-  progress_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_ != nullptr; });
-  if (error_ != nullptr) std::rethrow_exception(error_);
+  worker_.wait();
 }
 
-void AveragingWorker::hand_over(Job job) {
-  bool wake = true;
-  {
-    std::lock_guard lock(mutex_);
-    if (error_ != nullptr) std::rethrow_exception(error_);
-    if (job.kind == Sample::particles || job.kind == Sample::later) ++pending_samples_;
-    // Samples the worker takes itself wake it only once half its queue is full: waking a sleeping thread is a
-    // system call (~10 us on this VM, measured as 2 % of a 2-thread run when woken for every sample).
-    if (job.kind == Sample::later) wake = pending_samples_ >= std::max<std::size_t>(1, max_pending_ / 2);
-    queue_.push_back(std::move(job));
-  }
-  if (wake) work_ready_.notify_one();
+void AveragingWorker::hand_over(Job job, std::size_t wake_at) {
+  const bool counted = job.kind == Sample::particles || job.kind == Sample::later;
+  auto held = std::make_shared<Job>(std::move(job));
+  worker_.push([this, held] { apply(*held); }, counted, wake_at);
 }
 
-void AveragingWorker::work() {
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    work_ready_.wait(lock, [this] { return !queue_.empty() || stop_; });
-    if (queue_.empty()) return;  // stop_ and nothing left
-    Job job = std::move(queue_.front());
-    queue_.pop_front();
-    busy_ = true;
-    const bool skip = error_ != nullptr;  // after an error nothing more is applied
-    lock.unlock();
-    std::exception_ptr failed;
-    if (!skip) {
-      try {
-        for (const StepRecord& r : job.steps) averager_.add_step(r.step, r.force_N, r.contacts);
-        if (job.kind == Sample::particles) averager_.add_sample(job.sample_step, job.particles);
-        if (job.kind == Sample::later) averager_.add_sample(job.sample_step, job.take());
-        if (job.kind == Sample::sums) averager_.add_sample_sums(job.sample_step, job.sums);
-      } catch (...) {
-        failed = std::current_exception();
-      }
-    }
-    const bool had_particles = job.kind == Sample::particles || job.kind == Sample::later;
-    job = Job{};  // free the sample outside the lock
-    lock.lock();
-    if (failed != nullptr && error_ == nullptr) error_ = failed;
-    if (had_particles) --pending_samples_;
-    busy_ = false;
-    progress_.notify_all();
-  }
+void AveragingWorker::apply(Job& job) {
+  for (const StepRecord& r : job.steps) averager_.add_step(r.step, r.force_N, r.contacts);
+  if (job.kind == Sample::particles) averager_.add_sample(job.sample_step, job.particles);
+  if (job.kind == Sample::later) averager_.add_sample(job.sample_step, job.take());
+  if (job.kind == Sample::sums) averager_.add_sample_sums(job.sample_step, job.sums);
 }
 
 }  // namespace ssdrag::dem::averaging

@@ -17,17 +17,13 @@
 ///   w.drain();  // before averager.save_state(), write(), results(): waits until every call has been applied
 /// Memory stays bounded: at most max_pending_samples particle states (~1 MB each for the paper's largest CV)
 /// or sample functions wait; the run loop blocks on a full queue only for the latter.
-#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
-#include <exception>
 #include <functional>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include "dem/averaging/averager.hpp"
+#include "dem/detail/ordered_worker.hpp"
 #include "dem/simulation.hpp"
 #include "dem/vec3.hpp"
 
@@ -36,11 +32,10 @@ namespace ssdrag::dem::averaging {
 class AveragingWorker {
  public:
   /// max_pending_samples = 0: the run loop computes every sample's sums (the worker only applies them).
-  explicit AveragingWorker(Averager& averager, std::size_t max_pending_samples = 2);
-  /// Finishes what was handed over (errors are dropped here: call drain() to see them), then joins.
-  ~AveragingWorker();
-  AveragingWorker(const AveragingWorker&) = delete;
-  AveragingWorker& operator=(const AveragingWorker&) = delete;
+  /// The thread starts with the first hand-over; destroying the worker finishes what was handed over (errors
+  /// are dropped there: call drain() to see them).
+  explicit AveragingWorker(Averager& averager, std::size_t max_pending_samples = 2)
+      : averager_(averager), max_pending_(max_pending_samples) {}
 
   /// Averager::add_step, recorded (no synchronisation; handed over with the next sample or drain()).
   void add_step(std::uint64_t step, const Vec3& big_force_N, std::size_t big_contacts);
@@ -73,21 +68,15 @@ class AveragingWorker {
     std::vector<double> sums;   ///< kind == sums: computed by the run loop
   };
   std::vector<StepRecord> take_steps();  ///< the steps recorded since the last hand-over
-  void hand_over(Job job);
-  void rethrow_if_failed();
-  void work();
+  /// Queues job (a sample job is counted: the queue bound) for the thread, which applies it to the averager.
+  void hand_over(Job job, std::size_t wake_at = 0);
+  void apply(Job& job);
 
   Averager& averager_;
   std::size_t max_pending_;
   std::size_t computed_by_caller_ = 0;
   std::vector<StepRecord> steps_;  ///< recorded by the run loop since the last hand-over
-  std::mutex mutex_;
-  std::condition_variable work_ready_, progress_;
-  std::deque<Job> queue_;
-  std::size_t pending_samples_ = 0;  ///< particle states queued or being averaged by the worker
-  bool busy_ = false, stop_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;  ///< last: started once everything above is constructed
+  detail::OrderedWorker worker_;   ///< last: its thread (applying jobs) ends before the members above go
 };
 
 }  // namespace ssdrag::dem::averaging

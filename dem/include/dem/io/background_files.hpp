@@ -5,16 +5,12 @@
 /// reaches the disk. What a crash leaves is what it left before: every file is either the old one or the new
 /// one, and files reach the disk in the order they were handed over (a checkpoint is never on disk before
 /// the snapshots it counts). Without a thread (one-thread runs) each file is written at once on the caller's.
-#include <condition_variable>
 #include <cstddef>
-#include <deque>
-#include <exception>
 #include <functional>
-#include <mutex>
 #include <string>
-#include <thread>
-#include <utility>
 #include <vector>
+
+#include "dem/detail/ordered_worker.hpp"
 
 namespace ssdrag::dem::io {
 
@@ -22,10 +18,6 @@ class BackgroundFiles {
  public:
   /// threaded: write on a thread of its own (started at the first write), else on the caller's.
   explicit BackgroundFiles(bool threaded) : threaded_(threaded) {}
-  /// Finishes what was handed over (errors are dropped here: call wait() to see them), then joins.
-  ~BackgroundFiles();
-  BackgroundFiles(const BackgroundFiles&) = delete;
-  BackgroundFiles& operator=(const BackgroundFiles&) = delete;
 
   /// Writes make()'s bytes to `path`: after everything handed over before, on the thread (waiting while
   /// kMaxPending files are pending, so memory stays bounded) or now. Rethrows the error of an earlier write.
@@ -36,19 +28,8 @@ class BackgroundFiles {
   static constexpr std::size_t kMaxPending = 2;
 
  private:
-  struct File {
-    std::string path;
-    std::function<std::vector<std::byte>()> make;
-  };
-  void work();
-
   bool threaded_;
-  std::mutex mutex_;
-  std::condition_variable ready_, done_;
-  std::deque<File> queue_;
-  bool busy_ = false, stop_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;
+  detail::OrderedWorker worker_;  ///< finishes what was handed over when destroyed (errors dropped there)
 };
 
 }  // namespace ssdrag::dem::io
