@@ -7,6 +7,10 @@
 //   bench_dem_fast_case CASE.toml [--steps N | --fraction F] --split-report x|y
 //     (no timing: how a split of the stream by the plane through the big sphere normal to x or y would cut
 //     the fast engine's pair graph at every epoch build -- data for a two-engine spatial split)
+//   bench_dem_fast_case CASE.toml [--steps N | --fraction F] --split-bound x|y [--repeat R]
+//     (the ceiling of such a split on this machine: the whole case on one thread, then its two halves as two
+//     independent engines on two threads at once, then each half alone; cross-half contacts are ignored, so
+//     this is work and memory traffic, not physics)
 //   bench_dem_fast_case CASE.toml [--steps N | --fraction F] --liggghts-deck DIR
 // (--fraction F: F times the case's own step count; neither: the full case)
 // The second form writes DIR/in.deck and DIR/data.lmp: a LIGGGHTS 3.8 deck of the same case from the very
@@ -25,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -289,6 +294,58 @@ int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
   return 0;
 }
 
+
+/// --split-bound AXIS: the most a two-engine spatial split could gain here. Splits the free particles by the
+/// plane through the first fixed particle normal to AXIS into two setups (each with every fixed particle),
+/// then times, R rounds in a row: the whole case on this thread; both halves at once, one std::thread each
+/// (no synchronisation, no duplicated components, no redone epochs, cross-half contacts ignored: everything a
+/// real split adds is left out); each half alone. Engines are constructed before the clock starts.
+int split_bound(const BuiltCase& bc, std::uint64_t steps, int axis, int repeat) {
+  SimulationSetup half[2] = {bc.setup, bc.setup};
+  half[0].particles.clear();
+  half[1].particles.clear();
+  double plane = 0.0;
+  bool have_plane = false;
+  for (const auto& q : bc.setup.particles)
+    if (q.fixed && !have_plane) { plane = axis == 0 ? q.position_m.x : q.position_m.y; have_plane = true; }
+  for (const auto& q : bc.setup.particles) {
+    if (q.fixed) { half[0].particles.push_back(q); half[1].particles.push_back(q); continue; }
+    half[(axis == 0 ? q.position_m.x : q.position_m.y) < plane ? 0 : 1].particles.push_back(q);
+  }
+  for (SimulationSetup& h : half) h.threads = 1;
+  SimulationSetup whole = bc.setup;
+  whole.threads = 1;
+  const auto timed = [&](auto&& body) {
+    const auto t0 = std::chrono::steady_clock::now();
+    body();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const auto run_steps = [steps](fast::FastSimulation& sim) { for (std::uint64_t k = 0; k < steps; ++k) sim.step(); };
+  std::printf("split_axis=%c particles=%zu halves=%zu/%zu steps=%llu\n", axis == 0 ? 'x' : 'y',
+              bc.setup.particles.size(), half[0].particles.size(), half[1].particles.size(),
+              static_cast<unsigned long long>(steps));
+  for (int r = 1; r <= repeat; ++r) {
+    fast::FastSimulation one(whole);
+    const double t_whole = timed([&] { run_steps(one); });
+    fast::FastSimulation a(half[0]), b(half[1]);
+    const double t_both = timed([&] {
+      std::thread other([&] { run_steps(b); });
+      run_steps(a);
+      other.join();
+    });
+    fast::FastSimulation a_alone(half[0]), b_alone(half[1]);
+    const double t_a = timed([&] { run_steps(a_alone); });
+    const double t_b = timed([&] { run_steps(b_alone); });
+    std::printf("round=%d whole_s=%.3f halves_together_s=%.3f half_a_alone_s=%.3f half_b_alone_s=%.3f "
+                "ceiling=%.2fx balance_ceiling=%.2fx epochs_whole/a/b=%llu/%llu/%llu active_steps_whole/a/b=%llu/%llu/%llu\n",
+                r, t_whole, t_both, t_a, t_b, t_whole / t_both, t_whole / std::max(t_a, t_b),
+                static_cast<unsigned long long>(one.stats().epochs), static_cast<unsigned long long>(a.stats().epochs),
+                static_cast<unsigned long long>(b.stats().epochs), static_cast<unsigned long long>(one.stats().active_steps),
+                static_cast<unsigned long long>(a.stats().active_steps), static_cast<unsigned long long>(b.stats().active_steps));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -304,6 +361,8 @@ int main(int argc, char** argv) {
   std::uint64_t report_every = 0;
   std::uint64_t cv_every = 0;
   int split_axis = -1;
+  int bound_axis = -1;
+  int repeat = 1;
   for (int a = 2; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
     if (k == "--steps") steps = std::strtoull(v.c_str(), nullptr, 10);
@@ -314,6 +373,8 @@ int main(int argc, char** argv) {
     else if (k == "--report-every") report_every = std::strtoull(v.c_str(), nullptr, 10);
     else if (k == "--liggghts-cv") cv_every = std::strtoull(v.c_str(), nullptr, 10);
     else if (k == "--split-report" && (v == "x" || v == "y")) split_axis = v == "x" ? 0 : 1;
+    else if (k == "--split-bound" && (v == "x" || v == "y")) bound_axis = v == "x" ? 0 : 1;
+    else if (k == "--repeat") repeat = std::max(1, std::atoi(v.c_str()));
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const CaseSpec spec = load_case(argv[1]);
@@ -323,6 +384,7 @@ int main(int argc, char** argv) {
   if (steps == 0) steps = bc.steps;
   if (!deck_dir.empty()) return write_liggghts_deck(bc, spec, steps, deck_dir, cv_every);
   if (split_axis >= 0) return split_report(bc, steps, split_axis);
+  if (bound_axis >= 0) return split_bound(bc, steps, bound_axis, repeat);
   if (engine == "fast") return run<fast::FastSimulation>(bc, steps, "fast", report_every);
   if (engine == "reference") return run<Simulation>(bc, steps, "reference", report_every);
   std::fprintf(stderr, "--engine must be fast or reference\n");
