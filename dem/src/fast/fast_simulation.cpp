@@ -2,7 +2,9 @@
 
 #include "active_kernels.hpp"
 #include "free_flight_catch_up.hpp"
+#include "cruiser_grid_view.hpp"
 #include "later_sampler.hpp"
+#include "small_grid.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -110,6 +112,7 @@ struct FastSimulation::Impl {
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
+  double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};  ///< setup.bounds as arrays (exit estimates)
   std::vector<std::uint32_t> exit_order;
   std::vector<std::uint64_t> exit_est;
   std::size_t exit_cursor = 0;
@@ -157,14 +160,10 @@ struct FastSimulation::Impl {
   std::vector<std::uint8_t> mark;
   std::vector<std::uint64_t> new_keys;
   std::vector<Vec3> new_spring;
-  std::vector<std::uint32_t> scratch2, nc_cell, nc_start, nc_items, nc_cursor;
-  std::vector<double> nq_x, nq_y, nq_z, nq_r, nq_h;
+  std::vector<std::uint32_t> scratch2;
   double h_small_max = 0.0;  ///< largest h among the free non-cruisers at the build
   std::size_t nc_sorted = 0;  ///< nc[0, nc_sorted) is sorted (as left by the last build)
-  // The grid of small free non-cruisers of the last build (nc_start/nc_items/nq_*), kept for re-references.
-  std::size_t ncg_n = 0;
-  double ncg_hc = 1.0, ncg_rmax = 0.0, ncg_lo[3] = {0, 0, 0};
-  std::int64_t ncg_dim[3] = {1, 1, 1};
+  SmallGrid nc_grid;          ///< the small non-cruisers of the last build, kept for re-references
   std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
   std::vector<std::uint32_t> far_slots;
   std::vector<std::uint8_t> hit;        ///< rereference: per active particle, moved far / within reach
@@ -196,6 +195,8 @@ struct FastSimulation::Impl {
     n_materials = s.materials.size();
     pair_table = contact::make_pair_table(s.materials, s.pair_contact);
     dt = s.time_step_s;
+    bounds_lo[0] = s.bounds.lo.x; bounds_lo[1] = s.bounds.lo.y; bounds_lo[2] = s.bounds.lo.z;
+    bounds_hi[0] = s.bounds.hi.x; bounds_hi[1] = s.bounds.hi.y; bounds_hi[2] = s.bounds.hi.z;
     const double d_min = skin_for(s);
     skin = kSkinPerMinDiameter * d_min;
     margin = kMarginPerMinDiameter * d_min;
@@ -272,25 +273,22 @@ struct FastSimulation::Impl {
     return static_cast<std::int64_t>(std::floor((q - qlo[a]) / h));
   }
 
+  /// The co-moving grid as the builds read it (`live`: dropped cruisers skipped).
+  [[nodiscard]] CruiserGridView cruiser_view() const {
+    CruiserGridView g;
+    g.start = cell_start.data();
+    g.items = cell_items.data();
+    g.x = cq_x.data(); g.y = cq_y.data(); g.z = cq_z.data(); g.r = cq_r.data();
+    g.live = cq_live.data();
+    for (int a = 0; a < 3; ++a) { g.lo[a] = qlo[a]; g.dim[a] = gdim[a]; }
+    g.cell_m = h;
+    g.empty = cell_items.empty();
+    return g;
+  }
+
   template <class F>
   void for_cruisers_near(double x, double y, double z, double cut, F&& f) const {
-    if (cell_items.empty()) return;
-    const double q[3] = {x, y, z};
-    std::int64_t lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::max<std::int64_t>(0, cell_of(q[a] - cut, a));
-      hi[a] = std::min<std::int64_t>(gdim[a] - 1, cell_of(q[a] + cut, a));
-      if (lo[a] > hi[a]) return;
-    }
-    // The cells of one row (cx = lo..hi) are contiguous in the cell order: one range per row.
-    for (std::int64_t cz = lo[2]; cz <= hi[2]; ++cz)
-      for (std::int64_t cy = lo[1]; cy <= hi[1]; ++cy) {
-        const auto row = static_cast<std::size_t>((cz * gdim[1] + cy) * gdim[0]);
-        const std::uint32_t end = cell_start[row + static_cast<std::size_t>(hi[0]) + 1];
-        for (std::uint32_t e = cell_start[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) {
-          if (cq_live[e] != 0) f(cell_items[e], cq_x[e], cq_y[e], cq_z[e], cq_r[e]);
-        }
-      }
+    cruiser_view().for_near(x, y, z, cut, f);
   }
 
   /// Cruiser i stops being one (deflected, too close to another, or removed).
@@ -399,17 +397,7 @@ struct FastSimulation::Impl {
                          k == kNone ? p.z[i] + p.vz[i] * tl : act.z[k]};
     const double v[3] = {k == kNone ? p.vx[i] : act.vx[k], k == kNone ? p.vy[i] : act.vy[k],
                          k == kNone ? p.vz[i] : act.vz[k]};
-    const double lo[3] = {setup.bounds.lo.x, setup.bounds.lo.y, setup.bounds.lo.z};
-    const double hi[3] = {setup.bounds.hi.x, setup.bounds.hi.y, setup.bounds.hi.z};
-    double t = 1e300;
-    for (int a = 0; a < 3; ++a) {
-      if (!(x[a] >= lo[a] && x[a] <= hi[a])) return s;
-      if (v[a] > 0.0) t = std::min(t, (hi[a] - x[a]) / (v[a] * dt));
-      if (v[a] < 0.0) t = std::min(t, (lo[a] - x[a]) / (v[a] * dt));
-    }
-    if (t > 1e18) return std::numeric_limits<std::uint64_t>::max() / 2;
-    const auto k_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t)));
-    return s + (k_steps > 2 ? k_steps - 2 : 0);
+    return exit_step_from(x, v, s, bounds_lo, bounds_hi, dt);
   }
 
   // ---------------------------------------------------------------- epoch build
@@ -441,79 +429,17 @@ struct FastSimulation::Impl {
     return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
   }
 
-  /// Pairs among the small free non-cruisers (radius <= 2 r_min) with a gap below h_i + h_j: a dense grid over
-  /// their bounding box (cells 2 r_small_max + skin wide: for h = skin/2 the neighbours are in the 27 cells
-  /// around), counting sort; positions sx, sy, sz.
-  void small_nc_pairs(double r_min, double r_small_max) {
+  /// Pairs among the small free non-cruisers (radius <= 2 r_min) with a gap below h_i + h_j (positions sx,
+  /// sy, sz), from the grid kept for the epoch's re-references. `settled` (may be null): the lazy ones whose
+  /// pairs among themselves were found ahead (build_ahead.hpp).
+  void small_nc_pairs(double r_min, double r_small_max, const std::uint8_t* settled) {
     scratch2.clear();
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const std::uint32_t i : nc) {
       if (p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0) continue;
       scratch2.push_back(i);
-      const double q[3] = {sx[i], sy[i], sz[i]};
-      for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
     }
-    const std::size_t n = scratch2.size();
-    ncg_n = 0;
-    if (n < 2) return;
-    double hc = 2.0 * r_small_max + skin;
-    auto count_cells = [&]() {
-      double c = 1.0;
-      for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo[a]) / hc) + 1.0;
-      return c;
-    };
-    while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
-    std::int64_t dim[3];
-    for (int a = 0; a < 3; ++a) dim[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;
-    auto coord = [&](double q, int a) {
-      return std::min<std::int64_t>(dim[a] - 1, static_cast<std::int64_t>(std::floor((q - lo[a]) / hc)));
-    };
-    nc_cell.resize(n);
-    const auto ncell = static_cast<std::size_t>(dim[0] * dim[1] * dim[2]);
-    nc_start.assign(ncell + 1, 0);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t i = scratch2[k];
-      const std::int64_t c = (coord(sz[i], 2) * dim[1] + coord(sy[i], 1)) * dim[0] + coord(sx[i], 0);
-      nc_cell[k] = static_cast<std::uint32_t>(c);
-      ++nc_start[static_cast<std::size_t>(c) + 1];
-    }
-    for (std::size_t c = 0; c < ncell; ++c) nc_start[c + 1] += nc_start[c];
-    ncg_n = n; ncg_hc = hc; ncg_rmax = r_small_max;
-    for (int a = 0; a < 3; ++a) { ncg_lo[a] = lo[a]; ncg_dim[a] = dim[a]; }
-    nc_items.resize(n);
-    nc_cursor.assign(nc_start.begin(), nc_start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) nc_items[nc_cursor[nc_cell[k]]++] = scratch2[k];
-    // Positions and radii in cell order: the queries below read them contiguously.
-    nq_x.resize(n); nq_y.resize(n); nq_z.resize(n); nq_r.resize(n); nq_h.resize(n);
-    for (std::size_t e = 0; e < n; ++e) {
-      const std::uint32_t j = nc_items[e];
-      nq_x[e] = sx[j]; nq_y[e] = sy[j]; nq_z[e] = sz[j]; nq_r[e] = p.radius_m[j]; nq_h[e] = half_skin[j];
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t i = scratch2[k];
-      const double xi = sx[i], yi = sy[i], zi = sz[i], ri = p.radius_m[i], hi_skin = half_skin[i];
-      const std::int64_t c = nc_cell[k];
-      const std::int64_t cx = c % dim[0], cy = (c / dim[0]) % dim[1], cz = c / (dim[0] * dim[1]);
-      // Each pair is found by its partner with the larger h (ties: the lower index), whose cut is at most
-      // 2 r_max + 2 h: cells that far (1 for h = skin/2: cells are 2 r_max + skin wide).
-      const auto reach = static_cast<std::int64_t>(std::ceil((2.0 * r_small_max + 2.0 * hi_skin) / hc));
-      const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - reach));
-      const auto x1 = static_cast<std::size_t>(std::min(dim[0] - 1, cx + reach));
-      for (std::int64_t z = std::max<std::int64_t>(0, cz - reach); z <= std::min(dim[2] - 1, cz + reach); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - reach); y <= std::min(dim[1] - 1, cy + reach); ++y) {
-          const auto row = static_cast<std::size_t>((z * dim[1] + y) * dim[0]);
-          const std::uint32_t end = nc_start[row + x1 + 1];
-          for (std::uint32_t e = nc_start[row + x0]; e < end; ++e) {
-            const double hj = nq_h[e];
-            if (hj > hi_skin) continue;
-            const std::uint32_t j = nc_items[e];
-            if (hj == hi_skin && j <= i) continue;
-            const double ex = xi - nq_x[e], ey = yi - nq_y[e], ez = zi - nq_z[e];
-            const double cut = ri + nq_r[e] + hi_skin + hj;
-            if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(i, j);
-          }
-        }
-    }
+    nc_grid.build(scratch2, sx.data(), sy.data(), sz.data(), p.radius_m.data(), half_skin.data(), r_small_max, skin);
+    nc_grid.pairs(new_keys, settled, h_small_max);
   }
 
   /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within
@@ -557,7 +483,7 @@ struct FastSimulation::Impl {
       if (large(i)) scratch.push_back(i);
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
-    small_nc_pairs(r_min, r_small_max);
+    small_nc_pairs(r_min, r_small_max, nullptr);
     large_nc = scratch;
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
@@ -569,15 +495,11 @@ struct FastSimulation::Impl {
     }
     // Non-cruisers against cruisers, in the co-moving frame (approximate cruiser positions: + margin).
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
+    const CruiserGridView grid = cruiser_view();
     for (const std::uint32_t a : nc) {
-      const double ax = sx[a] - shift.x, ay = sy[a] - shift.y, az = sz[a] - shift.z;
-      const double skin_a = half_skin[a] + 0.5 * skin;  // cruisers: h = skin/2
-      const double cut = p.radius_m[a] + r_cruiser_max + skin_a + margin;
-      for_cruisers_near(ax, ay, az, cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
-        const double ex = ax - jx, ey = ay - jy, ez = az - jz;
-        const double c2 = p.radius_m[a] + rj + skin_a + margin;
-        if (ex * ex + ey * ey + ez * ez < c2 * c2) add_pair(a, j);
-      });
+      const double q[3] = {sx[a] - shift.x, sy[a] - shift.y, sz[a] - shift.z};
+      cruiser_pairs_of(grid, q, p.radius_m[a], half_skin[a], skin, margin, r_cruiser_max,
+                       [&](std::uint32_t j) { add_pair(a, j); });
     }
     std::sort(new_keys.begin(), new_keys.end());
 
@@ -824,24 +746,9 @@ struct FastSimulation::Impl {
         if (test(j, p.x[j] + p.vx[j] * t, p.y[j] + p.vy[j] * t, p.z[j] + p.vz[j] * t, half_skin[j], margin))
           newcomers.push_back(j);
       };
-      if (ncg_n > 0) {
-        const double reach_m = ri + ncg_rmax + hn + 2.0 * h_small_max + lab_drift;
-        std::int64_t lo[3], hi[3];
+      {
         const double q[3] = {xi, yi, zi};
-        bool empty = false;
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((q[a] - reach_m - ncg_lo[a]) / ncg_hc)));
-          hi[a] = std::min<std::int64_t>(ncg_dim[a] - 1, static_cast<std::int64_t>(std::floor((q[a] + reach_m - ncg_lo[a]) / ncg_hc)));
-          empty = empty || lo[a] > hi[a];
-        }
-        if (!empty) {
-          for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-            for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
-              const auto row = static_cast<std::size_t>((z * ncg_dim[1] + y) * ncg_dim[0]);
-              const std::uint32_t end = nc_start[row + static_cast<std::size_t>(hi[0]) + 1];
-              for (std::uint32_t e = nc_start[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) lazy_nc(nc_items[e]);
-            }
-        }
+        nc_grid.for_near(q, ri + nc_grid.r_max_m() + hn + 2.0 * h_small_max + lab_drift, lazy_nc);
       }
       // (d) the large and fixed non-cruisers of the last build
       for (const std::uint32_t j : large_nc) if (j != i) lazy_nc(j);

@@ -1,0 +1,79 @@
+#pragma once
+/// \file cruiser_grid_view.hpp
+/// \brief What the epoch builds read of the cruisers' co-moving grid (built by the engine's regrid: cells of
+/// cruisers in the frame moving with v0, CSR in cell order with the positions copied per entry), and the
+/// build's pairs of a non-cruiser with the cruisers. Shared by the engine and the lazy half of the next build
+/// done ahead (build_ahead.hpp), so that both list the very same pairs.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace ssdrag::dem::fast {
+
+struct CruiserGridView {
+  const std::uint32_t* start = nullptr;  ///< CSR offsets per cell (cells + 1)
+  const std::uint32_t* items = nullptr;  ///< particle index per entry
+  const double *x = nullptr, *y = nullptr, *z = nullptr, *r = nullptr;  ///< co-moving position, radius per entry
+  const std::uint8_t* live = nullptr;  ///< per entry: still a cruiser; null: every entry is taken
+  double lo[3] = {0, 0, 0};
+  double cell_m = 1.0;
+  std::int64_t dim[3] = {1, 1, 1};
+  bool empty = true;
+
+  [[nodiscard]] std::int64_t cell(double q, int a) const {
+    return static_cast<std::int64_t>(std::floor((q - lo[a]) / cell_m));
+  }
+
+  /// f(j, x_j, y_j, z_j, r_j) for every (live) entry in the cells that the box (x, y, z) +- cut touches.
+  template <class F>
+  void for_near(double qx, double qy, double qz, double cut, F&& f) const {
+    if (empty) return;
+    const double q[3] = {qx, qy, qz};
+    std::int64_t c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = std::max<std::int64_t>(0, cell(q[a] - cut, a));
+      c1[a] = std::min<std::int64_t>(dim[a] - 1, cell(q[a] + cut, a));
+      if (c0[a] > c1[a]) return;
+    }
+    // The cells of one row (cx = c0..c1) are contiguous in the cell order: one range per row.
+    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
+      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
+        const auto row = static_cast<std::size_t>((cz * dim[1] + cy) * dim[0]);
+        const std::uint32_t end = start[row + static_cast<std::size_t>(c1[0]) + 1];
+        for (std::uint32_t e = start[row + static_cast<std::size_t>(c0[0])]; e < end; ++e) {
+          if (live == nullptr || live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
+        }
+      }
+  }
+};
+
+/// The epoch build's pairs of non-cruiser a (co-moving position q [m], radius r_a, half-skin h_a) with the
+/// cruisers (h = skin/2; their grid positions are approximate: + margin): add(j) for each.
+template <class Add>
+void cruiser_pairs_of(const CruiserGridView& g, const double q[3], double r_a, double h_a, double skin_m,
+                      double margin_m, double r_cruiser_max_m, Add&& add) {
+  const double skin_a = h_a + 0.5 * skin_m;
+  const double cut = r_a + r_cruiser_max_m + skin_a + margin_m;
+  g.for_near(q[0], q[1], q[2], cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
+    const double ex = q[0] - jx, ey = q[1] - jy, ez = q[2] - jz;
+    const double c2 = r_a + rj + skin_a + margin_m;
+    if (ex * ex + ey * ey + ez * ez < c2 * c2) add(j);
+  });
+}
+
+/// Conservative: the first step at or after which a centre at x (step s) moving with constant velocity v
+/// could be outside the box [lo, hi], minus a safety of 2 steps (s itself if it is outside now).
+inline std::uint64_t exit_step_from(const double x[3], const double v[3], std::uint64_t s, const double lo[3],
+                                    const double hi[3], double dt_s) {
+  double t = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    if (!(x[a] >= lo[a] && x[a] <= hi[a])) return s;
+    if (v[a] > 0.0) t = std::min(t, (hi[a] - x[a]) / (v[a] * dt_s));
+    if (v[a] < 0.0) t = std::min(t, (lo[a] - x[a]) / (v[a] * dt_s));
+  }
+  if (t > 1e18) return UINT64_MAX / 2;
+  const auto k_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t)));
+  return s + (k_steps > 2 ? k_steps - 2 : 0);
+}
+
+}  // namespace ssdrag::dem::fast

@@ -1,0 +1,108 @@
+#include "small_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/contact/history.hpp"
+
+namespace ssdrag::dem::fast {
+
+std::int64_t SmallGrid::cell(double q, int a) const {
+  // floor of a double beyond the int64 range is not representable: clamp first (queries far outside).
+  const double c = std::floor((q - lo_[a]) / cell_m_);
+  return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
+}
+
+void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, const double* y, const double* z,
+                      const double* radius_m, const double* half_skin_m, double r_max_m, double skin_m) {
+  const std::size_t n = ids.size();
+  items_.clear();
+  start_.assign(2, 0);
+  dim_[0] = dim_[1] = dim_[2] = 1;
+  r_max_ = r_max_m;
+  if (n == 0) return;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const std::uint32_t i : ids) {
+    const double q[3] = {x[i], y[i], z[i]};
+    for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], q[a]); hi[a] = std::max(hi[a], q[a]); }
+  }
+  double hc = 2.0 * r_max_m + skin_m;
+  const auto count_cells = [&]() {
+    double c = 1.0;
+    for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo[a]) / hc) + 1.0;
+    return c;
+  };
+  while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
+  cell_m_ = hc;
+  for (int a = 0; a < 3; ++a) {
+    lo_[a] = lo[a];
+    dim_[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;
+  }
+  const auto coord = [&](double q, int a) {
+    return std::min<std::int64_t>(dim_[a] - 1, static_cast<std::int64_t>(std::floor((q - lo[a]) / hc)));
+  };
+  cell_of_.resize(n);
+  const auto ncell = static_cast<std::size_t>(dim_[0] * dim_[1] * dim_[2]);
+  start_.assign(ncell + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = ids[k];
+    const std::int64_t c = (coord(z[i], 2) * dim_[1] + coord(y[i], 1)) * dim_[0] + coord(x[i], 0);
+    cell_of_[k] = static_cast<std::uint32_t>(c);
+    ++start_[static_cast<std::size_t>(c) + 1];
+  }
+  // The running sum in a register: `start[c + 1] += start[c]` waits on the store of the step before (a
+  // store-to-load round trip per cell; the grid has up to ~60 cells per particle).
+  std::uint32_t running = 0;
+  for (std::size_t c = 1; c <= ncell; ++c) { running += start_[c]; start_[c] = running; }
+  items_.resize(n);
+  item_cell_.resize(n);
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t e = cursor_[cell_of_[k]]++;
+    items_[e] = ids[k];
+    item_cell_[e] = cell_of_[k];
+  }
+  x_.resize(n); y_.resize(n); z_.resize(n); r_.resize(n); h_.resize(n);
+  for (std::size_t e = 0; e < n; ++e) {
+    const std::uint32_t j = items_[e];
+    x_[e] = x[j]; y_[e] = y[j]; z_[e] = z[j]; r_[e] = radius_m[j]; h_[e] = half_skin_m[j];
+  }
+}
+
+void SmallGrid::pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m) const {
+  const std::size_t n = items_.size();
+  if (n < 2) return;
+  // Queries in cell order: consecutive ones read the same rows of the grid and the same candidates.
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t i = items_[q];
+    if (settled != nullptr && settled[i] != 0) continue;
+    const double xi = x_[q], yi = y_[q], zi = z_[q], ri = r_[q], hi_skin = h_[q];
+    const std::int64_t c = item_cell_[q];
+    const std::int64_t cx = c % dim_[0], cy = (c / dim_[0]) % dim_[1], cz = c / (dim_[0] * dim_[1]);
+    // A pair is found by its partner with the larger h (ties: the lower index), whose cut is at most
+    // 2 r_max + 2 h: cells that far (1 for h = skin/2: cells are 2 r_max + skin wide). A settled partner is
+    // taken whatever its h: up to h_max.
+    const double h_partner = settled != nullptr ? h_max_m : hi_skin;
+    const auto reach = static_cast<std::int64_t>(std::ceil((2.0 * r_max_ + hi_skin + h_partner) / cell_m_));
+    const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - reach));
+    const auto x1 = static_cast<std::size_t>(std::min(dim_[0] - 1, cx + reach));
+    for (std::int64_t z = std::max<std::int64_t>(0, cz - reach); z <= std::min(dim_[2] - 1, cz + reach); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(0, cy - reach); y <= std::min(dim_[1] - 1, cy + reach); ++y) {
+        const auto row = static_cast<std::size_t>((z * dim_[1] + y) * dim_[0]);
+        const std::uint32_t end = start_[row + x1 + 1];
+        for (std::uint32_t e = start_[row + x0]; e < end; ++e) {
+          const double hj = h_[e];
+          const std::uint32_t j = items_[e];
+          if (settled == nullptr || settled[j] == 0) {
+            if (hj > hi_skin) continue;
+            if (hj == hi_skin && j <= i) continue;
+          }
+          const double ex = xi - x_[e], ey = yi - y_[e], ez = zi - z_[e];
+          const double cut = ri + r_[e] + hi_skin + hj;
+          if (ex * ex + ey * ey + ez * ez < cut * cut) keys.push_back(i < j ? contact::pair_key(i, j) : contact::pair_key(j, i));
+        }
+      }
+  }
+}
+
+}  // namespace ssdrag::dem::fast

@@ -1,0 +1,60 @@
+#pragma once
+/// \file small_grid.hpp
+/// \brief The small free non-cruisers of an epoch build in a dense grid (cells 2 r_max + skin wide, counting
+/// sort, positions copied in cell order so that queries read them contiguously): the pairs whose gap is
+/// below h_i + h_j at the build, and, for re-references during the epoch, the particles near a point. Used
+/// by the engine's builds and by the lazy half of the next build done ahead on another thread
+/// (build_ahead.hpp).
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ssdrag::dem::fast {
+
+class SmallGrid {
+ public:
+  /// Bins the particles `ids`; x, y, z [m], radius_m and half_skin_m are indexed by particle (setup) index.
+  /// r_max_m: the largest radius among them; skin_m: the epoch skin. Empty `ids`: an empty grid.
+  void build(const std::vector<std::uint32_t>& ids, const double* x, const double* y, const double* z,
+             const double* radius_m, const double* half_skin_m, double r_max_m, double skin_m);
+
+  /// Appends the key (contact::pair_key, i < j) of every pair of the grid with
+  /// |x_i - x_j| < r_i + r_j + h_i + h_j, each once: found by the partner with the larger h (ties: the lower
+  /// index). With `settled` (by particle index; may be null): a settled particle does not search, pairs of two
+  /// settled ones are left out (their owner has them), and a settled partner is taken by the unsettled one
+  /// whatever the two h; h_max_m must then be at least every particle's h.
+  void pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m) const;
+
+  /// Calls f(index) for every particle in the cells that the box q +- reach_m touches.
+  template <class F>
+  void for_near(const double q[3], double reach_m, F&& f) const {
+    if (items_.empty()) return;
+    std::int64_t lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max<std::int64_t>(0, cell(q[a] - reach_m, a));
+      hi[a] = std::min<std::int64_t>(dim_[a] - 1, cell(q[a] + reach_m, a));
+      if (lo[a] > hi[a]) return;
+    }
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        const auto row = static_cast<std::size_t>((z * dim_[1] + y) * dim_[0]);
+        const std::uint32_t end = start_[row + static_cast<std::size_t>(hi[0]) + 1];
+        for (std::uint32_t e = start_[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) f(items_[e]);
+      }
+  }
+
+  [[nodiscard]] std::size_t size() const { return items_.size(); }
+  [[nodiscard]] double r_max_m() const { return r_max_; }
+
+ private:
+  [[nodiscard]] std::int64_t cell(double q, int a) const;
+
+  double cell_m_ = 1.0, r_max_ = 0.0, lo_[3] = {0, 0, 0};
+  std::int64_t dim_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_, items_, item_cell_;  ///< CSR by cell; particle and cell per entry
+  std::vector<double> x_, y_, z_, r_, h_;                 ///< per entry, in cell order
+  std::vector<std::uint32_t> cell_of_, cursor_;           ///< build scratch
+};
+
+}  // namespace ssdrag::dem::fast
