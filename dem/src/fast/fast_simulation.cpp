@@ -1,6 +1,7 @@
 #include "dem/fast/fast_simulation.hpp"
 
 #include "active_kernels.hpp"
+#include "build_ahead.hpp"
 #include "free_flight_catch_up.hpp"
 #include "cruiser_grid_view.hpp"
 #include "later_sampler.hpp"
@@ -177,6 +178,11 @@ struct FastSimulation::Impl {
   std::vector<std::uint64_t> add_keys;
   std::vector<std::size_t> insert_at;  ///< merge_keys: where each added key goes among the listed ones
   std::size_t n_inert = 0;  ///< removed particles still holding an active slot (until the next build)
+  // The lazy half of the next build, found ahead on a second thread (threads >= 2; build_ahead.hpp).
+  std::vector<std::uint8_t> settled;               ///< by particle: lazy since the hand-over, pairs found ahead
+  std::vector<BuildAhead::Lazy> ahead_buffer;      ///< the hand-over's copies (swapped with the helper's)
+  std::uint64_t ahead_regrids = 0;                 ///< st.regrids at the hand-over (a regrid voids it)
+  std::unique_ptr<BuildAhead> ahead;               ///< last: its thread stops before what it reads goes away
 
   /// The setup without its particle list (kept in `p` instead: no second copy of 100 B per particle).
   static SimulationSetup without_particles(const SimulationSetup& s) {
@@ -457,6 +463,7 @@ struct FastSimulation::Impl {
         nc.push_back(i);
       }
     }
+    if (ahead) ahead->wait();  // it reads the co-moving grid: done before a regrid changes it
     if (!exit_order.empty() && rounding_bound(s) > 0.25 * margin) regrid(s);
     // nc was sorted at the last build; only what was appended since needs sorting.
     const auto mid_nc = nc.begin() + static_cast<std::ptrdiff_t>(std::min(nc_sorted, nc.size()));
@@ -483,7 +490,20 @@ struct FastSimulation::Impl {
       if (large(i)) scratch.push_back(i);
       else r_small_max = std::max(r_small_max, p.radius_m[i]);
     }
-    small_nc_pairs(r_min, r_small_max, nullptr);
+    const bool use_ahead = ahead && lazy_ok && ahead->ready_for(s, r_min) && st.regrids == ahead_regrids;
+    if (use_ahead) {
+      settle_lazy_found_ahead();
+      ++st.builds_ahead;
+    }
+    small_nc_pairs(r_min, r_small_max, use_ahead ? settled.data() : nullptr);
+    if (use_ahead) {
+      for (const std::uint64_t key : ahead->lazy_pairs()) {
+        if (settled[contact::key_first(key)] != 0 && settled[contact::key_second(key)] != 0) {
+          new_keys.push_back(key);
+          ++st.pairs_ahead;
+        }
+      }
+    }
     large_nc = scratch;
     for (const std::uint32_t l : scratch) {
       for (const std::uint32_t k : nc) {
@@ -497,9 +517,20 @@ struct FastSimulation::Impl {
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     const CruiserGridView grid = cruiser_view();
     for (const std::uint32_t a : nc) {
+      if (use_ahead && settled[a] != 0) continue;
       const double q[3] = {sx[a] - shift.x, sy[a] - shift.y, sz[a] - shift.z};
       cruiser_pairs_of(grid, q, p.radius_m[a], half_skin[a], skin, margin, r_cruiser_max,
                        [&](std::uint32_t j) { add_pair(a, j); });
+    }
+    if (use_ahead) {
+      const auto& lazy = ahead->with_cruiser_lazy();
+      const auto& cr = ahead->with_cruiser_cruiser();
+      for (std::size_t m = 0; m < lazy.size(); ++m) {
+        if (settled[lazy[m]] != 0 && cruiser[cr[m]] != 0) {  // a live grid entry
+          add_pair(lazy[m], cr[m]);
+          ++st.pairs_ahead;
+        }
+      }
     }
     std::sort(new_keys.begin(), new_keys.end());
 
@@ -507,7 +538,14 @@ struct FastSimulation::Impl {
     const std::uint64_t horizon = s + kMaxEpochSteps + 3;
     if (lazy_ok) {
       for (const std::uint32_t i : nc) {
+        if (use_ahead && settled[i] != 0) continue;
         if (p.fixed[i] == 0 && forced[i] == 0 && exit_step(i, s) <= horizon) forced[i] = 1;
+      }
+      if (use_ahead) {
+        const auto& lazy = ahead->lazy();
+        for (std::size_t k = 0; k < lazy.size(); ++k) {
+          if (settled[lazy[k].id] != 0 && ahead->exits()[k] != 0) forced[lazy[k].id] = 1;
+        }
       }
       while (exit_cursor < exit_order.size() && exit_est[exit_order[exit_cursor]] <= horizon) {
         const std::uint32_t i = exit_order[exit_cursor++];
@@ -563,6 +601,44 @@ struct FastSimulation::Impl {
       }
     }
     st.non_cruisers = nc.size();
+    if (use_ahead) {
+      for (const BuildAhead::Lazy& q : ahead->lazy()) settled[q.id] = 0;
+    }
+    if (setup.threads >= 2 && lazy_ok) hand_over_next_build(r_min);
+  }
+
+  /// Marks the particles handed over at the last build that are still lazy as they were (same lazy step,
+  /// alive, not active): their pairs among themselves and with the cruisers, and their exits, were found ahead.
+  void settle_lazy_found_ahead() {
+    settled.resize(p.size(), 0);
+    for (const BuildAhead::Lazy& q : ahead->lazy()) {
+      const std::uint32_t i = q.id;
+      if (alive[i] != 0 && slot[i] == kNone && cruiser[i] == 0 && tp[i] == q.tp) settled[i] = 1;
+    }
+  }
+
+  /// Hands the next build's lazy half (build_ahead.hpp) to the helper thread: the build at the deadline, the
+  /// lazy non-cruisers as they are now.
+  void hand_over_next_build(double r_min) {
+    if (!ahead) ahead = std::make_unique<BuildAhead>(p.size());
+    BuildAhead::Plan pl;
+    pl.step = deadline;
+    pl.horizon = deadline + kMaxEpochSteps + 3;
+    const Vec3 shift = v0 * (dt * static_cast<double>(deadline));
+    pl.shift_m[0] = shift.x; pl.shift_m[1] = shift.y; pl.shift_m[2] = shift.z;
+    pl.r_min_m = r_min;
+    pl.skin_m = skin;
+    pl.margin_m = margin;
+    pl.r_cruiser_max_m = r_cruiser_max;
+    pl.dt_s = dt;
+    for (int a = 0; a < 3; ++a) { pl.bounds_lo[a] = bounds_lo[a]; pl.bounds_hi[a] = bounds_hi[a]; }
+    ahead_buffer.clear();
+    for (const std::uint32_t i : nc) {
+      if (slot[i] != kNone || p.fixed[i] != 0) continue;
+      ahead_buffer.push_back({i, tp[i], p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.radius_m[i], half_skin[i]});
+    }
+    ahead->start(pl, ahead_buffer, cruiser_view());
+    ahead_regrids = st.regrids;
   }
 
   /// Splits the listed pairs (new_keys) into hot ones (new_keys) and cold ones (see kDeviationInSkins), from

@@ -13,6 +13,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -217,6 +218,49 @@ TEST(FastPath, TwoThreadsSameAsOne) {
     ASSERT_TRUE(same(one.fixed_force_N(0), two.fixed_force_N(0))) << k;
   }
   expect_same_state(one.particles(), two.particles());
+}
+
+/// Steps a one-thread and a two-thread engine side by side and requires the same list of pairs at every step;
+/// returns the two-thread engine's counters.
+fast::FastStats same_lists_on_two_threads(SimulationSetup s, int steps) {
+  FastSimulation one(s);
+  s.threads = 2;
+  FastSimulation two(s);
+  const auto key = [](const fast::ListedPair& q) { return std::tuple(q.id_a, q.id_b, q.hot); };
+  for (int k = 1; k <= steps; ++k) {
+    one.step();
+    two.step();
+    EXPECT_TRUE(same(one.fixed_force_N(0), two.fixed_force_N(0))) << k;
+    const auto a = one.listed_pairs(), b = two.listed_pairs();
+    EXPECT_EQ(a.size(), b.size()) << "step " << k;
+    if (a.size() != b.size()) return two.stats();
+    for (std::size_t q = 0; q < a.size(); ++q) {
+      EXPECT_EQ(key(a[q]), key(b[q])) << "step " << k << " pair " << q;
+      EXPECT_TRUE(same(a[q].position_a_m, b[q].position_a_m) && same(a[q].position_b_m, b[q].position_b_m));
+      if (key(a[q]) != key(b[q])) return two.stats();
+    }
+    if (k % 37 == 0) expect_same_state(one.particles_near({0.0, 0.0, 0.0}, 2e-3), two.particles_near({0.0, 0.0, 0.0}, 2e-3));
+    if (k % 500 == 0) expect_same_state(one.particles(), two.particles());
+  }
+  expect_same_state(one.particles(), two.particles());
+  EXPECT_EQ(one.stats().epochs, two.stats().epochs);
+  EXPECT_EQ(one.stats().builds_ahead, 0u);
+  return two.stats();
+}
+
+TEST(FastPath, BuildsFoundAheadListTheSamePairsAsOneThread) {
+  // With two threads each epoch build takes the lazy non-cruisers' pairs (among themselves and with the
+  // cruisers) and exit checks found ahead on the second thread (dem/src/fast/build_ahead.hpp). The list must be
+  // the one-thread build's, pair for pair, at every step, also when lazy particles handed over are caught up
+  // in between (every 37 steps a sample near the big sphere catches up the lazy ones there; every 500 a full
+  // export), activated (rebels hitting the stream), or the build comes before the planned step (a fast stream:
+  // epochs ended early, whose work found ahead must not be used), and lazy ones leave the bounds (found ahead).
+  const fast::FastStats slow = same_lists_on_two_threads(stress(512, 0.5, 1.2, 12, 29, 0.0), 12000);
+  EXPECT_GT(slow.builds_ahead, slow.epochs / 2);  // all but the first here
+  EXPECT_GT(slow.pairs_ahead, 500u);
+  const fast::FastStats fast_stream = same_lists_on_two_threads(stress(216, 5.0, 1.5, 12, 5, 0.0), 6000);
+  EXPECT_GT(fast_stream.builds_ahead, 10u);
+  EXPECT_GT(fast_stream.epochs - fast_stream.builds_ahead, 5u);  // builds at other steps than planned
 }
 
 TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {

@@ -1,0 +1,84 @@
+#pragma once
+/// \file build_ahead.hpp
+/// \brief The lazy half of the next epoch build, done on a second thread while the engine steps through the
+/// epoch (FastSimulation with threads >= 2).
+///
+/// At a build the engine knows the step of the next one (its deadline: the epoch cap and the lazy
+/// non-cruisers' constant speeds) and which non-cruisers are lazy. While such a particle stays lazy (not
+/// activated, not caught up: its x, v and lazy step unchanged) its position at the next build is a fixed
+/// function of what it holds now, and so are its pairs with the other lazy ones, its pairs with the cruisers
+/// (the co-moving grid changes only at a regrid) and whether it could leave the bounds within the next
+/// epoch. Those are found here with the build's own expressions (SmallGrid, cruiser_pairs_of,
+/// exit_step_from); at the build the engine searches only for the pairs of the particles that changed and
+/// takes the rest from here. The same pairs, so the same run, bit for bit; a build at another step, after a
+/// regrid or with another smallest radius uses none of it.
+#include <cstdint>
+#include <vector>
+
+#include "cruiser_grid_view.hpp"
+#include "dem/detail/ordered_worker.hpp"
+#include "small_grid.hpp"
+
+namespace ssdrag::dem::fast {
+
+class BuildAhead {
+ public:
+  /// What the next build will use: its step, the co-moving shift v0 dt step [m], the forced-activity horizon
+  /// [step], the smallest non-cruiser radius of this build (small: r <= 2 r_min), the engine's constants.
+  struct Plan {
+    std::uint64_t step = 0, horizon = 0;
+    double shift_m[3] = {0, 0, 0};
+    double r_min_m = 0.0, skin_m = 0.0, margin_m = 0.0, r_cruiser_max_m = 0.0, dt_s = 0.0;
+    double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};
+  };
+
+  /// One lazy non-cruiser as it is now (not fixed): position at step tp, velocity, radius, half-skin.
+  struct Lazy {
+    std::uint32_t id = 0;
+    std::uint64_t tp = 0;
+    double x = 0, y = 0, z = 0, vx = 0, vy = 0, vz = 0, radius_m = 0, half_skin_m = 0;
+  };
+
+  explicit BuildAhead(std::size_t particles);
+  /// Runs what was handed over, then stops the thread (before the grid it reads goes away).
+  ~BuildAhead();
+  BuildAhead(const BuildAhead&) = delete;
+  BuildAhead& operator=(const BuildAhead&) = delete;
+
+  /// Hands over the next build's lazy half (waits for the one before). `lazy` is swapped with the buffer of the
+  /// last hand-over (no allocation per build); `grid` must stay as it is (no regrid) until wait() returns.
+  void start(const Plan& plan, std::vector<Lazy>& lazy, const CruiserGridView& grid);
+  /// Waits for the work handed over, if any; rethrows its error.
+  void wait();
+  /// Whether a result for a build at `step` with smallest radius r_min_m is there (after wait()).
+  [[nodiscard]] bool ready_for(std::uint64_t step, double r_min_m) const;
+
+  /// The result (valid after wait()): the particles handed over, and the keys found among them (pairs of two
+  /// small lazy ones, each once) and with the cruisers (the lazy one first: key_first/key_second are not
+  /// ordered by role; see `with_cruiser`), and which could leave the bounds by the horizon.
+  [[nodiscard]] const std::vector<Lazy>& lazy() const { return lazy_; }
+  [[nodiscard]] const std::vector<std::uint64_t>& lazy_pairs() const { return lazy_pairs_; }
+  /// Pairs (lazy id, cruiser id) as two columns.
+  [[nodiscard]] const std::vector<std::uint32_t>& with_cruiser_lazy() const { return with_cruiser_lazy_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& with_cruiser_cruiser() const { return with_cruiser_cruiser_; }
+  /// Per entry of lazy(): could leave the bounds by the horizon.
+  [[nodiscard]] const std::vector<std::uint8_t>& exits() const { return exits_; }
+
+ private:
+  void run();
+
+  Plan plan_;
+  bool have_ = false;
+  CruiserGridView grid_;
+  std::vector<Lazy> lazy_;
+  std::vector<std::uint64_t> lazy_pairs_;
+  std::vector<std::uint32_t> with_cruiser_lazy_, with_cruiser_cruiser_;
+  std::vector<std::uint8_t> exits_;
+  // By particle index (only the handed-over entries are written): positions at the build, radius, h.
+  std::vector<double> x_, y_, z_, r_, h_;
+  std::vector<std::uint32_t> small_;
+  SmallGrid grid_small_;
+  detail::OrderedWorker worker_;  // last: stopped first
+};
+
+}  // namespace ssdrag::dem::fast
