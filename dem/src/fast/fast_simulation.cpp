@@ -436,16 +436,16 @@ struct FastSimulation::Impl {
   }
 
   /// Pairs among the small free non-cruisers (radius <= 2 r_min) with a gap below h_i + h_j (positions sx,
-  /// sy, sz), from the grid kept for the epoch's re-references. `settled` (may be null): the lazy ones whose
-  /// pairs among themselves were found ahead (build_ahead.hpp).
-  void small_nc_pairs(double r_min, double r_small_max, const std::uint8_t* settled) {
+  /// sy, sz), from the grid kept for the epoch's re-references. `found_ahead` (may be null): by particle, the
+  /// lazy ones whose pairs among themselves were found ahead (build_ahead.hpp).
+  void small_nc_pairs(double r_min, double r_small_max, const std::uint8_t* found_ahead) {
     scratch2.clear();
     for (const std::uint32_t i : nc) {
       if (p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0) continue;
       scratch2.push_back(i);
     }
     nc_grid.build(scratch2, sx.data(), sy.data(), sz.data(), p.radius_m.data(), half_skin.data(), r_small_max, skin);
-    nc_grid.pairs(new_keys, settled, h_small_max);
+    nc_grid.pairs(new_keys, found_ahead, h_small_max);
   }
 
   /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within

@@ -77,20 +77,34 @@ void SmallGrid::pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* sett
     const std::uint32_t i = items_[q];
     if (settled != nullptr && settled[i] != 0) continue;
     const double xi = x_[q], yi = y_[q], zi = z_[q], ri = r_[q], hi_skin = h_[q];
-    const std::int64_t c = item_cell_[q];
-    const std::int64_t cx = c % dim_[0], cy = (c / dim_[0]) % dim_[1], cz = c / (dim_[0] * dim_[1]);
     // A pair is found by its partner with the larger h (ties: the lower index), whose cut is at most
-    // 2 r_max + 2 h: cells that far (1 for h = skin/2: cells are 2 r_max + skin wide). A settled partner is
-    // taken whatever its h: up to h_max.
+    // r_i + r_max + 2 h_i; a settled partner is taken whatever its h: up to h_max. The cells and rows within
+    // that cut of the particle (a row only if its y-z rectangle is; padded for the rounding of the binning).
     const double h_partner = settled != nullptr ? h_max_m : hi_skin;
-    const auto reach = static_cast<std::int64_t>(std::ceil((2.0 * r_max_ + hi_skin + h_partner) / cell_m_));
-    const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(0, cx - reach));
-    const auto x1 = static_cast<std::size_t>(std::min(dim_[0] - 1, cx + reach));
-    for (std::int64_t z = std::max<std::int64_t>(0, cz - reach); z <= std::min(dim_[2] - 1, cz + reach); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(0, cy - reach); y <= std::min(dim_[1] - 1, cy + reach); ++y) {
+    const double cut_max = ri + r_max_ + hi_skin + h_partner;
+    const double pad = 1e-9 * cell_m_;
+    const double reach2 = (cut_max + pad) * (cut_max + pad);
+    const std::int64_t x0 = std::max<std::int64_t>(0, cell(xi - cut_max - pad, 0));
+    const std::int64_t x1 = std::min<std::int64_t>(dim_[0] - 1, cell(xi + cut_max + pad, 0));
+    const std::int64_t y0 = std::max<std::int64_t>(0, cell(yi - cut_max - pad, 1));
+    const std::int64_t y1 = std::min<std::int64_t>(dim_[1] - 1, cell(yi + cut_max + pad, 1));
+    const std::int64_t z0 = std::max<std::int64_t>(0, cell(zi - cut_max - pad, 2));
+    const std::int64_t z1 = std::min<std::int64_t>(dim_[2] - 1, cell(zi + cut_max + pad, 2));
+    const auto gap = [&](double v, std::int64_t c, int a) {  // distance from v to cell c's slab along axis a
+      const double lo = lo_[a] + static_cast<double>(c) * cell_m_;
+      return std::max({0.0, lo - v, v - (lo + cell_m_)});
+    };
+    const bool prune = y1 - y0 > 2 || z1 - z0 > 2;  // only where corner rows can be skipped (a 3 x 3 block has none worth the test)
+    for (std::int64_t z = z0; z <= z1; ++z) {
+      const double gz = prune ? gap(zi, z, 2) : 0.0;
+      for (std::int64_t y = y0; y <= y1; ++y) {
+        if (prune) {
+          const double gy = gap(yi, y, 1);
+          if (gy * gy + gz * gz >= reach2) continue;
+        }
         const auto row = static_cast<std::size_t>((z * dim_[1] + y) * dim_[0]);
-        const std::uint32_t end = start_[row + x1 + 1];
-        for (std::uint32_t e = start_[row + x0]; e < end; ++e) {
+        const std::uint32_t end = start_[row + static_cast<std::size_t>(x1) + 1];
+        for (std::uint32_t e = start_[row + static_cast<std::size_t>(x0)]; e < end; ++e) {
           const double hj = h_[e];
           const std::uint32_t j = items_[e];
           if (settled == nullptr || settled[j] == 0) {
@@ -102,6 +116,7 @@ void SmallGrid::pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* sett
           if (ex * ex + ey * ey + ez * ez < cut * cut) keys.push_back(i < j ? contact::pair_key(i, j) : contact::pair_key(j, i));
         }
       }
+    }
   }
 }
 
