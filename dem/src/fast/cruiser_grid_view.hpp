@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "dense_grid.hpp"
+
 namespace ssdrag::dem::fast {
 
 struct CruiserGridView {
@@ -35,15 +37,9 @@ struct CruiserGridView {
       c1[a] = std::min<std::int64_t>(dim[a] - 1, cell(q[a] + cut, a));
       if (c0[a] > c1[a]) return;
     }
-    // The cells of one row (cx = c0..c1) are contiguous in the cell order: one range per row.
-    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
-      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
-        const auto row = static_cast<std::size_t>((cz * dim[1] + cy) * dim[0]);
-        const std::uint32_t end = start[row + static_cast<std::size_t>(c1[0]) + 1];
-        for (std::uint32_t e = start[row + static_cast<std::size_t>(c0[0])]; e < end; ++e) {
-          if (live == nullptr || live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
-        }
-      }
+    for_entries_in_cells(start, dim, c0, c1, [&](std::uint32_t e) {
+      if (live == nullptr || live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
+    });
   }
 };
 

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "dense_grid.hpp"
+
 namespace ssdrag::dem::fast {
 
 class SmallGrid {
@@ -36,12 +38,7 @@ class SmallGrid {
       hi[a] = std::min<std::int64_t>(dim_[a] - 1, cell(q[a] + reach_m, a));
       if (lo[a] > hi[a]) return;
     }
-    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
-        const auto row = static_cast<std::size_t>((z * dim_[1] + y) * dim_[0]);
-        const std::uint32_t end = start_[row + static_cast<std::size_t>(hi[0]) + 1];
-        for (std::uint32_t e = start_[row + static_cast<std::size_t>(lo[0])]; e < end; ++e) f(items_[e]);
-      }
+    for_entries_in_cells(start_.data(), dim_, lo, hi, [&](std::uint32_t e) { f(items_[e]); });
   }
 
   [[nodiscard]] std::size_t size() const { return items_.size(); }

@@ -295,6 +295,35 @@ TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   EXPECT_GE(fst.stats().reheats, 1u);
 }
 
+TEST(FastPath, ReReferenceFindsTheOnlySmallNonCruiser) {
+  // P (a cruiser) bounces off the big sphere and flies back up into J, the only small non-cruiser at the build
+  // (slower than the stream, lazy, too far from P to be listed with it). P moves its h before it reaches J:
+  // the re-reference must find J in the build's grid of small non-cruisers, which once was not built for a
+  // single particle (the P-J contact was then missed).
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
+  const double d = 5e-4, db = 5 * d;
+  s.particles.push_back(particle(1, db, {0.0, 0.0, 0.0}, {}, true));
+  const Vec3 v0{0.0, 0.0, -0.5};
+  const double zp = 0.5 * db + 0.5 * d + 10e-6;
+  s.particles.push_back(particle(2, d, {0.0, 0.0, zp}, v0));                                // P
+  s.particles.push_back(particle(3, d, {20e-6, 0.0, zp + d + 150e-6}, {0.0, 0.0, -0.4}));   // J
+  for (int k = 0; k < 27; ++k)  // cruisers far away: the stream that sets v0
+    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
+                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)}, v0));
+  s.bounds.lo = {-0.01, -0.01, -0.01};
+  s.bounds.hi = {0.01, 0.01, 0.01};
+  const auto contacts = compare(s, 1000, 1);
+  FastSimulation fst(s);
+  bool met = false;
+  for (int k = 0; k < 1000 && !met; ++k) {
+    fst.step();
+    for (const auto& [a, b] : fst.contact_pairs()) met = met || (a == 2 && b == 3) || (a == 3 && b == 2);
+  }
+  EXPECT_TRUE(met);  // P and J touch within the epoch
+  EXPECT_GE(fst.stats().rereferences, 1u);
+  EXPECT_GE(contacts, 2u);
+}
+
 /// The particles of `all` whose sphere reaches into the cube (what particles_near promises), in order: the
 /// test's own oracle, written without the engine's code.
 ParticleState in_cube(const ParticleState& all, const Vec3& c, double half) {
