@@ -7,12 +7,6 @@
 
 namespace ssdrag::dem::fast {
 
-std::int64_t SmallGrid::cell(double q, int a) const {
-  // floor of a double beyond the int64 range is not representable: clamp first (queries far outside).
-  const double c = std::floor((q - lo_[a]) / cell_m_);
-  return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
-}
-
 void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, const double* y, const double* z,
                       const double* radius_m, const double* half_skin_m, double r_max_m, double skin_m) {
   const std::size_t n = ids.size();

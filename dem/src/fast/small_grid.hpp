@@ -6,6 +6,7 @@
 /// by the engine's builds and by the lazy half of the next build done ahead on another thread
 /// (build_ahead.hpp).
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -45,7 +46,11 @@ class SmallGrid {
   [[nodiscard]] double r_max_m() const { return r_max_; }
 
  private:
-  [[nodiscard]] std::int64_t cell(double q, int a) const;
+  /// The cell of coordinate q along axis a, clamped to [-1, dim] (a cast beyond int64's range is undefined).
+  [[nodiscard]] std::int64_t cell(double q, int a) const {
+    const double c = std::floor((q - lo_[a]) / cell_m_);
+    return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
+  }
 
   double cell_m_ = 1.0, r_max_ = 0.0, lo_[3] = {0, 0, 0};
   std::int64_t dim_[3] = {1, 1, 1};
