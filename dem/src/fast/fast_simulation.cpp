@@ -2,8 +2,8 @@
 
 #include "active_kernels.hpp"
 #include "build_ahead.hpp"
-#include "free_flight_catch_up.hpp"
 #include "cruiser_grid_view.hpp"
+#include "free_flight_catch_up.hpp"
 #include "later_sampler.hpp"
 #include "small_grid.hpp"
 
