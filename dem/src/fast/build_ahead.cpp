@@ -1,6 +1,6 @@
 #include "build_ahead.hpp"
 
-#include "dem/contact/history.hpp"
+#include <algorithm>
 
 namespace ssdrag::dem::fast {
 

@@ -53,12 +53,11 @@ class BuildAhead {
   /// Whether a result for a build at `step` with smallest radius r_min_m is there (after wait()).
   [[nodiscard]] bool ready_for(std::uint64_t step, double r_min_m) const;
 
-  /// The result (valid after wait()): the particles handed over, and the keys found among them (pairs of two
-  /// small lazy ones, each once) and with the cruisers (the lazy one first: key_first/key_second are not
-  /// ordered by role; see `with_cruiser`), and which could leave the bounds by the horizon.
+  /// The result, valid after wait(). The particles handed over:
   [[nodiscard]] const std::vector<Lazy>& lazy() const { return lazy_; }
+  /// The keys (contact::pair_key) of the pairs of two small ones among them, each once:
   [[nodiscard]] const std::vector<std::uint64_t>& lazy_pairs() const { return lazy_pairs_; }
-  /// Pairs (lazy id, cruiser id) as two columns.
+  /// Their pairs with the cruisers of the grid (dropped ones included), as two columns: lazy id, cruiser id.
   [[nodiscard]] const std::vector<std::uint32_t>& with_cruiser_lazy() const { return with_cruiser_lazy_; }
   [[nodiscard]] const std::vector<std::uint32_t>& with_cruiser_cruiser() const { return with_cruiser_cruiser_; }
   /// Per entry of lazy(): could leave the bounds by the horizon.
