@@ -294,7 +294,6 @@ int split_report(const BuiltCase& bc, std::uint64_t steps, int axis) {
   return 0;
 }
 
-
 /// --split-bound AXIS: the most a two-engine spatial split could gain here. Splits the free particles by the
 /// plane through the first fixed particle normal to AXIS into two setups (each with every fixed particle),
 /// then times, R rounds in a row: the whole case on this thread; both halves at once, one std::thread each
