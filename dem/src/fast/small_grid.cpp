@@ -49,13 +49,8 @@ void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, co
   std::uint32_t running = 0;
   for (std::size_t c = 1; c <= ncell; ++c) { running += start_[c]; start_[c] = running; }
   items_.resize(n);
-  item_cell_.resize(n);
   cursor_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t e = cursor_[cell_of_[k]]++;
-    items_[e] = ids[k];
-    item_cell_[e] = cell_of_[k];
-  }
+  for (std::size_t k = 0; k < n; ++k) items_[cursor_[cell_of_[k]]++] = ids[k];
   x_.resize(n); y_.resize(n); z_.resize(n); r_.resize(n); h_.resize(n);
   for (std::size_t e = 0; e < n; ++e) {
     const std::uint32_t j = items_[e];

@@ -42,7 +42,6 @@ class SmallGrid {
     for_entries_in_cells(start_.data(), dim_, lo, hi, [&](std::uint32_t e) { f(items_[e]); });
   }
 
-  [[nodiscard]] std::size_t size() const { return items_.size(); }
   [[nodiscard]] double r_max_m() const { return r_max_; }
 
  private:
@@ -54,9 +53,9 @@ class SmallGrid {
 
   double cell_m_ = 1.0, r_max_ = 0.0, lo_[3] = {0, 0, 0};
   std::int64_t dim_[3] = {1, 1, 1};
-  std::vector<std::uint32_t> start_, items_, item_cell_;  ///< CSR by cell; particle and cell per entry
-  std::vector<double> x_, y_, z_, r_, h_;                 ///< per entry, in cell order
-  std::vector<std::uint32_t> cell_of_, cursor_;           ///< build scratch
+  std::vector<std::uint32_t> start_, items_;   ///< CSR by cell; particle per entry
+  std::vector<double> x_, y_, z_, r_, h_;      ///< per entry, in cell order
+  std::vector<std::uint32_t> cell_of_, cursor_;  ///< build scratch
 };
 
 }  // namespace ssdrag::dem::fast
