@@ -1311,7 +1311,7 @@ struct FastSimulation::Impl {
     catch_up(near_ids, step);
     std::size_t kept = 0;
     for (const std::uint32_t i : near_ids) {
-      if (max_distance(pos(i), c) < half + p.radius_m[i]) near_ids[kept++] = i;
+      if (cube_distance(pos(i), c) < half + p.radius_m[i]) near_ids[kept++] = i;
     }
     near_ids.resize(kept);
     return state_of(near_ids);
@@ -1336,7 +1336,7 @@ struct FastSimulation::Impl {
         ho->lazy_index.push_back(i);
         ho->lazy_tp.push_back(tp[i]);
         if (handed_tp[i] != tp[i]) ++n_new;
-      } else if (max_distance(pos(i), c) < half + p.radius_m[i]) {
+      } else if (cube_distance(pos(i), c) < half + p.radius_m[i]) {
         ho->active_index.push_back(i);
       }
     }
@@ -1403,7 +1403,7 @@ struct FastSimulation::Impl {
     r_max = std::max(r_max, r_cruiser_max);
     for (const std::uint32_t i : nc) r_max = std::max(r_max, p.radius_m[i]);
     const double reach = half + r_max + 2.0 * margin;  // margin: extrapolation and grid rounding
-    auto near = [&](double x, double y, double z) { return max_distance({x, y, z}, c) < reach; };
+    auto near = [&](double x, double y, double z) { return cube_distance(x, y, z, c) < reach; };
     near_ids.clear();
     for (std::size_t k = 0; k < act_idx.size(); ++k) {
       if (alive[act_idx[k]] != 0 && near(act.x[k], act.y[k], act.z[k])) near_ids.push_back(act_idx[k]);
@@ -1430,11 +1430,6 @@ struct FastSimulation::Impl {
     }
   }
 
-  /// max |x - c| over the axes (the cube test).
-  static double max_distance(const Vec3& x, const Vec3& c) {
-    const Vec3 d = x - c;
-    return std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
-  }
 
   /// The particles `ids` as a ParticleState, filled by index (a sample holds ~10^4: no push_back per field).
   [[nodiscard]] ParticleState state_of(const std::vector<std::uint32_t>& ids) const {

@@ -32,6 +32,13 @@ SSDRAG_DEM_CLONES void add_repeatedly(double* c, const double* inc, std::uint64_
   for (int l = 0; l < kLanes; ++l) c[l] = x[l];
 }
 
+/// A free particle's kicks with F = 0 and g = 0: v += h (0 * (1/m) + 0) = v + 0 (only turns -0 into +0);
+/// their number does not matter, once is all of them.
+void zero_force_kicks(const FreeFlightArrays& p, std::uint32_t i) {
+  p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
+  p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
+}
+
 /// Brings particles ids[0..m) (m <= kLanes) to step s: the zero-force kicks and s - tp additions per axis.
 void catch_up_chunk(const FreeFlightArrays& p, const std::uint32_t* ids, int m, std::uint64_t s, double dt) {
   alignas(64) double c[3][kLanes], inc[3][kLanes];
@@ -41,9 +48,7 @@ void catch_up_chunk(const FreeFlightArrays& p, const std::uint32_t* ids, int m, 
   for (int l = 0; l < kLanes; ++l) {
     if (l < m) {
       const std::uint32_t i = ids[l];
-      // A free particle's kick with F = 0 and g = 0: v += h (0 * (1/m) + 0) = v + 0.
-      p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
-      p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
+      zero_force_kicks(p, i);
       c[0][l] = p.x[i]; c[1][l] = p.y[i]; c[2][l] = p.z[i];
       inc[0][l] = dt * p.vx[i]; inc[1][l] = dt * p.vy[i]; inc[2][l] = dt * p.vz[i];
       n[l] = s - p.tp[i];
@@ -80,8 +85,7 @@ void catch_up_chunk(const FreeFlightArrays& p, const std::uint32_t* ids, int m, 
 
 /// Brings particle i to step s: the zero-force kicks, then s - tp additions per axis, by exact jumps.
 void jump(const FreeFlightArrays& p, std::uint32_t i, std::uint64_t s, double dt) {
-  p.vx[i] += 0.0; p.vy[i] += 0.0; p.vz[i] += 0.0;
-  p.wx[i] += 0.0; p.wy[i] += 0.0; p.wz[i] += 0.0;
+  zero_force_kicks(p, i);
   const std::uint64_t n = s - p.tp[i];
   p.x[i] = detail::repeated_add(p.x[i], dt * p.vx[i], n);
   p.y[i] = detail::repeated_add(p.y[i], dt * p.vy[i], n);

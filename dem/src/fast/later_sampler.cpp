@@ -16,11 +16,6 @@ namespace {
 
 double along(const Vec3& v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
 
-/// max |x - c| over the axes (the cube test of particles_near).
-double max_distance(double x, double y, double z, const Vec3& c) {
-  return std::max({std::abs(x - c.x), std::abs(y - c.y), std::abs(z - c.z)});
-}
-
 }  // namespace
 
 void FreeFlightCopies::resize(std::size_t n) {
@@ -82,13 +77,13 @@ void LaterSampler::near_cruisers(std::uint64_t s, const Vec3& c, double half, co
     const std::uint32_t i = c_.index[e];
     if (((lazy[i >> 6] >> (i & 63)) & 1u) == 0) continue;  // active, dropped or removed now: not the copy's
     const double t = dt_ * static_cast<double>(s - c_.tp[e]);
-    if (max_distance(c_.x[e] + c_.vx[e] * t, c_.y[e] + c_.vy[e] * t, c_.z[e] + c_.vz[e] * t, c) >= reach) continue;
+    if (cube_distance(c_.x[e] + c_.vx[e] * t, c_.y[e] + c_.vy[e] * t, c_.z[e] + c_.vz[e] * t, c) >= reach) continue;
     candidates_.push_back(static_cast<std::uint32_t>(e));
     if (c_.tp[e] < s) behind_.push_back(static_cast<std::uint32_t>(e));
   }
   catcher_.run(c_.arrays(), behind_, s, dt_, 1);
   for (const std::uint32_t e : candidates_) {
-    if (max_distance(c_.x[e], c_.y[e], c_.z[e], c) < half + c_.radius_m[e])
+    if (cube_distance(c_.x[e], c_.y[e], c_.z[e], c) < half + c_.radius_m[e])
       kept_[c_.index[e] >> 6] |= std::uint64_t{1} << (c_.index[e] & 63);
   }
 }
@@ -127,7 +122,7 @@ void LaterSampler::near_lazy(const NearHandover& h) {
   catcher_.run(seen_.arrays(), behind_, s, dt_, 1);
   std::size_t kept = 0;
   for (const std::uint32_t e : lazy_kept_) {
-    if (max_distance(seen_.x[e], seen_.y[e], seen_.z[e], h.centre_m) < h.half_m + seen_.radius_m[e]) lazy_kept_[kept++] = e;
+    if (cube_distance(seen_.x[e], seen_.y[e], seen_.z[e], h.centre_m) < h.half_m + seen_.radius_m[e]) lazy_kept_[kept++] = e;
   }
   lazy_kept_.resize(kept);
 }

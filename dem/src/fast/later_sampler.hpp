@@ -13,6 +13,8 @@
 /// removed), and dropping is for good; while it is one, its state at step s is the reference's chain of
 /// zero-force kicks and additions x += dt v from any earlier state of it, whoever does the additions and in
 /// how many goes (free_flight_catch_up.hpp).
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -22,6 +24,13 @@
 #include "free_flight_catch_up.hpp"
 
 namespace ssdrag::dem::fast {
+
+/// max |x - c| over the axes: the cube test of a sample (a sphere of radius R reaches into the cube of
+/// half-edge h around c iff this is below h + R), the same for the engine's samples and the sampler's.
+inline double cube_distance(double x, double y, double z, const Vec3& c) {
+  return std::max({std::abs(x - c.x), std::abs(y - c.y), std::abs(z - c.z)});
+}
+inline double cube_distance(const Vec3& x, const Vec3& c) { return cube_distance(x.x, x.y, x.z, c); }
 
 /// Particles in free flight by position in these arrays: state valid at step tp, with their engine (setup)
 /// index and what a sample reports of them.
