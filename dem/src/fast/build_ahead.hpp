@@ -12,6 +12,7 @@
 /// exit_step_from); at the build the engine searches only for the pairs of the particles that changed and
 /// takes the rest from here. The same pairs, so the same run, bit for bit; a build at another step, after a
 /// regrid or with another smallest radius uses none of it.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
