@@ -30,7 +30,7 @@ void BuildAhead::run() {
   lazy_pairs_.clear();
   with_cruiser_lazy_.clear();
   with_cruiser_cruiser_.clear();
-  exits_.assign(lazy_.size(), 0);
+  exit_steps_.resize(lazy_.size());
   small_.clear();
   double r_small_max = 0.0, h_max = 0.0;
   for (std::size_t k = 0; k < lazy_.size(); ++k) {
@@ -42,7 +42,7 @@ void BuildAhead::run() {
     x_[q.id] = x[0]; y_[q.id] = x[1]; z_[q.id] = x[2];
     r_[q.id] = q.radius_m;
     h_[q.id] = q.half_skin_m;
-    exits_[k] = exit_step_from(x, v, pl.step, pl.bounds_lo, pl.bounds_hi, pl.dt_s) <= pl.horizon ? 1 : 0;
+    exit_steps_[k] = exit_step_from(x, v, pl.step, pl.bounds_lo, pl.bounds_hi, pl.dt_s);
     const double c[3] = {x[0] - pl.shift_m[0], x[1] - pl.shift_m[1], x[2] - pl.shift_m[2]};
     cruiser_pairs_of(grid_, c, q.radius_m, q.half_skin_m, pl.skin_m, pl.margin_m, pl.r_cruiser_max_m,
                      [&](std::uint32_t j) {

@@ -7,10 +7,9 @@
 /// non-cruisers' constant speeds) and which non-cruisers are lazy. While such a particle stays lazy (not
 /// activated, not caught up: its x, v and lazy step unchanged) its position at the next build is a fixed
 /// function of what it holds now, and so are its pairs with the other lazy ones, its pairs with the cruisers
-/// (the co-moving grid changes only at a regrid) and whether it could leave the bounds within the next
-/// epoch. Those are found here with the build's own expressions (SmallGrid, cruiser_pairs_of,
-/// exit_step_from); at the build the engine searches only for the pairs of the particles that changed and
-/// takes the rest from here. The same pairs, so the same run, bit for bit; a build at another step, after a
+/// (the co-moving grid changes only at a regrid) and the step at which it could leave the bounds. Those are
+/// found here with the build's own expressions (SmallGrid, cruiser_pairs_of, exit_step_from); at the build
+/// the engine searches only for the pairs of the particles that changed and takes the rest from here. The same pairs, so the same run, bit for bit; a build at another step, after a
 /// regrid or with another smallest radius uses none of it.
 #include <cstddef>
 #include <cstdint>
@@ -24,10 +23,10 @@ namespace ssdrag::dem::fast {
 
 class BuildAhead {
  public:
-  /// What the next build will use: its step, the co-moving shift v0 dt step [m], the forced-activity horizon
-  /// [step], the smallest non-cruiser radius of this build (small: r <= 2 r_min), the engine's constants.
+  /// What the next build will use: its step, the co-moving shift v0 dt step [m], the smallest non-cruiser
+  /// radius of this build (small: r <= 2 r_min), the engine's constants.
   struct Plan {
-    std::uint64_t step = 0, horizon = 0;
+    std::uint64_t step = 0;
     double shift_m[3] = {0, 0, 0};
     double r_min_m = 0.0, skin_m = 0.0, margin_m = 0.0, r_cruiser_max_m = 0.0, dt_s = 0.0;
     double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};
@@ -61,8 +60,8 @@ class BuildAhead {
   /// Their pairs with the cruisers of the grid (dropped ones included), as two columns: lazy id, cruiser id.
   [[nodiscard]] const std::vector<std::uint32_t>& with_cruiser_lazy() const { return with_cruiser_lazy_; }
   [[nodiscard]] const std::vector<std::uint32_t>& with_cruiser_cruiser() const { return with_cruiser_cruiser_; }
-  /// Per entry of lazy(): could leave the bounds by the horizon.
-  [[nodiscard]] const std::vector<std::uint8_t>& exits() const { return exits_; }
+  /// Per entry of lazy(): its exit estimate at the build (exit_step_from) [step].
+  [[nodiscard]] const std::vector<std::uint64_t>& exit_steps() const { return exit_steps_; }
 
  private:
   void run();
@@ -73,7 +72,7 @@ class BuildAhead {
   std::vector<Lazy> lazy_;
   std::vector<std::uint64_t> lazy_pairs_;
   std::vector<std::uint32_t> with_cruiser_lazy_, with_cruiser_cruiser_;
-  std::vector<std::uint8_t> exits_;
+  std::vector<std::uint64_t> exit_steps_;
   // By particle index (only the handed-over entries are written): positions at the build, radius, h.
   std::vector<double> x_, y_, z_, r_, h_;
   std::vector<std::uint32_t> small_;

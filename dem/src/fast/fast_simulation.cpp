@@ -53,9 +53,13 @@ constexpr double kMaxHalfSkinInSkins = 2.0;
 constexpr double kFixedHalfSkinInSkins = 3.5;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
 constexpr double kMarginPerMinDiameter = 2.0e-6;
-/// Longest epoch [steps]; particles that could leave the bounds within it are stepped explicitly.
+/// Longest epoch [steps].
 constexpr std::uint64_t kMaxEpochSteps = 1000;
+/// A lazy particle that will leave the bounds is made active this many steps before its exit estimate
+/// (exit_step: itself two steps early), so that the step's bounds check removes it as the reference does.
+constexpr std::uint64_t kExitLeadSteps = 2;
 constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
 
@@ -114,9 +118,14 @@ struct FastSimulation::Impl {
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
   double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};  ///< setup.bounds as arrays (exit estimates)
-  std::vector<std::uint32_t> exit_order;
+  std::vector<std::uint32_t> exit_order;  ///< the cruisers of the last regrid by exit estimate (exit_est)
   std::vector<std::uint64_t> exit_est;
   std::size_t exit_cursor = 0;
+  /// Lazy non-cruisers that leave the bounds within the next epoch: (activation step, particle), ascending,
+  /// from the last build; activate_exiting() makes them active at that step.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> exit_queue;
+  std::size_t exit_queue_cursor = 0;
+  std::uint64_t next_activation = kNever;  ///< the earliest step of either queue
 
   // Active particles of the epoch.
   Particles act;
@@ -534,23 +543,31 @@ struct FastSimulation::Impl {
     }
     std::sort(new_keys.begin(), new_keys.end());
 
-    // Forced-active particles: about to leave the bounds (or everything, with a body force).
-    const std::uint64_t horizon = s + kMaxEpochSteps + 3;
+    // Forced-active particles (active until removed): about to leave the bounds (or everything, with a body
+    // force). The non-cruisers that leave within the next epoch are queued, to be made active just before.
     if (lazy_ok) {
+      const std::uint64_t horizon = s + kMaxEpochSteps + 3;  // beyond it: queued at the next build
+      exit_queue.clear();
+      exit_queue_cursor = 0;
+      auto schedule = [&](std::uint32_t i, std::uint64_t exit) {
+        if (exit <= s + kExitLeadSteps) {
+          forced[i] = 1;
+        } else if (exit <= horizon) {
+          exit_queue.emplace_back(exit - kExitLeadSteps, i);
+        }
+      };
       for (const std::uint32_t i : nc) {
         if (use_ahead && settled[i] != 0) continue;
-        if (p.fixed[i] == 0 && forced[i] == 0 && exit_step(i, s) <= horizon) forced[i] = 1;
+        if (p.fixed[i] == 0 && forced[i] == 0) schedule(i, exit_step(i, s));
       }
       if (use_ahead) {
         const auto& lazy = ahead->lazy();
         for (std::size_t k = 0; k < lazy.size(); ++k) {
-          if (settled[lazy[k].id] != 0 && ahead->exits()[k] != 0) forced[lazy[k].id] = 1;
+          if (settled[lazy[k].id] != 0) schedule(lazy[k].id, ahead->exit_steps()[k]);
         }
       }
-      while (exit_cursor < exit_order.size() && exit_est[exit_order[exit_cursor]] <= horizon) {
-        const std::uint32_t i = exit_order[exit_cursor++];
-        if (alive[i] != 0 && cruiser[i] != 0 && forced[i] == 0) { forced[i] = 1; new_forced.push_back(i); }
-      }
+      std::sort(exit_queue.begin(), exit_queue.end());
+      activate_cruisers_exiting(s, new_forced);
     }
     classify_pairs(s);
     // The new active set: forced particles and the particles of hot pairs, ascending.
@@ -600,11 +617,53 @@ struct FastSimulation::Impl {
         deadline = std::min(deadline, s + ks);
       }
     }
+    set_next_activation();
     st.non_cruisers = nc.size();
     if (use_ahead) {
       for (const BuildAhead::Lazy& q : ahead->lazy()) settled[q.id] = 0;
     }
     if (setup.threads >= 2 && lazy_ok) hand_over_next_build(r_min);
+  }
+
+  /// Cruisers of the exit order whose activation step (exit estimate - kExitLeadSteps) is at or before s become
+  /// forced; the lazy ones are appended to `lazy` (to be made active at s).
+  void activate_cruisers_exiting(std::uint64_t s, std::vector<std::uint32_t>& lazy) {
+    while (exit_cursor < exit_order.size() && exit_est[exit_order[exit_cursor]] <= s + kExitLeadSteps) {
+      const std::uint32_t i = exit_order[exit_cursor++];
+      if (alive[i] == 0 || cruiser[i] == 0 || forced[i] != 0) continue;
+      forced[i] = 1;
+      if (slot[i] == kNone) lazy.push_back(i);
+    }
+  }
+
+  void set_next_activation() {
+    next_activation = kNever;
+    if (exit_cursor < exit_order.size()) {
+      const std::uint64_t e = exit_est[exit_order[exit_cursor]];
+      next_activation = e > kExitLeadSteps ? e - kExitLeadSteps : 0;
+    }
+    if (exit_queue_cursor < exit_queue.size()) next_activation = std::min(next_activation, exit_queue[exit_queue_cursor].first);
+  }
+
+  /// Mid-epoch, step s: the lazy particles that will leave the bounds soon (exit_queue, and the cruisers'
+  /// exit order) join the active set, a few steps before they can leave (the kernel's bounds check then
+  /// removes them at the reference's step). Made active at the build instead (until session 10), they were
+  /// stepped for up to an epoch before leaving: 17 % of the active particle-steps of the paper's d_b = 5 d_s
+  /// case, 7 % at 15 d_s.
+  void activate_exiting(std::uint64_t s) {
+    add_keys.clear();
+    newcomers.clear();
+    activate_cruisers_exiting(s, newcomers);
+    while (exit_queue_cursor < exit_queue.size() && exit_queue[exit_queue_cursor].first <= s) {
+      const std::uint32_t i = exit_queue[exit_queue_cursor++].second;
+      // Already active (through a pair, or forced): its own bounds check runs; the next build re-queues it.
+      if (alive[i] != 0 && slot[i] == kNone && cruiser[i] == 0) newcomers.push_back(i);
+    }
+    if (!newcomers.empty()) {
+      ++st.exit_activations;
+      admit(s);
+    }
+    set_next_activation();
   }
 
   /// Marks the particles handed over at the last build that are still lazy as they were (same lazy step,
@@ -623,7 +682,6 @@ struct FastSimulation::Impl {
     if (!ahead) ahead = std::make_unique<BuildAhead>(p.size());
     BuildAhead::Plan pl;
     pl.step = deadline;
-    pl.horizon = deadline + kMaxEpochSteps + 3;
     const Vec3 shift = v0 * (dt * static_cast<double>(deadline));
     pl.shift_m[0] = shift.x; pl.shift_m[1] = shift.y; pl.shift_m[2] = shift.z;
     pl.r_min_m = r_min;
@@ -1235,6 +1293,7 @@ struct FastSimulation::Impl {
         reheat(s, (why & kMovedFar) == 0);  // a re-reference moved paths the kernel did not see
       }
     }
+    if (s >= next_activation) activate_exiting(s);
     evaluate_forces(dt);
     // The reference integrator's second half kick (integrate/velocity_verlet.cpp) on the active particles is
     // left to the next step's kernel (the same expressions, so the same bits); until then vel() and ang()

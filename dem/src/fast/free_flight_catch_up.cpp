@@ -18,6 +18,10 @@ constexpr int kLanes = 64;
 /// Particles further behind than this many steps are brought up to date by detail::repeated_add (exact jumps
 /// within binades, ~0.1 us per axis) instead of the addition loop (~0.05 ns per addition and lane).
 constexpr std::uint64_t kJumpAfterSteps = 2048;
+/// A chunk costs its longest gap's additions whatever its number of particles (the lanes run in step), a jump
+/// ~0.2 us per particle: in a list of m < kLanes particles each one jumps beyond kJumpPerParticleSteps * m
+/// steps (one particle made active mid-epoch: beyond 64 steps).
+constexpr std::uint64_t kJumpPerParticleSteps = 64;
 
 /// c[l] += inc[l], n times, for kLanes independent lanes: additions only (nothing to contract into an FMA),
 /// so every instruction set gives the same bits; compiled for AVX-512 and AVX2 as well, picked at run time.
@@ -102,7 +106,8 @@ std::uint64_t FreeFlightCatchUp::run(const FreeFlightArrays& p, std::vector<std:
   for (const std::uint32_t i : ids) total += s - p.tp[i];
   // Far behind: exact jumps, one particle at a time (moved to the front). The others are ordered by their gap
   // (a counting sort: gaps <= kJumpAfterSteps), so that the lanes of a chunk need the same additions.
-  const auto mid = std::partition(ids.begin(), ids.end(), [&](std::uint32_t i) { return s - p.tp[i] > kJumpAfterSteps; });
+  const std::uint64_t jump_after = std::min<std::uint64_t>(kJumpAfterSteps, kJumpPerParticleSteps * ids.size());
+  const auto mid = std::partition(ids.begin(), ids.end(), [&](std::uint32_t i) { return s - p.tp[i] > jump_after; });
   const auto far = static_cast<std::size_t>(mid - ids.begin());
   for (std::size_t k = 0; k < far; ++k) jump(p, ids[k], s, dt);
   if (ids.size() - far > 1) {

@@ -166,6 +166,21 @@ TEST(FastPath, RandomVelocitiesNoCruisers) {
   EXPECT_GT(fst.stats().reheats, 10u);  // every particle has its own velocity: many cold pairs, re-heated
 }
 
+TEST(FastPath, StreamLeavesTheBoundsAtTheReferencesSteps) {
+  // The fast stream with rebels, in tight bounds: the block of cruisers leaves through the bottom and the
+  // scattered particles through the sides. A lazy particle is made active only a few steps before its exit
+  // estimate (cruisers from the regrid's exit order, non-cruisers from each build's queue), so that the step's
+  // bounds check removes it when the reference does: the removed count and momentum are compared every step.
+  SimulationSetup s = stress(216, 5.0, 1.5, 12, 5, 0.0);
+  s.bounds.lo = {-0.0026, -0.0026, -0.0025};
+  s.bounds.hi = {0.0026, 0.0026, 0.006};
+  compare(s, 7000, 250, 1000);
+  FastSimulation fst(s);
+  fst.advance(7000);
+  EXPECT_GT(fst.removed_count(), 180u);          // most of the stream left the bounds
+  EXPECT_GT(fst.stats().exit_activations, 50u) << fst.stats().exit_activations;  // made active mid-epoch to leave
+}
+
 TEST(FastPath, TouchingAtStartAndNearTouchingCruisers) {
   SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
   const double d = 5e-4;
