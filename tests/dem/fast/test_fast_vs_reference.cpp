@@ -178,7 +178,10 @@ TEST(FastPath, StreamLeavesTheBoundsAtTheReferencesSteps) {
   FastSimulation fst(s);
   fst.advance(7000);
   EXPECT_GT(fst.removed_count(), 180u);          // most of the stream left the bounds
-  EXPECT_GT(fst.stats().exit_activations, 50u) << fst.stats().exit_activations;  // made active mid-epoch to leave
+  EXPECT_GT(fst.stats().exit_activations, 50u);  // made active mid-epoch to leave
+  // On two threads the lazy non-cruisers' exit estimates come from the build ahead (build_ahead.hpp).
+  s.threads = 2;
+  compare(s, 7000, 250, 1000);
 }
 
 TEST(FastPath, TouchingAtStartAndNearTouchingCruisers) {
