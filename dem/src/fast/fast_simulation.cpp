@@ -626,7 +626,9 @@ struct FastSimulation::Impl {
   }
 
   /// Cruisers of the exit order whose activation step (exit estimate - kExitLeadSteps) is at or before s become
-  /// forced; the lazy ones are appended to `lazy` (to be made active at s).
+  /// forced; the lazy ones are appended to `lazy` (to be made active at s). Forced, i.e. active until removed:
+  /// the exit order is passed once per regrid, so no later build would queue them again (the non-cruisers'
+  /// exits are estimated anew at every build, and their queue entries need no such flag).
   void activate_cruisers_exiting(std::uint64_t s, std::vector<std::uint32_t>& lazy) {
     while (exit_cursor < exit_order.size() && exit_est[exit_order[exit_cursor]] <= s + kExitLeadSteps) {
       const std::uint32_t i = exit_order[exit_cursor++];
@@ -1488,7 +1490,6 @@ struct FastSimulation::Impl {
         near_ids.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(b))));
     }
   }
-
 
   /// The particles `ids` as a ParticleState, filled by index (a sample holds ~10^4: no push_back per field).
   [[nodiscard]] ParticleState state_of(const std::vector<std::uint32_t>& ids) const {
