@@ -30,14 +30,15 @@ template <bool kPendingKick>
   const double tau = p.tau_s, max_step2 = p.max_step2 / (dt * dt);
   int outside = 0, far = 0, deflected = 0, deviated = 0, fast = 0;
   std::uint8_t* __restrict dev_block = a.deviated_block;
+  std::uint8_t* __restrict out_block = a.outside_block;
   // In blocks, so that a re-heat (a scan of every active particle for deviations) visits only the blocks
   // where one occurred: with ~10^4 active particles in dense streams that scan was ~10 % of a run. Per block
   // two loops, the kick and drift, then the checks on the block's new x and v (still in L1): one loop over
   // all ~30 arrays spilled vector registers (the split: 3-4 % faster on the paper's cases, 8-15 % dense).
   for (std::size_t b0 = 0; b0 < n; b0 += kDeviationBlock) {
     const std::size_t b1 = std::min(n, b0 + kDeviationBlock);
-    int dev = 0;
-#pragma omp simd reduction(| : outside)
+    int dev = 0, leaving = 0;
+#pragma omp simd reduction(| : leaving)
     for (std::size_t i = b0; i < b1; ++i) {
       // integrate::half_kick (twice with a pending kick: the previous step's second half kick, then this
       // step's first, both with the same force -- the same two roundings), then integrate::drift.
@@ -54,7 +55,7 @@ template <bool kPendingKick>
       const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
       x[i] = xi; y[i] = yi; z[i] = zi;
       const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
-      outside |= (fr[i] != 0.0 && !in) ? 1 : 0;
+      leaving |= (fr[i] != 0.0 && !in) ? 1 : 0;
     }
 #pragma omp simd reduction(| : far, deflected, dev, fast)
     for (std::size_t i = b0; i < b1; ++i) {
@@ -69,7 +70,9 @@ template <bool kPendingKick>
       fast |= (dv2[i] < 1.0e300 && wx_ * wx_ + wy_ * wy_ + wz_ * wz_ > max_step2) ? 1 : 0;
     }
     dev_block[b0 / kDeviationBlock] = static_cast<std::uint8_t>(dev);
+    out_block[b0 / kDeviationBlock] = static_cast<std::uint8_t>(leaving);
     deviated |= dev;
+    outside |= leaving;
   }
   FirstHalf out;
   out.outside = outside != 0;

@@ -35,6 +35,9 @@ struct ActiveArrays {
   /// kick_drift_check's output, ceil(n / kDeviationBlock) entries: 1 where a particle of the block left its
   /// reference path by more than its allowance (so a re-heat visits those blocks only), else 0.
   std::uint8_t* deviated_block = nullptr;
+  /// The same blocking: 1 where a free particle of the block is outside the bounds (so a removal visits only
+  /// those blocks), else 0.
+  std::uint8_t* outside_block = nullptr;
 };
 
 /// Particles per entry of ActiveArrays::deviated_block.
@@ -64,7 +67,8 @@ struct FirstHalfParams {
 };
 
 /// [The previous step's second half kick, if pending,] the half kick, drift, and the checks of the step
-/// (bounds, displacement, deflected cruisers, deviations: also per block in a.deviated_block), in one sweep
+/// (bounds, displacement, deflected cruisers, deviations: bounds and deviations also per block in
+/// a.outside_block and a.deviated_block), in one sweep
 /// over blocks of kDeviationBlock particles (per block the kicks and drift, then the checks).
 FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
 

@@ -147,7 +147,8 @@ struct FastSimulation::Impl {
   std::vector<double> act_dev2;               ///< per active particle: d^2 if it has cold pairs, else +inf
   bool kick_pending = false;                  ///< the last step's second half kick is not yet applied (advance)
   std::vector<std::uint8_t> dev_block;        ///< the step's kick_drift_check: a deviation in this block
-  std::size_t dev_block_n = 0;                ///< active particles when dev_block was written
+  std::vector<std::uint8_t> out_block;        ///< the step's kick_drift_check: a particle outside in this block
+  std::size_t dev_block_n = 0;                ///< active particles when dev_block, out_block were written
   // Cold pairs of the epoch (keys ascending), whether re-heated, and each particle's cold pairs (CSR over
   // the particles that have any; cold_slot: setup index -> row).
   std::vector<std::uint64_t> cold;
@@ -1178,15 +1179,20 @@ struct FastSimulation::Impl {
   /// reference does: the removed momentum is summed in ascending setup index (the reference's internal
   /// order). A removed particle's slot stays in the active arrays until the next build, inert (no pairs,
   /// not free, moving with v0 so its co-moving displacement stays put); only its pairs are dropped.
+  /// Called right after the step's kick_drift_check: only the blocks where it found a particle outside
+  /// are visited (the same test; in dense streams a full scan at every removal was ~2 % of a run).
   void remove_outside(std::uint64_t s) {
-    const std::size_t n = act_idx.size();
+    const std::size_t n = dev_block_n;
     const Bounds& b = setup.bounds;
     gone.clear();
-    for (std::size_t k = 0; k < n; ++k) {
-      if (act_free[k] == 0.0) continue;
-      const bool inside = act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
-                          act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
-      if (!inside) gone.push_back(static_cast<std::uint32_t>(k));
+    for (std::size_t b0 = 0; b0 < n; b0 += kernels::kDeviationBlock) {
+      if (out_block[b0 / kernels::kDeviationBlock] == 0) continue;
+      for (std::size_t k = b0; k < std::min(n, b0 + kernels::kDeviationBlock); ++k) {
+        if (act_free[k] == 0.0) continue;
+        const bool inside = act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y &&
+                            act.y[k] <= b.hi.y && act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
+        if (!inside) gone.push_back(static_cast<std::uint32_t>(k));
+      }
     }
     if (gone.empty()) return;
     std::sort(gone.begin(), gone.end(), [&](std::uint32_t a, std::uint32_t c) { return act_idx[a] < act_idx[c]; });
@@ -1216,6 +1222,7 @@ struct FastSimulation::Impl {
       spring[w] = spring[q];
       ++w;
     }
+    if (w == keys.size()) return;  // no pair dropped: pa, pb (slots) are unchanged
     keys.resize(w);
     spring.resize(w);
     set_pairs_local();
@@ -1272,13 +1279,19 @@ struct FastSimulation::Impl {
     kick_pending = false;
     kernels::ActiveArrays av = view();
     dev_block.resize((av.n + kernels::kDeviationBlock - 1) / kernels::kDeviationBlock);
+    out_block.resize(dev_block.size());
     av.deviated_block = dev_block.data();
+    av.outside_block = out_block.data();
     dev_block_n = av.n;
     const kernels::FirstHalf fh = kernels::kick_drift_check(av, fp);
     int why = 0;
     if (fh.outside) {
       remove_outside(s);
-      why = epoch_over(s);
+      // A removed particle is made inert (never far, deflected or deviating), so a removal can only clear
+      // the kernel's findings: without any, the scans of epoch_over are skipped (dense streams remove a
+      // particle every few steps).
+      const bool found = fh.moved_far || fh.cruiser_deflected || fh.too_fast;
+      why = found ? epoch_over(s) : (s >= deadline ? kFull : 0);
     } else {
       why = (s >= deadline || fh.too_fast ? kFull : 0) | (fh.cruiser_deflected ? kDeflected : 0) |
             (fh.moved_far ? kMovedFar : 0);
