@@ -58,6 +58,9 @@ constexpr std::uint64_t kMaxEpochSteps = 1000;
 /// A lazy particle that will leave the bounds is made active this many steps before its exit estimate
 /// (exit_step: itself two steps early), so that the step's bounds check removes it as the reference does.
 constexpr std::uint64_t kExitLeadSteps = 2;
+/// A listed pair that can only come within the cold distance later in the epoch (its particles approach at
+/// constant velocities) stays cold until this many steps before the first step it could: then it is made hot.
+constexpr std::uint64_t kWakeLeadSteps = 2;
 constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
@@ -153,6 +156,11 @@ struct FastSimulation::Impl {
   // the particles that have any; cold_slot: setup index -> row).
   std::vector<std::uint64_t> cold;
   std::vector<std::uint8_t> cold_done;
+  /// Cold pairs made hot at a given step (the "waking" ones, see kWakeLeadSteps): (step, index in cold),
+  /// ascending, from the last build; wake_pairs() heats them.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> wake_queue;
+  std::size_t wake_cursor = 0;
+  std::uint64_t next_wake = kNever;
   std::vector<std::uint32_t> cold_slot, cold_off, cold_list, cold_members;
   std::vector<std::uint8_t> touching_now;
   std::vector<std::uint32_t> members;
@@ -619,6 +627,7 @@ struct FastSimulation::Impl {
       }
     }
     set_next_activation();
+    next_wake = wake_queue.empty() ? kNever : wake_queue.front().first;
     st.non_cruisers = nc.size();
     if (use_ahead) {
       for (const BuildAhead::Lazy& q : ahead->lazy()) settled[q.id] = 0;
@@ -702,11 +711,59 @@ struct FastSimulation::Impl {
     ahead_regrids = st.regrids;
   }
 
+  /// For a pair at separation d (i minus j) and relative velocity u at step s that comes within c at constant
+  /// velocities during the epoch but is further apart now: the step at which it must be made hot, kWakeLeadSteps
+  /// before the first step at which it could be within c; s if that is no later than s + kWakeLeadSteps.
+  /// The step is checked as the closest approach is (the same expressions): |d + t u| > c at its time t, and t is
+  /// before the closest approach, so the separation only shrinks up to t -- within [0, t] the pair is cold.
+  [[nodiscard]] std::uint64_t wake_step(std::uint64_t s, double dx, double dy, double dz, double ux, double uy,
+                                        double uz, double c) const {
+    const double a = ux * ux + uy * uy + uz * uz, b = dx * ux + dy * uy + dz * uz;
+    const double e = dx * dx + dy * dy + dz * dz - c * c;
+    if (!(e > 0.0) || !(b < 0.0) || !(a > 0.0)) return s;
+    const double disc = b * b - a * e;
+    if (!(disc >= 0.0)) return s;
+    const double t_in = e / (std::sqrt(disc) - b);  // the smaller root of a t^2 + 2 b t + e, stably
+    const double k = std::floor(t_in / dt) - static_cast<double>(kWakeLeadSteps);
+    if (!(k >= 1.0)) return s;
+    const double t = dt * k;
+    if (!(t * a <= -b)) return s;  // t after the closest approach: rounding at a grazing pass
+    const double mx = dx + t * ux, my = dy + t * uy, mz = dz + t * uz;
+    if (!(mx * mx + my * my + mz * mz > c * c)) return s;
+    return s + static_cast<std::uint64_t>(k);
+  }
+
+  /// Mid-epoch, step s: the waking cold pairs whose step has come become hot (their lazy particles join the
+  /// active set), before this step's force evaluation. Made hot at the build instead (until session 11), their
+  /// particles were stepped from the build on: most of the listed pairs of a scattered cloud approach late in
+  /// the epoch or beyond it.
+  void wake_pairs(std::uint64_t s) {
+    add_keys.clear();
+    newcomers.clear();
+    while (wake_cursor < wake_queue.size() && wake_queue[wake_cursor].first <= s) {
+      const std::uint32_t q = wake_queue[wake_cursor++].second;
+      if (cold_done[q] != 0) continue;  // re-heated already (a particle left its path)
+      cold_done[q] = 1;
+      const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
+      if (alive[a] == 0 || alive[b] == 0) continue;
+      add_keys.push_back(cold[q]);
+      if (slot[a] == kNone) newcomers.push_back(a);
+      if (slot[b] == kNone) newcomers.push_back(b);
+    }
+    if (!add_keys.empty()) {
+      ++st.pair_wakes;
+      admit(s);
+    }
+    next_wake = wake_cursor < wake_queue.size() ? wake_queue[wake_cursor].first : kNever;
+  }
+
   /// Splits the listed pairs (new_keys) into hot ones (new_keys) and cold ones (see kDeviationInSkins), from
   /// the particles' positions at step s (sx, sy, sz) and velocities. A particle touching anything now will change its
   /// velocity: all its pairs are hot.
   void classify_pairs(std::uint64_t s) {
     cold.clear();
+    wake_queue.clear();
+    wake_cursor = 0;
     members.clear();
     for (const std::uint64_t key : new_keys) {
       members.push_back(contact::key_first(key));
@@ -734,10 +791,19 @@ struct FastSimulation::Impl {
         const double mx = dx + t * ux, my = dy + t * uy, mz = dz + t * uz;
         const double c = p.radius_m[i] + p.radius_m[j] + gap_keep;
         hot = mx * mx + my * my + mz * mz <= c * c;
+        if (hot) {
+          const std::uint64_t wake = wake_step(s, dx, dy, dz, ux, uy, uz, c);
+          if (wake > s) {
+            wake_queue.emplace_back(wake, static_cast<std::uint32_t>(cold.size()));
+            cold.push_back(key);
+            continue;
+          }
+        }
       }
       if (hot) new_keys[w++] = key;
       else cold.push_back(key);
     }
+    std::sort(wake_queue.begin(), wake_queue.end());
     new_keys.resize(w);
     for (const std::uint32_t i : members) touching_now[i] = 0;
   }
@@ -1309,6 +1375,7 @@ struct FastSimulation::Impl {
       }
     }
     if (s >= next_activation) activate_exiting(s);
+    if (s >= next_wake) wake_pairs(s);
     evaluate_forces(dt);
     // The reference integrator's second half kick (integrate/velocity_verlet.cpp) on the active particles is
     // left to the next step's kernel (the same expressions, so the same bits); until then vel() and ang()

@@ -438,17 +438,40 @@ TEST(FastPath, SamplesTakenLaterAreTheSamplesOfTheirStep) {
 }
 
 TEST(FastPath, SamplesTakenLaterMustBeFinishedInOrder) {
-  FastSimulation fst(stress(216, 0.5, 1.5, 0, 5, 0.0));
-  fst.advance(10);
-  auto first = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
-  fst.advance(10);
-  auto second = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
-  EXPECT_FALSE(second().id.empty());
-  try {
-    (void)first();
-    FAIL() << "a sample of an earlier step after a later one must be refused";
-  } catch (const ssdrag::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("sample of step 10 after one of step 20"), std::string::npos) << e.what();
+  {  // In order, then an earlier one again: refused, naming both steps.
+    FastSimulation fst(stress(216, 0.5, 1.5, 0, 5, 0.0));
+    fst.advance(10);
+    auto first = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
+    fst.advance(10);
+    auto second = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
+    EXPECT_FALSE(first().id.empty());
+    EXPECT_FALSE(second().id.empty());
+    try {
+      (void)first();
+      FAIL() << "a sample of an earlier step after a later one must be refused";
+    } catch (const ssdrag::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("sample of step 10 after one of step 20"), std::string::npos) << e.what();
+    }
+  }
+  {  // Out of order: refused by whichever call finds it (the later one, if it needs a state the earlier one
+     // carries; else the earlier one), never answered.
+    FastSimulation fst(stress(216, 0.5, 1.5, 0, 5, 0.0));
+    fst.advance(10);
+    auto first = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
+    fst.advance(10);
+    auto second = fst.particles_near_later({0.0, 0.0, 0.0}, 3e-3);
+    bool refused = false;
+    try {
+      (void)second();
+      (void)first();
+    } catch (const ssdrag::InvalidArgument& e) {
+      refused = true;
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("sample of step 10 after one of step 20") != std::string::npos ||
+                  what.find("finished out of order") != std::string::npos)
+          << what;
+    }
+    EXPECT_TRUE(refused) << "samples finished out of order must be refused";
   }
 }
 

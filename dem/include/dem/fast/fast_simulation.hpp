@@ -52,6 +52,7 @@ struct FastStats {
   std::uint64_t reheats = 0;         ///< partial builds (cold pairs made hot: a particle left its path)
   std::uint64_t rereferences = 0;    ///< partial builds (non-cruisers that moved their h get a new reference)
   std::uint64_t exit_activations = 0; ///< steps that made lazy particles active to leave the bounds
+  std::uint64_t pair_wakes = 0;       ///< steps that made waking cold pairs hot (approaching pairs)
   std::uint64_t active_steps = 0;    ///< sum over steps of the number of active particles
   std::uint64_t pair_steps = 0;      ///< sum over steps of the number of listed pairs
   std::uint64_t caught_up_steps = 0; ///< particle-steps advanced lazily (catch-up additions)
