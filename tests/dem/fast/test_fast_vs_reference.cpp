@@ -145,6 +145,7 @@ TEST(FastPath, DenseStreamHittingTheBigSphere) {
   EXPECT_GT(fst.stats().promotions, 2u);
   EXPECT_GT(fst.stats().rereferences, 0u);  // non-cruisers that moved their h re-referenced mid-epoch
   EXPECT_GT(fst.stats().reheats, 0u);       // cold pairs made hot
+  EXPECT_GT(fst.stats().pair_wakes, 200u);  // approaching pairs made hot mid-epoch (waking cold pairs)
 }
 
 TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
@@ -156,6 +157,7 @@ TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
   EXPECT_GT(fst.stats().promotions, 10u);
   EXPECT_GT(fst.stats().reheats, 10u);
   EXPECT_GT(fst.stats().rereferences, 10u);
+  EXPECT_GT(fst.stats().pair_wakes, 100u);
 }
 
 TEST(FastPath, RandomVelocitiesNoCruisers) {
@@ -164,6 +166,7 @@ TEST(FastPath, RandomVelocitiesNoCruisers) {
   FastSimulation fst(stress(125, 2.0, 1.3, 6, 7, 0.5));
   fst.advance(3000);
   EXPECT_GT(fst.stats().reheats, 10u);  // every particle has its own velocity: many cold pairs, re-heated
+  EXPECT_GT(fst.stats().pair_wakes, 80u);
 }
 
 TEST(FastPath, StreamLeavesTheBoundsAtTheReferencesSteps) {
