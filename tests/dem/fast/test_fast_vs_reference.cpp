@@ -316,6 +316,41 @@ TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   EXPECT_GE(fst.stats().reheats, 1u);
 }
 
+TEST(FastPath, TightColdPairPushedTogetherFromBothSides) {
+  // A and B fly side by side 3 um apart: closer than 2 d + M, so cold only with the tight deviation allowance
+  // d_t for both (kTightDeviationInSkins). C and D hit them from outside at the same time and push them into
+  // each other: each may deviate at most d_t before the re-heat makes A-B hot -- with d (1.95 um each, 3.9 um
+  // together) the A-B contact would begin before the pair is evaluated.
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
+  const double d = 5e-4, half_gap = 1.5e-6;
+  s.particles.push_back(particle(1, 5 * d, {0.0, 0.0, -0.004}, {}, true));
+  const Vec3 v{0.0, 0.02, -0.5};
+  s.particles.push_back(particle(2, d, {-0.5 * d - half_gap, 0.0, 0.0}, v));                          // A
+  s.particles.push_back(particle(3, d, {0.5 * d + half_gap, 0.0, 0.0}, v));                           // B
+  s.particles.push_back(particle(4, d, {-1.5 * d - half_gap - 30e-6, 0.0, 0.0}, v + Vec3{1.0, 0.0, 0.0}));  // C
+  s.particles.push_back(particle(5, d, {1.5 * d + half_gap + 30e-6, 0.0, 0.0}, v - Vec3{1.0, 0.0, 0.0}));   // D
+  for (int k = 0; k < 27; ++k)  // cruisers far away: the stream that sets v0
+    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
+                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)},
+                                   {0.0, 0.0, -0.5}));
+  s.bounds.lo = {-0.01, -0.01, -0.01};
+  s.bounds.hi = {0.01, 0.01, 0.01};
+  compare(s, 1500, 1, 100);
+  Simulation ref(s);  // the case is what it claims: A and B do touch
+  bool ab_touched = false;
+  for (int k = 0; k < 1500 && !ab_touched; ++k) {
+    ref.step();
+    for (const auto& [a, b] : ref.contact_pairs()) ab_touched = ab_touched || (a == 2 && b == 3);
+  }
+  EXPECT_TRUE(ab_touched);
+  FastSimulation fst(s);
+  bool ab_cold = false;  // ... and A-B starts cold (the tight allowance), not hot
+  for (const auto& q : fst.listed_pairs()) ab_cold = ab_cold || (q.id_a == 2 && q.id_b == 3 && !q.hot);
+  EXPECT_TRUE(ab_cold);
+  fst.advance(1500);
+  EXPECT_GE(fst.stats().reheats, 1u);
+}
+
 TEST(FastPath, ReReferenceFindsTheOnlySmallNonCruiser) {
   // P (a cruiser) bounces off the big sphere and flies back up into J, the only small non-cruiser at the build
   // (slower than the stream, lazy, too far from P to be listed with it). P moves its h before it reaches J:
