@@ -47,14 +47,14 @@ constexpr double kEpochTargetSteps = 500.0;
 /// stays lazy. A particle's deviation from its constant-velocity path at the build is checked against d
 /// (kDeviationInSkins skins): beyond it, its cold pairs are made hot (re-heat). M (kColdMarginInSkins skins)
 /// covers the growth of a deviation within one step (a faster drift ends the epoch).
-constexpr double kDeviationInSkins = 0.03125;
-constexpr double kColdMarginInSkins = 0.03125;
-/// A pair closer than that but further apart than 2 d_t + M (d_t: kTightDeviationInSkins skins) is cold too, and
-/// both its particles are "tight": their deviation is checked against d_t instead of d. A particle in free
-/// flight does not deviate at all (only a hit does, and then by much more than d within a few steps), so the
-/// smaller allowance costs little, and the many close but non-touching neighbours of a dense scattered cloud
-/// stay lazy.
-constexpr double kTightDeviationInSkins = kDeviationInSkins / 8.0;
+/// Both are small (0.12 um and 0.49 um at d = 0.5 mm; until session 11 both were 1.95 um): a particle in free
+/// flight does not deviate at all, only a hit one does, and then by more than any such d within a few steps,
+/// so a small d costs few extra re-heats, while 2 d + M decides how many close but non-touching neighbours --
+/// most listed pairs of a scattered cloud -- are hot: active particle-steps -24 % (d_b = 5 d_s), -21 %
+/// (15 d_s), -19 % (dense d_b = 15 d_s, fraction 0.25). M below growth ~0.5 m/s relative made "too fast"
+/// end epochs (M/16: +10 % to +35 % builds).
+constexpr double kDeviationInSkins = 1.0 / 512.0;
+constexpr double kColdMarginInSkins = 1.0 / 128.0;
 constexpr double kMaxHalfSkinInSkins = 2.0;
 constexpr double kFixedHalfSkinInSkins = 3.5;
 /// Rounding margin (see the header) as a fraction of the smallest diameter: 1 nm for d = 0.5 mm.
@@ -169,8 +169,6 @@ struct FastSimulation::Impl {
   std::uint64_t next_wake = kNever;
   std::vector<std::uint32_t> cold_slot, cold_off, cold_list, cold_members;
   std::vector<std::uint8_t> touching_now;
-  std::vector<std::uint8_t> tight;             ///< per particle: deviation allowance d_t (kTightDeviationInSkins)
-  std::vector<std::uint32_t> tight_members;    ///< the particles with tight set
   std::vector<std::uint32_t> members;
   std::vector<std::uint32_t> act_contacts;
   std::vector<std::uint32_t> fixed_contacts;
@@ -249,7 +247,6 @@ struct FastSimulation::Impl {
     sx.assign(n, 0.0); sy.assign(n, 0.0); sz.assign(n, 0.0);
     cold_slot.assign(n, kNone);
     touching_now.assign(n, 0);
-    tight.assign(n, 0);
     if (!lazy_ok) std::fill(forced.begin(), forced.end(), std::uint8_t{1});
   }
 
@@ -770,8 +767,6 @@ struct FastSimulation::Impl {
   /// the particles' positions at step s (sx, sy, sz) and velocities. A particle touching anything now will change its
   /// velocity: all its pairs are hot.
   void classify_pairs(std::uint64_t s) {
-    for (const std::uint32_t i : tight_members) tight[i] = 0;
-    tight_members.clear();
     cold.clear();
     wake_queue.clear();
     wake_cursor = 0;
@@ -789,7 +784,6 @@ struct FastSimulation::Impl {
     }
     const double horizon_s = dt * static_cast<double>(kMaxEpochSteps + 2);
     const double gap_keep = 2.0 * kDeviationInSkins * skin + kColdMarginInSkins * skin;
-    const double gap_tight = 2.0 * kTightDeviationInSkins * skin + kColdMarginInSkins * skin;
     std::size_t w = 0;
     for (const std::uint64_t key : new_keys) {
       const std::uint32_t i = contact::key_first(key), j = contact::key_second(key);
@@ -802,16 +796,7 @@ struct FastSimulation::Impl {
         const double t = uu > 0.0 ? std::clamp(-(dx * ux + dy * uy + dz * uz) / uu, 0.0, horizon_s) : 0.0;
         const double mx = dx + t * ux, my = dy + t * uy, mz = dz + t * uz;
         const double c = p.radius_m[i] + p.radius_m[j] + gap_keep;
-        const double m2 = mx * mx + my * my + mz * mz;
-        hot = m2 <= c * c;
-        const double c_tight = p.radius_m[i] + p.radius_m[j] + gap_tight;
-        if (hot && m2 > c_tight * c_tight) {  // cold with the tight allowance for both
-          for (const std::uint32_t m : {i, j}) {
-            if (tight[m] == 0) { tight[m] = 1; tight_members.push_back(m); }
-          }
-          cold.push_back(key);
-          continue;
-        }
+        hot = mx * mx + my * my + mz * mz <= c * c;
         if (hot) {
           const std::uint64_t wake = wake_step(s, dx, dy, dz, ux, uy, uz, c);
           if (wake > s) {
@@ -854,7 +839,7 @@ struct FastSimulation::Impl {
 
   [[nodiscard]] double dev_allow2(std::uint32_t i) const {
     if (cold_slot[i] == kNone) return std::numeric_limits<double>::infinity();
-    const double d = (tight[i] != 0 ? kTightDeviationInSkins : kDeviationInSkins) * skin;
+    const double d = kDeviationInSkins * skin;
     return d * d;
   }
 

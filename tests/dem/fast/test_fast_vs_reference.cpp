@@ -145,7 +145,7 @@ TEST(FastPath, DenseStreamHittingTheBigSphere) {
   EXPECT_GT(fst.stats().promotions, 2u);
   EXPECT_GT(fst.stats().rereferences, 0u);  // non-cruisers that moved their h re-referenced mid-epoch
   EXPECT_GT(fst.stats().reheats, 0u);       // cold pairs made hot
-  EXPECT_GT(fst.stats().pair_wakes, 200u);  // approaching pairs made hot mid-epoch (waking cold pairs)
+  EXPECT_GT(fst.stats().pair_wakes, 150u);  // approaching pairs made hot mid-epoch (waking cold pairs)
 }
 
 TEST(FastPath, HighSpeedStreamWithRebelsReHittingIt) {
@@ -281,7 +281,7 @@ TEST(FastPath, BuildsFoundAheadListTheSamePairsAsOneThread) {
   EXPECT_GT(slow.pairs_ahead, 500u);
   const fast::FastStats fast_stream = same_lists_on_two_threads(stress(216, 5.0, 1.5, 12, 5, 0.0), 6000);
   EXPECT_GT(fast_stream.builds_ahead, 10u);
-  EXPECT_GT(fast_stream.epochs - fast_stream.builds_ahead, 5u);  // builds at other steps than planned
+  EXPECT_GT(fast_stream.epochs - fast_stream.builds_ahead, 2u);  // builds at other steps than planned
 }
 
 TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
@@ -316,13 +316,14 @@ TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   EXPECT_GE(fst.stats().reheats, 1u);
 }
 
-TEST(FastPath, TightColdPairPushedTogetherFromBothSides) {
-  // A and B fly side by side 3 um apart: closer than 2 d + M, so cold only with the tight deviation allowance
-  // d_t for both (kTightDeviationInSkins). C and D hit them from outside at the same time and push them into
-  // each other: each may deviate at most d_t before the re-heat makes A-B hot -- with d (1.95 um each, 3.9 um
-  // together) the A-B contact would begin before the pair is evaluated.
+TEST(FastPath, ColdPairPushedTogetherFromBothSides) {
+  // A and B fly side by side 0.8 um apart: further than 2 d + M (0.73 um: fast_simulation.cpp's
+  // kDeviationInSkins, kColdMarginInSkins), so a cold pair, both lazy. C and D hit them from outside at the same
+  // time and push them into each other: each may deviate at most d (0.12 um, plus one step's growth) before the
+  // re-heat makes A-B hot; with four times that allowance the A-B contact would begin before the pair is
+  // evaluated.
   SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
-  const double d = 5e-4, half_gap = 1.5e-6;
+  const double d = 5e-4, half_gap = 0.4e-6;
   s.particles.push_back(particle(1, 5 * d, {0.0, 0.0, -0.004}, {}, true));
   const Vec3 v{0.0, 0.02, -0.5};
   s.particles.push_back(particle(2, d, {-0.5 * d - half_gap, 0.0, 0.0}, v));                          // A
@@ -344,7 +345,7 @@ TEST(FastPath, TightColdPairPushedTogetherFromBothSides) {
   }
   EXPECT_TRUE(ab_touched);
   FastSimulation fst(s);
-  bool ab_cold = false;  // ... and A-B starts cold (the tight allowance), not hot
+  bool ab_cold = false;  // ... and A-B starts cold, not hot
   for (const auto& q : fst.listed_pairs()) ab_cold = ab_cold || (q.id_a == 2 && q.id_b == 3 && !q.hot);
   EXPECT_TRUE(ab_cold);
   fst.advance(1500);
