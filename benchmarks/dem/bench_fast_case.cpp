@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -79,11 +80,17 @@ int run(const BuiltCase& bc, std::uint64_t steps, const char* name, std::uint64_
               static_cast<unsigned long long>(sim.removed_count()));
   if constexpr (std::is_same_v<Engine, fast::FastSimulation>) {
     const auto st = sim.stats();
-    std::printf(" epochs=%llu regrids=%llu active_frac=%.5f pairs_per_step=%.1f caught_up_frac=%.4f",
+    std::printf(" epochs=%llu regrids=%llu active_frac=%.5f pairs_per_step=%.1f caught_up_frac=%.4f"
+                " builds_ahead=%llu promotions=%llu reheats=%llu rereferences=%llu exit_activations=%llu"
+                " pair_wakes=%llu",
                 static_cast<unsigned long long>(st.epochs), static_cast<unsigned long long>(st.regrids),
                 static_cast<double>(st.active_steps) / ps,
                 static_cast<double>(st.pair_steps) / static_cast<double>(steps),
-                static_cast<double>(st.caught_up_steps) / ps);
+                static_cast<double>(st.caught_up_steps) / ps, static_cast<unsigned long long>(st.builds_ahead),
+                static_cast<unsigned long long>(st.promotions), static_cast<unsigned long long>(st.reheats),
+                static_cast<unsigned long long>(st.rereferences),
+                static_cast<unsigned long long>(st.exit_activations),
+                static_cast<unsigned long long>(st.pair_wakes));
   }
   std::printf("\n");
   return 0;
@@ -347,10 +354,11 @@ int split_bound(const BuiltCase& bc, std::uint64_t steps, int axis, int repeat) 
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CASE.toml --steps N [--engine fast|reference] [--threads T]\n", argv[0]);
-    return 2;
+int bench_main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fprintf(argc < 2 ? stderr : stdout, "usage: %s CASE.toml [--steps N] [--engine fast|reference] [--threads T]\n",
+                 argv[0]);
+    return argc < 2 ? 2 : 0;
   }
   std::string engine = "fast";
   std::uint64_t steps = 0;
@@ -388,4 +396,14 @@ int main(int argc, char** argv) {
   if (engine == "reference") return run<Simulation>(bc, steps, "reference", report_every);
   std::fprintf(stderr, "--engine must be fast or reference\n");
   return 2;
+}
+
+int main(int argc, char** argv) {
+  // A bad case file or option value ends with the message (file, key, allowed range), not std::terminate.
+  try {
+    return bench_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_dem_fast_case: error: %s\n", e.what());
+    return 2;
+  }
 }
