@@ -49,9 +49,10 @@ constexpr double kEpochTargetSteps = 500.0;
 /// covers the growth of a deviation within one step (a faster drift ends the epoch).
 /// Both are small (0.12 um and 0.49 um at d = 0.5 mm; until session 11 both were 1.95 um): a particle in free
 /// flight does not deviate at all, only a hit one does, and then by more than any such d within a few steps,
-/// so a small d costs few extra re-heats, while 2 d + M decides how many close but non-touching neighbours --
-/// most listed pairs of a scattered cloud -- are hot: active particle-steps -51 % (d_b = 5 d_s), -48 %
-/// (15 d_s), -41 % (dense d_b = 15 d_s, fraction 0.25) against the old values (with waking pairs in both).
+/// so a small d costs some more re-heats (+27-38 %, partial builds of a few pairs), while 2 d + M decides how
+/// many close but non-touching neighbours -- most listed pairs of a scattered cloud -- are hot: active
+/// particle-steps -51 % (d_b = 5 d_s), -48 % (15 d_s), -41 % (dense d_b = 15 d_s, fraction 0.25) against the
+/// old values (with waking pairs in both).
 /// A smaller M (growth M/4 per step: ~0.5 m/s relative now) makes "too fast" end epochs: M/4 of this one gave
 /// +10 % to +35 % builds.
 constexpr double kDeviationInSkins = 1.0 / 512.0;
