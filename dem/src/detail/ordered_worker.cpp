@@ -23,6 +23,7 @@ void OrderedWorker::push(std::function<void()> task, bool counted, std::size_t w
     if (error_ != nullptr) std::rethrow_exception(error_);
     if (counted) ++pending_;
     if (wake_at > 0) wake = pending_ >= wake_at;
+    unwoken_ = !wake;
     queue_.push_back({std::move(task), counted});
   }
   if (!thread_.joinable()) thread_ = std::thread([this] { work(); });
@@ -36,8 +37,13 @@ void OrderedWorker::wait_below(std::size_t limit) {
 }
 
 void OrderedWorker::wait() {
-  ready_.notify_one();  // tasks may be queued without a wake-up (push's wake_at)
   std::unique_lock lock(mutex_);
+  // Tasks may be queued without a wake-up (push's wake_at). Only then: waking an idle worker for nothing is a
+  // system call and two context switches (the fast engine waits for its build ahead at every epoch build).
+  if (unwoken_) {
+    unwoken_ = false;
+    ready_.notify_one();
+  }
   done_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_ != nullptr; });
   if (error_ != nullptr) std::rethrow_exception(error_);
 }

@@ -48,6 +48,7 @@ class OrderedWorker {
   std::deque<Task> queue_;
   std::size_t pending_ = 0;
   bool busy_ = false, stop_ = false;
+  bool unwoken_ = false;  ///< tasks were queued without a wake-up (push's wake_at) since the last one
   std::exception_ptr error_;
   std::thread thread_;
 };
