@@ -332,13 +332,14 @@ contains
     real(c_double), allocatable, target, intent(out) :: delta_star(:), alpha_s_min(:), alpha_s_max(:), &
                                                         ratio_min(:), ratio_max(:)
     integer, intent(out), optional :: ierr
-    integer(c_size_t) :: n
+    integer(c_size_t) :: n, capacity
     integer(c_int) :: status
     n = 0
     status = c_model_coverage(model%ptr, 0_c_size_t, n, c_null_ptr, c_null_ptr, c_null_ptr, c_null_ptr, c_null_ptr)
     if (status == SSDRAG_OK) then
       allocate (delta_star(n), alpha_s_min(n), alpha_s_max(n), ratio_min(n), ratio_max(n))
-      if (n > 0) status = c_model_coverage(model%ptr, n, n, c_loc(delta_star), c_loc(alpha_s_min), &
+      capacity = n  ! by value; n is the count written back (one variable for both: a gfortran warning)
+      if (n > 0) status = c_model_coverage(model%ptr, capacity, n, c_loc(delta_star), c_loc(alpha_s_min), &
                                            c_loc(alpha_s_max), c_loc(ratio_min), c_loc(ratio_max))
     end if
     call finish(status, ierr)
