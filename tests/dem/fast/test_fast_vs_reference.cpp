@@ -187,6 +187,47 @@ TEST(FastPath, StreamLeavesTheBoundsAtTheReferencesSteps) {
   compare(s, 7000, 250, 1000);
 }
 
+TEST(FastPath, EpochEndsAtItsDeadlineEvenWhileParticlesLeaveEveryStep) {
+  // J, a lazy non-cruiser 1 m/s faster than the stream, ends the first epoch by its deadline (it may not move
+  // more than its half-skin, 2 skins, in the co-moving frame: ~500 steps), and only the build then lists it with
+  // K, a cruiser 160 um ahead of it (unlisted at the start: further than h_J + h_K); they touch at step ~640. A
+  // layer of 330 cruisers leaves through the bottom of the bounds one or two per step from step ~380 to ~680:
+  // the deadline step has a removal, and so has every step after it until after J meets K. A removal step must
+  // still end the epoch at its deadline, or the J-K contact is missed.
+  SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
+  const double d = 5e-4, dt = 2.5e-7;
+  const Vec3 v0{0.0, 0.0, -0.5};
+  s.particles.push_back(particle(1, 5 * d, {-0.009, 0.0, 0.009}, {}, true));  // far from everything
+  s.bounds.lo = {-0.012, -0.012, -0.002};
+  s.bounds.hi = {0.012, 0.012, 0.012};
+  std::uint64_t id = 10;
+  for (int k = 0; k < 330; ++k) {  // exits at step ~380 + 0.9 k (the centre crosses lo.z)
+    const double z = s.bounds.lo.z + (380.0 + 0.9 * k) * 0.5 * dt;
+    s.particles.push_back(particle(id++, d, {-0.0055 + 1.1 * d * (k % 19), -0.0055 + 1.1 * d * (k / 19), z}, v0));
+  }
+  const Vec3 k_at{0.0, 0.0, 0.005};
+  s.particles.push_back(particle(2, d, k_at, v0));                                               // K
+  s.particles.push_back(particle(3, d, k_at - Vec3{d + 160e-6, 0.0, 0.0}, v0 + Vec3{1.0, 0.0, 0.0}));  // J
+  compare(s, 800, 1, 200);
+  Simulation ref(s);  // the case is what it claims: J and K touch, after the first deadline, while removals go on
+  std::uint64_t first_touch = 0, removed_then = 0, removed_before = 0;
+  for (std::uint64_t k = 1; k <= 800 && first_touch == 0; ++k) {
+    removed_before = ref.removed_count();
+    ref.step();
+    for (const auto& [a, b] : ref.contact_pairs()) {
+      if (a == 2 && b == 3) { first_touch = k; removed_then = ref.removed_count(); }
+    }
+  }
+  EXPECT_GT(first_touch, 550u);
+  EXPECT_LT(first_touch, 700u);
+  EXPECT_GT(removed_then, removed_before);  // a particle left at that very step too
+  FastSimulation fst(s);
+  fst.advance(450);
+  const auto listed = fst.listed_pairs();
+  EXPECT_TRUE(std::none_of(listed.begin(), listed.end(), [](const fast::ListedPair& q) { return q.id_a == 2 && q.id_b == 3; }))
+      << "J-K must be unlisted in the first epoch (else this does not test the deadline)";
+}
+
 TEST(FastPath, TouchingAtStartAndNearTouchingCruisers) {
   SimulationSetup s = one_material(glass_table1(), 0.95, 0.15, 2.5e-7);
   const double d = 5e-4;
