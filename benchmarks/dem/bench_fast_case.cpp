@@ -356,8 +356,8 @@ int split_bound(const BuiltCase& bc, std::uint64_t steps, int axis, int repeat) 
 
 int bench_main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fprintf(argc < 2 ? stderr : stdout, "usage: %s CASE.toml [--steps N] [--engine fast|reference] [--threads T]\n",
-                 argv[0]);
+    std::fprintf(argc < 2 ? stderr : stdout,
+                 "usage: %s CASE.toml [--steps N] [--engine fast|reference] [--threads T]\n", argv[0]);
     return argc < 2 ? 2 : 0;
   }
   std::string engine = "fast";

@@ -224,7 +224,8 @@ TEST(FastPath, EpochEndsAtItsDeadlineEvenWhileParticlesLeaveEveryStep) {
   FastSimulation fst(s);
   fst.advance(450);
   const auto listed = fst.listed_pairs();
-  EXPECT_TRUE(std::none_of(listed.begin(), listed.end(), [](const fast::ListedPair& q) { return q.id_a == 2 && q.id_b == 3; }))
+  const auto is_jk = [](const fast::ListedPair& q) { return q.id_a == 2 && q.id_b == 3; };
+  EXPECT_TRUE(std::none_of(listed.begin(), listed.end(), is_jk))
       << "J-K must be unlisted in the first epoch (else this does not test the deadline)";
 }
 
