@@ -748,15 +748,9 @@ struct FastSimulation::Impl {
   void wake_pairs(std::uint64_t s) {
     add_keys.clear();
     newcomers.clear();
+    // A pair re-heated already (a member left its path) is skipped by heat_pair.
     while (wake_cursor < wake_queue.size() && wake_queue[wake_cursor].first <= s) {
-      const std::uint32_t q = wake_queue[wake_cursor++].second;
-      if (cold_done[q] != 0) continue;  // re-heated already (a particle left its path)
-      cold_done[q] = 1;
-      const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
-      if (alive[a] == 0 || alive[b] == 0) continue;
-      add_keys.push_back(cold[q]);
-      if (slot[a] == kNone) newcomers.push_back(a);
-      if (slot[b] == kNone) newcomers.push_back(b);
+      heat_pair(wake_queue[wake_cursor++].second);
     }
     if (!add_keys.empty()) {
       ++st.pair_wakes;
@@ -873,20 +867,23 @@ struct FastSimulation::Impl {
     admit(s);
   }
 
-  /// i's cold pairs become hot: their keys go to add_keys, their lazy partners to newcomers.
+  /// Cold pair q becomes hot (once; not if a member was removed): its key goes to add_keys, its lazy members
+  /// to newcomers.
+  void heat_pair(std::uint32_t q) {
+    if (cold_done[q] != 0) return;
+    cold_done[q] = 1;
+    const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
+    if (alive[a] == 0 || alive[b] == 0) return;
+    add_keys.push_back(cold[q]);
+    if (slot[a] == kNone) newcomers.push_back(a);
+    if (slot[b] == kNone) newcomers.push_back(b);
+  }
+
+  /// Active particle i's cold pairs become hot (heat_pair).
   void heat(std::uint32_t i) {
     const std::uint32_t r = cold_slot[i];
     if (r == kNone) return;
-    for (std::uint32_t e = cold_off[r]; e < cold_off[r + 1]; ++e) {
-      const std::uint32_t q = cold_list[e];
-      if (cold_done[q] != 0) continue;
-      cold_done[q] = 1;
-      const std::uint32_t a = contact::key_first(cold[q]), b = contact::key_second(cold[q]);
-      if (alive[a] == 0 || alive[b] == 0) continue;
-      add_keys.push_back(cold[q]);
-      const std::uint32_t other = a == i ? b : a;
-      if (slot[other] == kNone) newcomers.push_back(other);
-    }
+    for (std::uint32_t e = cold_off[r]; e < cold_off[r + 1]; ++e) heat_pair(cold_list[e]);
   }
 
   /// Mid-epoch: active non-cruisers that moved their h in the co-moving frame get a new reference instead of

@@ -334,6 +334,15 @@ TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
   compare(s, 300, 100);
 }
 
+/// 27 small spheres (diameter d, ids 10-36) in a 3 x 3 x 3 block at x = 4 mm moving with (0, 0, -0.5) m/s:
+/// the most common velocity of a small hand-made case, so v0, and far from what the case is about.
+void add_far_stream(SimulationSetup& s, double d) {
+  for (int k = 0; k < 27; ++k)
+    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
+                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)},
+                                   {0.0, 0.0, -0.5}));
+}
+
 TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   // A and B fly side by side 20 um apart (a listed pair that stays apart at constant velocity: cold, both
   // lazy); C catches up with A from the side and pushes it into B. The fast path must make A-B hot before A
@@ -345,10 +354,7 @@ TEST(FastPath, ColdPairIsReheatedWhenAHitPushesOneIntoTheOther) {
   s.particles.push_back(particle(2, d, {0.0, 0.0, 0.0}, v));                                // A
   s.particles.push_back(particle(3, d, {d + 20e-6, 0.0, 0.0}, v));                          // B
   s.particles.push_back(particle(4, d, {-d - 30e-6, 0.0, 0.0}, v + Vec3{1.0, 0.0, 0.0}));   // C
-  for (int k = 0; k < 27; ++k)
-    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
-                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)},
-                                   {0.0, 0.0, -0.5}));
+  add_far_stream(s, d);  // cruisers far away: the stream that sets v0
   s.bounds.lo = {-0.01, -0.01, -0.01};
   s.bounds.hi = {0.01, 0.01, 0.01};
   const auto contacts = compare(s, 2000, 1, 100);
@@ -372,10 +378,7 @@ TEST(FastPath, ColdPairPushedTogetherFromBothSides) {
   s.particles.push_back(particle(3, d, {0.5 * d + half_gap, 0.0, 0.0}, v));                           // B
   s.particles.push_back(particle(4, d, {-1.5 * d - half_gap - 30e-6, 0.0, 0.0}, v + Vec3{1.0, 0.0, 0.0}));  // C
   s.particles.push_back(particle(5, d, {1.5 * d + half_gap + 30e-6, 0.0, 0.0}, v - Vec3{1.0, 0.0, 0.0}));   // D
-  for (int k = 0; k < 27; ++k)  // cruisers far away: the stream that sets v0
-    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
-                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)},
-                                   {0.0, 0.0, -0.5}));
+  add_far_stream(s, d);  // cruisers far away: the stream that sets v0
   s.bounds.lo = {-0.01, -0.01, -0.01};
   s.bounds.hi = {0.01, 0.01, 0.01};
   compare(s, 1500, 1, 100);
@@ -406,9 +409,7 @@ TEST(FastPath, ReReferenceFindsTheOnlySmallNonCruiser) {
   const double zp = 0.5 * db + 0.5 * d + 10e-6;
   s.particles.push_back(particle(2, d, {0.0, 0.0, zp}, v0));                                // P
   s.particles.push_back(particle(3, d, {20e-6, 0.0, zp + d + 150e-6}, {0.0, 0.0, -0.4}));   // J
-  for (int k = 0; k < 27; ++k)  // cruisers far away: the stream that sets v0
-    s.particles.push_back(particle(10 + static_cast<std::uint64_t>(k), d,
-                                   {0.004 + 1.5 * d * (k % 3), 1.5 * d * ((k / 3) % 3), 1.5 * d * (k / 9)}, v0));
+  add_far_stream(s, d);  // cruisers far away: the stream that sets v0
   s.bounds.lo = {-0.01, -0.01, -0.01};
   s.bounds.hi = {0.01, 0.01, 0.01};
   const auto contacts = compare(s, 1000, 1);
