@@ -7,6 +7,7 @@
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)  # the averaging worker (std::thread)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # run files: the chunks deflated on several threads (io/h5.cpp write_chunks)
 find_package(tomlplusplus REQUIRED)
 
 set(SSDRAG_DEM_ENGINE_SOURCES "")
@@ -23,7 +24,7 @@ add_library(ssdrag_dem STATIC ${SSDRAG_DEM_ENGINE_SOURCES} ${SSDRAG_DEM_IO_SOURC
 add_library(ssdrag::dem ALIAS ssdrag_dem)
 target_include_directories(ssdrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssdrag_dem PUBLIC ssdrag::closure OpenMP::OpenMP_CXX Threads::Threads
-                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5)
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 ZLIB::ZLIB)
 ssdrag_set_warnings(ssdrag_dem)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake OPTIONAL)

@@ -15,7 +15,7 @@ esac
 
 # Debian 12 packages only (see README.md "Dependencies").
 packages=(g++ gfortran cmake ninja-build pkgconf
-          libeigen3-dev libnlopt-cxx-dev libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev
+          libeigen3-dev libnlopt-cxx-dev libhdf5-dev zlib1g-dev hdf5-tools libtomlplusplus-dev libcli11-dev
           libgtest-dev libgmock-dev libbenchmark-dev
           python3 python3-matplotlib python3-h5py)
 missing=()

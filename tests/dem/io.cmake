@@ -13,6 +13,13 @@ ssdrag_add_gtest(test_dem_io
           ${CMAKE_CURRENT_SOURCE_DIR}/io/test_background_files.cpp
   LIBS ssdrag::dem)
 
+# The run file's HDF5 layer (dem/src/io/h5.hpp, internal) against HDF5's own filters.
+find_package(HDF5 REQUIRED COMPONENTS C)
+ssdrag_add_gtest(test_dem_h5
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/test_h5_chunks.cpp
+  LIBS ssdrag::dem hdf5::hdf5)
+target_include_directories(test_dem_h5 PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/io)
+
 if(TARGET ssdrag-dem)
   ssdrag_add_gtest(test_dem_cli
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/test_cli.cpp

@@ -285,18 +285,19 @@ void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
       }
       const auto k = static_cast<hsize_t>(fixed_count_);
       constexpr hsize_t chunk = 16384;
-      h5::Appendable time(g, "time", H5T_NATIVE_DOUBLE, {}, chunk, "s");
+      const int zt = meta.threads;  // deflate threads (the run's: nothing else runs now)
+      h5::Appendable time(g, "time", H5T_NATIVE_DOUBLE, {}, chunk, "s", zt);
       std::optional<h5::Appendable> big, contacts, fixed, fixed_contacts;
       if (k >= 1) {
-        big.emplace(g, "big", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{3}, chunk, "N");
-        contacts.emplace(g, "contacts", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, chunk, "1");
+        big.emplace(g, "big", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{3}, chunk, "N", zt);
+        contacts.emplace(g, "contacts", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, chunk, "1", zt);
         h5::attr_string(big->id(), "description", "net contact force on the big (first fixed) particle");
         h5::attr_string(contacts->id(), "description",
                         "number of particles touching the big particle (interval mean if force_every > 1)");
       }
       if (k >= 2) {
-        fixed.emplace(g, "fixed", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{k, 3}, chunk, "N");
-        fixed_contacts.emplace(g, "fixed_contacts", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{k}, chunk, "1");
+        fixed.emplace(g, "fixed", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{k, 3}, chunk, "N", zt);
+        fixed_contacts.emplace(g, "fixed_contacts", H5T_NATIVE_DOUBLE, std::vector<hsize_t>{k}, chunk, "1", zt);
       }
       const std::size_t rec = record_doubles();
       const int in = ::open(paths_.force_spool.c_str(), O_RDONLY | O_CLOEXEC);
@@ -359,14 +360,17 @@ void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
         h5::attr_u64(sg, "step", s.step);
         const hsize_t n = s.p.id.size();
         std::vector<std::uint64_t> mat(s.p.material.begin(), s.p.material.end());
-        h5::write_dataset(sg, "position", H5T_NATIVE_DOUBLE, {n, 3}, s.p.position_m.data(), "m");
-        h5::write_dataset(sg, "velocity", H5T_NATIVE_DOUBLE, {n, 3}, s.p.velocity_m_s.data(), "m/s");
-        h5::write_dataset(sg, "angular_velocity", H5T_NATIVE_DOUBLE, {n, 3}, s.p.angular_velocity_rad_s.data(), "rad/s");
-        h5::write_dataset(sg, "diameter", H5T_NATIVE_DOUBLE, {n}, s.p.diameter_m.data(), "m");
-        h5::write_dataset(sg, "density", H5T_NATIVE_DOUBLE, {n}, s.p.density_kg_m3.data(), "kg/m^3");
-        h5::write_dataset(sg, "fixed", H5T_NATIVE_UINT8, {n}, s.p.fixed.data(), "1");
-        h5::write_dataset(sg, "id", H5T_NATIVE_UINT64, {n}, s.p.id.data(), "1");
-        h5::write_dataset(sg, "material", H5T_NATIVE_UINT64, {n}, mat.data(), "1");
+        const auto put = [&](const char* ds, hid_t type, std::vector<hsize_t> dims, const void* data, const char* units) {
+          h5::write_dataset(sg, ds, type, dims, data, units, true, meta.threads);
+        };
+        put("position", H5T_NATIVE_DOUBLE, {n, 3}, s.p.position_m.data(), "m");
+        put("velocity", H5T_NATIVE_DOUBLE, {n, 3}, s.p.velocity_m_s.data(), "m/s");
+        put("angular_velocity", H5T_NATIVE_DOUBLE, {n, 3}, s.p.angular_velocity_rad_s.data(), "rad/s");
+        put("diameter", H5T_NATIVE_DOUBLE, {n}, s.p.diameter_m.data(), "m");
+        put("density", H5T_NATIVE_DOUBLE, {n}, s.p.density_kg_m3.data(), "kg/m^3");
+        put("fixed", H5T_NATIVE_UINT8, {n}, s.p.fixed.data(), "1");
+        put("id", H5T_NATIVE_UINT64, {n}, s.p.id.data(), "1");
+        put("material", H5T_NATIVE_UINT64, {n}, mat.data(), "1");
         xdmf.push_back({k, s.time_s, n});
       }
     }
