@@ -109,11 +109,12 @@ void write_chunks(hid_t ds, const std::string& name, const void* data, std::size
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   const auto* bytes = static_cast<const unsigned char*>(data);
-  auto work = [&] {
+  auto compress_chunks = [&] {
     std::vector<unsigned char> padded, shuffled(chunk_bytes);
     for (std::size_t k = next++; k < chunks; k = next++) {
       const unsigned char* src = bytes + k * chunk_bytes;
-      const std::size_t have = static_cast<std::size_t>(std::min<hsize_t>(chunk_rows, rows - k * chunk_rows)) * row_bytes;
+      const auto rows_here = static_cast<std::size_t>(std::min<hsize_t>(chunk_rows, rows - k * chunk_rows));
+      const std::size_t have = rows_here * row_bytes;
       if (have < chunk_bytes) {  // the last chunk: H5Dwrite fills the rest with the fill value (0) and filters it all
         padded.assign(chunk_bytes, 0);
         std::memcpy(padded.data(), src, have);
@@ -127,6 +128,13 @@ void write_chunks(hid_t ds, const std::string& name, const void* data, std::size
         return;
       }
       out[k].resize(len);
+    }
+  };
+  auto work = [&]() noexcept {
+    try {
+      compress_chunks();
+    } catch (...) {  // an allocation failed: reported below, on the caller's thread
+      failed = true;
     }
   };
   std::vector<std::thread> helpers;
@@ -163,7 +171,8 @@ void write_dataset(hid_t loc, const std::string& name, hid_t type, const std::ve
     check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "set chunks of " + name);
     check(H5Pset_shuffle(dcpl), "set shuffle of " + name);
     check(H5Pset_deflate(dcpl, kDeflateLevel), "set deflate of " + name);
-    Handle ds = check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dataset " + name);
+    Handle ds =
+        check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dataset " + name);
     const std::size_t element = H5Tget_size(type);
     write_chunks(ds, name, data, static_cast<std::size_t>(row) * element, element, 0, dims[0], chunk[0], threads);
     if (!units.empty()) attr_string(ds, "units", units);
@@ -206,7 +215,8 @@ void Appendable::append(const void* data, hsize_t rows) {
   if (rows_ % chunk_rows_ == 0) {  // whole chunks from here on: filtered on threads_ threads
     const std::size_t element = H5Tget_size(type_);
     const hsize_t row = std::accumulate(row_dims_.begin(), row_dims_.end(), hsize_t{1}, std::multiplies<>());
-    write_chunks(ds_, name_, data, static_cast<std::size_t>(row) * element, element, rows_, rows, chunk_rows_, threads_);
+    write_chunks(ds_, name_, data, static_cast<std::size_t>(row) * element, element, rows_, rows, chunk_rows_,
+                 threads_);
     rows_ += rows;
     return;
   }

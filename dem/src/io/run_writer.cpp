@@ -360,8 +360,9 @@ void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
         h5::attr_u64(sg, "step", s.step);
         const hsize_t n = s.p.id.size();
         std::vector<std::uint64_t> mat(s.p.material.begin(), s.p.material.end());
-        const auto put = [&](const char* ds, hid_t type, std::vector<hsize_t> dims, const void* data, const char* units) {
-          h5::write_dataset(sg, ds, type, dims, data, units, true, meta.threads);
+        const auto put = [&](const char* ds, hid_t type, const std::vector<hsize_t>& dims, const void* data,
+                             const char* units) {
+          h5::write_dataset(sg, ds, type, dims, data, units, true, meta.threads);  // deflated on the run's threads
         };
         put("position", H5T_NATIVE_DOUBLE, {n, 3}, s.p.position_m.data(), "m");
         put("velocity", H5T_NATIVE_DOUBLE, {n, 3}, s.p.velocity_m_s.data(), "m/s");

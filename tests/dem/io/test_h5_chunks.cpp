@@ -20,7 +20,10 @@ namespace {
 /// Compressible, not trivial: a slow wave with a ramp (what positions and forces look like to deflate).
 std::vector<double> wave(std::size_t n) {
   std::vector<double> v(n);
-  for (std::size_t i = 0; i < n; ++i) v[i] = 1e-3 * std::sin(1e-3 * static_cast<double>(i)) + 1e-9 * static_cast<double>(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto x = static_cast<double>(i);
+    v[i] = 1e-3 * std::sin(1e-3 * x) + 1e-9 * x;
+  }
   return v;
 }
 
