@@ -103,6 +103,9 @@ void shuffle(const unsigned char* src, std::size_t bytes, std::size_t element_by
 void write_chunks(hid_t ds, const std::string& name, const void* data, std::size_t row_bytes,
                   std::size_t element_bytes, hsize_t first_row, hsize_t rows, hsize_t chunk_rows, int threads) {
   if (rows == 0) return;
+  if (chunk_rows == 0 || first_row % chunk_rows != 0)
+    throw RunFileError("HDF5: cannot write whole chunks of " + name + " from row " + std::to_string(first_row) +
+                       " (chunks of " + std::to_string(chunk_rows) + " rows)");
   const std::size_t chunk_bytes = static_cast<std::size_t>(chunk_rows) * row_bytes;
   const auto chunks = static_cast<std::size_t>((rows + chunk_rows - 1) / chunk_rows);
   std::vector<std::vector<unsigned char>> out(chunks);

@@ -132,5 +132,19 @@ TEST(H5Chunks, AppendsFromChunkBoundariesAndFromWithinAChunkReadBack) {
   EXPECT_EQ(ours, theirs);
 }
 
+TEST(H5Chunks, ChunksFromWithinAChunkAreRefusedByName) {
+  const test::ScratchDir dir;
+  Handle f = create_file(dir.file("refused.h5"));
+  Appendable a(f, "series", H5T_NATIVE_DOUBLE, {}, 16, "s", 2);
+  const std::vector<double> v = wave(40);
+  a.append(v.data(), 16);
+  try {
+    write_chunks(a.id(), "series", v.data(), sizeof(double), sizeof(double), 8, 16, 16, 2);
+    FAIL() << "row 8 is inside a chunk of 16";
+  } catch (const RunFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("series from row 8 (chunks of 16 rows)"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ssdrag::dem::io::h5
