@@ -8,11 +8,11 @@
 /// (final values), the lazy non-cruisers that may be near (index and step; their raw free-flight state only
 /// the first time, a copy that the worker catches up and keeps: the engine's own state is untouched), and a
 /// bit per particle saying which cruisers are lazy now. The cruisers themselves it never hands over: the
-/// sampler keeps its own copy of them (LaterSampler), made once. Why that copy holds the engine's bits at every later step: a cruiser flies at
-/// the common velocity v0 with zero force until the engine drops it (deflected, too close to another,
-/// removed), and dropping is for good; while it is one, its state at step s is the reference's chain of
-/// zero-force kicks and additions x += dt v from any earlier state of it, whoever does the additions and in
-/// how many goes (free_flight_catch_up.hpp).
+/// sampler keeps its own copy of them (LaterSampler), made once. Why that copy holds the engine's bits at every
+/// later step: a cruiser flies at the common velocity v0 with zero force until the engine drops it (deflected,
+/// too close to another, removed), and dropping is for good; while it is one, its state at step s is the
+/// reference's chain of zero-force kicks and additions x += dt v from any earlier state of it, whoever does the
+/// additions and in how many goes (free_flight_catch_up.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>

@@ -112,30 +112,27 @@ void write_chunks(hid_t ds, const std::string& name, const void* data, std::size
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   const auto* bytes = static_cast<const unsigned char*>(data);
-  auto compress_chunks = [&] {
-    std::vector<unsigned char> padded, shuffled(chunk_bytes);
-    for (std::size_t k = next++; k < chunks; k = next++) {
-      const unsigned char* src = bytes + k * chunk_bytes;
-      const auto rows_here = static_cast<std::size_t>(std::min<hsize_t>(chunk_rows, rows - k * chunk_rows));
-      const std::size_t have = rows_here * row_bytes;
-      if (have < chunk_bytes) {  // the last chunk: H5Dwrite fills the rest with the fill value (0) and filters it all
-        padded.assign(chunk_bytes, 0);
-        std::memcpy(padded.data(), src, have);
-        src = padded.data();
-      }
-      shuffle(src, chunk_bytes, element_bytes, shuffled.data());
-      uLongf len = compressBound(static_cast<uLong>(chunk_bytes));
-      out[k].resize(len);
-      if (compress2(out[k].data(), &len, shuffled.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel) != Z_OK) {
-        failed = true;
-        return;
-      }
-      out[k].resize(len);
-    }
-  };
   auto work = [&]() noexcept {
     try {
-      compress_chunks();
+      std::vector<unsigned char> padded, shuffled(chunk_bytes);
+      for (std::size_t k = next++; k < chunks; k = next++) {
+        const unsigned char* src = bytes + k * chunk_bytes;
+        const auto rows_here = static_cast<std::size_t>(std::min<hsize_t>(chunk_rows, rows - k * chunk_rows));
+        const std::size_t have = rows_here * row_bytes;
+        if (have < chunk_bytes) {  // the last chunk: H5Dwrite fills the rest with the fill value (0), filters it all
+          padded.assign(chunk_bytes, 0);
+          std::memcpy(padded.data(), src, have);
+          src = padded.data();
+        }
+        shuffle(src, chunk_bytes, element_bytes, shuffled.data());
+        uLongf len = compressBound(static_cast<uLong>(chunk_bytes));
+        out[k].resize(len);
+        if (compress2(out[k].data(), &len, shuffled.data(), static_cast<uLong>(chunk_bytes), kDeflateLevel) != Z_OK) {
+          failed = true;
+          return;
+        }
+        out[k].resize(len);
+      }
     } catch (...) {  // an allocation failed: reported below, on the caller's thread
       failed = true;
     }
@@ -167,22 +164,22 @@ void write_dataset(hid_t loc, const std::string& name, hid_t type, const std::ve
   Handle space = check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "create dataspace for " + name);
   Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "create property list");
   const hsize_t total = std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<>());
-  if (compress && !dims.empty() && total >= 4096 && dims[0] > 0) {
-    std::vector<hsize_t> chunk = dims;
-    const hsize_t row = total / dims[0];
+  const bool chunked = compress && !dims.empty() && total >= 4096 && dims[0] > 0;
+  const hsize_t row = chunked ? total / dims[0] : 0;
+  std::vector<hsize_t> chunk = dims;
+  if (chunked) {
     chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(row, 1)));
     check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "set chunks of " + name);
     check(H5Pset_shuffle(dcpl), "set shuffle of " + name);
     check(H5Pset_deflate(dcpl, kDeflateLevel), "set deflate of " + name);
-    Handle ds =
-        check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dataset " + name);
-    const std::size_t element = H5Tget_size(type);
-    write_chunks(ds, name, data, static_cast<std::size_t>(row) * element, element, 0, dims[0], chunk[0], threads);
-    if (!units.empty()) attr_string(ds, "units", units);
-    return;
   }
   Handle ds = check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dataset " + name);
-  if (total > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  if (chunked) {
+    const std::size_t element = H5Tget_size(type);
+    write_chunks(ds, name, data, static_cast<std::size_t>(row) * element, element, 0, dims[0], chunk[0], threads);
+  } else if (total > 0) {
+    check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  }
   if (!units.empty()) attr_string(ds, "units", units);
 }
 
