@@ -9,7 +9,8 @@ set(_ssdrag_dem_fast_env_file ${CMAKE_CURRENT_BINARY_DIR}/dem_fast_test_env.cmak
 file(WRITE ${_ssdrag_dem_fast_env_file}
   "set_tests_properties(FastPath.TwoThreadsSameAsOne FastPath.TwoThreadsLargeActiveSetMatchesReference PROPERTIES ENVIRONMENT_MODIFICATION \"OMP_WAIT_POLICY=set:PASSIVE\")\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_ssdrag_dem_fast_env_file})
-# Exact free flight (detail::repeated_add) against the plain loop of additions.
+# Exact free flight (detail::repeated_add, the catch-up's repeated_add_lanes) against the plain loop of additions.
 ssdrag_add_gtest(test_dem_free_flight
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fast/test_free_flight.cpp
   LIBS ssdrag::dem)
+target_include_directories(test_dem_free_flight PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/fast)

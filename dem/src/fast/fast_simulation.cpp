@@ -195,7 +195,6 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> far_slots;
   std::vector<std::uint8_t> hit;        ///< rereference: per active particle, moved far / within reach
   std::vector<double> act_h;            ///< rereference: per active particle, half-skin
-  FreeFlightCatchUp catcher;
   std::vector<std::uint64_t> near_bits;  ///< candidates of near_candidates by setup index (bit set)
   std::vector<std::uint64_t> cruiser_bits;  ///< cruiser[i] as a bit per particle (what export_near_later copies)
   std::shared_ptr<LaterSampler> sampler;    ///< made by the first export_near_later; used on the sampling thread
@@ -284,7 +283,7 @@ struct FastSimulation::Impl {
     for (const std::uint32_t i : list) {
       if (alive[i] != 0 && slot[i] == kNone && tp[i] < s) scratch.push_back(i);
     }
-    st.caught_up_steps += catcher.run(free_flight(), scratch, s, dt, setup.threads);
+    st.caught_up_steps += advance_free_flight(free_flight(), scratch, s, dt);
   }
 
   /// The lazy state of every particle (setup index), for the catch-up.

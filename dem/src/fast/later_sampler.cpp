@@ -81,7 +81,7 @@ void LaterSampler::near_cruisers(std::uint64_t s, const Vec3& c, double half, co
     candidates_.push_back(static_cast<std::uint32_t>(e));
     if (c_.tp[e] < s) behind_.push_back(static_cast<std::uint32_t>(e));
   }
-  catcher_.run(c_.arrays(), behind_, s, dt_, 1);
+  advance_free_flight(c_.arrays(), behind_, s, dt_);
   for (const std::uint32_t e : candidates_) {
     if (cube_distance(c_.x[e], c_.y[e], c_.z[e], c) < half + c_.radius_m[e])
       kept_[c_.index[e] >> 6] |= std::uint64_t{1} << (c_.index[e] & 63);
@@ -119,7 +119,7 @@ void LaterSampler::near_lazy(const NearHandover& h) {
     lazy_kept_.push_back(e);
     if (seen_.tp[e] < s) behind_.push_back(e);
   }
-  catcher_.run(seen_.arrays(), behind_, s, dt_, 1);
+  advance_free_flight(seen_.arrays(), behind_, s, dt_);
   std::size_t kept = 0;
   for (const std::uint32_t e : lazy_kept_) {
     if (cube_distance(seen_.x[e], seen_.y[e], seen_.z[e], h.centre_m) < h.half_m + seen_.radius_m[e]) lazy_kept_[kept++] = e;

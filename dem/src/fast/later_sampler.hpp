@@ -101,7 +101,6 @@ class LaterSampler {
   // Scratch.
   std::vector<std::uint32_t> candidates_, behind_, lazy_kept_;
   std::vector<std::uint64_t> kept_;
-  FreeFlightCatchUp catcher_;
 };
 
 }  // namespace ssdrag::dem::fast
