@@ -128,6 +128,7 @@ struct FastSimulation::Impl {
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
+  double r_max_all = 0.0;  ///< the largest radius of all particles (setup): the samples' candidate reach
   double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};  ///< setup.bounds as arrays (exit estimates)
   std::vector<std::uint32_t> exit_order;  ///< the cruisers of the last regrid by exit estimate (exit_est)
   std::vector<std::uint64_t> exit_est;
@@ -1391,6 +1392,7 @@ struct FastSimulation::Impl {
   }
 
   void finish_setup() {
+    for (const double r : p.radius_m) r_max_all = std::max(r_max_all, r);
     cruiser_bits.assign((p.size() + 63) / 64, 0);
     for (std::uint32_t i = 0; i < p.size(); ++i) {
       if (p.fixed[i] != 0) continue;
@@ -1543,11 +1545,9 @@ struct FastSimulation::Impl {
   /// non-cruisers by their free-flight position, and (if `lazy_cruisers`) lazy cruisers from the co-moving
   /// grid.
   void near_candidates(const Vec3& c, double half, bool lazy_cruisers) {
-    double r_max = 0.0;
-    for (std::size_t k = 0; k < fixed_index.size(); ++k) r_max = std::max(r_max, p.radius_m[fixed_index[k]]);
-    r_max = std::max(r_max, r_cruiser_max);
-    for (const std::uint32_t i : nc) r_max = std::max(r_max, p.radius_m[i]);
-    const double reach = half + r_max + 2.0 * margin;  // margin: extrapolation and grid rounding
+    // Any particle's radius bounds the reach (a scan of the non-cruisers' radii per sample cost as much as the
+    // scan of their positions below); margin: extrapolation and grid rounding.
+    const double reach = half + r_max_all + 2.0 * margin;
     auto near = [&](double x, double y, double z) { return cube_distance(x, y, z, c) < reach; };
     near_ids.clear();
     for (std::size_t k = 0; k < act_idx.size(); ++k) {
