@@ -18,7 +18,9 @@ struct FreeFlightArrays {
   std::uint64_t* tp;
 };
 
-/// x[l] after n[l] additions x[l] += c[l] (each rounded: the loop's bits), for lanes l < m.
+/// x[l] after n[l] additions x[l] += c[l] (each rounded: the loop's bits), for lanes l < m. Assumes the default
+/// floating-point environment (round to nearest) and x not aliasing c; a NaN result may carry c's payload
+/// where the loop keeps x's (IEEE leaves that open).
 void repeated_add_lanes(double* x, const double* c, const std::uint64_t* n, std::size_t m);
 
 /// Brings the particles `ids` (each listed once, every tp[i] < s) to step s, and sets their tp to s.
