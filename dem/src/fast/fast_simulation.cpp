@@ -1545,8 +1545,8 @@ struct FastSimulation::Impl {
   /// non-cruisers by their free-flight position, and (if `lazy_cruisers`) lazy cruisers from the co-moving
   /// grid.
   void near_candidates(const Vec3& c, double half, bool lazy_cruisers) {
-    // Any particle's radius bounds the reach (a scan of the non-cruisers' radii per sample cost as much as the
-    // scan of their positions below); margin: extrapolation and grid rounding.
+    // The largest radius of the setup bounds every candidate's (no scan of the radii per sample; a larger
+    // reach only adds candidates, which are tested exactly); margin: extrapolation and grid rounding.
     const double reach = half + r_max_all + 2.0 * margin;
     auto near = [&](double x, double y, double z) { return cube_distance(x, y, z, c) < reach; };
     near_ids.clear();
