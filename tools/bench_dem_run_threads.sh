@@ -10,18 +10,21 @@
 #              case and round (this machine is noisy: compare within a row)
 # Needs: cmake, ninja, g++, hdf5-tools (h5diff, h5ls), /usr/bin/time (package time). ~1 min per case and round.
 set -euo pipefail
+CALLER=$(pwd)
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
+# --build-dir and --out name directories as usual: relative to where the script is called from.
+from_caller() { case "$1" in /*) printf '%s\n' "$1" ;; *) printf '%s\n' "$CALLER/$1" ;; esac; }
 CASES="5 10 15"
 REPEAT=1
-BUILD=build-fast
+BUILD="$ROOT/build-fast"
 OUT=/tmp/ssdrag_bench_run_threads
 while [ $# -gt 0 ]; do
   case "$1" in
     --cases) CASES=$2; shift 2 ;;
     --repeat) REPEAT=$2; shift 2 ;;
-    --build-dir) BUILD=$2; shift 2 ;;
-    --out) OUT=$2; shift 2 ;;
+    --build-dir) BUILD=$(from_caller "$2"); shift 2 ;;
+    --out) OUT=$(from_caller "$2"); shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -36,7 +39,7 @@ else
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_BUILD_CALIBRATE=OFF >/dev/null
 fi
 cmake --build "$BUILD" -j2 --target ssdrag-dem >/dev/null
-DEM="$ROOT/$BUILD/dem/ssdrag-dem"
+DEM="$BUILD/dem/ssdrag-dem"
 mkdir -p "$OUT"
 
 wall_of() { awk '/Elapsed \(wall clock\)/ {n=split($8,a,":"); s=0; for(i=1;i<=n;i++) s=s*60+a[i]; printf "%.2f", s}' "$1"; }

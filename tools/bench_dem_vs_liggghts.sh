@@ -14,11 +14,14 @@
 # Prints a Markdown table: case, particles, steps, wall times, ratios, ns per particle-step, peak memory, and
 # the mean force on the big sphere from LIGGGHTS and from ssdrag.
 set -euo pipefail
+CALLER=$(pwd)
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
+# --build-dir and --out name directories as usual: relative to where the script is called from.
+from_caller() { case "$1" in /*) printf '%s\n' "$1" ;; *) printf '%s\n' "$CALLER/$1" ;; esac; }
 FRACTION=0.1
 CASES="5 10 15"
-BUILD=build-fast
+BUILD="$ROOT/build-fast"
 OUT=/tmp/ssdrag_bench_dem
 REFERENCE=0
 while [ $# -gt 0 ]; do
@@ -26,8 +29,8 @@ while [ $# -gt 0 ]; do
     --fraction) FRACTION=$2; shift 2 ;;
     --full) FRACTION=1; shift ;;
     --cases) CASES=$2; shift 2 ;;
-    --build-dir) BUILD=$2; shift 2 ;;
-    --out) OUT=$2; shift 2 ;;
+    --build-dir) BUILD=$(from_caller "$2"); shift 2 ;;
+    --out) OUT=$(from_caller "$2"); shift 2 ;;
     --reference) REFERENCE=1; shift ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
@@ -43,7 +46,7 @@ else
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_BUILD_CALIBRATE=OFF >/dev/null
 fi
 cmake --build "$BUILD" -j2 --target bench_dem_fast_case >/dev/null
-BENCH="$ROOT/$BUILD/benchmarks/dem/bench_dem_fast_case"
+BENCH="$BUILD/benchmarks/dem/bench_dem_fast_case"
 mkdir -p "$OUT"
 
 field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }                         # key=value from a line
