@@ -841,7 +841,7 @@ struct FastSimulation::Impl {
 
   /// Active particles that left their reference path by more than d: their cold pairs become hot (the
   /// partners join the active set), before this step's force evaluation.
-  void reheat(std::uint64_t s, bool flagged_blocks_only) {
+  void reheat(std::uint64_t s) {
     const double tau = dt * static_cast<double>(s - epoch_step);
     add_keys.clear();
     newcomers.clear();
@@ -855,8 +855,10 @@ struct FastSimulation::Impl {
       heat(act_idx[k]);
     };
     // The kernel's test, in the same order: skipping the blocks where it found no deviation skips only
-    // particles this test rejects. Particles appended since (promotions) are all checked.
-    const std::size_t checked = flagged_blocks_only ? std::min(dev_block_n, n) : 0;
+    // particles this test rejects -- nothing since the kernel moved a reference path but re-references, which
+    // leave the particles they move without cold pairs (d = inf). Particles appended since (promotions,
+    // re-references) are all checked.
+    const std::size_t checked = std::min(dev_block_n, n);
     for (std::size_t b0 = 0; b0 < checked; b0 += kernels::kDeviationBlock) {
       if (dev_block[b0 / kernels::kDeviationBlock] == 0) continue;
       for (std::size_t k = b0; k < std::min(checked, b0 + kernels::kDeviationBlock); ++k) check(k);
@@ -1376,7 +1378,7 @@ struct FastSimulation::Impl {
       if ((why & kMovedFar) != 0 && !rereference(s)) {
         rebuild(s);
       } else if (check_paths || (why & kMovedFar) != 0) {
-        reheat(s, (why & kMovedFar) == 0);  // a re-reference moved paths the kernel did not see
+        reheat(s);
       }
     }
     if (s >= next_activation) activate_exiting(s);
