@@ -31,13 +31,14 @@ template <bool kPendingKick>
   int outside = 0, far = 0, deflected = 0, deviated = 0, fast = 0;
   std::uint8_t* __restrict dev_block = a.deviated_block;
   std::uint8_t* __restrict out_block = a.outside_block;
+  std::uint8_t* __restrict defl_block = a.deflected_block;
   // In blocks, so that a re-heat (a scan of every active particle for deviations) visits only the blocks
   // where one occurred: with ~10^4 active particles in dense streams that scan was ~10 % of a run. Per block
   // two loops, the kick and drift, then the checks on the block's new x and v (still in L1): one loop over
   // all ~30 arrays spilled vector registers (the split: 3-4 % faster on the paper's cases, 8-15 % dense).
   for (std::size_t b0 = 0; b0 < n; b0 += kDeviationBlock) {
     const std::size_t b1 = std::min(n, b0 + kDeviationBlock);
-    int dev = 0, leaving = 0;
+    int dev = 0, leaving = 0, defl = 0;
 #pragma omp simd reduction(| : leaving)
     for (std::size_t i = b0; i < b1; ++i) {
       // integrate::half_kick (twice with a pending kick: the previous step's second half kick, then this
@@ -57,12 +58,12 @@ template <bool kPendingKick>
       const bool in = xi >= lox && xi <= hix && yi >= loy && yi <= hiy && zi >= loz && zi <= hiz;
       leaving |= (fr[i] != 0.0 && !in) ? 1 : 0;
     }
-#pragma omp simd reduction(| : far, deflected, dev, fast)
+#pragma omp simd reduction(| : far, defl, dev, fast)
     for (std::size_t i = b0; i < b1; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i], vxi = vx[i], vyi = vy[i], vzi = vz[i];
       const double dx = xi - rx[i] - sx, dy = yi - ry[i] - sy, dz = zi - rz[i] - sz;
       far |= (dx * dx + dy * dy + dz * dz > al[i]) ? 1 : 0;
-      deflected |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
+      defl |= (cr[i] != 0.0 && !(vxi == ux && vyi == uy && vzi == uz)) ? 1 : 0;
       // Deviation from the reference path x_ref + v_ref t, and how fast it can grow (|v - v_ref| dt).
       const double ex = xi - rx[i] - qx[i] * tau, ey = yi - ry[i] - qy[i] * tau, ez = zi - rz[i] - qz[i] * tau;
       dev |= (ex * ex + ey * ey + ez * ez > dv2[i]) ? 1 : 0;
@@ -71,7 +72,9 @@ template <bool kPendingKick>
     }
     dev_block[b0 / kDeviationBlock] = static_cast<std::uint8_t>(dev);
     out_block[b0 / kDeviationBlock] = static_cast<std::uint8_t>(leaving);
+    defl_block[b0 / kDeviationBlock] = static_cast<std::uint8_t>(defl);
     deviated |= dev;
+    deflected |= defl;
     outside |= leaving;
   }
   FirstHalf out;

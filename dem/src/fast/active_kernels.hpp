@@ -38,6 +38,9 @@ struct ActiveArrays {
   /// The same blocking: 1 where a free particle of the block is outside the bounds (so a removal visits only
   /// those blocks), else 0.
   std::uint8_t* outside_block = nullptr;
+  /// The same blocking: 1 where a cruiser of the block changed velocity (so a promotion visits only those
+  /// blocks), else 0.
+  std::uint8_t* deflected_block = nullptr;
 };
 
 /// Particles per entry of ActiveArrays::deviated_block.
@@ -67,8 +70,8 @@ struct FirstHalfParams {
 };
 
 /// [The previous step's second half kick, if pending,] the half kick, drift, and the checks of the step
-/// (bounds, displacement, deflected cruisers, deviations: bounds and deviations also per block in
-/// a.outside_block and a.deviated_block), in one sweep
+/// (bounds, displacement, deflected cruisers, deviations: bounds, deflections and deviations also per block
+/// in a.outside_block, a.deflected_block and a.deviated_block), in one sweep
 /// over blocks of kDeviationBlock particles (per block the kicks and drift, then the checks).
 FirstHalf kick_drift_check(const ActiveArrays& a, const FirstHalfParams& p);
 

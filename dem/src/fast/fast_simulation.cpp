@@ -160,7 +160,8 @@ struct FastSimulation::Impl {
   bool kick_pending = false;                  ///< the last step's second half kick is not yet applied (advance)
   std::vector<std::uint8_t> dev_block;        ///< the step's kick_drift_check: a deviation in this block
   std::vector<std::uint8_t> out_block;        ///< the step's kick_drift_check: a particle outside in this block
-  std::size_t dev_block_n = 0;                ///< active particles when dev_block, out_block were written
+  std::vector<std::uint8_t> defl_block;       ///< the step's kick_drift_check: a deflected cruiser in this block
+  std::size_t dev_block_n = 0;                ///< active particles when the block flags were written
   // Cold pairs of the epoch (keys ascending), whether re-heated, and each particle's cold pairs (CSR over
   // the particles that have any; cold_slot: setup index -> row).
   std::vector<std::uint64_t> cold;
@@ -1070,9 +1071,15 @@ struct FastSimulation::Impl {
   void promote(std::uint64_t s) {
     ++st.promotions;
     deflected.clear();
-    for (std::size_t k = 0; k < act_idx.size(); ++k) {
-      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
-        deflected.push_back(act_idx[k]);
+    // The kernel's test, in the same order, in the blocks where it found a deflection (right after it: no
+    // particle was appended since, removed ones are no cruisers).
+    const std::size_t n = std::min(dev_block_n, act_idx.size());
+    for (std::size_t b0 = 0; b0 < n; b0 += kernels::kDeviationBlock) {
+      if (defl_block[b0 / kernels::kDeviationBlock] == 0) continue;
+      for (std::size_t k = b0; k < std::min(n, b0 + kernels::kDeviationBlock); ++k) {
+        if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
+          deflected.push_back(act_idx[k]);
+      }
     }
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     add_keys.clear();
@@ -1353,8 +1360,10 @@ struct FastSimulation::Impl {
     kernels::ActiveArrays av = view();
     dev_block.resize((av.n + kernels::kDeviationBlock - 1) / kernels::kDeviationBlock);
     out_block.resize(dev_block.size());
+    defl_block.resize(dev_block.size());
     av.deviated_block = dev_block.data();
     av.outside_block = out_block.data();
+    av.deflected_block = defl_block.data();
     dev_block_n = av.n;
     const kernels::FirstHalf fh = kernels::kick_drift_check(av, fp);
     int why = 0;
