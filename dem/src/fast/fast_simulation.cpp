@@ -478,6 +478,7 @@ struct FastSimulation::Impl {
   /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within
   /// R_i + R_j + skin, decides the active set, carries the springs over.
   void rebuild(std::uint64_t s) {
+    add_keys.clear();  // pairs added by this step's partial builds: this build lists every pair anew
     ++builds;
     ++st.epochs;
     step_at_build = s;
@@ -672,7 +673,6 @@ struct FastSimulation::Impl {
   /// stepped for up to an epoch before leaving: 17 % of the active particle-steps of the paper's d_b = 5 d_s
   /// case, 7 % at 15 d_s.
   void activate_exiting(std::uint64_t s) {
-    add_keys.clear();
     newcomers.clear();
     activate_cruisers_exiting(s, newcomers);
     while (exit_queue_cursor < exit_queue.size() && exit_queue[exit_queue_cursor].first <= s) {
@@ -747,13 +747,13 @@ struct FastSimulation::Impl {
   /// particles were stepped from the build on: most of the listed pairs of a scattered cloud approach late in
   /// the epoch or beyond it.
   void wake_pairs(std::uint64_t s) {
-    add_keys.clear();
     newcomers.clear();
+    const std::size_t listed = add_keys.size();
     // A pair re-heated already (a member left its path) is skipped by heat_pair.
     while (wake_cursor < wake_queue.size() && wake_queue[wake_cursor].first <= s) {
       heat_pair(wake_queue[wake_cursor++].second);
     }
-    if (!add_keys.empty()) {
+    if (add_keys.size() > listed) {
       ++st.pair_wakes;
       admit(s);
     }
@@ -844,8 +844,8 @@ struct FastSimulation::Impl {
   /// partners join the active set), before this step's force evaluation.
   void reheat(std::uint64_t s) {
     const double tau = dt * static_cast<double>(s - epoch_step);
-    add_keys.clear();
     newcomers.clear();
+    const std::size_t listed = add_keys.size();
     const std::size_t n = act_idx.size();
     auto check = [&](std::size_t k) {
       if (!(act_dev2[k] < std::numeric_limits<double>::infinity())) return;
@@ -865,7 +865,7 @@ struct FastSimulation::Impl {
       for (std::size_t k = b0; k < std::min(checked, b0 + kernels::kDeviationBlock); ++k) check(k);
     }
     for (std::size_t k = checked; k < n; ++k) check(k);
-    if (add_keys.empty()) return;
+    if (add_keys.size() == listed) return;
     ++st.reheats;
     admit(s);
   }
@@ -912,7 +912,6 @@ struct FastSimulation::Impl {
     act_h.resize(n);
     for (std::size_t m = 0; m < n; ++m) act_h[m] = hskin(act_idx[m]);
     ++st.rereferences;
-    add_keys.clear();
     newcomers.clear();
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     const double lab_drift = norm(v0) * tau + 2.0 * margin;  // lab-frame motion of the co-moving frame since the build
@@ -974,16 +973,24 @@ struct FastSimulation::Impl {
     return true;
   }
 
-  /// The end of every partial build (promote, reheat, rereference): the lazy newcomers, brought to step s,
-  /// join the active arrays, and the added pairs are merged into the list.
+  /// The end of every partial build (promote, reheat, rereference, wakes, exits): the lazy newcomers, brought
+  /// to step s, join the active arrays. The pairs it added wait in add_keys for merge_added_pairs, once per
+  /// step before the force evaluation: a dense stream has ~2 partial builds in a step with any, and each merge
+  /// moves up to thousands of listed pairs; nothing between them reads the list.
   void admit(std::uint64_t s) {
     std::sort(newcomers.begin(), newcomers.end());
     newcomers.erase(std::unique(newcomers.begin(), newcomers.end()), newcomers.end());
     catch_up(newcomers, s);
     for (const std::uint32_t j : newcomers) append_active(j, s);
+  }
+
+  /// The pairs the step's partial builds added (add_keys) merged into the list.
+  void merge_added_pairs() {
+    if (add_keys.empty()) return;
     std::sort(add_keys.begin(), add_keys.end());
     add_keys.erase(std::unique(add_keys.begin(), add_keys.end()), add_keys.end());
     merge_keys();
+    add_keys.clear();
   }
 
   /// keys += add_keys (sorted, unique; new pairs start with a zero spring), with their local indices. In place:
@@ -1082,7 +1089,6 @@ struct FastSimulation::Impl {
       }
     }
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
-    add_keys.clear();
     newcomers.clear();
     for (const std::uint32_t c : deflected) {  // queried before any is demoted: pairs among them are found
       const std::uint32_t kc = slot[c];
@@ -1392,6 +1398,7 @@ struct FastSimulation::Impl {
     }
     if (s >= next_activation) activate_exiting(s);
     if (s >= next_wake) wake_pairs(s);
+    merge_added_pairs();
     evaluate_forces(dt);
     // The reference integrator's second half kick (integrate/velocity_verlet.cpp) on the active particles is
     // left to the next step's kernel (the same expressions, so the same bits); until then vel() and ang()
