@@ -840,6 +840,21 @@ struct FastSimulation::Impl {
     return d * d;
   }
 
+  /// f(k) for the active slots k < n in the blocks (kernels::kDeviationBlock slots each) flagged in `block` by
+  /// the step's kick_drift_check (blocks without a flag hold no slot its test would pick).
+  template <class F>
+  void for_flagged(const std::vector<std::uint8_t>& block, std::size_t n, F&& f) const {
+    for (std::size_t b0 = 0; b0 < n; b0 += kernels::kDeviationBlock) {
+      if (block[b0 / kernels::kDeviationBlock] == 0) continue;
+      for (std::size_t k = b0; k < std::min(n, b0 + kernels::kDeviationBlock); ++k) f(k);
+    }
+  }
+
+  /// Active slot k holds a cruiser (at the last build) whose velocity is no longer v0 (kick_drift_check's test).
+  [[nodiscard]] bool cruiser_deflected(std::size_t k) const {
+    return act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z);
+  }
+
   /// Active particles that left their reference path by more than d: their cold pairs become hot (the
   /// partners join the active set), before this step's force evaluation.
   void reheat(std::uint64_t s) {
@@ -860,10 +875,7 @@ struct FastSimulation::Impl {
     // leave the particles they move without cold pairs (d = inf). Particles appended since (promotions,
     // re-references) are all checked.
     const std::size_t checked = std::min(dev_block_n, n);
-    for (std::size_t b0 = 0; b0 < checked; b0 += kernels::kDeviationBlock) {
-      if (dev_block[b0 / kernels::kDeviationBlock] == 0) continue;
-      for (std::size_t k = b0; k < std::min(checked, b0 + kernels::kDeviationBlock); ++k) check(k);
-    }
+    for_flagged(dev_block, checked, check);
     for (std::size_t k = checked; k < n; ++k) check(k);
     if (add_keys.size() == listed) return;
     ++st.reheats;
@@ -1080,14 +1092,9 @@ struct FastSimulation::Impl {
     deflected.clear();
     // The kernel's test, in the same order, in the blocks where it found a deflection (right after it: no
     // particle was appended since, removed ones are no cruisers).
-    const std::size_t n = std::min(dev_block_n, act_idx.size());
-    for (std::size_t b0 = 0; b0 < n; b0 += kernels::kDeviationBlock) {
-      if (defl_block[b0 / kernels::kDeviationBlock] == 0) continue;
-      for (std::size_t k = b0; k < std::min(n, b0 + kernels::kDeviationBlock); ++k) {
-        if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z))
-          deflected.push_back(act_idx[k]);
-      }
-    }
+    for_flagged(defl_block, std::min(dev_block_n, act_idx.size()), [&](std::size_t k) {
+      if (cruiser_deflected(k)) deflected.push_back(act_idx[k]);
+    });
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     newcomers.clear();
     for (const std::uint32_t c : deflected) {  // queried before any is demoted: pairs among them are found
@@ -1271,15 +1278,12 @@ struct FastSimulation::Impl {
     const std::size_t n = dev_block_n;
     const Bounds& b = setup.bounds;
     gone.clear();
-    for (std::size_t b0 = 0; b0 < n; b0 += kernels::kDeviationBlock) {
-      if (out_block[b0 / kernels::kDeviationBlock] == 0) continue;
-      for (std::size_t k = b0; k < std::min(n, b0 + kernels::kDeviationBlock); ++k) {
-        if (act_free[k] == 0.0) continue;
-        const bool inside = act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y &&
-                            act.y[k] <= b.hi.y && act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
-        if (!inside) gone.push_back(static_cast<std::uint32_t>(k));
-      }
-    }
+    for_flagged(out_block, n, [&](std::size_t k) {
+      if (act_free[k] == 0.0) return;
+      const bool inside = act.x[k] >= b.lo.x && act.x[k] <= b.hi.x && act.y[k] >= b.lo.y && act.y[k] <= b.hi.y &&
+                          act.z[k] >= b.lo.z && act.z[k] <= b.hi.z;
+      if (!inside) gone.push_back(static_cast<std::uint32_t>(k));
+    });
     if (gone.empty()) return;
     std::sort(gone.begin(), gone.end(), [&](std::uint32_t a, std::uint32_t c) { return act_idx[a] < act_idx[c]; });
     for (const std::uint32_t k : gone) {
@@ -1339,7 +1343,7 @@ struct FastSimulation::Impl {
       if (wx * wx + wy * wy + wz * wz > growth * growth) return kFull;  // a deviation could outgrow the margin
     }
     for (std::size_t k = 0; k < n; ++k) {
-      if (act_cruiser[k] != 0.0 && !(act.vx[k] == v0.x && act.vy[k] == v0.y && act.vz[k] == v0.z)) why |= kDeflected;
+      if (cruiser_deflected(k)) why |= kDeflected;
     }
     return why;
   }
