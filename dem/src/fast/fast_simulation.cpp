@@ -150,6 +150,12 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> pa, pb;
   std::vector<double> contact2;  ///< per pair: (R_a + R_b)^2, the touching test's bound [m^2]
   std::vector<Vec3> spring;
+  /// The pairs that touched at the last force evaluation (ascending), kept valid through merges, removals and
+  /// installs: only they can hold a nonzero spring, so only they need the apart rule's zeroing (a loop over
+  /// every listed pair was ~3 % of a paper case, ~4.5 % of a dense one). sprung_all: check every pair once
+  /// (before the first evaluation and after a resume).
+  std::vector<std::uint32_t> sprung;
+  bool sprung_all = true;
   std::vector<std::uint8_t> touch;
   std::vector<double> pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz;
   std::vector<std::uint32_t> touching;       ///< listed pairs that touch now, ascending
@@ -1021,6 +1027,11 @@ struct FastSimulation::Impl {
     }
     add_keys.resize(kept);
     if (kept == 0) return;
+    // Old pair q moves up by the number of keys inserted at or below it.
+    for (std::size_t e = 0, i = 0; e < sprung.size(); ++e) {
+      while (i < kept && insert_at[i] <= sprung[e]) ++i;
+      sprung[e] += static_cast<std::uint32_t>(i);
+    }
     const std::size_t n = keys.size(), np = n + kept;
     keys.resize(np);
     spring.resize(np);
@@ -1055,11 +1066,16 @@ struct FastSimulation::Impl {
   void install(std::uint64_t s) {
     new_spring.assign(new_keys.size(), Vec3{});
     {
-      std::size_t a = 0;
+      std::size_t a = 0, e = 0, kept = 0;
       for (std::size_t q = 0; q < new_keys.size(); ++q) {
         while (a < keys.size() && keys[a] < new_keys[q]) ++a;
-        if (a < keys.size() && keys[a] == new_keys[q]) new_spring[q] = spring[a];
+        if (a < keys.size() && keys[a] == new_keys[q]) {
+          new_spring[q] = spring[a];
+          while (e < sprung.size() && sprung[e] < a) ++e;
+          if (e < sprung.size() && sprung[e] == a) sprung[kept++] = static_cast<std::uint32_t>(q), ++e;
+        }
       }
+      sprung.resize(kept);
     }
     keys.swap(new_keys);
     spring.swap(new_spring);
@@ -1217,8 +1233,15 @@ struct FastSimulation::Impl {
     const std::size_t nt_pairs = kernels::touching_pairs(np, pa.data(), pb.data(), act.x.data(), act.y.data(),
                                                          act.z.data(), contact2.data(), touch.data(),
                                                          touching.data());
-    for (std::size_t q = 0; q < np; ++q) {
-      if (touch[q] == 0) spring[q] = Vec3{};  // reference rule: springs are zero while apart
+    // The reference's rule: springs are zero while apart.
+    if (sprung_all) {
+      for (std::size_t q = 0; q < np; ++q) {
+        if (touch[q] == 0) spring[q] = Vec3{};
+      }
+    } else {
+      for (const std::uint32_t q : sprung) {
+        if (touch[q] == 0) spring[q] = Vec3{};
+      }
     }
     const Particles& a = act;
     auto pair = [&](std::size_t q) {
@@ -1248,6 +1271,8 @@ struct FastSimulation::Impl {
       pair(touching[e]);
       add(touching[e]);
     }
+    sprung.assign(touching.begin(), touching.begin() + static_cast<std::ptrdiff_t>(nt_pairs));
+    sprung_all = false;
     read_fixed_contacts();
   }
 
@@ -1305,13 +1330,17 @@ struct FastSimulation::Impl {
       act.fx[k] = 0.0; act.fy[k] = 0.0; act.fz[k] = 0.0;
       act.tx[k] = 0.0; act.ty[k] = 0.0; act.tz[k] = 0.0;
     }
-    std::size_t w = 0;
+    std::size_t w = 0, e = 0, kept = 0;
     for (std::size_t q = 0; q < keys.size(); ++q) {
+      const bool sprung_q = e < sprung.size() && sprung[e] == q;
+      e += sprung_q ? 1 : 0;
       if (alive[contact::key_first(keys[q])] == 0 || alive[contact::key_second(keys[q])] == 0) continue;
+      if (sprung_q) sprung[kept++] = static_cast<std::uint32_t>(w);
       keys[w] = keys[q];
       spring[w] = spring[q];
       ++w;
     }
+    sprung.resize(kept);
     if (w == keys.size()) return;  // no pair dropped: pa, pb (slots) are unchanged
     keys.resize(w);
     spring.resize(w);
@@ -1655,6 +1684,7 @@ FastSimulation::FastSimulation(const SimulationSetup& setup, const EngineState& 
     m.spring[q] = hst.spring_m;
     m.touch[q] = 1;
   }
+  m.sprung_all = true;  // the springs just read: the next evaluation checks every pair
   m.count_fixed_contacts();
 }
 
@@ -1739,10 +1769,12 @@ std::vector<ListedPair> FastSimulation::listed_pairs() const {
   };
   std::vector<ListedPair> out;
   for (const auto* list : {&m.keys, &m.cold}) {
-    for (const std::uint64_t key : *list) {
-      const std::uint32_t a = contact::key_first(key), b = contact::key_second(key);
+    for (std::size_t q = 0; q < list->size(); ++q) {
+      const std::uint32_t a = contact::key_first((*list)[q]), b = contact::key_second((*list)[q]);
       if (m.alive[a] == 0 || m.alive[b] == 0) continue;
-      out.push_back({m.p.id[a], m.p.id[b], where(a), where(b), list == &m.keys});
+      const bool hot = list == &m.keys;
+      if (!hot && m.cold_done[q] != 0) continue;  // re-heated: listed among the hot ones
+      out.push_back({m.p.id[a], m.p.id[b], where(a), where(b), hot, hot ? m.spring[q] : Vec3{}});
     }
   }
   return out;

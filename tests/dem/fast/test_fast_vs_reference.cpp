@@ -11,7 +11,9 @@
 #include <cmath>
 #include <deque>
 #include <functional>
+#include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -332,6 +334,55 @@ TEST(FastPath, TwoThreadsLargeActiveSetMatchesReference) {
   SimulationSetup s = stress(1728, 2.0, 1.2, 0, 19, 1.0);
   s.threads = 2;
   compare(s, 300, 100);
+}
+
+/// Steps the reference and the fast engine side by side; at every step every listed pair of the fast one holds
+/// the reference's spring if the pair touches (the reference's contact history) and exactly +0 otherwise (the
+/// reference zeroes a spring while its pair is apart; the fast engine zeroes only the pairs that touched at the
+/// last evaluation, tracked through merges, removals and builds). Returns the steps with a listed pair that
+/// touched at the last step and no longer does.
+std::size_t springs_as_the_reference(const SimulationSetup& s, int steps) {
+  Simulation ref(s);
+  FastSimulation fst(s);
+  std::size_t ended = 0;
+  std::set<std::pair<std::uint64_t, std::uint64_t>> touched_before;
+  for (int k = 1; k <= steps; ++k) {
+    ref.step();
+    fst.step();
+    std::map<std::pair<std::uint64_t, std::uint64_t>, Vec3> history;
+    for (const ContactHistoryEntry& h : ref.state().history) history[{h.id_a, h.id_b}] = h.spring_m;
+    bool any_ended = false;
+    for (const fast::ListedPair& q : fst.listed_pairs()) {
+      const std::pair<std::uint64_t, std::uint64_t> ab{std::min(q.id_a, q.id_b), std::max(q.id_a, q.id_b)};
+      const auto it = history.find(ab);
+      if (it == history.end()) {
+        any_ended = any_ended || touched_before.count(ab) != 0;
+        const bool plus_zero = q.spring_m.x == 0.0 && q.spring_m.y == 0.0 && q.spring_m.z == 0.0 &&
+                               !std::signbit(q.spring_m.x) && !std::signbit(q.spring_m.y) && !std::signbit(q.spring_m.z);
+        EXPECT_TRUE(plus_zero) << "step " << k << ": pair " << ab.first << "-" << ab.second << " apart with a spring";
+        if (!plus_zero) return ended;
+      } else {
+        EXPECT_TRUE(q.hot) << "step " << k << ": pair " << ab.first << "-" << ab.second << " touches while cold";
+        EXPECT_TRUE(same(q.spring_m, it->second)) << "step " << k << ": pair " << ab.first << "-" << ab.second;
+      }
+    }
+    ended += any_ended ? 1 : 0;
+    touched_before.clear();
+    for (const auto& [ab, spring] : history) touched_before.insert(ab);
+  }
+  return ended;
+}
+
+TEST(FastPath, SpringsAreZeroWhileApartAsInTheReference) {
+  // A dense stream (builds, promotions, re-references, wakes) and a fast one with rebels.
+  EXPECT_GT(springs_as_the_reference(stress(343, 0.5, 1.1, 0, 3, 0.0), 3000), 20u);
+  EXPECT_GT(springs_as_the_reference(stress(216, 5.0, 1.5, 12, 5, 0.0), 3000), 20u);
+  // A dense cloud with random velocities cut by the bounds: particles with listed pairs leave every few steps
+  // while pairs further down the list touch and part (removals drop pairs from the middle of the list).
+  SimulationSetup cloud = stress(729, 0.0, 1.05, 0, 7, 1.0);
+  cloud.bounds.lo = {-2.0e-3, -2.0e-3, 1.6e-3};
+  cloud.bounds.hi = {2.0e-3, 2.0e-3, 6.2e-3};
+  EXPECT_GT(springs_as_the_reference(cloud, 3000), 20u);
 }
 
 /// 27 small spheres (diameter d, ids 10-36) in a 3 x 3 x 3 block at x = 4 mm moving with (0, 0, -0.5) m/s:

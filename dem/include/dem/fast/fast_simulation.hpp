@@ -64,12 +64,15 @@ struct FastStats {
   std::size_t pairs = 0;             ///< listed pairs now
 };
 
-/// A pair on the epoch's list (for diagnostics): hot pairs are evaluated every step, cold ones cannot touch
-/// before a re-heat. Positions are the particles' current ones (lazy ones extrapolated, not caught up).
+/// A pair on the epoch's list (for diagnostics), each once: hot pairs are evaluated every step, cold ones
+/// cannot touch before a re-heat (which makes them hot). Positions are the particles' current ones (lazy ones extrapolated, not caught up); the
+/// tangential spring is the one the next force evaluation starts from (zero for cold pairs and, by the
+/// reference's rule, for every pair that did not touch at the last one).
 struct ListedPair {
   std::uint64_t id_a = 0, id_b = 0;
   Vec3 position_a_m{}, position_b_m{};
   bool hot = true;
+  Vec3 spring_m{};
 };
 
 class FastSimulation {
