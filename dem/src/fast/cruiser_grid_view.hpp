@@ -19,11 +19,12 @@ struct CruiserGridView {
   const std::uint8_t* live = nullptr;  ///< per entry: still a cruiser; null: every entry is taken
   double lo[3] = {0, 0, 0};
   double cell_m = 1.0;
+  double inv_cell_m = 1.0;  ///< 1 / cell_m: the cell of a coordinate is floor((q - lo) inv_cell_m), as binned
   std::int64_t dim[3] = {1, 1, 1};
   bool empty = true;
 
   [[nodiscard]] std::int64_t cell(double q, int a) const {
-    return static_cast<std::int64_t>(std::floor((q - lo[a]) / cell_m));
+    return static_cast<std::int64_t>(std::floor((q - lo[a]) * inv_cell_m));
   }
 
   /// f(j, x_j, y_j, z_j, r_j) for every (live) entry in the cells that the box (x, y, z) +- cut touches.

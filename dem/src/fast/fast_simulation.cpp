@@ -116,7 +116,7 @@ struct FastSimulation::Impl {
 
   // Co-moving grid of the cruisers.
   double qlo[3] = {0, 0, 0};
-  double h = 1.0;
+  double h = 1.0, inv_h = 1.0;  ///< cell size [m] and its inverse
   std::int64_t gdim[3] = {1, 1, 1};
   std::vector<std::uint32_t> cell_start, cell_items;  ///< cruisers by cell (CSR)
   std::vector<double> qx, qy, qz;                     ///< co-moving positions at the grid build, by setup index
@@ -308,8 +308,11 @@ struct FastSimulation::Impl {
     return k * std::ldexp(L, -52) * std::sqrt(3.0);
   }
 
+  /// A co-moving coordinate's cell along axis a: a multiplication, not a division (~6 % of a d_b = 15 d_s
+  /// run were the divisions of the builds' cell lookups); queries use the same expression (CruiserGridView::cell),
+  /// and both are monotone in q, so a query's cell range holds every cruiser within its reach.
   std::int64_t cell_of(double q, int a) const {
-    return static_cast<std::int64_t>(std::floor((q - qlo[a]) / h));
+    return static_cast<std::int64_t>(std::floor((q - qlo[a]) * inv_h));
   }
 
   /// The co-moving grid as the builds read it (`live`: dropped cruisers skipped).
@@ -321,6 +324,7 @@ struct FastSimulation::Impl {
     g.live = cq_live.data();
     for (int a = 0; a < 3; ++a) { g.lo[a] = qlo[a]; g.dim[a] = gdim[a]; }
     g.cell_m = h;
+    g.inv_cell_m = inv_h;
     g.empty = cell_items.empty();
     return g;
   }
@@ -376,6 +380,7 @@ struct FastSimulation::Impl {
       return count;
     };
     while (dims() > 8.0 * static_cast<double>(cr.size()) + 1024.0) h *= 1.5;
+    inv_h = 1.0 / h;
     for (int a = 0; a < 3; ++a) {
       qlo[a] = lo[a];
       gdim[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / h)) + 1;

@@ -47,11 +47,11 @@ class SmallGrid {
  private:
   /// The cell of coordinate q along axis a, clamped to [-1, dim] (a cast beyond int64's range is undefined).
   [[nodiscard]] std::int64_t cell(double q, int a) const {
-    const double c = std::floor((q - lo_[a]) / cell_m_);
+    const double c = std::floor((q - lo_[a]) * inv_cell_m_);  // as binned by build() (a multiplication: see there)
     return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
   }
 
-  double cell_m_ = 1.0, r_max_ = 0.0, lo_[3] = {0, 0, 0};
+  double cell_m_ = 1.0, inv_cell_m_ = 1.0, r_max_ = 0.0, lo_[3] = {0, 0, 0};
   std::int64_t dim_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, items_;   ///< CSR by cell; particle per entry
   std::vector<double> x_, y_, z_, r_, h_;      ///< per entry, in cell order
