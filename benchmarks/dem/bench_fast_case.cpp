@@ -81,12 +81,13 @@ int run(const BuiltCase& bc, std::uint64_t steps, const char* name, std::uint64_
   if constexpr (std::is_same_v<Engine, fast::FastSimulation>) {
     const auto st = sim.stats();
     std::printf(" epochs=%llu regrids=%llu active_frac=%.5f pairs_per_step=%.1f caught_up_frac=%.4f"
-                " builds_ahead=%llu promotions=%llu reheats=%llu rereferences=%llu exit_activations=%llu"
-                " pair_wakes=%llu",
+                " builds_ahead=%llu ahead_helped=%llu promotions=%llu reheats=%llu rereferences=%llu"
+                " exit_activations=%llu pair_wakes=%llu",
                 static_cast<unsigned long long>(st.epochs), static_cast<unsigned long long>(st.regrids),
                 static_cast<double>(st.active_steps) / ps,
                 static_cast<double>(st.pair_steps) / static_cast<double>(steps),
                 static_cast<double>(st.caught_up_steps) / ps, static_cast<unsigned long long>(st.builds_ahead),
+                static_cast<unsigned long long>(st.ahead_helped),
                 static_cast<unsigned long long>(st.promotions), static_cast<unsigned long long>(st.reheats),
                 static_cast<unsigned long long>(st.rereferences),
                 static_cast<unsigned long long>(st.exit_activations),

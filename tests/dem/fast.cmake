@@ -14,3 +14,8 @@ ssdrag_add_gtest(test_dem_free_flight
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fast/test_free_flight.cpp
   LIBS ssdrag::dem)
 target_include_directories(test_dem_free_flight PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/fast)
+# The build ahead shared between its helper thread and the engine's (dem/src/fast/build_ahead.hpp).
+ssdrag_add_gtest(test_dem_build_ahead
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fast/test_build_ahead.cpp
+  LIBS ssdrag::dem)
+target_include_directories(test_dem_build_ahead PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/fast)

@@ -1,13 +1,25 @@
 #include "build_ahead.hpp"
 
 #include <algorithm>
+#include <thread>
 
 namespace ssdrag::dem::fast {
 
 BuildAhead::BuildAhead(std::size_t particles)
     : x_(particles), y_(particles), z_(particles), r_(particles), h_(particles) {}
 
-BuildAhead::~BuildAhead() = default;
+BuildAhead::~BuildAhead() {
+  cancelled_.store(true, std::memory_order_relaxed);  // what is left would not be used
+}
+
+void BuildAhead::Part::clear() {
+  with_lazy.clear();
+  with_cruiser.clear();
+  small.clear();
+  pairs.clear();
+  r_small_max = 0.0;
+  h_max = 0.0;
+}
 
 void BuildAhead::start(const Plan& plan, std::vector<Lazy>& lazy, const CruiserGridView& grid) {
   worker_.wait();
@@ -16,48 +28,125 @@ void BuildAhead::start(const Plan& plan, std::vector<Lazy>& lazy, const CruiserG
   grid_ = grid;
   grid_.live = nullptr;  // the engine drops cruisers meanwhile: every entry, filtered at the build
   have_ = false;
+  exit_steps_.resize(lazy_.size());
+  for (Part& part : parts_) part.clear();
+  cancelled_.store(false, std::memory_order_relaxed);
+  entry_next_.store(0, std::memory_order_relaxed);
+  entry_done_.store(0, std::memory_order_relaxed);
+  query_next_.store(0, std::memory_order_relaxed);
+  query_done_.store(0, std::memory_order_relaxed);
+  stage_.store(kEntries, std::memory_order_release);
   worker_.push([this] { run(); }, false);
 }
 
 void BuildAhead::wait() { worker_.wait(); }
 
+void BuildAhead::help_and_wait(std::uint64_t step) {
+  helped_ = 0;
+  if (stage_.load(std::memory_order_acquire) == kIdle) {
+    wait();
+    return;
+  }
+  if (step != plan_.step) {
+    cancelled_.store(true, std::memory_order_relaxed);
+    wait();
+    return;
+  }
+  helped_ = entry_chunks(parts_[1]);
+  int stage = kEntries;
+  for (unsigned spins = 0; (stage = stage_.load(std::memory_order_acquire)) == kEntries || stage == kGrid; ++spins) {
+    if (spins % 64 == 63) std::this_thread::yield();  // the helper may have lost its core
+  }
+  if (stage == kQueries) helped_ += query_chunks(parts_[1]);
+  wait();
+}
+
 bool BuildAhead::ready_for(std::uint64_t step, double r_min_m) const {
   return have_ && plan_.step == step && plan_.r_min_m == r_min_m;
 }
 
-void BuildAhead::run() {
-  const Plan& pl = plan_;
-  lazy_pairs_.clear();
-  with_cruiser_lazy_.clear();
-  with_cruiser_cruiser_.clear();
-  exit_steps_.resize(lazy_.size());
-  small_.clear();
-  double r_small_max = 0.0, h_max = 0.0;
-  for (std::size_t k = 0; k < lazy_.size(); ++k) {
-    const Lazy& q = lazy_[k];
-    // The build's positions (set_build_positions) and exit estimate (exit_step) of a lazy particle.
-    const double t = pl.dt_s * static_cast<double>(pl.step - q.tp);
-    const double x[3] = {q.x + q.vx * t, q.y + q.vy * t, q.z + q.vz * t};
-    const double v[3] = {q.vx, q.vy, q.vz};
-    x_[q.id] = x[0]; y_[q.id] = x[1]; z_[q.id] = x[2];
-    r_[q.id] = q.radius_m;
-    h_[q.id] = q.half_skin_m;
-    exit_steps_[k] = exit_step_from(x, v, pl.step, pl.bounds_lo, pl.bounds_hi, pl.dt_s);
-    const double c[3] = {x[0] - pl.shift_m[0], x[1] - pl.shift_m[1], x[2] - pl.shift_m[2]};
-    cruiser_pairs_of(grid_, c, q.radius_m, q.half_skin_m, pl.skin_m, pl.margin_m, pl.r_cruiser_max_m,
-                     [&](std::uint32_t j) {
-                       with_cruiser_lazy_.push_back(q.id);
-                       with_cruiser_cruiser_.push_back(j);
-                     });
-    if (q.radius_m <= 2.0 * pl.r_min_m) {
-      small_.push_back(q.id);
-      r_small_max = std::max(r_small_max, q.radius_m);
-      h_max = std::max(h_max, q.half_skin_m);
-    }
+void BuildAhead::spin_until(const std::atomic<std::size_t>& done, std::size_t n) {
+  for (unsigned spins = 0; done.load(std::memory_order_acquire) < n; ++spins) {
+    if (spins % 64 == 63) std::this_thread::yield();
   }
-  grid_small_.build(small_, x_.data(), y_.data(), z_.data(), r_.data(), h_.data(), r_small_max, pl.skin_m);
-  grid_small_.pairs(lazy_pairs_, nullptr, h_max);
-  have_ = true;
+}
+
+std::size_t BuildAhead::entry_chunks(Part& out) {
+  const Plan& pl = plan_;
+  const std::size_t n = lazy_.size();
+  std::size_t did = 0;
+  for (;;) {
+    const std::size_t b = entry_next_.fetch_add(kChunk, std::memory_order_relaxed);
+    if (b >= n) return did;
+    const std::size_t e = std::min(n, b + kChunk);
+    for (std::size_t k = b; k < e && !cancelled_.load(std::memory_order_relaxed); ++k) {
+      const Lazy& q = lazy_[k];
+      // The build's positions (set_build_positions) and exit estimate (exit_step) of a lazy particle.
+      const double t = pl.dt_s * static_cast<double>(pl.step - q.tp);
+      const double x[3] = {q.x + q.vx * t, q.y + q.vy * t, q.z + q.vz * t};
+      const double v[3] = {q.vx, q.vy, q.vz};
+      x_[q.id] = x[0]; y_[q.id] = x[1]; z_[q.id] = x[2];
+      r_[q.id] = q.radius_m;
+      h_[q.id] = q.half_skin_m;
+      exit_steps_[k] = exit_step_from(x, v, pl.step, pl.bounds_lo, pl.bounds_hi, pl.dt_s);
+      const double c[3] = {x[0] - pl.shift_m[0], x[1] - pl.shift_m[1], x[2] - pl.shift_m[2]};
+      cruiser_pairs_of(grid_, c, q.radius_m, q.half_skin_m, pl.skin_m, pl.margin_m, pl.r_cruiser_max_m,
+                       [&](std::uint32_t j) {
+                         out.with_lazy.push_back(q.id);
+                         out.with_cruiser.push_back(j);
+                       });
+      if (q.radius_m <= 2.0 * pl.r_min_m) {
+        out.small.push_back(q.id);
+        out.r_small_max = std::max(out.r_small_max, q.radius_m);
+        out.h_max = std::max(out.h_max, q.half_skin_m);
+      }
+    }
+    entry_done_.fetch_add(e - b, std::memory_order_release);
+    did += e - b;
+  }
+}
+
+std::size_t BuildAhead::query_chunks(Part& out) {
+  const std::size_t m = grid_small_.size();
+  const double h_max = std::max(parts_[0].h_max, parts_[1].h_max);
+  std::size_t did = 0;
+  for (;;) {
+    const std::size_t b = query_next_.fetch_add(kChunk, std::memory_order_relaxed);
+    if (b >= m) return did;
+    const std::size_t e = std::min(m, b + kChunk);
+    if (!cancelled_.load(std::memory_order_relaxed)) grid_small_.pairs(out.pairs, nullptr, h_max, b, e);
+    query_done_.fetch_add(e - b, std::memory_order_release);
+    did += e - b;
+  }
+}
+
+void BuildAhead::run() {
+  Part& mine = parts_[0];
+  const Part& theirs = parts_[1];
+  entry_chunks(mine);
+  spin_until(entry_done_, lazy_.size());  // the engine's chunks, if it took any
+  if (cancelled_.load(std::memory_order_relaxed)) {
+    stage_.store(kIdle, std::memory_order_release);
+    return;
+  }
+  stage_.store(kGrid, std::memory_order_release);
+  small_.assign(mine.small.begin(), mine.small.end());
+  small_.insert(small_.end(), theirs.small.begin(), theirs.small.end());
+  const double r_small_max = std::max(mine.r_small_max, theirs.r_small_max);
+  grid_small_.build(small_, x_.data(), y_.data(), z_.data(), r_.data(), h_.data(), r_small_max, plan_.skin_m);
+  stage_.store(kQueries, std::memory_order_release);
+  query_chunks(mine);
+  spin_until(query_done_, grid_small_.size());
+  if (!cancelled_.load(std::memory_order_relaxed)) {
+    lazy_pairs_.assign(mine.pairs.begin(), mine.pairs.end());
+    lazy_pairs_.insert(lazy_pairs_.end(), theirs.pairs.begin(), theirs.pairs.end());
+    with_cruiser_lazy_.assign(mine.with_lazy.begin(), mine.with_lazy.end());
+    with_cruiser_lazy_.insert(with_cruiser_lazy_.end(), theirs.with_lazy.begin(), theirs.with_lazy.end());
+    with_cruiser_cruiser_.assign(mine.with_cruiser.begin(), mine.with_cruiser.end());
+    with_cruiser_cruiser_.insert(with_cruiser_cruiser_.end(), theirs.with_cruiser.begin(), theirs.with_cruiser.end());
+    have_ = true;
+  }
+  stage_.store(kIdle, std::memory_order_release);
 }
 
 }  // namespace ssdrag::dem::fast

@@ -11,6 +11,13 @@
 /// found here with the build's own expressions (SmallGrid, cruiser_pairs_of, exit_step_from); at the build
 /// the engine searches only for the pairs of the particles that changed and takes the rest from here. The same pairs, so the same run, bit for bit; a build at another step, after a
 /// regrid or with another smallest radius uses none of it.
+///
+/// The work is done in chunks that either thread can claim: an engine that reaches its build before the
+/// helper is done takes its share of what is left (help_and_wait) instead of waiting idle for all of it
+/// (where the lazy non-cruisers are many, the helper's work per epoch is about the engine's own: at d_b = 15
+/// d_s the engine waited ~30 % of a run for it). Which thread finds a pair changes only the order of the
+/// results, which the build sorts.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -40,7 +47,8 @@ class BuildAhead {
   };
 
   explicit BuildAhead(std::size_t particles);
-  /// Runs what was handed over, then stops the thread (before the grid it reads goes away).
+  /// Drops what is left of the work handed over (nothing would use it) and stops the thread, before the grid
+  /// it reads goes away.
   ~BuildAhead();
   BuildAhead(const BuildAhead&) = delete;
   BuildAhead& operator=(const BuildAhead&) = delete;
@@ -50,6 +58,12 @@ class BuildAhead {
   void start(const Plan& plan, std::vector<Lazy>& lazy, const CruiserGridView& grid);
   /// Waits for the work handed over, if any; rethrows its error.
   void wait();
+  /// The engine at the build of `step`: if that is the planned one, takes chunks of the work left alongside the
+  /// helper (from the calling thread), else tells the helper to stop (its result would not be used); then
+  /// wait().
+  void help_and_wait(std::uint64_t step);
+  /// Entries and queries the calling thread did in the last help_and_wait.
+  [[nodiscard]] std::size_t helped() const { return helped_; }
   /// Whether a result for a build at `step` with smallest radius r_min_m is there (after wait()).
   [[nodiscard]] bool ready_for(std::uint64_t step, double r_min_m) const;
 
@@ -64,7 +78,25 @@ class BuildAhead {
   [[nodiscard]] const std::vector<std::uint64_t>& exit_steps() const { return exit_steps_; }
 
  private:
+  /// What one thread found: pairs with cruisers (two columns), the small ones among its entries, their largest
+  /// radius and h, the pairs among the small ones from its queries. A cache line of its own: the two threads
+  /// write theirs at once.
+  struct alignas(64) Part {
+    std::vector<std::uint32_t> with_lazy, with_cruiser, small;
+    std::vector<std::uint64_t> pairs;
+    double r_small_max = 0.0, h_max = 0.0;
+    void clear();
+  };
+  static constexpr std::size_t kChunk = 64;  ///< entries (stage 1) or queries (stage 3) per claim
+  enum Stage : int { kIdle, kEntries, kGrid, kQueries };
+
   void run();
+  /// Claims and does chunks of the entries (positions, exits, cruiser pairs) / of the grid's queries.
+  /// Both return how many they did.
+  std::size_t entry_chunks(Part& out);
+  std::size_t query_chunks(Part& out);
+  /// Spins until `done` reaches n (a chunk the other thread claimed is being finished: microseconds).
+  static void spin_until(const std::atomic<std::size_t>& done, std::size_t n);
 
   Plan plan_;
   bool have_ = false;
@@ -77,7 +109,12 @@ class BuildAhead {
   std::vector<double> x_, y_, z_, r_, h_;
   std::vector<std::uint32_t> small_;
   SmallGrid grid_small_;
-  detail::OrderedWorker worker_;  // last: stopped first
+  Part parts_[2];  ///< [0] the helper's, [1] the engine's (help_and_wait)
+  std::size_t helped_ = 0;
+  alignas(64) std::atomic<int> stage_{kIdle};
+  std::atomic<bool> cancelled_{false};
+  alignas(64) std::atomic<std::size_t> entry_next_{0}, entry_done_{0}, query_next_{0}, query_done_{0};
+  alignas(64) detail::OrderedWorker worker_;  // last: stopped first; its lock off the counters' line
 };
 
 }  // namespace ssdrag::dem::fast

@@ -502,7 +502,12 @@ struct FastSimulation::Impl {
         nc.push_back(i);
       }
     }
-    if (ahead) ahead->wait();  // it reads the co-moving grid: done before a regrid changes it
+    // The build ahead reads the co-moving grid: done before a regrid changes it. At the planned step this
+    // thread takes its share of what is left of it instead of waiting idle.
+    if (ahead) {
+      ahead->help_and_wait(s);
+      st.ahead_helped += ahead->helped();
+    }
     if (!exit_order.empty() && rounding_bound(s) > 0.25 * margin) regrid(s);
     // nc was sorted at the last build; only what was appended since needs sorting.
     const auto mid_nc = nc.begin() + static_cast<std::ptrdiff_t>(std::min(nc_sorted, nc.size()));

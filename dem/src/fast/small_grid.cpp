@@ -61,11 +61,11 @@ void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, co
   }
 }
 
-void SmallGrid::pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m) const {
-  const std::size_t n = items_.size();
-  if (n < 2) return;
+void SmallGrid::pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m,
+                      std::size_t q_begin, std::size_t q_end) const {
+  if (items_.size() < 2) return;
   // Queries in cell order: consecutive ones read the same rows of the grid and the same candidates.
-  for (std::size_t q = 0; q < n; ++q) {
+  for (std::size_t q = q_begin; q < std::min(q_end, items_.size()); ++q) {
     const std::uint32_t i = items_[q];
     if (settled != nullptr && settled[i] != 0) continue;
     const double xi = x_[q], yi = y_[q], zi = z_[q], ri = r_[q], hi_skin = h_[q];

@@ -27,7 +27,15 @@ class SmallGrid {
   /// index). With `settled` (by particle index; may be null): a settled particle does not search, pairs of two
   /// settled ones are left out (their owner has them), and a settled partner is taken by the unsettled one
   /// whatever the two h; h_max_m must then be at least every particle's h.
-  void pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m) const;
+  void pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m) const {
+    pairs(keys, settled, h_max_m, 0, size());
+  }
+  /// The same for the queries of the entries [q_begin, q_end) only (in cell order; the pairs of all ranges
+  /// together are pairs()'s): so that two threads can share one search.
+  void pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m, std::size_t q_begin,
+             std::size_t q_end) const;
+  /// Particles in the grid.
+  [[nodiscard]] std::size_t size() const { return items_.size(); }
 
   /// Calls f(index) for every particle in the cells that the box q +- reach_m touches.
   template <class F>

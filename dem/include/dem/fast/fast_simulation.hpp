@@ -58,6 +58,7 @@ struct FastStats {
   std::uint64_t caught_up_steps = 0; ///< particle-steps advanced lazily (catch-up additions)
   std::uint64_t builds_ahead = 0;    ///< epoch builds that took the lazy particles' pairs found ahead (threads >= 2)
   std::uint64_t pairs_ahead = 0;     ///< pairs those builds took from the ones found ahead
+  std::uint64_t ahead_helped = 0;    ///< entries and queries of that work the engine's thread did at its builds
   std::size_t cruisers = 0;          ///< cruisers now
   std::size_t non_cruisers = 0;      ///< non-cruisers now (alive)
   std::size_t active = 0;            ///< particles stepped explicitly now
