@@ -5,6 +5,19 @@
 
 namespace ssdrag::dem::fast {
 
+namespace {
+/// Adds n to a counter when it goes out of scope: a claimed chunk counts as done even if its work threw, so
+/// that the other thread, waiting for the count, does not wait forever.
+struct CountOnExit {
+  std::atomic<std::size_t>& done;
+  std::size_t n;
+  CountOnExit(std::atomic<std::size_t>& d, std::size_t count) : done(d), n(count) {}
+  CountOnExit(const CountOnExit&) = delete;
+  CountOnExit& operator=(const CountOnExit&) = delete;
+  ~CountOnExit() { done.fetch_add(n, std::memory_order_release); }
+};
+}  // namespace
+
 BuildAhead::BuildAhead(std::size_t particles)
     : x_(particles), y_(particles), z_(particles), r_(particles), h_(particles) {}
 
@@ -79,6 +92,7 @@ std::size_t BuildAhead::entry_chunks(Part& out) {
     const std::size_t b = entry_next_.fetch_add(kChunk, std::memory_order_relaxed);
     if (b >= n) return did;
     const std::size_t e = std::min(n, b + kChunk);
+    const CountOnExit count{entry_done_, e - b};
     for (std::size_t k = b; k < e && !cancelled_.load(std::memory_order_relaxed); ++k) {
       const Lazy& q = lazy_[k];
       // The build's positions (set_build_positions) and exit estimate (exit_step) of a lazy particle.
@@ -101,7 +115,6 @@ std::size_t BuildAhead::entry_chunks(Part& out) {
         out.h_max = std::max(out.h_max, q.half_skin_m);
       }
     }
-    entry_done_.fetch_add(e - b, std::memory_order_release);
     did += e - b;
   }
 }
@@ -114,21 +127,26 @@ std::size_t BuildAhead::query_chunks(Part& out) {
     const std::size_t b = query_next_.fetch_add(kChunk, std::memory_order_relaxed);
     if (b >= m) return did;
     const std::size_t e = std::min(m, b + kChunk);
+    const CountOnExit count{query_done_, e - b};
     if (!cancelled_.load(std::memory_order_relaxed)) grid_small_.pairs(out.pairs, nullptr, h_max, b, e);
-    query_done_.fetch_add(e - b, std::memory_order_release);
     did += e - b;
   }
 }
 
 void BuildAhead::run() {
+  // However this ends (an error included), the stage is idle after it: the engine's thread may be spinning on it.
+  struct IdleOnExit {
+    std::atomic<int>& stage;
+    explicit IdleOnExit(std::atomic<int>& s) : stage(s) {}
+    IdleOnExit(const IdleOnExit&) = delete;
+    IdleOnExit& operator=(const IdleOnExit&) = delete;
+    ~IdleOnExit() { stage.store(kIdle, std::memory_order_release); }
+  } idle{stage_};
   Part& mine = parts_[0];
   const Part& theirs = parts_[1];
   entry_chunks(mine);
   spin_until(entry_done_, lazy_.size());  // the engine's chunks, if it took any
-  if (cancelled_.load(std::memory_order_relaxed)) {
-    stage_.store(kIdle, std::memory_order_release);
-    return;
-  }
+  if (cancelled_.load(std::memory_order_relaxed)) return;
   stage_.store(kGrid, std::memory_order_release);
   small_.assign(mine.small.begin(), mine.small.end());
   small_.insert(small_.end(), theirs.small.begin(), theirs.small.end());
@@ -146,7 +164,6 @@ void BuildAhead::run() {
     with_cruiser_cruiser_.insert(with_cruiser_cruiser_.end(), theirs.with_cruiser.begin(), theirs.with_cruiser.end());
     have_ = true;
   }
-  stage_.store(kIdle, std::memory_order_release);
 }
 
 }  // namespace ssdrag::dem::fast

@@ -1082,7 +1082,10 @@ struct FastSimulation::Impl {
         if (a < keys.size() && keys[a] == new_keys[q]) {
           new_spring[q] = spring[a];
           while (e < sprung.size() && sprung[e] < a) ++e;
-          if (e < sprung.size() && sprung[e] == a) sprung[kept++] = static_cast<std::uint32_t>(q), ++e;
+          if (e < sprung.size() && sprung[e] == a) {
+            sprung[kept++] = static_cast<std::uint32_t>(q);
+            ++e;
+          }
         }
       }
       sprung.resize(kept);
