@@ -16,6 +16,22 @@ struct CountOnExit {
   CountOnExit& operator=(const CountOnExit&) = delete;
   ~CountOnExit() { done.fetch_add(n, std::memory_order_release); }
 };
+
+/// Claims chunks [b, e) of n items from `next` until none is left, calls work(b, e) on each and counts it in
+/// `done`; returns how many items this thread did.
+template <class Work>
+std::size_t claim_chunks(std::atomic<std::size_t>& next, std::atomic<std::size_t>& done, std::size_t n,
+                         std::size_t chunk, Work&& work) {
+  std::size_t did = 0;
+  for (;;) {
+    const std::size_t b = next.fetch_add(chunk, std::memory_order_relaxed);
+    if (b >= n) return did;
+    const std::size_t e = std::min(n, b + chunk);
+    const CountOnExit count{done, e - b};
+    work(b, e);
+    did += e - b;
+  }
+}
 }  // namespace
 
 BuildAhead::BuildAhead(std::size_t particles)
@@ -86,13 +102,7 @@ void BuildAhead::spin_until(const std::atomic<std::size_t>& done, std::size_t n)
 
 std::size_t BuildAhead::entry_chunks(Part& out) {
   const Plan& pl = plan_;
-  const std::size_t n = lazy_.size();
-  std::size_t did = 0;
-  for (;;) {
-    const std::size_t b = entry_next_.fetch_add(kChunk, std::memory_order_relaxed);
-    if (b >= n) return did;
-    const std::size_t e = std::min(n, b + kChunk);
-    const CountOnExit count{entry_done_, e - b};
+  return claim_chunks(entry_next_, entry_done_, lazy_.size(), kChunk, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e && !cancelled_.load(std::memory_order_relaxed); ++k) {
       const Lazy& q = lazy_[k];
       // The build's positions (set_build_positions) and exit estimate (exit_step) of a lazy particle.
@@ -115,22 +125,14 @@ std::size_t BuildAhead::entry_chunks(Part& out) {
         out.h_max = std::max(out.h_max, q.half_skin_m);
       }
     }
-    did += e - b;
-  }
+  });
 }
 
 std::size_t BuildAhead::query_chunks(Part& out) {
-  const std::size_t m = grid_small_.size();
   const double h_max = std::max(parts_[0].h_max, parts_[1].h_max);
-  std::size_t did = 0;
-  for (;;) {
-    const std::size_t b = query_next_.fetch_add(kChunk, std::memory_order_relaxed);
-    if (b >= m) return did;
-    const std::size_t e = std::min(m, b + kChunk);
-    const CountOnExit count{query_done_, e - b};
+  return claim_chunks(query_next_, query_done_, grid_small_.size(), kChunk, [&](std::size_t b, std::size_t e) {
     if (!cancelled_.load(std::memory_order_relaxed)) grid_small_.pairs(out.pairs, nullptr, h_max, b, e);
-    did += e - b;
-  }
+  });
 }
 
 void BuildAhead::run() {
