@@ -38,9 +38,9 @@ if [ "$mode" = main ]; then
   exec bash tools/main_job.sh "$build"
 fi
 ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600
-# ThreadSanitizer on what runs on two threads of its own (the averaging worker, the build ahead and its sharing with the
-# engine's thread; 2-thread runs with their
-# checkpoints), in a build of its own: a data race fails the test, also in a run the test starts.
+# ThreadSanitizer on what runs on two threads of its own (the averaging worker, the build ahead and its sharing with
+# the engine's thread; 2-thread runs with their checkpoints), in a build of its own: a data race fails the test, also
+# in a run the test starts.
 tsan=${build%/}-tsan
 cmake -S . -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSSDRAG_SANITIZE=thread \
   -DSSDRAG_BUILD_BENCHMARKS=OFF -DSSDRAG_BUILD_CALIBRATE=OFF > /dev/null
@@ -49,4 +49,5 @@ cmake --build "$tsan" -j "$jobs" --target test_dem_averaging test_dem_io test_de
 # setarch -R: without address randomisation (GCC 12's TSan aborts on kernels with vm.mmap_rnd_bits > 28).
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" setarch "$(uname -m)" -R \
   ctest --test-dir "$tsan" --output-on-failure -j "$jobs" \
-  --timeout 600 --no-tests=error -R '^(AveragingWorker|Averager|BackgroundFiles|H5Chunks|FastPath\.BuildsFoundAhead|BuildAhead\.|Cli\.TwoThreads|Cli\.SigtermOnTwoThreads)'
+  --timeout 600 --no-tests=error \
+  -R '^(AveragingWorker|Averager|BackgroundFiles|H5Chunks|FastPath\.BuildsFoundAhead|BuildAhead\.|Cli\.TwoThreads|Cli\.SigtermOnTwoThreads)'

@@ -9,8 +9,9 @@
 /// function of what it holds now, and so are its pairs with the other lazy ones, its pairs with the cruisers
 /// (the co-moving grid changes only at a regrid) and the step at which it could leave the bounds. Those are
 /// found here with the build's own expressions (SmallGrid, cruiser_pairs_of, exit_step_from); at the build
-/// the engine searches only for the pairs of the particles that changed and takes the rest from here. The same pairs, so the same run, bit for bit; a build at another step, after a
-/// regrid or with another smallest radius uses none of it.
+/// the engine searches only for the pairs of the particles that changed and takes the rest from here. The same
+/// pairs, so the same run, bit for bit; a build at another step (which stops the work), after a regrid or with
+/// another smallest radius uses none of it.
 ///
 /// The work is done in chunks that either thread can claim: an engine that reaches its build before the
 /// helper is done takes its share of what is left (help_and_wait) instead of waiting idle for all of it

@@ -357,8 +357,8 @@ std::size_t springs_as_the_reference(const SimulationSetup& s, int steps) {
       const auto it = history.find(ab);
       if (it == history.end()) {
         any_ended = any_ended || touched_before.count(ab) != 0;
-        const bool plus_zero = q.spring_m.x == 0.0 && q.spring_m.y == 0.0 && q.spring_m.z == 0.0 &&
-                               !std::signbit(q.spring_m.x) && !std::signbit(q.spring_m.y) && !std::signbit(q.spring_m.z);
+        const auto plus_zero_1 = [](double c) { return c == 0.0 && !std::signbit(c); };
+        const bool plus_zero = plus_zero_1(q.spring_m.x) && plus_zero_1(q.spring_m.y) && plus_zero_1(q.spring_m.z);
         EXPECT_TRUE(plus_zero) << "step " << k << ": pair " << ab.first << "-" << ab.second << " apart with a spring";
         if (!plus_zero) return ended;
       } else {

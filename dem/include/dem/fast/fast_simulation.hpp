@@ -66,9 +66,9 @@ struct FastStats {
 };
 
 /// A pair on the epoch's list (for diagnostics), each once: hot pairs are evaluated every step, cold ones
-/// cannot touch before a re-heat (which makes them hot). Positions are the particles' current ones (lazy ones extrapolated, not caught up); the
-/// tangential spring is the one the next force evaluation starts from (zero for cold pairs and, by the
-/// reference's rule, for every pair that did not touch at the last one).
+/// cannot touch before a re-heat (which makes them hot). Positions are the particles' current ones (lazy ones
+/// extrapolated, not caught up); the tangential spring is the one the next force evaluation starts from (zero
+/// for cold pairs and, by the reference's rule, for every pair that did not touch at the last one).
 struct ListedPair {
   std::uint64_t id_a = 0, id_b = 0;
   Vec3 position_a_m{}, position_b_m{};
