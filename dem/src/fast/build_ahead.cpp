@@ -1,11 +1,19 @@
 #include "build_ahead.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <thread>
 
 namespace ssdrag::dem::fast {
 
 namespace {
+/// Spinning on the other thread's progress: a yield every kYieldEvery polls, and after kSpinPolls polls (a few
+/// hundred microseconds; the helper's binning between its two stages takes ~50 us at d_b = 15 d_s, and 4,096
+/// polls cut the engine's share by a fifth) no more spinning: the other thread has lost its core, and on a
+/// machine with more busy threads than cores a spinning one would only take the time the other needs.
+constexpr unsigned kYieldEvery = 64;
+constexpr unsigned kSpinPolls = 32768;
+
 /// Adds n to a counter when it goes out of scope: a claimed chunk counts as done even if its work threw, so
 /// that the other thread, waiting for the count, does not wait forever.
 struct CountOnExit {
@@ -82,9 +90,12 @@ void BuildAhead::help_and_wait(std::uint64_t step) {
     return;
   }
   helped_ = entry_chunks(parts_[1]);
+  // The helper bins the small ones between the two stages; then the queries are shared too. If the helper does
+  // not get there soon, the rest is left to it (wait() blocks instead of spinning).
   int stage = kEntries;
-  for (unsigned spins = 0; (stage = stage_.load(std::memory_order_acquire)) == kEntries || stage == kGrid; ++spins) {
-    if (spins % 64 == 63) std::this_thread::yield();  // the helper may have lost its core
+  for (unsigned polls = 0; (stage = stage_.load(std::memory_order_acquire)) == kEntries || stage == kGrid; ++polls) {
+    if (polls == kSpinPolls) break;
+    if (polls % kYieldEvery == kYieldEvery - 1) std::this_thread::yield();
   }
   if (stage == kQueries) helped_ += query_chunks(parts_[1]);
   wait();
@@ -95,8 +106,12 @@ bool BuildAhead::ready_for(std::uint64_t step, double r_min_m) const {
 }
 
 void BuildAhead::spin_until(const std::atomic<std::size_t>& done, std::size_t n) {
-  for (unsigned spins = 0; done.load(std::memory_order_acquire) < n; ++spins) {
-    if (spins % 64 == 63) std::this_thread::yield();
+  for (unsigned polls = 0; done.load(std::memory_order_acquire) < n; ++polls) {
+    if (polls >= kSpinPolls) {
+      std::this_thread::sleep_for(std::chrono::microseconds(20));  // the engine's thread lost its core mid-chunk
+    } else if (polls % kYieldEvery == kYieldEvery - 1) {
+      std::this_thread::yield();
+    }
   }
 }
 
