@@ -80,12 +80,13 @@ void BuildAhead::wait() { worker_.wait(); }
 
 void BuildAhead::help_and_wait(std::uint64_t step) {
   helped_ = 0;
-  if (stage_.load(std::memory_order_acquire) == kIdle) {
-    wait();
-    return;
-  }
   if (step != plan_.step) {
     cancelled_.store(true, std::memory_order_relaxed);
+    wait();
+    have_ = false;  // done or not: nothing of it is for this build
+    return;
+  }
+  if (stage_.load(std::memory_order_acquire) == kIdle) {
     wait();
     return;
   }

@@ -60,8 +60,8 @@ class BuildAhead {
   /// Waits for the work handed over, if any; rethrows its error.
   void wait();
   /// The engine at the build of `step`: if that is the planned one, takes chunks of the work left alongside the
-  /// helper (from the calling thread), else tells the helper to stop (its result would not be used); then
-  /// wait().
+  /// helper (from the calling thread), else tells the helper to stop and drops the result (ready_for is false
+  /// for every step until the next start()); then wait().
   void help_and_wait(std::uint64_t step);
   /// Entries and queries the calling thread did in the last help_and_wait.
   [[nodiscard]] std::size_t helped() const { return helped_; }

@@ -121,20 +121,22 @@ TEST(BuildAhead, SharedWithTheEngineFindsWhatTheHelperFindsAlone) {
   EXPECT_GT(a.with_cruisers.size(), 1000u);
 
   // The engine's thread claims chunks from the moment start() returns; the helper needs a wake-up first, and
-  // 60,000 entries are ~1,000 chunks: both threads take some.
+  // 60,000 entries are ~1,000 chunks: both threads take some (unless this thread lost its core for the whole
+  // ~10 ms of the work in every round -- the results must be the same however the work was shared).
   BuildAhead shared(kLazy);
+  std::size_t helped = 0;
   for (int round = 0; round < 3; ++round) {  // the buffers are reused from build to build
     copy = lazy;
     shared.start(plan, copy, cruisers.view);
     shared.help_and_wait(plan.step);
     ASSERT_TRUE(shared.ready_for(plan.step, plan.r_min_m));
-    EXPECT_GT(shared.helped(), 0u) << "round " << round;
-    EXPECT_LT(shared.helped(), 2 * kLazy) << "round " << round;  // entries + queries: not all of them
+    helped += shared.helped();
     const Found b = found(shared);
     EXPECT_EQ(a.pairs, b.pairs) << "round " << round;
     EXPECT_EQ(a.with_cruisers, b.with_cruisers) << "round " << round;
     EXPECT_EQ(a.exits, b.exits) << "round " << round;
   }
+  EXPECT_GT(helped, 0u);  // else this did not test the sharing
 }
 
 TEST(BuildAhead, ABuildAtAnotherStepStopsItAndUsesNothing) {
@@ -143,7 +145,7 @@ TEST(BuildAhead, ABuildAtAnotherStepStopsItAndUsesNothing) {
   const Cruisers cruisers(5000, 20000, rng);
   BuildAhead b(20000);
   b.start(plan_at(2000), lazy, cruisers.view);
-  b.help_and_wait(1999);  // an epoch ended early
+  b.help_and_wait(1999);  // an epoch ended early: stopped, or dropped if it was done already
   EXPECT_EQ(b.helped(), 0u);
   EXPECT_FALSE(b.ready_for(2000, kRadius));
   EXPECT_FALSE(b.ready_for(1999, kRadius));
