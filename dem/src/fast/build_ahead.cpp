@@ -94,7 +94,7 @@ void BuildAhead::help_and_wait(std::uint64_t step) {
   // The helper bins the small ones between the two stages; then the queries are shared too. If the helper does
   // not get there soon, the rest is left to it (wait() blocks instead of spinning).
   int stage = kEntries;
-  for (unsigned polls = 0; (stage = stage_.load(std::memory_order_acquire)) == kEntries || stage == kGrid; ++polls) {
+  for (unsigned polls = 0; (stage = stage_.load(std::memory_order_acquire)) == kEntries; ++polls) {
     if (polls == kSpinPolls) break;
     if (polls % kYieldEvery == kYieldEvery - 1) std::this_thread::yield();
   }
@@ -165,21 +165,20 @@ void BuildAhead::run() {
   entry_chunks(mine);
   spin_until(entry_done_, lazy_.size());  // the engine's chunks, if it took any
   if (cancelled_.load(std::memory_order_relaxed)) return;
-  stage_.store(kGrid, std::memory_order_release);
-  small_.assign(mine.small.begin(), mine.small.end());
-  small_.insert(small_.end(), theirs.small.begin(), theirs.small.end());
+  const auto join = [](auto& out, const auto& a, const auto& b) {
+    out.assign(a.begin(), a.end());
+    out.insert(out.end(), b.begin(), b.end());
+  };
+  join(small_, mine.small, theirs.small);
   const double r_small_max = std::max(mine.r_small_max, theirs.r_small_max);
   grid_small_.build(small_, x_.data(), y_.data(), z_.data(), r_.data(), h_.data(), r_small_max, plan_.skin_m);
   stage_.store(kQueries, std::memory_order_release);
   query_chunks(mine);
   spin_until(query_done_, grid_small_.size());
   if (!cancelled_.load(std::memory_order_relaxed)) {
-    lazy_pairs_.assign(mine.pairs.begin(), mine.pairs.end());
-    lazy_pairs_.insert(lazy_pairs_.end(), theirs.pairs.begin(), theirs.pairs.end());
-    with_cruiser_lazy_.assign(mine.with_lazy.begin(), mine.with_lazy.end());
-    with_cruiser_lazy_.insert(with_cruiser_lazy_.end(), theirs.with_lazy.begin(), theirs.with_lazy.end());
-    with_cruiser_cruiser_.assign(mine.with_cruiser.begin(), mine.with_cruiser.end());
-    with_cruiser_cruiser_.insert(with_cruiser_cruiser_.end(), theirs.with_cruiser.begin(), theirs.with_cruiser.end());
+    join(lazy_pairs_, mine.pairs, theirs.pairs);
+    join(with_cruiser_lazy_, mine.with_lazy, theirs.with_lazy);
+    join(with_cruiser_cruiser_, mine.with_cruiser, theirs.with_cruiser);
     have_ = true;
   }
 }

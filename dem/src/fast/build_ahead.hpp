@@ -88,8 +88,9 @@ class BuildAhead {
     double r_small_max = 0.0, h_max = 0.0;
     void clear();
   };
-  static constexpr std::size_t kChunk = 64;  ///< entries (stage 1) or queries (stage 3) per claim
-  enum Stage : int { kIdle, kEntries, kGrid, kQueries };
+  static constexpr std::size_t kChunk = 64;  ///< entries or queries per claim
+  /// kEntries from start() until the helper has binned the small ones found (then kQueries), kIdle when done.
+  enum Stage : int { kIdle, kEntries, kQueries };
 
   void run();
   /// Claims and does chunks of the entries (positions, exits, cruiser pairs) / of the grid's queries.

@@ -3,6 +3,7 @@
 #include "active_kernels.hpp"
 #include "build_ahead.hpp"
 #include "cruiser_grid_view.hpp"
+#include "dense_grid.hpp"
 #include "free_flight_catch_up.hpp"
 #include "later_sampler.hpp"
 #include "small_grid.hpp"
@@ -308,11 +309,9 @@ struct FastSimulation::Impl {
     return k * std::ldexp(L, -52) * std::sqrt(3.0);
   }
 
-  /// A co-moving coordinate's cell along axis a: a multiplication, not a division (~6 % of a d_b = 15 d_s
-  /// run were the divisions of the builds' cell lookups); queries use the same expression (CruiserGridView::cell),
-  /// and both are monotone in q, so a query's cell range holds every cruiser within its reach.
+  /// A co-moving coordinate's cell along axis a, as the queries find it (CruiserGridView::cell).
   std::int64_t cell_of(double q, int a) const {
-    return static_cast<std::int64_t>(std::floor((q - qlo[a]) * inv_h));
+    return static_cast<std::int64_t>(cell_coordinate(q, qlo[a], inv_h));
   }
 
   /// The co-moving grid as the builds read it (`live`: dropped cruisers skipped).

@@ -28,15 +28,13 @@ void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, co
   };
   while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
   cell_m_ = hc;
-  // Cells by multiplication with the inverse, in the binning and in every query alike (monotone in q, so a
-  // query's cell range holds every particle within its reach): the divisions were ~3 % of a d_b = 15 d_s run.
-  inv_cell_m_ = 1.0 / hc;
+  inv_cell_m_ = 1.0 / hc;  // binning and queries: cell_coordinate (dense_grid.hpp)
   for (int a = 0; a < 3; ++a) {
     lo_[a] = lo[a];
     dim_[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;
   }
   const auto coord = [&](double q, int a) {
-    return std::min<std::int64_t>(dim_[a] - 1, static_cast<std::int64_t>(std::floor((q - lo[a]) * inv_cell_m_)));
+    return std::min<std::int64_t>(dim_[a] - 1, static_cast<std::int64_t>(cell_coordinate(q, lo[a], inv_cell_m_)));
   };
   cell_of_.resize(n);
   const auto ncell = static_cast<std::size_t>(dim_[0] * dim_[1] * dim_[2]);

@@ -55,7 +55,7 @@ class SmallGrid {
  private:
   /// The cell of coordinate q along axis a, clamped to [-1, dim] (a cast beyond int64's range is undefined).
   [[nodiscard]] std::int64_t cell(double q, int a) const {
-    const double c = std::floor((q - lo_[a]) * inv_cell_m_);  // as binned by build() (a multiplication: see there)
+    const double c = cell_coordinate(q, lo_[a], inv_cell_m_);  // as build() bins
     return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
   }
 
