@@ -5,23 +5,36 @@
 #   -> the closure evaluated with the fitted model (ssdrag-closure table)
 #   -> the paper's figures per run (tools/plot_run.py)
 #
-#   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN]
+#   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN] [OUT_DIR]
 # CAMPAIGN is a directory of case files: data/campaigns/reference (default: the fifteen full 0.2 s cases the
 # built-in default model was fitted to, ~3 min on 2 cores; the fit is compared with the built-in default
 # at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model),
 # data/campaigns/narrow (section 3.4: streams narrower than the CVs, ~35 s) or data/cases for the paper's three
 # full cases. Runs resume where they stopped: rerun the same command.
-# Output: out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
+# Relative BUILD_DIR, CAMPAIGN and OUT_DIR are taken from where the command is given, else (if nothing is
+# there) from the repository root.
+# Output: OUT_DIR, default out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
 # side by side, the longest expected first (tools/order_runs.py): SSDRAG_JOBS runs at once (default: as many
 # as cores, at most the runs to do), each with SSDRAG_THREADS threads (default: cores / jobs); with more than
 # one job each run's progress goes to out/<campaign>/<case>.log.
 set -euo pipefail
+caller=$PWD
 cd "$(dirname "$0")/.."
-build=${1:-build}
-campaign=${2:-data/campaigns/reference}
+from_caller() {  # PATH: as given if absolute or if it exists from the caller's directory, else from here
+  case "$1" in
+    /*) echo "$1" ;;
+    *) if [ -e "$caller/$1" ] && [ "$caller" != "$PWD" ]; then echo "$caller/$1"; else echo "$1"; fi ;;
+  esac
+}
+build=$(from_caller "${1:-build}")
+campaign=$(from_caller "${2:-data/campaigns/reference}")
+campaign=${campaign%/}
 name=$(basename "$campaign")
 out=out/$name
-mkdir -p "$out"
+if [ -n "${3:-}" ]; then
+  case "$3" in /*) out=$3 ;; *) out=$caller/$3 ;; esac  # a new output directory: from the caller's directory
+fi
+[ -d "$campaign" ] || { echo "main job: $campaign: no such campaign directory" >&2; exit 2; }
 
 shopt -s nullglob
 cases=()
@@ -37,6 +50,7 @@ if [ -f "$campaign/fit.toml" ]; then
   fit_options=("${selection[@]}")
 fi
 ((${#cases[@]})) || { echo "main job: no case files in $campaign" >&2; exit 2; }
+mkdir -p "$out"
 
 runs=() todo=()
 for case in "${cases[@]}"; do

@@ -69,7 +69,16 @@ def main(argv):
                  "[stream].max_attempts: 0.35 stops at 0.34)")
     if a.output.exists():
         fail(f"{a.output} exists: choose a new directory (nothing is overwritten)")
-    tmp = Path(tempfile.mkdtemp(prefix=a.output.name + ".", dir=a.output.resolve().parent))
+    parent = a.output.resolve().parent
+    try:  # missing directories above DIR are made (as ssdrag-dem run makes those of its run file)
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=a.output.name + ".", dir=parent))
+    except OSError as e:
+        fail(f"{a.output}: cannot create it in {parent}: {e.strerror}")
+    # The base case's own leading comment describes the base case (its d_b, its fraction): kept, but introduced
+    # as such, so that a reader of a generated case is not told the base's values.
+    if text.startswith("#"):
+        text = "# The base case's own header follows; its d_b and solid fraction are the base's, not this case's:\n" + text
     try:
         names = []
         for r in a.ratios:

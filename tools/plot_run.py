@@ -202,9 +202,17 @@ def main(argv=None):
     p.add_argument("--dt", default="1e-3,5e-3,1e-2", help="window lengths D_t [s] of Fig. 3b, comma separated")
     p.add_argument("--formats", default="png,svg", help="file formats, comma separated")
     a = p.parse_args(argv)
-    os.makedirs(a.output, exist_ok=True)
+    for path in [a.run] + a.more:  # a message, not a traceback, and before any figure directory is made
+        if not os.path.isfile(path):
+            p.error(f"{path}: no such run file")
+        if not h5py.is_hdf5(path):
+            p.error(f"{path}: not an HDF5 file (a run file of ssdrag-dem run)")
     formats = [x for x in a.formats.split(",") if x]
-    dts = [float(x) for x in a.dt.split(",") if x]
+    try:
+        dts = [float(x) for x in a.dt.split(",") if x]
+    except ValueError:
+        p.error(f"--dt = {a.dt!r}: comma-separated window lengths in seconds, e.g. 1e-3,5e-3")
+    os.makedirs(a.output, exist_ok=True)
     made = []
     with h5py.File(a.run, "r") as f:
         av = f["averaging"] if "averaging" in f else None

@@ -29,6 +29,13 @@ with tempfile.TemporaryDirectory() as tmp:
         mine, theirs = (tomllib.loads((d / name).read_text()) for d in (out, reference))
         check(mine == theirs, f"{name}: differs from data/campaigns/reference/{name}")
     check((out / "fit.toml").read_text() == (reference / "fit.toml").read_text(), "fit.toml is not the reference's")
+    head = (out / "db10_f25.toml").read_text().splitlines()[:4]
+    check(head[0].startswith("# Campaign case written by") and "d_b = 10 d_s" in head[0] and "0.25" in head[1]
+          and "base case's own header" in head[2], f"header of a generated case: {head}")
+
+    nested = pathlib.Path(tmp) / "not" / "yet" / "there"
+    r = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, "--fractions", 0.1, "-o", nested)
+    check(r.returncode == 0 and (nested / "db5_f10.toml").exists(), f"missing parents: {r.returncode} {r.stderr}")
 
     again = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, "--fractions", 0.1, "-o", out)
     check(again.returncode == 2 and "exists" in again.stderr, f"existing output: {again.returncode} {again.stderr}")

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -401,6 +402,15 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   }
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
   validate(cfg);
+  if (cfg.window_count() == 0) {  // nothing to average: an error, not a file of NaN
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "averaging: window = %.6g s (%llu steps) is longer than the run in %s (%llu steps = "
+                  "%.6g s): no complete window; choose a window of at most %.6g s", cfg.options.window_s,
+                  static_cast<unsigned long long>(cfg.window_steps()), path.c_str(),
+                  static_cast<unsigned long long>(cfg.total_steps),
+                  static_cast<double>(cfg.total_steps) * cfg.time_step_s, static_cast<double>(cfg.total_steps) * cfg.time_step_s);
+    throw ssdrag::InvalidArgument(buf);
+  }
   const std::vector<double> edges = cfg.edges_m();
   RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source);
   if (rep.source == "cv_samples" && o.sample_every && *o.sample_every != stored_every) {
@@ -438,8 +448,14 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   const std::string out = o.output.empty() ? path : o.output;
   const std::string tmp = out + ".averaging-tmp";
   std::error_code ec;
+  // Missing directories of -o are made, as ssdrag-dem run makes those of its run file.
+  const std::filesystem::path parent = std::filesystem::path(out).parent_path();
+  if (!parent.empty()) {
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw RunFileError(out + ": cannot create its directory " + parent.string() + ": " + ec.message());
+  }
   std::filesystem::copy_file(path, tmp, std::filesystem::copy_options::overwrite_existing, ec);
-  if (ec) throw RunFileError(tmp + ": cannot copy the run file: " + ec.message());
+  if (ec) throw RunFileError(out + ": cannot write it (copying " + path + " to " + tmp + "): " + ec.message());
   try {
     {
       Id f = open_file(tmp, true);

@@ -18,6 +18,8 @@
 #include "dem/io/run_writer.hpp"
 #include "dem/simulation.hpp"
 
+#include "ssdrag/error.hpp"
+
 #if __has_include("ssdrag/version.hpp")
 #include "ssdrag/version.hpp"
 #define SSDRAG_DEM_HAVE_VERSION_HPP 1
@@ -110,6 +112,24 @@ ParticleState near_subset(const ParticleState& all, const Vec3& centre, double h
   return out;
 }
 
+/// What -o names must be writable as a file and must not be an input: refused before the run (a directory
+/// was found only at the final rename, after the whole run; the case file itself was overwritten silently).
+void check_output_paths(const RunPaths& paths, const std::string& case_path) {
+  namespace fs = std::filesystem;
+  for (const std::string& out : {paths.output, paths.xdmf, paths.partial}) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(out, ec);
+    if (fs::is_directory(st)) {
+      throw ssdrag::InvalidArgument("-o/--output: " + out + " is a directory; give the run file's path, e.g. " +
+                                    (fs::path(out) / "run.h5").string());
+    }
+    if (fs::exists(st) && fs::equivalent(out, case_path, ec)) {
+      throw ssdrag::InvalidArgument("-o/--output: " + out + " is the case file " + case_path +
+                                    "; the run would overwrite it: give another path, e.g. run.h5");
+    }
+  }
+}
+
 /// EngineView over either engine.
 template <class Sim>
 class View final : public EngineView {
@@ -144,6 +164,7 @@ class View final : public EngineView {
 template <class Sim>
 RunReport run_with(const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  check_output_paths(RunPaths::for_output(o.output_path), o.case_path);
   const CaseSpec c = load_case(o.case_path);
   const BuiltCase b = build_case(c, o.threads);
   print_case_summary(o.log, c, b);
@@ -162,8 +183,10 @@ RunReport run_with(const RunOptions& o) {
   if (o.resume && std::filesystem::exists(paths.checkpoint)) {
     Checkpoint ck = read_checkpoint(paths.checkpoint);
     if (ck.case_hash != case_hash) {
-      throw RunFileError(paths.checkpoint + ": this checkpoint belongs to a different case text than " + c.file +
-                         " (the case file changed since the run started); run without --resume to start over");
+      // A usage error (exit 2 in ssdrag-dem), not a failure of the run.
+      throw ssdrag::InvalidArgument(paths.checkpoint + ": this checkpoint belongs to a different case text than " +
+                                    c.file + " (the case file changed since the run started); run without --resume "
+                                    "to start over");
     }
     if (ck.threads != o.threads && o.log != nullptr) {
       std::fprintf(o.log, "note: the run was started with %d threads and resumes with %d: the results are not guaranteed to be "

@@ -77,6 +77,7 @@ TEST(Cli, EveryCaseErrorPathExitsNonZeroNamingKeyAndFileAndLeavesNoRunFile) {
       {"negative_diameter", replace(ok, "diameter = 5.0e-4", "diameter = -5.0e-4"), "stream.diameter"},
       {"unreachable_fraction", replace(ok, "solid_fraction = 0.16", "solid_fraction = 0.6"), "stream.solid_fraction"},
       {"dt_too_large", replace(ok, "step = 2.5e-7", "step = 2.0e-6"), "time.step"},
+      {"window_longer_than_run", replace(ok, "window = 2.5e-4", "window = 2.0e-3"), "averaging.window"},
   };
   for (const BadCase& c : cases) {
     const ScratchDir dir;
@@ -100,8 +101,54 @@ TEST(Cli, MissingCaseFileAndBadUsage) {
   EXPECT_NE(r.output.find("/nonexistent.toml"), std::string::npos) << r.output;
   expect_no_run_files(dir, "out.h5");
   EXPECT_EQ(run(dir, "run").code, 2);
-  EXPECT_EQ(run(dir, "frobnicate").code, 2);
+  const Result unknown = run(dir, "runn x.toml");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.output.find("unknown command 'runn'"), std::string::npos) << unknown.output;
   EXPECT_EQ(run(dir, "--help").code, 0);
+}
+
+TEST(Cli, AnOutputThatIsADirectoryOrTheCaseFileIsRefusedBeforeTheRun) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  const std::string case_text = read_text(file);
+  fs::create_directory(dir.file("adir"));
+  const Result to_dir = run(dir, "run '" + file + "' -o '" + dir.file("adir") + "' --threads 1 -q");
+  EXPECT_EQ(to_dir.code, 2) << to_dir.output;
+  EXPECT_NE(to_dir.output.find("is a directory"), std::string::npos) << to_dir.output;
+  EXPECT_FALSE(fs::exists(dir.file("adir.spool"))) << "refused before the run: no spool";
+  EXPECT_TRUE(fs::is_empty(dir.file("adir")));
+
+  const Result onto_case = run(dir, "run '" + file + "' -o '" + file + "' --threads 1 -q");
+  EXPECT_EQ(onto_case.code, 2) << onto_case.output;
+  EXPECT_NE(onto_case.output.find("is the case file"), std::string::npos) << onto_case.output;
+  EXPECT_EQ(read_text(file), case_text) << "the case file must be left as it was";
+  EXPECT_FALSE(fs::exists(file + ".spool"));
+}
+
+TEST(Cli, ResumingAfterTheCaseChangedIsAUsageError) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  const std::string args = "run '" + file + "' -o '" + dir.file("b.h5") + "' --threads 1 -q --checkpoint-every 300";
+  ASSERT_EQ(run(dir, args + " --stop-after-steps 1000").code, 75);
+  (void)dir.write("ok.toml", replace(example_case(), "friction = 0.15", "friction = 0.2"));
+  const Result r = run(dir, args + " --resume");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("different case text"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir.file("b.h5.spool/checkpoint.bin"))) << "the checkpoint is kept for the old case";
+}
+
+TEST(Cli, AverageRefusesAWindowLongerThanTheRunAndMakesTheOutputsDirectory) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("a.h5") + "' --threads 1 -q").code, 0);
+  const Result too_long = run(dir, "average '" + dir.file("a.h5") + "' --window 1 -o '" + dir.file("w.h5") + "'");
+  EXPECT_EQ(too_long.code, 2) << too_long.output;
+  EXPECT_NE(too_long.output.find("longer than the run"), std::string::npos) << too_long.output;
+  EXPECT_FALSE(fs::exists(dir.file("w.h5")));
+  EXPECT_FALSE(fs::exists(dir.file("w.h5.averaging-tmp")));
+  const Result nested = run(dir, "average '" + dir.file("a.h5") + "' -o '" + dir.file("new/sub/e.h5") + "'");
+  EXPECT_EQ(nested.code, 0) << nested.output;
+  EXPECT_TRUE(ssdrag::dem::io::RunReader(dir.file("new/sub/e.h5")).has("/averaging/omega"));
 }
 
 TEST(Cli, CheckPrintsCountsContactTimeAndMemory) {

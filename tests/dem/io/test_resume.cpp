@@ -140,7 +140,7 @@ TEST(RunCase, ResumeRefusesAChangedCase) {
   (void)dir.write("tiny.toml", tiny_case(2));
   o.stop_after_steps = 0;
   o.resume = true;
-  EXPECT_THROW((void)run_case(o), RunFileError);
+  EXPECT_THROW((void)run_case(o), ssdrag::InvalidArgument);  // a usage error: exit 2 in ssdrag-dem
   EXPECT_FALSE(fs::exists(dir.file("x.h5")));
 }
 
