@@ -3,6 +3,7 @@
 set(SSDRAG_DEM_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/case/case_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/case/stream.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/case/relaxed_stream.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/case/build_case.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io/background_files.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io/bytes.cpp

@@ -47,7 +47,7 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("base", type=Path, help="base case file (TOML, dem/README.md)")
     ap.add_argument("--ratios", type=float, nargs="+", required=True, help="size ratios d_b/d_s (> 1)")
-    ap.add_argument("--fractions", type=float, nargs="+", required=True, help="stream solid fractions (0, 0.33]")
+    ap.add_argument("--fractions", type=float, nargs="+", required=True, help="stream solid fractions (0, 0.33]; (0, 0.5] if the base case has [stream].placement = \"relaxed\"")
     ap.add_argument("-o", "--output", type=Path, required=True, help="campaign directory to create")
     a = ap.parse_args(argv[1:])
     try:
@@ -63,10 +63,15 @@ def main(argv):
     for r in a.ratios:
         if not r > 1:
             fail(f"--ratios: {r:g} is not above 1 (d_b must be bigger than d_s)")
+    relaxed = base.get("stream", {}).get("placement") == "relaxed"
+    top = 0.5 if relaxed else 0.33
     for f in a.fractions:
-        if not 0 < f <= 0.33:
+        if not 0 < f <= top:
+            if relaxed:
+                fail(f"--fractions: {f:g} is outside (0, 0.5] (what [stream].placement = \"relaxed\" accepts)")
             fail(f"--fractions: {f:g} is outside (0, 0.33] (what the random placement reaches with the default "
-                 "[stream].max_attempts: 0.35 stops at 0.34)")
+                 "[stream].max_attempts: 0.35 stops at 0.34; denser streams: [stream].placement = \"relaxed\" "
+                 "in the base case, up to 0.5)")
     if a.output.exists():
         fail(f"{a.output} exists: choose a new directory (nothing is overwritten)")
     parent = a.output.resolve().parent

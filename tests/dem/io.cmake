@@ -2,6 +2,7 @@
 ssdrag_add_gtest(test_dem_case
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/case/test_case_file.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/case/test_stream.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/case/test_relaxed_stream.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/case/test_build_case.cpp
   LIBS ssdrag::dem)
 target_compile_definitions(test_dem_case PRIVATE SSDRAG_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

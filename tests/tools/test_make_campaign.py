@@ -33,6 +33,14 @@ with tempfile.TemporaryDirectory() as tmp:
     check(head[0].startswith("# Campaign case written by") and "d_b = 10 d_s" in head[0] and "0.25" in head[1]
           and "base case's own header" in head[2], f"header of a generated case: {head}")
 
+    dense_base = pathlib.Path(tmp) / "dense_base.toml"
+    dense_base.write_text((ROOT / "data/cases/paper_db5.toml").read_text().replace(
+        "solid_fraction = 0.16", "solid_fraction = 0.16\nplacement = \"relaxed\""))
+    dense = run(dense_base, "--ratios", 5, "--fractions", 0.45, "-o", pathlib.Path(tmp) / "dense")
+    check(dense.returncode == 0, f"relaxed base, 0.45: {dense.returncode} {dense.stderr}")
+    sequential = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, "--fractions", 0.45, "-o", pathlib.Path(tmp) / "seq")
+    check(sequential.returncode == 2 and "relaxed" in sequential.stderr, f"sequential, 0.45: {sequential.stderr}")
+
     nested = pathlib.Path(tmp) / "not" / "yet" / "there"
     r = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, "--fractions", 0.1, "-o", nested)
     check(r.returncode == 0 and (nested / "db5_f10.toml").exists(), f"missing parents: {r.returncode} {r.stderr}")

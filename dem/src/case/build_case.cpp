@@ -10,6 +10,7 @@
 
 #include "dem/case/case_error.hpp"
 #include "dem/case/case_file.hpp"
+#include "dem/case/relaxed_stream.hpp"
 #include "dem/case/stream.hpp"
 #include "dem/simulation.hpp"
 
@@ -175,7 +176,14 @@ BuiltCase build_case(const CaseSpec& c, int threads) {
       throw CaseError(c.file + ": stream.solid_fraction = " + fmt(st.solid_fraction) + " asks for " +
                       std::to_string(stream_count(box)) + " particles, more than this DEM handles");
     }
-    const StreamResult placed = place_stream(box, obstacles);
+    const bool relaxed = st.placement == StreamSpec::Placement::relaxed;
+    const StreamResult placed = relaxed ? place_relaxed_stream(box, obstacles, st.sweeps) : place_stream(box, obstacles);
+    if (!placed.complete && relaxed) {
+      throw CaseError(c.file + ": stream.solid_fraction = " + fmt(st.solid_fraction) +
+                      " could not be placed by the relaxed placement (its random sequential addition of smaller "
+                      "spheres, within stream.max_attempts, or the relaxation did not finish); lower "
+                      "stream.solid_fraction or enlarge the stream box");
+    }
     if (!placed.complete) {
       throw CaseError(c.file + ": stream.solid_fraction = " + fmt(st.solid_fraction) +
                       " cannot be reached by the random non-overlapping placement: only " +

@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "dem/case/case_error.hpp"
+#include "dem/case/relaxed_stream.hpp"
 
 namespace ssdrag::dem {
 
@@ -281,6 +282,7 @@ std::string material_ref(const Section& s, std::string_view key, const std::vect
 const Range poisson_range{0.0, 0.5, false, false};
 const Range restitution_range{0.05, 1.0, true, false};
 const Range stream_fraction_range{0.0, max_stream_solid_fraction, true, false};
+const Range relaxed_fraction_range{0.0, max_relaxed_solid_fraction, true, false};
 const Range dt_fraction_range{0.0, 1.0, true, false};
 
 void parse_materials(const Section& top, CaseSpec& c) {
@@ -360,21 +362,50 @@ void parse_stream(const Section& top, CaseSpec& c) {
   const toml::table* t = top.table("stream");
   if (t == nullptr) return;
   Section s(top.context(), *t, "stream",
-            {"material", "diameter", "width", "height", "solid_fraction", "velocity", "gap", "seed", "max_attempts"});
+            {"material", "diameter", "width", "height", "solid_fraction", "velocity", "gap", "seed", "max_attempts",
+             "placement", "sweeps"});
   if (!c.big) s.fail(t, "[stream] needs a [big] section: the stream is centred laterally on the big particle");
   StreamSpec st;
   st.material = material_ref(s, "material", c.materials);
   st.diameter_m = s.number("diameter", positive, "m");
   st.width_m = s.number("width", positive, "m");
   st.height_m = s.number("height", positive, "m");
+  const auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  if (const toml::node* pn = s.find("placement")) {
+    const auto v = pn->as_string();
+    const std::string how = v ? v->get() : std::string();
+    if (how == "sequential") {
+      st.placement = StreamSpec::Placement::sequential;
+    } else if (how == "relaxed") {
+      st.placement = StreamSpec::Placement::relaxed;
+    } else {
+      s.fail(pn, "stream.placement = " + show(*pn) + ": allowed \"sequential\" (random sequential addition, the "
+                 "default, solid fractions up to " + num(max_stream_solid_fraction) + ") or \"relaxed\" (dense "
+                 "streams up to " + num(max_relaxed_solid_fraction) + ", dem/README.md)");
+    }
+  }
+  const bool relaxed = st.placement == StreamSpec::Placement::relaxed;
   const toml::node& fn = s.require("solid_fraction");
   const double phi = s.number_of(fn, "stream.solid_fraction", finite, "");
-  if (!stream_fraction_range.contains(phi)) {
-    s.fail(&fn, "stream.solid_fraction = " + show(fn) + " cannot be reached by the random non-overlapping placement: "
-                "allowed range " + stream_fraction_range.text() +
-                " (random sequential addition jams near 0.38, lower near the stream's faces)");
+  const Range& fraction_range = relaxed ? relaxed_fraction_range : stream_fraction_range;
+  if (!fraction_range.contains(phi)) {
+    s.fail(&fn, "stream.solid_fraction = " + show(fn) + " cannot be reached by the " +
+                (relaxed ? std::string("relaxed placement: allowed range ") + fraction_range.text() +
+                               " (above it the relaxed spheres lock into a near-rigid network)"
+                         : std::string("random non-overlapping placement: allowed range ") + fraction_range.text() +
+                               " (random sequential addition jams near 0.38, lower near the stream's faces; "
+                               "stream.placement = \"relaxed\" reaches " + num(max_relaxed_solid_fraction) + ")"));
   }
   st.solid_fraction = phi;
+  if (const toml::node* wn = s.find("sweeps"); wn != nullptr && !relaxed) {
+    s.fail(wn, "stream.sweeps: the Monte Carlo sweeps of stream.placement = \"relaxed\"; this stream is placed "
+               "by random sequential addition (no stream.placement, or \"sequential\")");
+  }
+  st.sweeps = s.integer_or("sweeps", default_relaxed_sweeps, 0, 1000000);
   const toml::node& vn = s.require("velocity");
   st.velocity_m_s = s.vec3_of(vn, "stream.velocity", "m/s");
   if (st.velocity_m_s.z == 0.0) {

@@ -65,10 +65,13 @@ void print_case_summary(std::FILE* out, const CaseSpec& c, const BuiltCase& b) {
                c.particles.size(), static_cast<unsigned long long>(b.stream_count));
   if (c.stream) {
     const Vec3 e = b.stream_hi_m - b.stream_lo_m;
-    std::fprintf(out, "  stream: box %s x %s x %s m from z = %s m, target solid fraction %s, achieved %.6f (seed %llu)\n",
+    const std::string how = c.stream->placement == StreamSpec::Placement::relaxed
+                                ? ", relaxed, " + std::to_string(c.stream->sweeps) + " Monte Carlo sweeps"
+                                : std::string();
+    std::fprintf(out, "  stream: box %s x %s x %s m from z = %s m, target solid fraction %s, achieved %.6f (seed %llu%s)\n",
                  g(e.x).c_str(), g(e.y).c_str(), g(e.z).c_str(), g(b.stream_lo_m.z).c_str(),
                  g(c.stream->solid_fraction).c_str(), b.stream_achieved_fraction,
-                 static_cast<unsigned long long>(c.stream->seed));
+                 static_cast<unsigned long long>(c.stream->seed), how.c_str());
   }
   const TimeStepCheck& t = b.time_step;
   std::fprintf(out, "  contact time: %s s (Hertz, %s at the largest expected impact speed %s m/s)\n",

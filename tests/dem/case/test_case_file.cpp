@@ -9,6 +9,7 @@
 #include "case_text.hpp"
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_error.hpp"
+#include "dem/case/relaxed_stream.hpp"
 
 namespace ssdrag::dem {
 namespace {
@@ -95,6 +96,18 @@ TEST(CaseFile, ReadsTheAddedKeys) {
   const std::size_t glass = c.material_index("glass"), steel = c.material_index("steel");
   EXPECT_EQ(b.setup.pair_contact[pair_index(steel, glass, 2)].restitution, 0.9);
   EXPECT_EQ(b.setup.pair_contact[pair_index(glass, glass, 2)].restitution, 0.95);
+}
+
+TEST(CaseFile, RelaxedPlacementPlacesDenseStreams) {
+  std::string t = replace(example_case(), "solid_fraction = 0.16", "solid_fraction = 0.45\nplacement = \"relaxed\"");
+  const CaseSpec c = parse_case(t, "dense.toml");
+  EXPECT_EQ(c.stream->placement, StreamSpec::Placement::relaxed);
+  EXPECT_EQ(c.stream->sweeps, default_relaxed_sweeps);
+  const BuiltCase b = build_case(c);
+  EXPECT_NEAR(b.stream_achieved_fraction, 0.45, 1e-3);
+  const CaseSpec fewer = parse_case(replace(t, "seed = 1\n", "seed = 1\nsweeps = 7\n"), "dense.toml");
+  EXPECT_EQ(fewer.stream->sweeps, 7U);
+  EXPECT_EQ(parse_case(example_case(), "x.toml").stream->placement, StreamSpec::Placement::sequential);
 }
 
 TEST(CaseFile, AcceptsTheAveragingKeysOfIssue4) {
@@ -188,6 +201,25 @@ TEST(CaseFileErrors, UnreachableSolidFraction) {
   const std::string m2 = error_of(t);
   EXPECT_NE(m2.find("stream.solid_fraction = 0.34 cannot be reached"), std::string::npos) << m2;
   EXPECT_NE(m2.find("stream.max_attempts"), std::string::npos) << m2;
+}
+
+TEST(CaseFileErrors, PlacementKeys) {
+  const std::string dense = replace(example_case(), "solid_fraction = 0.16", "solid_fraction = 0.45");
+  // Sequential addition cannot reach 0.45: the message points to the relaxed placement.
+  const std::string m = error_of(dense);
+  EXPECT_NE(m.find("stream.solid_fraction = 0.45 cannot be reached"), std::string::npos) << m;
+  EXPECT_NE(m.find("placement = \"relaxed\""), std::string::npos) << m;
+  const std::string m2 = error_of(replace(dense, "seed = 1\n", "seed = 1\nplacement = \"lattice\"\n"));
+  EXPECT_NE(m2.find("stream.placement = 'lattice'"), std::string::npos) << m2;
+  EXPECT_NE(m2.find("\"sequential\""), std::string::npos) << m2;
+  const std::string m3 = error_of(replace(example_case(), "seed = 1\n", "seed = 1\nsweeps = 10\n"));
+  EXPECT_NE(m3.find("stream.sweeps"), std::string::npos) << m3;
+  const std::string too_dense = replace(example_case(), "solid_fraction = 0.16", "solid_fraction = 0.55\nplacement = \"relaxed\"");
+  const std::string m4 = error_of(too_dense);
+  EXPECT_NE(m4.find("stream.solid_fraction = 0.55 cannot be reached by the relaxed placement"), std::string::npos) << m4;
+  EXPECT_NE(m4.find("(0, 0.5]"), std::string::npos) << m4;
+  const std::string m5 = error_of(replace(too_dense, "0.55", "0.45\nsweeps = -1"));
+  EXPECT_NE(m5.find("stream.sweeps = -1 is outside the allowed range"), std::string::npos) << m5;
 }
 
 TEST(CaseFileErrors, TimeStepTooLarge) {

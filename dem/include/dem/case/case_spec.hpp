@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/case/relaxed_stream.hpp"
 #include "dem/vec3.hpp"
 
 namespace ssdrag::dem {
@@ -53,6 +54,11 @@ struct StreamSpec {
   double gap_m = 0.0;
   std::uint64_t seed = 1;
   std::uint64_t max_attempts = 100000;  ///< consecutive failed placements of one particle before giving up
+  /// How the spheres are placed: random sequential addition (stream.hpp, fractions up to 0.35) or, for dense
+  /// streams, small spheres relaxed apart and shaken by `sweeps` Monte Carlo sweeps (relaxed_stream.hpp).
+  enum class Placement { sequential, relaxed };
+  Placement placement = Placement::sequential;
+  std::uint64_t sweeps = default_relaxed_sweeps;  ///< Monte Carlo sweeps of the relaxed placement
 };
 
 /// `[[particles]]`: one explicit particle.

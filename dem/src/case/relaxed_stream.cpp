@@ -1,0 +1,243 @@
+/// \file relaxed_stream.cpp
+/// \brief Dense streams: small random spheres relaxed apart at full size, then shaken (see relaxed_stream.hpp).
+#include "dem/case/relaxed_stream.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace ssdrag::dem {
+
+namespace {
+
+/// Cells of edge >= d over the region of the centres, with doubly linked lists: a sphere can change cells.
+class MovableGrid {
+ public:
+  MovableGrid(const Vec3& lo, const Vec3& hi, double min_cell, std::size_t n) : lo_(lo) {
+    const Vec3 e = hi - lo;
+    // Never many more cells than spheres (cbrt only sizes the cells: it does not change the result).
+    const double max_cells = 8.0 * static_cast<double>(n) + 4096.0;
+    const double cell = std::max(min_cell, std::cbrt(std::max(e.x, min_cell) * std::max(e.y, min_cell) *
+                                                     std::max(e.z, min_cell) / max_cells));
+    const double ext[3] = {e.x, e.y, e.z};
+    for (int a = 0; a < 3; ++a) {
+      dim_[a] = std::max<long>(1, static_cast<long>(std::floor(ext[a] / cell)));
+      inv_[a] = ext[a] > 0.0 ? static_cast<double>(dim_[a]) / ext[a] : 0.0;  // cells >= `cell` wide
+    }
+    head_.assign(static_cast<std::size_t>(dim_[0] * dim_[1] * dim_[2]), -1);
+    next_.assign(n, -1);
+    prev_.assign(n, -1);
+    cell_.assign(n, 0);
+  }
+
+  [[nodiscard]] std::size_t cell_index(const Vec3& p, long c[3]) const {
+    const double q[3] = {(p.x - lo_.x) * inv_[0], (p.y - lo_.y) * inv_[1], (p.z - lo_.z) * inv_[2]};
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<long>(q[a]), 0L, dim_[a] - 1);
+    return static_cast<std::size_t>((c[2] * dim_[1] + c[1]) * dim_[0] + c[0]);
+  }
+
+  void insert(int i, const Vec3& p) {
+    long c[3];
+    const std::size_t to = cell_index(p, c);
+    const auto k = static_cast<std::size_t>(i);
+    cell_[k] = to;
+    prev_[k] = -1;
+    next_[k] = head_[to];
+    if (head_[to] >= 0) prev_[static_cast<std::size_t>(head_[to])] = i;
+    head_[to] = i;
+  }
+
+  /// Sphere i now sits at p: relinked if its cell changed.
+  void moved(int i, const Vec3& p) {
+    long c[3];
+    const auto k = static_cast<std::size_t>(i);
+    if (cell_index(p, c) == cell_[k]) return;
+    if (prev_[k] >= 0) next_[static_cast<std::size_t>(prev_[k])] = next_[k];
+    else head_[cell_[k]] = next_[k];
+    if (next_[k] >= 0) prev_[static_cast<std::size_t>(next_[k])] = prev_[k];
+    insert(i, p);
+  }
+
+  /// f(j) for every sphere j in the 27 cells around p (p's own sphere included: callers skip it).
+  template <class F>
+  void for_near(const Vec3& p, F&& f) const {
+    long c[3];
+    (void)cell_index(p, c);
+    for (long z = std::max(0L, c[2] - 1); z <= std::min(dim_[2] - 1, c[2] + 1); ++z)
+      for (long y = std::max(0L, c[1] - 1); y <= std::min(dim_[1] - 1, c[1] + 1); ++y)
+        for (long x = std::max(0L, c[0] - 1); x <= std::min(dim_[0] - 1, c[0] + 1); ++x)
+          for (int q = head_[static_cast<std::size_t>((z * dim_[1] + y) * dim_[0] + x)]; q >= 0;
+               q = next_[static_cast<std::size_t>(q)])
+            f(q);
+  }
+
+ private:
+  Vec3 lo_;
+  double inv_[3] = {0, 0, 0};
+  long dim_[3] = {1, 1, 1};
+  std::vector<int> head_, next_, prev_;
+  std::vector<std::size_t> cell_;
+};
+
+/// a^(1/3) for a in (0, 1] by Newton's iteration: the same bits everywhere (std::cbrt's last bit is the
+/// library's), and d' decides every position of the stream.
+double cube_root(double a) {
+  double x = 1.0;
+  for (int k = 0; k < 60; ++k) x = (2.0 * x + a / (x * x)) / 3.0;
+  return x;
+}
+
+Vec3 clamped(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return {std::clamp(p.x, lo.x, hi.x), std::clamp(p.y, lo.y, hi.y), std::clamp(p.z, lo.z, hi.z)};
+}
+
+}  // namespace
+
+StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstacle>& obstacles,
+                                  std::uint64_t sweeps, RelaxationStats* stats) {
+  RelaxationStats st;
+  const double d = box.diameter_m, r = 0.5 * d;
+  const Vec3 lo{box.lo_m.x + r, box.lo_m.y + r, box.lo_m.z + r};  // where the centres may be
+  const Vec3 hi{box.hi_m.x - r, box.hi_m.y - r, box.hi_m.z - r};
+  const std::uint64_t n = stream_count(box);
+
+  // 1. Random sequential addition of spheres of d' <= d (fraction 0.3 of them), centres in [lo, hi], kept
+  //    the full d / 2 clear of the obstacles (their diameters enlarged by d - d').
+  constexpr double kRsaFraction = 0.25;
+  const double ds = box.solid_fraction > kRsaFraction ? d * cube_root(kRsaFraction / box.solid_fraction) : d;
+  st.rsa_diameter_m = ds;
+  StreamBox small = box;
+  small.diameter_m = ds;
+  const Vec3 grow{r - 0.5 * ds, r - 0.5 * ds, r - 0.5 * ds};
+  small.lo_m = box.lo_m + grow;
+  small.hi_m = box.hi_m - grow;
+  const Vec3 e = small.hi_m - small.lo_m;
+  small.solid_fraction = static_cast<double>(n) * (std::numbers::pi / 6.0 * ds * ds * ds) / (e.x * e.y * e.z);
+  std::vector<Obstacle> enlarged = obstacles;
+  for (Obstacle& o : enlarged) o.diameter_m += d - ds;
+  StreamResult res = place_stream(small, enlarged);
+  res.requested_count = n;
+  const Vec3 outer = box.hi_m - box.lo_m;
+  const double sphere = std::numbers::pi / 6.0 * d * d * d;
+  const auto finish = [&](bool complete) {
+    res.complete = complete;
+    res.achieved_solid_fraction = static_cast<double>(res.centres_m.size()) * sphere / (outer.x * outer.y * outer.z);
+    if (stats != nullptr) *stats = st;
+    return res;
+  };
+  if (!res.complete || res.centres_m.size() != n) return finish(false);
+  std::vector<Vec3>& x = res.centres_m;
+
+  std::vector<Obstacle> near;  // obstacles that can touch a sphere of the box (few: brute force)
+  for (const auto& o : obstacles) {
+    const double reach = 0.5 * (o.diameter_m + d);
+    if (o.centre_m.x + reach > lo.x && o.centre_m.x - reach < hi.x && o.centre_m.y + reach > lo.y &&
+        o.centre_m.y - reach < hi.y && o.centre_m.z + reach > lo.z && o.centre_m.z - reach < hi.z) {
+      near.push_back(o);
+    }
+  }
+  const auto hits_obstacle = [&](const Vec3& p) {
+    for (const auto& o : near) {
+      const Vec3 q = p - o.centre_m;
+      const double reach = 0.5 * (o.diameter_m + d);
+      if (dot(q, q) < reach * reach) return true;
+    }
+    return false;
+  };
+
+  MovableGrid grid(lo, hi, d, x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) grid.insert(static_cast<int>(i), x[i]);
+
+  // 2. Relaxation at d: pairs closer than D are pushed apart (D a hair above d, so that a sweep that finds
+  //    none closer than d ends it).
+  const double d2 = d * d;
+  const double D = d * (1.0 + 1.0e-6), D2 = D * D;
+  constexpr std::uint64_t kMaxRelaxationSweeps = 20000;
+  const auto none_overlap = [&]() {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      bool bad = hits_obstacle(x[i]);
+      grid.for_near(x[i], [&](int q) {
+        const Vec3 dx = x[i] - x[static_cast<std::size_t>(q)];
+        bad = bad || (q != static_cast<int>(i) && dot(dx, dx) < d2);
+      });
+      if (bad) return false;
+    }
+    return true;
+  };
+  for (;;) {
+    std::uint64_t overlapping = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const int self = static_cast<int>(i);
+      Vec3 push{};
+      bool touched = false;
+      grid.for_near(x[i], [&](int q) {
+        if (q == self) return;
+        const Vec3 dx = x[i] - x[static_cast<std::size_t>(q)];
+        const double r2 = dot(dx, dx);
+        if (!(r2 < D2)) return;
+        touched = true;
+        overlapping += r2 < d2 ? 1 : 0;
+        const double dist = std::sqrt(r2);
+        // Half of the overlap each (the partner gets its half when its turn comes), 5 % more: ends apart.
+        if (dist > 0.0) push = push + dx * (0.525 * (D - dist) / dist);
+      });
+      for (const auto& o : near) {  // out of the obstacles, to a hair beyond their reach (as the pairs)
+        const Vec3 q = x[i] + push - o.centre_m;
+        const double reach = 0.5 * (o.diameter_m + d), beyond = reach * (1.0 + 1.0e-6);
+        const double q2 = dot(q, q);
+        if (q2 < beyond * beyond && q2 > 0.0) {
+          push = push + q * (beyond / std::sqrt(q2) - 1.0);
+          touched = true;
+          overlapping += q2 < reach * reach ? 1 : 0;
+        }
+      }
+      if (!touched) continue;
+      x[i] = clamped(x[i] + push, lo, hi);
+      grid.moved(self, x[i]);
+    }
+    ++st.relaxation_sweeps;
+    // A sweep that found no pair closer than d may still have nudged one below it (by the hair of the pairs
+    // between d and D): the end is a pass that moves nothing and finds none.
+    if (overlapping == 0 && none_overlap()) break;
+    if (st.relaxation_sweeps >= kMaxRelaxationSweeps) return finish(false);
+  }
+
+  // 3. Hard-sphere Monte Carlo.
+  std::mt19937_64 rng(box.seed + 1);
+  double delta = 0.05 * d;
+  for (std::uint64_t sweep = 0; sweep < sweeps; ++sweep) {
+    std::uint64_t accepted = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double ux = unit_interval(rng()), uy = unit_interval(rng()), uz = unit_interval(rng());
+      const Vec3 p{x[i].x + delta * (2.0 * ux - 1.0), x[i].y + delta * (2.0 * uy - 1.0),
+                   x[i].z + delta * (2.0 * uz - 1.0)};
+      if (p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y || p.z < lo.z || p.z > hi.z) continue;
+      const int self = static_cast<int>(i);
+      bool blocked = false;
+      grid.for_near(p, [&](int q) {
+        if (blocked || q == self) return;
+        const Vec3 dx = x[static_cast<std::size_t>(q)] - p;
+        blocked = dot(dx, dx) < d2;
+      });
+      if (blocked || hits_obstacle(p)) continue;
+      x[i] = p;
+      grid.moved(self, p);
+      ++accepted;
+    }
+    st.proposals += x.size();
+    st.accepted += accepted;
+    const double rate = x.empty() ? 0.4 : static_cast<double>(accepted) / static_cast<double>(x.size());
+    if (rate > 0.5) delta = std::min(0.5 * d, delta * 1.1);  // towards 30-50 % acceptance
+    if (rate < 0.3) delta *= 0.9;
+  }
+  st.final_step_m = delta;
+
+  std::sort(x.begin(), x.end(), [](const Vec3& a, const Vec3& b) {
+    return a.z != b.z ? a.z < b.z : a.y != b.y ? a.y < b.y : a.x < b.x;
+  });
+  res.attempts += st.proposals;
+  return finish(true);
+}
+
+}  // namespace ssdrag::dem
