@@ -1,4 +1,5 @@
-# Install rules: libraries, headers, Fortran module, CMake package (find_package(ssdrag CONFIG)) and ssdrag.pc.
+# Install rules: libraries, headers, Fortran module, CMake package (find_package(ssdrag CONFIG)), ssdrag.pc and
+# ssdrag-fortran.pc.
 include(CMakePackageConfigHelpers)
 
 install(TARGETS ssdrag_closure ssdrag_fortran EXPORT ssdragTargets
@@ -25,5 +26,9 @@ install(FILES ${PROJECT_BINARY_DIR}/ssdragConfig.cmake ${PROJECT_BINARY_DIR}/ssd
 # Relocatable: the prefix is found from the .pc file's own location, so `cmake --install --prefix X` works.
 file(RELATIVE_PATH SSDRAG_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 string(REGEX REPLACE "/$" "" SSDRAG_PC_TO_PREFIX "${SSDRAG_PC_TO_PREFIX}")
+# ssdrag.pc: C and C++ (the C++ headers need -std=c++20, which a .pc shared with C cannot add);
+# ssdrag-fortran.pc: the Fortran library and the module directory (gfortran finds .mod files through -I).
 configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag.pc.in ${PROJECT_BINARY_DIR}/ssdrag.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag-fortran.pc.in ${PROJECT_BINARY_DIR}/ssdrag-fortran.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc ${PROJECT_BINARY_DIR}/ssdrag-fortran.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -102,15 +102,21 @@ int main(int argc, char** argv) {
       mix.rdf = ssdrag::radial_distribution_from_name(rdf);
       ssdrag::CorrectionModel model = model_from(model_path);
       if (strict) model.set_policy(ssdrag::ValidityPolicy::strict);
-      bool clamped = false;
+      // K_sb and K_cg first: they check every input (and, in strict mode, the box where K_cg uses omega).
       const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, slip);
-      const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, slip, delta, &clamped);
+      const double Kc = ssdrag::corrected_coefficient(model, mix, alpha_s, alpha_b, slip, delta);
+      // omega itself, at the point K_cg uses (Delta* formed as the kernels do), clamped into the box: defined
+      // also where K_sb = 0 and K_cg / K_sb is not (alpha_b = 0, slip = 0).
+      const ssdrag::CorrectionPoint x{delta * (1.0 / (mix.d_s_m + mix.d_b_m)), mix.ratio(), alpha_s};
+      bool clamped = false;
+      const double omega = model.form().value(model.parameters(), model.validity().clamp(x, &clamped));
       std::uint8_t covered = 0;
       (void)ssdrag::uncovered_cells_n(model, mix, 1, &alpha_s, &alpha_b, &slip, &delta, &covered);
       std::printf("g0      = %.17g\nK_sb    = %.17g kg m^-3 s^-1\nomega   = %.17g\nK_cg    = %.17g kg m^-3 s^-1\n"
                   "clamped = %s\ncovered = %s%s\n",
-                  ssdrag::g0(mix, alpha_s, alpha_b), K, K > 0 ? Kc / K : 0.0, Kc, clamped ? "yes" : "no",
-                  covered != 0 ? "yes" : "no", covered != 0 ? "" : " (no data of the model's fit there: omega is an extrapolation)");
+                  ssdrag::g0(mix, alpha_s, alpha_b), K, omega, Kc, clamped ? "yes" : "no",
+                  covered != 0 ? "yes" : "no",
+                  covered != 0 ? "" : " (no data of the model's fit there: omega is an extrapolation)");
     } else if (*forms) {
       for (const ssdrag::CorrectionForm* f : ssdrag::correction_forms()) {
         std::cout << f->name() << " (";

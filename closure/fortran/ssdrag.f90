@@ -3,7 +3,8 @@
 !> Thin wrappers over the C API (ssdrag.h). Every wrapper takes an optional `ierr`: when present it receives
 !> the status (SSDRAG_OK = 0 on success) and the caller handles errors; when absent, a failure stops the
 !> program with the library's message (error stop). ssdrag_last_error() returns the message of the
-!> calling thread's last failure. SI units throughout: diameters and delta [m], densities [kg/m^3],
+!> calling thread's last failure (the module's own checks included: arrays of different sizes); a successful
+!> call leaves it unchanged. SI units throughout: diameters and delta [m], densities [kg/m^3],
 !> slip = |u_b - u_s| [m/s], K [kg m^-3 s^-1].
 module ssdrag
   use, intrinsic :: iso_c_binding, only: c_double, c_int, c_size_t, c_ptr, c_char, c_null_ptr, c_null_char, &
@@ -14,6 +15,7 @@ module ssdrag
 
   public :: ssdrag_mixture, ssdrag_model_t
   public :: ssdrag_model_default, ssdrag_model_load, ssdrag_model_free, ssdrag_model_set_policy
+  public :: ssdrag_model_form, ssdrag_model_validity
   public :: ssdrag_g0, ssdrag_syamlal, ssdrag_omega, ssdrag_corrected
   public :: ssdrag_syamlal_n, ssdrag_corrected_n
   public :: ssdrag_model_has_coverage, ssdrag_model_coverage, ssdrag_omega_covered, ssdrag_covered_n
@@ -65,8 +67,24 @@ module ssdrag
       type(c_ptr), value :: model
       integer(c_int), value :: policy
     end function
+    integer(c_int) function c_model_form(model, name) bind(c, name="ssdrag_model_form")
+      import :: c_int, c_ptr
+      type(c_ptr), value :: model
+      type(c_ptr), intent(out) :: name  ! const char**: a static string
+    end function
+    integer(c_int) function c_model_validity(model, box) bind(c, name="ssdrag_model_validity")
+      import :: c_int, c_double, c_ptr
+      type(c_ptr), value :: model
+      real(c_double), intent(out) :: box(6)
+    end function
     type(c_ptr) function c_last_error() bind(c, name="ssdrag_last_error")
       import :: c_ptr
+    end function
+    ! Not in ssdrag.h: makes `message` this thread's last error (the module's own checks); returns `status`.
+    integer(c_int) function c_set_error(status, message) bind(c, name="ssdrag_internal_set_error")
+      import :: c_int, c_char
+      integer(c_int), value :: status
+      character(kind=c_char), intent(in) :: message(*)
     end function
     type(c_ptr) function c_strerror(status) bind(c, name="ssdrag_strerror")
       import :: c_ptr, c_int
@@ -188,6 +206,25 @@ contains
     end if
   end subroutine
 
+  !> Arrays of one batched call differ in size: the message (which arrays, which sizes) becomes the thread's
+  !> last error, as for the library's own checks, and SSDRAG_ERR_INVALID_ARGUMENT goes to finish.
+  subroutine size_mismatch(routine, names, sizes, ierr)
+    character(len=*), intent(in) :: routine, names(:)
+    integer, intent(in) :: sizes(:)
+    integer, intent(out), optional :: ierr
+    character(len=:), allocatable :: msg
+    character(len=24) :: digits
+    integer :: i
+    msg = routine // ": arrays of different sizes:"
+    do i = 1, size(names)
+      write (digits, '(i0)') sizes(i)
+      if (i > 1) msg = msg // ","
+      msg = msg // " size(" // trim(names(i)) // ") = " // trim(digits)
+    end do
+    msg = msg // "; all must have the size of " // trim(names(1))
+    call finish(c_set_error(SSDRAG_ERR_INVALID_ARGUMENT, msg // c_null_char), ierr)
+  end subroutine
+
   function ssdrag_last_error() result(msg)
     character(len=:), allocatable :: msg
     msg = from_c_string(c_last_error())
@@ -228,6 +265,35 @@ contains
     integer, intent(in) :: policy
     integer, intent(out), optional :: ierr
     call finish(c_model_set_policy(model%ptr, int(policy, c_int)), ierr)
+  end subroutine
+
+  !> The model's correction form, e.g. "exp_blend" ("" on failure).
+  subroutine ssdrag_model_form(model, name, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    character(len=:), allocatable, intent(out) :: name
+    integer, intent(out), optional :: ierr
+    type(c_ptr) :: p
+    integer(c_int) :: status
+    p = c_null_ptr
+    status = c_model_form(model%ptr, p)
+    name = from_c_string(p)
+    call finish(status, ierr)
+  end subroutine
+
+  !> The model's validity box, each as [lo, hi]: delta_star = Delta / (d_s + d_b) [-], ratio = d_b / d_s [-]
+  !> and alpha_s [-] (0 on failure).
+  subroutine ssdrag_model_validity(model, delta_star, ratio, alpha_s, ierr)
+    type(ssdrag_model_t), intent(in) :: model
+    real(c_double), intent(out) :: delta_star(2), ratio(2), alpha_s(2)
+    integer, intent(out), optional :: ierr
+    real(c_double) :: box(6)
+    integer(c_int) :: status
+    box = 0.0_c_double  ! the C side writes it only on success
+    status = c_model_validity(model%ptr, box)
+    delta_star = box(1:2)
+    ratio = box(3:4)
+    alpha_s = box(5:6)
+    call finish(status, ierr)
   end subroutine
 
   !> Radial distribution function at contact g0 [-].
@@ -281,11 +347,9 @@ contains
     integer :: n
     n = size(alpha_s)
     if (size(alpha_b) /= n .or. size(slip) /= n .or. size(K) /= n) then
-      if (present(ierr)) then
-        ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
-        return
-      end if
-      error stop "ssdrag_syamlal_n: alpha_s, alpha_b, slip and K must have the same size"
+      call size_mismatch("ssdrag_syamlal_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "K"], &
+                         [n, size(alpha_b), size(slip), size(K)], ierr)
+      return
     end if
     call finish(c_syamlal_n(mix, int(n, c_size_t), alpha_s, alpha_b, slip, K), ierr)
   end subroutine
@@ -303,11 +367,9 @@ contains
     integer(c_size_t) :: c
     n = size(alpha_s)
     if (size(alpha_b) /= n .or. size(slip) /= n .or. size(delta) /= n .or. size(K) /= n) then
-      if (present(ierr)) then
-        ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
-        return
-      end if
-      error stop "ssdrag_corrected_n: alpha_s, alpha_b, slip, delta and K must have the same size"
+      call size_mismatch("ssdrag_corrected_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "delta", "K"], &
+                         [n, size(alpha_b), size(slip), size(delta), size(K)], ierr)
+      return
     end if
     c = 0
     call finish(c_corrected_n_ex(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, K, c), ierr)
@@ -376,19 +438,14 @@ contains
     integer(c_size_t) :: c
     n = size(alpha_s)
     if (size(alpha_b) /= n .or. size(slip) /= n .or. size(delta) /= n) then
-      if (present(ierr)) then
-        ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
-        return
-      end if
-      error stop "ssdrag_covered_n: alpha_s, alpha_b, slip and delta must have the same size"
+      call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "delta"], &
+                         [n, size(alpha_b), size(slip), size(delta)], ierr)
+      return
     end if
     if (present(covered)) then
       if (size(covered) /= n) then
-        if (present(ierr)) then
-          ierr = int(SSDRAG_ERR_INVALID_ARGUMENT)
-          return
-        end if
-        error stop "ssdrag_covered_n: covered must have the size of alpha_s"
+        call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "covered"], [n, size(covered)], ierr)
+        return
       end if
     end if
     c = 0

@@ -24,11 +24,11 @@ namespace {
 thread_local std::string last_error;
 
 /// Runs `body`, mapping every exception to a status and recording its message for ssdrag_last_error().
+/// A success leaves the message alone (like errno): a solver may check a batch of statuses and read it after.
 template <class Body>
 int guarded(Body&& body) noexcept {
   try {
     body();
-    last_error.clear();
     return SSDRAG_OK;
   } catch (const ssdrag::InvalidArgument& e) {
     last_error = e.what();
@@ -156,6 +156,16 @@ int ssdrag_model_coverage(const ssdrag_model* model, size_t capacity, size_t* n_
 }
 
 const char* ssdrag_last_error(void) { return last_error.c_str(); }
+
+// Not in ssdrag.h: for the Fortran module, whose own checks (arrays of different sizes) then report through
+// ssdrag_last_error() like every other failure. Returns `status`.
+int ssdrag_internal_set_error(int status, const char* message) {
+  try {
+    last_error = message != nullptr ? message : "";
+  } catch (...) {  // out of memory: keep the status
+  }
+  return status;
+}
 
 const char* ssdrag_strerror(int status) {
   switch (status) {

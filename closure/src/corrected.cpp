@@ -5,6 +5,7 @@
 #include "ssdrag/corrected.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
 
 #include "detail/cell_checks.hpp"
@@ -16,10 +17,11 @@
 namespace ssdrag {
 namespace detail {
 
-void reject_delta(double delta_m, std::size_t index) {
+void reject_delta(double delta_m, std::optional<std::size_t> index) {
   std::ostringstream msg;
   msg.precision(15);
-  msg << "cell " << index << ": delta = " << delta_m << " m is out of range; allowed: finite, > 0";
+  if (index) msg << "cell " << *index << ": ";
+  msg << "delta = " << delta_m << " m is out of range; allowed: finite, > 0";
   throw InvalidArgument(msg.str());
 }
 
@@ -37,12 +39,14 @@ double correction_ratio(const Mixture& mix) {
 
 namespace {
 
-[[noreturn]] void reject_outside(const CorrectionModel& model, std::size_t index, double delta_star, double ratio,
-                                 double alpha_s) {
+/// `index` empty for a single-point call: the message names no cell.
+[[noreturn]] void reject_outside(const CorrectionModel& model, std::optional<std::size_t> index, double delta_star,
+                                 double ratio, double alpha_s) {
   const ValidityBox& b = model.validity();
   std::ostringstream msg;
   msg.precision(15);
-  msg << "cell " << index << ": correction model '" << model.form().name()
+  if (index) msg << "cell " << *index << ": ";
+  msg << "correction model '" << model.form().name()
       << "' (strict): point outside its validity box: delta_star = " << delta_star << " (box [" << b.delta_star[0]
       << ", " << b.delta_star[1] << "]), ratio = " << ratio << " (box [" << b.ratio[0] << ", " << b.ratio[1]
       << "]), alpha_s = " << alpha_s << " (box [" << b.alpha_s[0] << ", " << b.alpha_s[1] << "])";
@@ -53,6 +57,17 @@ namespace {
 
 double corrected_coefficient(const CorrectionModel& model, const Mixture& mix, double alpha_s, double alpha_b,
                              double slip_m_s, double delta_m, bool* clamped) {
+  // The batched call's checks, in its order, first: its messages would name "cell 0".
+  validate(mix);
+  const double ratio = detail::correction_ratio(mix);
+  validate_cell(alpha_s, alpha_b, slip_m_s);
+  if (!(delta_m > 0.0 && delta_m < 1.0e300)) detail::reject_delta(delta_m, std::nullopt);
+  if (model.policy() == ValidityPolicy::strict && alpha_s > 0.0 && alpha_b > 0.0 && slip_m_s > 0.0) {
+    const double d = delta_m * (1.0 / (mix.d_s_m + mix.d_b_m));  // as the batched kernel forms Delta*
+    bool moved = false;
+    (void)model.validity().clamp({d, ratio, alpha_s}, &moved);
+    if (moved) reject_outside(model, std::nullopt, d, ratio, alpha_s);
+  }
   double K = 0.0;
   const std::size_t n_clamped = corrected_coefficient_n(model, mix, 1, &alpha_s, &alpha_b, &slip_m_s, &delta_m, &K);
   if (clamped != nullptr) *clamped = n_clamped > 0;

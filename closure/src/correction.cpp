@@ -46,6 +46,24 @@ void check_interval(const char* name, const std::array<double, 2>& iv) {
 
 }  // namespace
 
+void check_parameters(const CorrectionForm& form, std::span<const double> theta) {
+  const std::size_t k = form.parameter_count();
+  if (theta.size() != k) {
+    throw InvalidArgument("correction model: form '" + std::string(form.name()) + "' takes " + std::to_string(k) +
+                          " parameters, got " + std::to_string(theta.size()));
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    const double lo = form.lower_bounds()[i], hi = form.upper_bounds()[i];
+    if (theta[i] >= lo && theta[i] <= hi) continue;  // false for NaN
+    std::ostringstream msg;
+    msg.precision(15);
+    msg << "parameter '" << form.parameter_names()[i] << "' (entry " << i << ") of form '" << form.name()
+        << "' = " << theta[i] << " is out of range; allowed: [" << lo << ", " << hi
+        << "] (the form's bounds, inside which omega is positive and finite)";
+    throw InvalidArgument(msg.str());
+  }
+}
+
 CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double> theta, ValidityBox box,
                                  Provenance provenance, std::vector<double> covariance,
                                  std::optional<Coverage> coverage)
@@ -55,17 +73,8 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
       provenance_(std::move(provenance)),
       covariance_(std::move(covariance)),
       coverage_(std::move(coverage)) {
+  check_parameters(form, theta_);
   const std::size_t k = form.parameter_count();
-  if (theta_.size() != k) {
-    throw InvalidArgument("correction model: form '" + std::string(form.name()) + "' takes " + std::to_string(k) +
-                          " parameters, got " + std::to_string(theta_.size()));
-  }
-  for (std::size_t i = 0; i < k; ++i) {
-    if (!std::isfinite(theta_[i])) {
-      throw InvalidArgument("correction model: parameter '" + std::string(form.parameter_names()[i]) +
-                            "' is not finite");
-    }
-  }
   if (!covariance_.empty() && covariance_.size() != k * k) {
     throw InvalidArgument("correction model: covariance has " + std::to_string(covariance_.size()) +
                           " entries, form '" + std::string(form.name()) + "' needs " + std::to_string(k * k));

@@ -84,12 +84,23 @@ class Reader {
     return out;
   }
 
-  std::array<double, 2> interval(const toml::table& t, const std::string& key) const {
+  /// A validity interval [lo, hi], lo <= hi (equal for a fit on one size ratio or one cell size), both ends in
+  /// the coordinate's physical range: `in_range` tests a value, `range` says it in the message.
+  template <class InRange>
+  std::array<double, 2> interval(const toml::table& t, const std::string& key, InRange in_range,
+                                 const char* range) const {
     const std::string full = "validity." + key;
     const toml::node* n = t.get(key);
     if (n == nullptr) fail(full, "missing");
     const std::vector<double> v = numbers(*n, full);
     if (v.size() != 2) fail(full, "must be [lo, hi], got " + std::to_string(v.size()) + " numbers");
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (in_range(v[i])) continue;
+      std::ostringstream msg;
+      msg.precision(15);
+      msg << (i == 0 ? "lo" : "hi") << " = " << v[i] << " is out of range; allowed: " << range;
+      fail(full, msg.str());
+    }
     if (!(v[0] <= v[1])) fail(full, "must be [lo, hi] with lo <= hi");
     return {v[0], v[1]};
   }
@@ -141,6 +152,12 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
                                             std::string(form->parameter_names()[i]) + "'");
     }
   }
+  // The form's bounds: outside them omega can be 0, negative or NaN (lambda = 0 in exp_plateau).
+  try {
+    check_parameters(*form, theta);
+  } catch (const InvalidArgument& e) {
+    r.fail("model.parameters", e.what());
+  }
   std::vector<double> covariance;
   if (const toml::node* cov = model.get("covariance")) {
     const toml::array* rows = cov->as_array();
@@ -156,9 +173,13 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
   const toml::table& val = r.table(root, "validity");
   r.only_keys(val, "validity", {"delta_star", "ratio", "alpha_s"});
   ValidityBox box;
-  box.delta_star = r.interval(val, "delta_star");
-  box.ratio = r.interval(val, "ratio");
-  box.alpha_s = r.interval(val, "alpha_s");
+  // Physical ranges, those of the points a fit can have (ssdrag-calibrate's data points obey the same).
+  box.delta_star = r.interval(val, "delta_star", [](double v) { return v > 0.0 && std::isfinite(v); },
+                              "finite, > 0 (Delta* = Delta / (d_s + d_b))");
+  box.ratio = r.interval(val, "ratio", [](double v) { return v >= 1.0 && std::isfinite(v); },
+                         "finite, >= 1 (r = d_b / d_s)");
+  box.alpha_s = r.interval(val, "alpha_s", [](double v) { return v >= 0.0 && v < 1.0; },
+                           "[0, 1) (a volume fraction)");
 
   std::optional<Coverage> coverage;
   if (root.get("coverage") != nullptr) {

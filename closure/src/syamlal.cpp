@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "detail/syamlal_kernel.hpp"
@@ -27,14 +28,17 @@ MixtureConstants mixture_constants(const Mixture& mix) {
 }
 }  // namespace detail
 
-void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t index) {
+namespace {
+
+/// `index` empty for a single-point call, whose message then names no cell.
+void check_cell(double alpha_s, double alpha_b, double slip_m_s, std::optional<std::size_t> index) {
   // The checks first: callers run this on every cell, the message only on a bad one.
   if (alpha_s >= 0.0 && alpha_s < 1.0 && alpha_b >= 0.0 && alpha_b < 1.0 && alpha_s + alpha_b < 1.0 &&
       slip_m_s >= 0.0 && slip_m_s < 1.0e300)
     return;
   std::ostringstream msg;
   msg.precision(15);
-  msg << "cell " << index << ": ";
+  if (index) msg << "cell " << *index << ": ";
   if (!(alpha_s >= 0.0 && alpha_s < 1.0)) {
     msg << "alpha_s = " << alpha_s << " is out of range; allowed: [0, 1)";
   } else if (!(alpha_b >= 0.0 && alpha_b < 1.0)) {
@@ -47,13 +51,26 @@ void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t 
   throw InvalidArgument(msg.str());
 }
 
+}  // namespace
+
+void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t index) {
+  check_cell(alpha_s, alpha_b, slip_m_s, index);
+}
+
+void validate_cell(double alpha_s, double alpha_b, double slip_m_s) {
+  check_cell(alpha_s, alpha_b, slip_m_s, std::nullopt);
+}
+
 double g0(const Mixture& mix, double alpha_s, double alpha_b) {
   validate(mix);
-  validate_cell(alpha_s, alpha_b, 0.0, 0);
+  validate_cell(alpha_s, alpha_b, 0.0);
   return g0_unchecked(mix.rdf, alpha_s, alpha_b, mix.d_s_m, mix.d_b_m, mix.max_packing);
 }
 
 double syamlal_coefficient(const Mixture& mix, double alpha_s, double alpha_b, double slip_m_s) {
+  // Checked here first, in the batched call's order, so that a bad input is not reported as "cell 0".
+  validate(mix);
+  validate_cell(alpha_s, alpha_b, slip_m_s);
   double K = 0.0;
   syamlal_coefficient_n(mix, 1, &alpha_s, &alpha_b, &slip_m_s, &K);
   return K;

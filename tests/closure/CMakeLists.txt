@@ -28,3 +28,8 @@ endforeach()
 add_library(test_closure_headers OBJECT ${_tus})
 target_link_libraries(test_closure_headers PRIVATE ssdrag::closure)
 ssdrag_set_warnings(test_closure_headers)
+
+# The command-line front end, run as a user would.
+ssdrag_add_gtest(test_closure_cli SOURCES test_cli.cpp LIBS ssdrag::closure)
+target_compile_definitions(test_closure_cli PRIVATE SSDRAG_CLOSURE_CLI="$<TARGET_FILE:ssdrag-closure>")
+add_dependencies(test_closure_cli ssdrag-closure)

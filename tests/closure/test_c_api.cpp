@@ -188,6 +188,52 @@ TEST(CApi, LastErrorIsPerThread) {
   EXPECT_NE(std::string(ssdrag_last_error()).find("alpha_s"), std::string::npos);
 }
 
+// errno-like: only a failure sets the message; later successful calls leave it for the caller to read.
+TEST(CApi, LastErrorSurvivesSuccessfulCalls) {
+  const ssdrag_mixture m = c_mixture();
+  double out = 0;
+  ASSERT_EQ(ssdrag_syamlal(&m, -0.25, 0.1, 0.1, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  const std::string failure = ssdrag_last_error();
+  EXPECT_EQ(failure, "alpha_s = -0.25 is out of range; allowed: [0, 1)");
+  ASSERT_EQ(ssdrag_syamlal(&m, 0.1, 0.1, 0.1, &out), SSDRAG_OK);
+  ssdrag_model* model = nullptr;
+  ASSERT_EQ(ssdrag_model_default(&model), SSDRAG_OK);
+  ASSERT_EQ(ssdrag_omega(model, 2.0, 10.0, 0.1, &out), SSDRAG_OK);
+  ssdrag_model_free(model);
+  EXPECT_EQ(std::string(ssdrag_last_error()), failure);
+  // the next failure replaces it
+  ASSERT_EQ(ssdrag_g0(&m, 0.1, 0.95, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(std::string(ssdrag_last_error()),
+            "alpha_s + alpha_b = 1.05 leaves no void; allowed: alpha_s + alpha_b < 1");
+}
+
+// A single-point call has no cell index to report: its messages name the input only; batched ones the cell.
+TEST(CApi, ScalarCallsNameNoCell) {
+  const ssdrag_mixture m = c_mixture();
+  ssdrag_model* model = nullptr;
+  ASSERT_EQ(ssdrag_model_default(&model), SSDRAG_OK);
+  double out = 0;
+  EXPECT_EQ(ssdrag_syamlal(&m, -0.1, 0.05, 0.5, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(ssdrag_last_error(), "alpha_s = -0.1 is out of range; allowed: [0, 1)");
+  EXPECT_EQ(ssdrag_g0(&m, 0.1, -0.2, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(ssdrag_last_error(), "alpha_b = -0.2 is out of range; allowed: [0, 1)");
+  EXPECT_EQ(ssdrag_corrected(model, &m, 0.1, 0.05, -0.5, 3e-3, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(ssdrag_last_error(), "slip |u_b - u_s| = -0.5 m/s is out of range; allowed: finite, >= 0");
+  EXPECT_EQ(ssdrag_corrected(model, &m, 0.1, 0.05, 0.5, 0.0, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(ssdrag_last_error(), "delta = 0 m is out of range; allowed: finite, > 0");
+  ASSERT_EQ(ssdrag_model_set_policy(model, SSDRAG_POLICY_STRICT), SSDRAG_OK);
+  EXPECT_EQ(ssdrag_corrected(model, &m, 0.1, 0.05, 0.5, 1.0, &out), SSDRAG_ERR_OUT_OF_VALIDITY);
+  const std::string strict = ssdrag_last_error();
+  EXPECT_EQ(strict.rfind("correction model '", 0), 0u) << strict;
+  EXPECT_NE(strict.find("point outside its validity box: delta_star = 181.818181818182"), std::string::npos) << strict;
+  // the batched call still names the cell (0 here)
+  const double as = -0.1, ab = 0.05, slip = 0.5, delta = 3e-3;
+  EXPECT_EQ(ssdrag_corrected_n(model, &m, 1, &as, &ab, &slip, &delta, &out), SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(ssdrag_last_error(), "cell 0: alpha_s = -0.1 is out of range; allowed: [0, 1)");
+  ssdrag_model_free(model);
+  EXPECT_EQ(out, 0.0);  // never written
+}
+
 TEST(CApi, DefaultModelHandle) {
   ssdrag_model* model = nullptr;
   ASSERT_EQ(ssdrag_model_default(&model), SSDRAG_OK);

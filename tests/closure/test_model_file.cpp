@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -146,6 +148,85 @@ TEST(ModelFile, UnknownKeysAndBadStructure) {
   expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [1.0, 2.0, 3.0]"), "validity.delta_star");
   expect_error(replace(kValid, "[model]", "[model"), "not valid TOML");
   expect_error(std::string(kValid) + "\n[extra]\nx = 1\n", "extra");
+}
+
+// A parameter outside its form's bounds would give omega = NaN (lambda = 0: 0/0 at D = 1) or K < 0 (omega_1,
+// omega_inf < 0): refused at load, naming the file, the key, the parameter and its range.
+TEST(ModelFile, ParametersOutsideTheFormsBoundsAreRefused) {
+  const std::string params = "[1.2, 0.7, 0.8, 0.3, 0.2]";
+  expect_error(replace(kValid, params, "[1.2, 0.7, 0.0, 0.3, 0.2]"),
+               "key 'model.parameters': parameter 'lambda' (entry 2) of form 'exp_plateau' = 0 is out of range; "
+               "allowed: [0.05, 20]");
+  expect_error(replace(kValid, params, "[1.2, 0.7, -0.8, 0.3, 0.2]"), "parameter 'lambda' (entry 2)");
+  expect_error(replace(kValid, params, "[-1.2, -0.7, 0.8, 0.3, 0.2]"),
+               "parameter 'omega_1' (entry 0) of form 'exp_plateau' = -1.2 is out of range; allowed: [0.01, 10]");
+  expect_error(replace(kValid, params, "[1.2, -0.7, 0.8, 0.3, 0.2]"), "parameter 'omega_inf' (entry 1)");
+  expect_error(replace(kValid, params, "[1.2, 0.7, 0.8, 3.5, 0.2]"), "'a_ratio' (entry 3) of form 'exp_plateau' = 3.5");
+  expect_error(replace(kValid, params, "[1.2, 0.7, nan, 0.3, 0.2]"), "'lambda' (entry 2) of form 'exp_plateau' = nan");
+  expect_error(replace(kValid, params, "[1.2, 0.7, inf, 0.3, 0.2]"), "'lambda' (entry 2) of form 'exp_plateau' = inf");
+  expect_error(replace(replace(kValid, "exp_plateau", "constant"), params, "[0.0]"),
+               "parameter 'omega' (entry 0) of form 'constant' = 0 is out of range; allowed: [0.001, 1000]");
+  // The bounds are included: a fit that ends on one (ssdrag-calibrate fits inside them) still loads.
+  const CorrectionModel edge = parse_model(replace(kValid, params, "[0.01, 10, 0.05, -3, 3]"), "edge.toml");
+  EXPECT_EQ(edge.parameters()[2], 0.05);
+  EXPECT_GT(edge.omega({1.0, 10.0, 0.1}), 0.0);
+  // A C++ model is checked the same way.
+  EXPECT_THROW(CorrectionModel(correction_form("exp_plateau"), {1.2, 0.7, 0.0, 0.3, 0.2}, ValidityBox{}),
+               InvalidArgument);
+}
+
+// Every registered form's bounds hold the values a fit may reach: its initial guess and both corners load.
+TEST(ModelFile, EveryFormLoadsOnItsBoundsAndNotJustOutside) {
+  for (const CorrectionForm* f : correction_forms()) {
+    const auto lo = f->lower_bounds(), hi = f->upper_bounds();
+    for (const auto& corner : {std::vector<double>(lo.begin(), lo.end()), std::vector<double>(hi.begin(), hi.end()),
+                               std::vector<double>(f->initial_guess().begin(), f->initial_guess().end())}) {
+      const CorrectionModel m(*f, corner, ValidityBox{});
+      EXPECT_TRUE(std::isfinite(m.omega({1.5, 10.0, 0.1}))) << f->name();
+    }
+    for (std::size_t k = 0; k < f->parameter_count(); ++k) {
+      std::vector<double> below(lo.begin(), lo.end());
+      below[k] = std::nextafter(lo[k], -INFINITY);
+      EXPECT_THROW(CorrectionModel(*f, below, ValidityBox{}), InvalidArgument) << f->name() << " " << k;
+      std::vector<double> above(hi.begin(), hi.end());
+      above[k] = std::nextafter(hi[k], INFINITY);
+      EXPECT_THROW(CorrectionModel(*f, above, ValidityBox{}), InvalidArgument) << f->name() << " " << k;
+    }
+  }
+}
+
+// The validity box lies in the physical ranges of its coordinates; lo = hi is a fit on one ratio (the narrow
+// campaign) or one cell size, and loads.
+TEST(ModelFile, ValidityBoxOutsidePhysicalRangesIsRefused) {
+  expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [0.05, 1.5]"),
+               "key 'validity.alpha_s': hi = 1.5 is out of range; allowed: [0, 1)");
+  expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [0.05, 1.0]"), "key 'validity.alpha_s': hi = 1 ");
+  expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [-0.1, 0.2]"),
+               "key 'validity.alpha_s': lo = -0.1 is out of range; allowed: [0, 1)");
+  expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [0.0, 3.0]"),
+               "key 'validity.delta_star': lo = 0 is out of range; allowed: finite, > 0");
+  expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [1.0, inf]"),
+               "key 'validity.delta_star': hi = inf is out of range");
+  expect_error(replace(kValid, "ratio = [5, 15]", "ratio = [0.5, 15]"),
+               "key 'validity.ratio': lo = 0.5 is out of range; allowed: finite, >= 1");
+  expect_error(replace(kValid, "ratio = [5, 15]", "ratio = [5, nan]"), "key 'validity.ratio': hi = nan");
+  expect_error(replace(kValid, "ratio = [5, 15]", "ratio = [15, 5]"), "key 'validity.ratio': must be [lo, hi] with lo <= hi");
+  const CorrectionModel one_ratio =
+      parse_model(replace(replace(kValid, "ratio = [5, 15]", "ratio = [15, 15]"), "alpha_s = [0.05, 0.2]",
+                          "alpha_s = [0.0, 0.2]"),
+                  "narrow.toml");
+  EXPECT_EQ(one_ratio.validity().ratio[0], one_ratio.validity().ratio[1]);
+  EXPECT_EQ(one_ratio.validity().alpha_s[0], 0.0);
+}
+
+// The shipped default lies inside its form's bounds, so the checks above do not refuse it.
+TEST(ModelFile, BuiltInDefaultStillLoads) {
+  EXPECT_NO_THROW((void)parse_model(default_model_text(), "<built-in default model>"));
+  const CorrectionModel& m = default_model();
+  for (std::size_t k = 0; k < m.parameters().size(); ++k) {
+    EXPECT_GE(m.parameters()[k], m.form().lower_bounds()[k]) << k;
+    EXPECT_LE(m.parameters()[k], m.form().upper_bounds()[k]) << k;
+  }
 }
 
 TEST(ModelFile, MissingFileNamesThePath) {

@@ -1,7 +1,16 @@
-# Installs ssdrag into a scratch prefix, then builds and runs an outside project against it: with
-# find_package(ssdrag CONFIG) (C++, C and Fortran) and with pkg-config (C).
-add_test(NAME consumer.install_find_package_pkgconfig
-  COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.sh
-          ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/project ${CMAKE_CURRENT_BINARY_DIR}/work ${CMAKE_COMMAND}
-          ${CMAKE_C_COMPILER})
-set_tests_properties(consumer.install_find_package_pkgconfig PROPERTIES TIMEOUT 300)
+# Installs ssdrag into a scratch prefix, then builds and runs an outside project against it, as a CFD code
+# would: with find_package(ssdrag CONFIG) (C++, C and Fortran), and with pkg-config (ssdrag.pc for C and C++,
+# ssdrag-fortran.pc for Fortran; skipped, and says so, when there is no pkg-config).
+find_program(SSDRAG_PKG_CONFIG NAMES pkg-config pkgconf DOC "pkg-config for the installed-consumer test")
+if(NOT SSDRAG_PKG_CONFIG)
+  message(STATUS "pkg-config not found (Debian package pkgconf): consumer.pkgconfig will be skipped")
+  set(SSDRAG_PKG_CONFIG "")
+endif()
+foreach(mode IN ITEMS find_package pkgconfig)
+  add_test(NAME consumer.${mode}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.sh ${mode}
+            ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/project ${CMAKE_CURRENT_BINARY_DIR}/work_${mode}
+            ${CMAKE_COMMAND} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${CMAKE_Fortran_COMPILER} "${SSDRAG_PKG_CONFIG}")
+  set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                                                  RESOURCE_LOCK ssdrag_install)  # one cmake --install at a time
+endforeach()

@@ -1,25 +1,65 @@
 #!/usr/bin/env bash
-# run_consumer.sh BUILD_DIR PROJECT_DIR WORK_DIR CMAKE CC
+# run_consumer.sh MODE BUILD_DIR PROJECT_DIR WORK_DIR CMAKE CC CXX FC [PKG_CONFIG]
+# Installs the build into WORK_DIR/prefix and builds the outside project PROJECT_DIR against it, then runs
+# its programs (each checks its results and exits non-zero on a wrong one):
+#   MODE find_package  with find_package(ssdrag CONFIG) (C++, C, Fortran), and the installed ssdrag-closure
+#   MODE pkgconfig     with pkg-config: ssdrag (C, and C++ with -std=c++20) and ssdrag-fortran (Fortran);
+#                      exits 77 (CTest: skipped) when there is no pkg-config
 set -euo pipefail
-build=$1 project=$2 work=$3 cmake=$4 cc=$5
+mode=$1 build=$2 project=$3 work=$4 cmake=$5 cc=$6 cxx=$7 fc=$8 pkg_config=${9:-}
+
+if [[ $mode == pkgconfig ]]; then
+  if [[ -z $pkg_config || ! -x $pkg_config ]]; then
+    pkg_config=$(command -v pkg-config || command -v pkgconf || true)
+  fi
+  if [[ -z $pkg_config ]]; then
+    echo "consumer: SKIPPED: no pkg-config found (Debian package pkgconf); the pkg-config builds were not tested"
+    exit 77
+  fi
+fi
+
 rm -rf "$work" && mkdir -p "$work"
 prefix=$work/prefix
 "$cmake" --install "$build" --prefix "$prefix" > "$work/install.log"
 
-# find_package(ssdrag CONFIG REQUIRED) + target_link_libraries(app PRIVATE ssdrag::closure)
-"$cmake" -S "$project" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
-"$cmake" --build "$work/build" > "$work/build.log"
-"$work/build/consumer_cpp"
-"$work/build/consumer_c"
-"$work/build/consumer_fortran"
-
-# pkg-config --cflags --libs ssdrag
-export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/x86_64-linux-gnu/pkgconfig"
-libdir=$(pkg-config --variable=libdir ssdrag)
-"$cc" -std=c99 -Wall -Werror "$project/consumer.c" $(pkg-config --cflags --libs ssdrag) -Wl,-rpath,"$libdir" -lm \
-  -o "$work/consumer_pkgconfig"
-"$work/consumer_pkgconfig"
-# installed programs find the library through their runtime path, without LD_LIBRARY_PATH
-env -u LD_LIBRARY_PATH "$prefix/bin/ssdrag-closure" eval --alpha-s 0.16 --alpha-b 0.05 --slip 0.5 --delta 3e-3 > "$work/eval.txt"
-grep -q "K_cg" "$work/eval.txt"
-echo "consumer: find_package and pkg-config builds ran; installed ssdrag-closure runs"
+case $mode in
+  find_package)
+    # find_package(ssdrag CONFIG REQUIRED) + target_link_libraries(app PRIVATE ssdrag::closure / ssdrag::fortran)
+    "$cmake" -S "$project" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_Fortran_COMPILER="$fc" > "$work/configure.log"
+    "$cmake" --build "$work/build" > "$work/build.log"
+    "$work/build/consumer_cpp"
+    "$work/build/consumer_c"
+    "$work/build/consumer_fortran"
+    # installed programs find the library through their runtime path, without LD_LIBRARY_PATH
+    env -u LD_LIBRARY_PATH "$prefix/bin/ssdrag-closure" eval --alpha-s 0.16 --alpha-b 0.05 --slip 0.5 --delta 3e-3 \
+      > "$work/eval.txt"
+    grep -q "K_cg" "$work/eval.txt"
+    echo "consumer: find_package builds (C++, C, Fortran) ran; installed ssdrag-closure runs"
+    ;;
+  pkgconfig)
+    # The way a Makefile-built solver would: cc/c++/gfortran ... $(pkg-config --cflags --libs ...)
+    export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/x86_64-linux-gnu/pkgconfig"
+    libdir=$("$pkg_config" --variable=libdir ssdrag)
+    rpath=-Wl,-rpath,$libdir  # the scratch prefix is not on the loader's path
+    # shellcheck disable=SC2046  # the flags are meant to split
+    "$cc" -std=c99 -Wall -Wextra -pedantic -Werror "$project/consumer.c" $("$pkg_config" --cflags --libs ssdrag) \
+      "$rpath" -lm -o "$work/consumer_c"
+    "$work/consumer_c"
+    # the C++ headers need C++20 (std::span); ssdrag.pc serves C too, so the standard is the caller's flag
+    # shellcheck disable=SC2046
+    "$cxx" -std=c++20 -Wall -Wextra -pedantic -Werror "$project/consumer.cpp" \
+      $("$pkg_config" --cflags --libs ssdrag) "$rpath" -o "$work/consumer_cpp"
+    "$work/consumer_cpp"
+    # ssdrag-fortran: -I to the directory of ssdrag.mod, -lssdrag_fortran and (Requires: ssdrag) -lssdrag
+    # shellcheck disable=SC2046
+    "$fc" -std=f2008 -Wall -Werror "$project/consumer.f90" \
+      $("$pkg_config" --cflags --libs ssdrag-fortran) "$rpath" -o "$work/consumer_fortran"
+    "$work/consumer_fortran"
+    echo "consumer: pkg-config builds ran: C and C++ with ssdrag, Fortran with ssdrag-fortran ($pkg_config)"
+    ;;
+  *)
+    echo "run_consumer.sh: unknown mode '$mode' (find_package or pkgconfig)" >&2
+    exit 2
+    ;;
+esac

@@ -1,13 +1,13 @@
 !> Calls the ssdrag Fortran module as an MFiX-style code would and prints `key value` lines
 !> (17 significant digits, so values round-trip exactly). Argument 1: a model file without a coverage,
-!> argument 2: one with a coverage. The coverage results it knows by construction it also checks itself
+!> argument 2: one with a coverage (or argument 1 `--size-mismatch-without-ierr`: a call that must stop). The coverage results it knows by construction it also checks itself
 !> (error stop on a mismatch).
 program fortran_driver
   use, intrinsic :: iso_c_binding, only: c_double
   use ssdrag
   implicit none
   type(ssdrag_mixture) :: mix
-  type(ssdrag_model_t) :: model, default_model, cov_model
+  type(ssdrag_model_t) :: model, default_model, cov_model, no_model
   real(c_double) :: g0, K, omega
   real(c_double) :: as(5), ab(5), slip(5), delta(5), Kn(5)
   character(len=512) :: path, cov_path
@@ -25,7 +25,8 @@ program fortran_driver
   real(c_double) :: cas(8), cab(8), cslip(8), cdelta(8)
   real(c_double), allocatable :: nodes(:), amin(:), amax(:), rmin(:), rmax(:)
   logical :: cov_flags(8)
-  character(len=:), allocatable :: message
+  character(len=:), allocatable :: message, form_name
+  real(c_double) :: box_delta_star(2), box_ratio(2), box_alpha_s(2)
   logical, parameter :: cov_flags_expected(8) = [.true., .false., .true., .false., .true., .false., .true., .true.]
 
   call get_command_argument(1, path)
@@ -36,6 +37,14 @@ program fortran_driver
   mix%rho_b = 900.0_c_double
   mix%restitution = 0.9_c_double
   mix%friction = 0.2_c_double
+  if (trim(path) == '--size-mismatch-without-ierr') then
+    ! no ierr: the program stops with the message (the test reads it from stderr)
+    call ssdrag_model_default(default_model)
+    as = 0.1_c_double
+    call ssdrag_corrected_n(default_model, mix, as, as(1:2), as, as, Kn)
+    write (*, '(a)') 'not stopped'
+    stop
+  end if
 
   do rdf = 0, 2
     mix%rdf = rdf
@@ -48,6 +57,20 @@ program fortran_driver
 
   call ssdrag_model_load(trim(path), model, ierr)
   write (*, '(a,1x,i0)') 'load_status', ierr
+  ! the model's form and validity box (the test's model: power_plateau on [1, 4] x [5, 15] x [0.02, 0.3])
+  call ssdrag_model_form(model, form_name)
+  write (*, '(a,1x,a)') 'model_form', form_name
+  call check(form_name == 'power_plateau', 'model_form')
+  call ssdrag_model_validity(model, box_delta_star, box_ratio, box_alpha_s)
+  write (*, '(a,6(1x,es26.17e3))') 'validity', box_delta_star, box_ratio, box_alpha_s
+  call check(all(box_delta_star == [1.0_c_double, 4.0_c_double]) .and. all(box_ratio == [5.0_c_double, 15.0_c_double]) &
+             .and. all(box_alpha_s == [0.02_c_double, 0.3_c_double]), 'validity')
+  call ssdrag_model_form(no_model, form_name, ierr)  ! a handle never loaded
+  write (*, '(a,1x,i0,1x,a)') 'model_form_error', ierr, ssdrag_last_error()
+  call check(ierr == SSDRAG_ERR_INVALID_ARGUMENT .and. form_name == '', 'model_form error')
+  call ssdrag_model_validity(no_model, box_delta_star, box_ratio, box_alpha_s, ierr)
+  write (*, '(a,1x,i0,1x,a)') 'validity_error', ierr, ssdrag_last_error()
+  call check(ierr == SSDRAG_ERR_INVALID_ARGUMENT, 'validity error')
   call ssdrag_omega(model, 2.0_c_double, 10.0_c_double, 0.5_c_double, omega, clamped)
   write (*, '(a,1x,es26.17e3)') 'omega', omega
   write (*, '(a,1x,l1)') 'omega_clamped', clamped
@@ -72,6 +95,11 @@ program fortran_driver
   call ssdrag_syamlal(mix, 0.6_c_double, 0.5_c_double, 0.5_c_double, K, ierr)
   write (*, '(a,1x,i0)') 'error_status', ierr
   write (*, '(a,1x,a)') 'error_message', ssdrag_last_error()
+  ! arrays of different sizes: the module's own check, with a message of its own (not the one above)
+  call ssdrag_corrected_n(model, mix, as, ab(1:3), slip, delta, Kn, ierr=ierr)
+  write (*, '(a,1x,i0,1x,a)') 'size_mismatch_corrected_n', ierr, ssdrag_last_error()
+  call ssdrag_syamlal_n(mix, as, ab, slip, Kn(1:4), ierr)
+  write (*, '(a,1x,i0,1x,a)') 'size_mismatch_syamlal_n', ierr, ssdrag_last_error()
   call ssdrag_model_set_policy(model, SSDRAG_POLICY_STRICT)
   call ssdrag_omega(model, 9.0_c_double, 10.0_c_double, 0.1_c_double, omega, ierr=ierr)
   write (*, '(a,1x,i0)') 'strict_status', ierr
@@ -150,6 +178,9 @@ program fortran_driver
   call check(index(message, 'cell 3:') > 0, 'covered_n error message')
   call ssdrag_covered_n(cov_model, mix, cas(1:3), cab, cslip, cdelta, ierr=ierr)
   call check(ierr == SSDRAG_ERR_INVALID_ARGUMENT, 'covered_n size mismatch')
+  write (*, '(a,1x,i0,1x,a)') 'size_mismatch_covered_n', ierr, ssdrag_last_error()
+  call ssdrag_covered_n(cov_model, mix, cas, cab, cslip, cdelta, cov_flags(1:7), ierr=ierr)
+  write (*, '(a,1x,i0,1x,a)') 'size_mismatch_covered', ierr, ssdrag_last_error()
   call ssdrag_model_free(cov_model)
   write (*, '(a,1x,a)') 'version', ssdrag_version()
 contains

@@ -75,6 +75,20 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   }
   const ssdrag::CorrectionModel model = ssdrag::load_model(path);
   EXPECT_EQ(num(out, "load_status"), 0);
+  // ssdrag_model_form, ssdrag_model_validity: the C++ model's
+  EXPECT_EQ(out.at("model_form"), model.form().name());
+  {
+    std::istringstream box(out.at("validity"));
+    double v[6] = {-1, -1, -1, -1, -1, -1};
+    for (double& x : v) box >> x;
+    const ssdrag::ValidityBox& b = model.validity();
+    const double want[6] = {b.delta_star[0], b.delta_star[1], b.ratio[0], b.ratio[1], b.alpha_s[0], b.alpha_s[1]};
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(v[i], want[i]) << i;
+    EXPECT_EQ(want[1], 4.0);
+    EXPECT_EQ(want[4], 0.02);
+  }
+  EXPECT_EQ(out.at("model_form_error"), "1 null pointer: model");
+  EXPECT_EQ(out.at("validity_error"), "1 null pointer: model");
   EXPECT_EQ(num(out, "omega"), model.omega({2.0, 10.0, 0.5}));
   EXPECT_EQ(out.at("omega_clamped"), "T");
   EXPECT_EQ(num(out, "corrected"), ssdrag::corrected_coefficient(model, mix, 0.16, 0.05, 0.5, 0.011));
@@ -90,6 +104,13 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_EQ(num(out, "n_clamped"), static_cast<double>(clamped));
   EXPECT_EQ(num(out, "error_status"), 1);  // SSDRAG_ERR_INVALID_ARGUMENT
   EXPECT_NE(out.at("error_message").find("alpha_s + alpha_b"), std::string::npos);
+  // the module's size checks: status 1 and a message naming the arrays and their sizes
+  EXPECT_EQ(out.at("size_mismatch_corrected_n"),
+            "1 ssdrag_corrected_n: arrays of different sizes: size(alpha_s) = 5, size(alpha_b) = 3, size(slip) = 5, "
+            "size(delta) = 5, size(K) = 5; all must have the size of alpha_s");
+  EXPECT_EQ(out.at("size_mismatch_syamlal_n"),
+            "1 ssdrag_syamlal_n: arrays of different sizes: size(alpha_s) = 5, size(alpha_b) = 5, size(slip) = 5, "
+            "size(K) = 4; all must have the size of alpha_s");
   EXPECT_EQ(num(out, "strict_status"), 2);  // SSDRAG_ERR_OUT_OF_VALIDITY
   EXPECT_EQ(num(out, "missing_file_status"), 3);
   EXPECT_EQ(num(out, "default_omega"), ssdrag::default_model().omega({2.0, 10.0, 0.1}));
@@ -137,8 +158,30 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_EQ(uncovered, 3u);
   EXPECT_EQ(num(out, "covered_n_error_status"), 1);  // SSDRAG_ERR_INVALID_ARGUMENT
   EXPECT_NE(out.at("covered_n_error_message").find("cell 3: alpha_s = -0.1"), std::string::npos);
+  EXPECT_EQ(out.at("size_mismatch_covered_n"),
+            "1 ssdrag_covered_n: arrays of different sizes: size(alpha_s) = 3, size(alpha_b) = 8, size(slip) = 8, "
+            "size(delta) = 8; all must have the size of alpha_s");
+  EXPECT_EQ(out.at("size_mismatch_covered"),
+            "1 ssdrag_covered_n: arrays of different sizes: size(alpha_s) = 8, size(covered) = 7; all must have the "
+            "size of alpha_s");
   std::filesystem::remove(path);
   std::filesystem::remove(cov_path);
+}
+
+// Without ierr a failure stops the program with the library's message; the module's size check too.
+TEST(Fortran, SizeMismatchWithoutIerrStopsWithTheMessage) {
+  const std::string cmd = std::string(SSDRAG_FORTRAN_DRIVER) + " --size-mismatch-without-ierr 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char line[1024];
+  while (fgets(line, sizeof line, pipe) != nullptr) output += line;
+  EXPECT_NE(pclose(pipe), 0) << output;
+  EXPECT_NE(output.find("ssdrag: ssdrag_corrected_n: arrays of different sizes: size(alpha_s) = 5, size(alpha_b) = 2, "
+                        "size(slip) = 5, size(delta) = 5, size(K) = 5; all must have the size of alpha_s"),
+            std::string::npos)
+      << output;
+  EXPECT_EQ(output.find("not stopped"), std::string::npos) << output;
 }
 
 }  // namespace

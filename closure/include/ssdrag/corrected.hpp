@@ -13,6 +13,7 @@ namespace ssdrag {
 /// \param delta_m the cell size Delta [m], > 0. Other inputs as syamlal_coefficient().
 /// \param clamped optional: set when the point was clamped into the model's validity box.
 /// Exactly 0 when alpha_s = 0, alpha_b = 0 or slip = 0 (omega is then not evaluated, nothing is clamped).
+/// Errors as corrected_coefficient_n's, but their messages name no cell index.
 double corrected_coefficient(const CorrectionModel& model, const Mixture& mix, double alpha_s, double alpha_b,
                              double slip_m_s, double delta_m, bool* clamped = nullptr);
 

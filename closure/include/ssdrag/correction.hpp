@@ -36,7 +36,8 @@ class CorrectionForm {
   /// Parameter names, in the order of the parameter vector.
   [[nodiscard]] virtual std::span<const std::string_view> parameter_names() const = 0;
   /// Bounds on each parameter that keep omega positive and finite over any validity box with
-  /// delta_star > 0, ratio >= 1 and alpha_s > 0 (used by calibration as default fit bounds).
+  /// delta_star > 0, ratio >= 1 and alpha_s > 0: calibration's default fit bounds (a fit stays inside
+  /// them), and what every CorrectionModel of the form is checked against (check_parameters).
   [[nodiscard]] virtual std::span<const double> lower_bounds() const = 0;
   [[nodiscard]] virtual std::span<const double> upper_bounds() const = 0;
   /// A sensible starting point for a fit (the uncorrected model where the form can express it).
@@ -65,6 +66,12 @@ struct ValidityBox {
   [[nodiscard]] CorrectionPoint clamp(const CorrectionPoint& x, bool* clamped = nullptr) const;
 };
 
+/// \brief Throws InvalidArgument unless theta has the form's parameter count and every entry is finite and
+/// inside the form's bounds [lower_bounds()[k], upper_bounds()[k]] (bounds included), outside which omega
+/// may be zero, negative or NaN (e.g. lambda = 0 in exp_plateau). The message names the parameter, its value
+/// and the allowed range.
+void check_parameters(const CorrectionForm& form, std::span<const double> theta);
+
 /// What to do with a point outside the validity box.
 enum class ValidityPolicy {
   clamp,   ///< evaluate on the box edge (default); the caller can ask whether it happened
@@ -90,8 +97,8 @@ struct Provenance {
 /// apart from the policy; evaluation is const and thread-safe.
 class CorrectionModel {
  public:
-  /// Throws InvalidArgument if theta's length does not match the form or an entry is not finite,
-  /// or if the box is empty or not finite where it matters.
+  /// Throws InvalidArgument if theta does not pass check_parameters (length, finite, inside the form's
+  /// bounds), or if the box is empty or not finite where it matters.
   /// A coverage, when given, must be valid (Coverage::validate) and lie inside the box.
   CorrectionModel(const CorrectionForm& form, std::vector<double> theta, ValidityBox box,
                   Provenance provenance = {}, std::vector<double> covariance = {},

@@ -4,7 +4,8 @@
  * (0 = success, see SSDRAG_* below); results go out through pointers and are written only on success,
  * except the arrays of the batched calls (K[], covered[]): on failure their contents are undefined (cells
  * are checked and written in blocks; the block with the bad cell is not written, earlier ones may be).
- * ssdrag_last_error() gives the message of the calling thread's last failure. No C++ exception crosses
+ * ssdrag_last_error() gives the message of the calling thread's last failure (a successful call leaves it
+ * unchanged, like errno: read it after a status other than SSDRAG_OK). No C++ exception crosses
  * this boundary. SI units: diameters and delta [m], densities [kg/m^3], slip = |u_b - u_s| [m/s],
  * K [kg m^-3 s^-1] such that the force on the small phase per unit volume is K (u_b - u_s).
  */
@@ -67,7 +68,8 @@ int ssdrag_model_has_coverage(const ssdrag_model *model, int *has);
 int ssdrag_model_coverage(const ssdrag_model *model, size_t capacity, size_t *n_nodes, double *delta_star,
                           double *alpha_s_min, double *alpha_s_max, double *ratio_min, double *ratio_max);
 
-const char *ssdrag_last_error(void); /* message of this thread's last failure ("" if none) */
+/* The message of this thread's last failure ("" if none yet); successful calls do not clear it. */
+const char *ssdrag_last_error(void);
 const char *ssdrag_strerror(int status);
 
 int ssdrag_g0(const ssdrag_mixture *mix, double alpha_s, double alpha_b, double *g0);

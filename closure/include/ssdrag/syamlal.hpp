@@ -36,7 +36,10 @@ double syamlal_coefficient(const Mixture& mix, double alpha_s, double alpha_b, d
 void syamlal_coefficient_n(const Mixture& mix, std::size_t n, const double* alpha_s, const double* alpha_b,
                            const double* slip_m_s, double* K);
 
-/// Throws InvalidArgument naming `what` and `index` if the cell's inputs are NaN, negative or impossible.
+/// Throws InvalidArgument naming the input, its value, the allowed range and the cell ("cell <index>: ...")
+/// if the cell's inputs are NaN, negative or impossible.
 void validate_cell(double alpha_s, double alpha_b, double slip_m_s, std::size_t index);
+/// The same for the inputs of a single-point call (the scalar functions): the message names no cell.
+void validate_cell(double alpha_s, double alpha_b, double slip_m_s);
 
 }  // namespace ssdrag

@@ -1,0 +1,100 @@
+// ssdrag-closure eval: what it prints (omega is the model's, also where K_sb = 0) and how it fails.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "ssdrag/ssdrag.hpp"
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;                         // stdout and stderr
+  std::map<std::string, std::string> values;  // "key = value" lines
+};
+
+CliRun eval(const std::string& args) {
+  const std::string cmd = std::string(SSDRAG_CLOSURE_CLI) + " eval " + args + " 2>&1";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  char line[1024];
+  while (fgets(line, sizeof line, pipe) != nullptr) {
+    run.output += line;
+    std::istringstream ss(line);
+    std::string key, eq, value;
+    if (ss >> key >> eq >> value && eq == "=") run.values[key] = value;
+  }
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+double number(const CliRun& run, const std::string& key) {
+  const auto it = run.values.find(key);
+  EXPECT_NE(it, run.values.end()) << key << " missing in:\n" << run.output;
+  return it == run.values.end() ? -1.0 : std::stod(it->second);
+}
+
+// The CLI's default mixture (closure_main.cpp): glass, d_s = 0.5 mm, d_b = 2.5 mm (r = 5).
+constexpr double kDSum = 5.0e-4 + 2.5e-3;
+
+TEST(Cli, OmegaIsTheModelsAlsoWhereKsbIsZero) {
+  const ssdrag::CorrectionModel& model = ssdrag::default_model();
+  for (const char* alpha_b : {"0", "0.05"}) {
+    const CliRun run = eval(std::string("--alpha-s 0.1 --alpha-b ") + alpha_b + " --slip 0.5 --delta 0.01");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const double want = model.omega({0.01 * (1.0 / kDSum), 2.5e-3 / 5.0e-4, 0.1});  // Delta*, r as the CLI forms them
+    EXPECT_GT(want, 0.1);
+    EXPECT_EQ(number(run, "omega"), want) << run.output;  // printed with 17 digits: exact
+    if (std::string(alpha_b) == "0") {
+      EXPECT_EQ(number(run, "K_sb"), 0.0);
+      EXPECT_EQ(number(run, "K_cg"), 0.0);
+    } else {
+      // K_cg = omega K_sb (batched exp/log: a few ulp from the scalar omega)
+      EXPECT_NEAR(number(run, "K_cg"), want * number(run, "K_sb"), 1e-14 * number(run, "K_cg"));
+    }
+  }
+}
+
+TEST(Cli, ScalarErrorsNameTheInputNotACell) {
+  const CliRun run = eval("--alpha-s -0.1 --alpha-b 0.05 --slip 0.5 --delta 0.003");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("ssdrag-closure: error: alpha_s = -0.1 is out of range; allowed: [0, 1)"),
+            std::string::npos)
+      << run.output;
+  EXPECT_EQ(run.output.find("cell"), std::string::npos) << run.output;
+}
+
+TEST(Cli, ModelWithAParameterOutsideItsBoundsIsRefused) {
+  // lambda = 0 gave omega = -nan with exit 0 before models were checked against the form's bounds
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "ssdrag_cli_zero_lambda.toml";
+  std::ofstream(path) << R"([model]
+form = "exp_plateau"
+parameters = [1.2, 0.7, 0, 0.3, 0.2]
+[validity]
+delta_star = [1.0, 3.0]
+ratio = [5.0, 15.0]
+alpha_s = [0.05, 0.2]
+[provenance]
+campaign = "cli test"
+software_version = "0.2.0"
+residual = 0.9
+)";
+  const CliRun run = eval("--alpha-s 0.1 --alpha-b 0.05 --slip 0.5 --delta 0.003 --model " + path.string());
+  std::filesystem::remove(path);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find(path.string() + ": key 'model.parameters': parameter 'lambda'"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("allowed: [0.05, 20]"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("nan"), std::string::npos) << run.output;
+}
+
+}  // namespace
