@@ -25,7 +25,8 @@ add_library(ssdrag_calibrate STATIC
   src/synthetic.cpp
   src/fit_spec.cpp
   src/calibration.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/output.cpp)
 add_library(ssdrag::calibrate ALIAS ssdrag_calibrate)
 target_include_directories(ssdrag_calibrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssdrag_calibrate

@@ -59,16 +59,24 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
   }
   double min_aic = std::numeric_limits<double>::infinity();
   for (const auto& o : cal.ranked) min_aic = std::min(min_aic, o.fit.aic);
-  bool cv_ok = true;
-  for (const auto& o : cal.ranked) {
-    if (cal.rank_by == RankBy::cv_run && !o.cv_run.available) cv_ok = false;
-    if (cal.rank_by == RankBy::cv_ratio && !o.cv_ratio.available) cv_ok = false;
+  bool by_cv = cal.rank_by == RankBy::cv_run || cal.rank_by == RankBy::cv_ratio;
+  const auto cv_of = [&](const FormOutcome& o) -> const CvResult& {
+    return cal.rank_by == RankBy::cv_run ? o.cv_run : o.cv_ratio;
+  };
+  std::size_t most_predicted = 0;  // held-out points of the form(s) that predicted the most
+  if (by_cv) {
+    for (const auto& o : cal.ranked) {
+      if (cv_of(o).available) most_predicted = std::max(most_predicted, cv_of(o).n_predicted);
+    }
+    if (most_predicted == 0) {
+      cal.rank_note = to_string(cal.rank_by) + " was asked for but cross-validation is not available for any form "
+                      "(it needs two or more runs/ratios, and folds with more training points than parameters); "
+                      "ranked by aic instead";
+      cal.rank_by = RankBy::aic;
+      by_cv = false;
+    }
   }
-  if (!cv_ok) {
-    cal.rank_note = to_string(cal.rank_by) + " was asked for but cross-validation is not available for every form "
-                    "(needs two or more runs/ratios); ranked by aic instead";
-    cal.rank_by = RankBy::aic;
-  }
+  std::vector<std::string> last;  // forms whose criterion is undefined: ranked after every form that has one
   for (auto& o : cal.ranked) {
     o.delta_aic = o.fit.aic - min_aic;
     switch (cal.rank_by) {
@@ -78,9 +86,28 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
       case RankBy::cv_run: o.score = o.cv_run.weighted_rms; break;
       case RankBy::cv_ratio: o.score = o.cv_ratio.weighted_rms; break;
     }
+    if (cal.rank_by == RankBy::aicc && !std::isfinite(o.fit.aicc)) {
+      last.push_back(o.fit.name() + " (AICc undefined: n = " + std::to_string(o.fit.n) + " <= p + 1 = " +
+                     std::to_string(o.fit.p + 1) + ")");
+    }
+    // A form that skipped folds the others predicted is scored on fewer, other points: not comparable.
+    if (by_cv && (!cv_of(o).available || cv_of(o).n_predicted < most_predicted)) {
+      o.score = std::numeric_limits<double>::infinity();
+      last.push_back(o.fit.name() + " (" + to_string(cv_of(o).grouping) + " CV predicted " +
+                     std::to_string(cv_of(o).n_predicted) + " of the " + std::to_string(most_predicted) +
+                     " held-out points that others did; its skipped folds say why)");
+    }
   }
-  std::stable_sort(cal.ranked.begin(), cal.ranked.end(),
-                   [](const FormOutcome& a, const FormOutcome& b) { return a.score < b.score; });
+  if (!last.empty()) {
+    std::string note = "ranked last (no " + to_string(cal.rank_by) + " score):";
+    for (std::size_t i = 0; i < last.size(); ++i) note += (i == 0 ? " " : ", ") + last[i];
+    cal.rank_note += (cal.rank_note.empty() ? "" : "; ") + note;
+  }
+  // Among forms without a score, the one with the lower AIC first.
+  std::stable_sort(cal.ranked.begin(), cal.ranked.end(), [](const FormOutcome& a, const FormOutcome& b) {
+    if (std::isinf(a.score) && std::isinf(b.score)) return a.fit.aic < b.fit.aic;
+    return a.score < b.score;
+  });
   return cal;
 }
 

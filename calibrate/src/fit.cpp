@@ -96,6 +96,12 @@ double FitResult::omega(const CorrectionPoint& x) const {
   return form->value(theta, clamp_to ? clamp_to->clamp(x) : x);
 }
 
+double small_sample_aicc(double aic, std::size_t n, std::size_t p) {
+  if (n <= p + 1) return std::numeric_limits<double>::infinity();
+  const auto nd = static_cast<double>(n), pd = static_cast<double>(p);
+  return aic + 2.0 * pd * (pd + 1.0) / (nd - pd - 1.0);
+}
+
 std::vector<Observation> observations_of(const std::vector<DataPoint>& points) {
   std::vector<Observation> out;
   out.reserve(points.size());
@@ -265,7 +271,7 @@ FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data
   }
   res.rms = std::sqrt(sq / nd);
   res.aic = res.chi2 + 2.0 * pd;
-  res.aicc = (nd - pd - 1.0 > 0.0) ? res.aic + 2.0 * pd * (pd + 1.0) / (nd - pd - 1.0) : res.aic;
+  res.aicc = small_sample_aicc(res.aic, res.n, p);
   res.bic = res.chi2 + pd * std::log(nd);
   res.at_bound.assign(p, false);
   for (std::size_t k = 0; k < p; ++k) {

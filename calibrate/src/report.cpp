@@ -1,8 +1,13 @@
 #include "calibrate/report.hpp"
 
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -21,8 +26,13 @@ std::string fmt(double v, int prec = 4) {
 }
 
 std::ofstream open_out(const std::filesystem::path& p) {
+  errno = 0;
   std::ofstream out(p);
-  if (!out) throw DataError("cannot write report file " + p.string());
+  if (!out) {
+    const int err = errno;  // set by the open(2) behind the stream
+    throw OutputError("cannot write report file " + p.string() + ": " +
+                      (err != 0 ? std::strerror(err) : "the stream could not be opened"));
+  }
   out << std::setprecision(10);
   return out;
 }
@@ -82,6 +92,32 @@ std::string find_script(const ReportOptions& options) {
 #endif
 }
 
+constexpr const char* figure_names[] = {"omega_vs_delta", "omega_vs_alpha", "residuals", "parity", "coverage"};
+constexpr const char* table_names[] = {"points.csv", "curves.csv", "forms.csv", "parameters.csv", "coverage.csv",
+                                       "summary.md"};
+
+/// What std::system's status says about the plotting command (the raw status is the exit code times 256): the
+/// shell exits with 127 when it could not run the interpreter (not found), 126 when it is not executable.
+std::string describe_status(int status, const std::string& python) {
+  if (status == -1) return std::string("the shell could not be started: ") + std::strerror(errno);
+  if (WIFEXITED(status)) {
+    const int code = WEXITSTATUS(status);
+    if (code == 127) return "exit 127: the interpreter '" + python + "' could not be run (not found)";
+    if (code == 126) return "exit 126: the interpreter '" + python + "' could not be run (not executable)";
+    // The shell gives 128 + N for a command killed by signal N.
+    if (code > 128 && code < 128 + NSIG) {
+      return "exit " + std::to_string(code) + ": killed by signal " + std::to_string(code - 128) + " (" +
+             strsignal(code - 128) + ")";
+    }
+    return "exit " + std::to_string(code);
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  }
+  return "status " + std::to_string(status);
+}
+
 std::string criterion_name(RankBy r) {
   switch (r) {
     case RankBy::aic: return "AIC";
@@ -95,18 +131,58 @@ std::string criterion_name(RankBy r) {
 
 }  // namespace
 
+std::vector<std::filesystem::path> report_files(const std::filesystem::path& directory, bool figures) {
+  std::vector<std::filesystem::path> out;
+  for (const char* t : table_names) out.push_back(directory / t);
+  if (figures) {
+    out.push_back(directory / "plot.log");
+    for (const char* f : figure_names) {
+      for (const char* ext : {".png", ".svg"}) out.push_back(directory / (std::string(f) + ext));
+    }
+  }
+  return out;
+}
+
 std::string ranking_table(const Calibration& cal) {
   std::ostringstream os;
   os << "| rank | form | p | chi2 | chi2/dof | AIC | dAIC | AICc | BIC | CV run (w-RMS) | CV ratio (w-RMS) |\n"
      << "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string undefined;  // forms whose AICc has no value, with the reason
   for (std::size_t i = 0; i < cal.ranked.size(); ++i) {
     const FormOutcome& o = cal.ranked[i];
+    const bool aicc_defined = std::isfinite(o.fit.aicc);
+    if (!aicc_defined) {
+      undefined += (undefined.empty() ? "" : ", ") + o.fit.name() + " (n = " + std::to_string(o.fit.n) +
+                   ", p = " + std::to_string(o.fit.p) + ")";
+    }
     os << "| " << i + 1 << " | " << o.fit.name() << " | " << o.fit.p << " | " << fmt(o.fit.chi2) << " | "
-       << fmt(o.fit.reduced_chi2) << " | " << fmt(o.fit.aic) << " | " << fmt(o.delta_aic) << " | " << fmt(o.fit.aicc)
-       << " | " << fmt(o.fit.bic) << " | " << (o.cv_run.available ? fmt(o.cv_run.weighted_rms) : "n/a") << " | "
+       << fmt(o.fit.reduced_chi2) << " | " << fmt(o.fit.aic) << " | " << fmt(o.delta_aic) << " | "
+       << (aicc_defined ? fmt(o.fit.aicc) : "inf (n <= p + 1)") << " | " << fmt(o.fit.bic) << " | "
+       << (o.cv_run.available ? fmt(o.cv_run.weighted_rms) : "n/a") << " | "
        << (o.cv_ratio.available ? fmt(o.cv_ratio.weighted_rms) : "n/a") << " |\n";
   }
+  if (!undefined.empty()) {
+    os << "\nAICc = AIC + 2p(p + 1)/(n - p - 1) is undefined (infinite) with n <= p + 1 points: " << undefined
+       << (cal.rank_by == RankBy::aicc ? "; ranked last by AICc" : "") << ".\n";
+  }
   return os.str();
+}
+
+std::string ranking_summary(const Calibration& cal) {
+  std::string s = "ranked by " + to_string(cal.rank_by) + ":";
+  for (const FormOutcome& o : cal.ranked) {
+    s += ' ';
+    s += o.fit.name();
+    if (!std::isinf(o.score)) continue;
+    if (cal.rank_by == RankBy::aicc) {
+      s += " (AICc undefined: n = " + std::to_string(o.fit.n) + " <= p + 1 = " + std::to_string(o.fit.p + 1) + ")";
+    } else if (cal.rank_by == RankBy::cv_run || cal.rank_by == RankBy::cv_ratio) {
+      const CvResult& cv = cal.rank_by == RankBy::cv_run ? o.cv_run : o.cv_ratio;
+      s += " (CV incomplete: " + std::to_string(cv.n_predicted) + " of " + std::to_string(o.fit.n) +
+           " points predicted)";
+    }
+  }
+  return s;
 }
 
 std::string sem_floor_summary(const Dataset& data, const Calibration& cal) {
@@ -150,7 +226,7 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   for (const Observation& x : obs) sq += std::pow(f.omega(x.x) - x.omega, 2);
   f.rms = std::sqrt(sq / nd);
   f.aic = f.chi2 + 2.0 * pd;
-  f.aicc = (nd - pd - 1.0 > 0.0) ? f.aic + 2.0 * pd * (pd + 1.0) / (nd - pd - 1.0) : f.aic;
+  f.aicc = small_sample_aicc(f.aic, f.n, f.p);
   f.bic = f.chi2 + pd * std::log(nd);
   f.covariance.assign(model.covariance().begin(), model.covariance().end());
   f.sigma.assign(f.p, std::nan(""));
@@ -172,7 +248,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
                           const FitSpec& spec, const ReportOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
-  if (ec) throw DataError("cannot create report directory " + directory.string() + ": " + ec.message());
+  if (ec) throw OutputError("cannot create report directory " + directory.string() + ": " + ec.message());
   ReportStatus status;
   const std::vector<double> ratios = data.ratios();
   // Where in the box the points are: the coverage a fit of them writes (ssdrag/coverage.hpp).
@@ -280,9 +356,9 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
                             " > " + shell_quote((directory / "plot.log").string()) + " 2>&1";
     const int rc = std::system(cmd.c_str());
     status.figures_ok = (rc == 0);
-    status.figures_message = "ran: " + cmd + (rc == 0 ? "" : " -> failed (exit " + std::to_string(rc) + "), see plot.log");
+    status.figures_message = "ran: " + cmd + (rc == 0 ? "" : " -> failed (" + describe_status(rc, python) + "), see plot.log");
     if (status.figures_ok) {
-      for (const char* f : {"omega_vs_delta", "omega_vs_alpha", "residuals", "parity", "coverage"}) {
+      for (const char* f : figure_names) {
         for (const char* ext : {".png", ".svg"}) status.files.push_back((directory / (std::string(f) + ext)).string());
       }
     }

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "calibrate/calibration.hpp"
@@ -138,6 +140,83 @@ TEST(Calibration, CrossValidationFoldsAndRanking) {
   EXPECT_FALSE(c10.best().cv_ratio.available);
   EXPECT_EQ(c10.rank_by, RankBy::aic);
   EXPECT_FALSE(c10.rank_note.empty());
+}
+
+/// Nine points (3 ratios x Delta* = 1, 2, 3) drawn from the filtered form: exp_blend has 8 parameters, so
+/// n = p + 1 and its AICc is undefined, while it fits the nine points almost exactly.
+Dataset nine_points() {
+  SyntheticSpec s = test::filtered_spec(37);
+  s.delta_star = {1.0, 2.0, 3.0};
+  s.replicates = 1;
+  return build_dataset(make_synthetic_runs(s), {});
+}
+
+// D4: under aicc a form with n <= p + 1 ranks last (its AICc is infinite), it does not win with the plain AIC.
+TEST(Calibration, AiccRanksAFormWithTooFewPointsLast) {
+  const Dataset data = nine_points();
+  ASSERT_EQ(data.points.size(), 9u);
+  FitSpec spec = quick_spec();
+  spec.forms = {"constant", "filtered", "exp_blend"};
+  spec.bootstrap.replicates = 0;
+  spec.cross_validation = false;
+  spec.rank_by = RankBy::aicc;
+  const Calibration cal = calibrate(data, spec);
+  std::printf("%s", ranking_table(cal).c_str());
+  ASSERT_EQ(cal.ranked.size(), 3u);
+  EXPECT_EQ(cal.rank_by, RankBy::aicc);
+  const FormOutcome& blend = cal.ranked.back();
+  ASSERT_EQ(blend.fit.name(), "exp_blend");
+  EXPECT_LT(blend.fit.aic, cal.ranked[0].fit.aicc);  // with AICc = AIC it would have been first
+  EXPECT_EQ(blend.fit.aicc, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(blend.score, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(cal.best().fit.name(), "filtered");
+  EXPECT_DOUBLE_EQ(cal.best().fit.aicc, cal.best().fit.aic + 40.0 / 4.0);  // 2 p (p + 1) / (n - p - 1), p = 4
+  EXPECT_EQ(cal.ranked[1].fit.name(), "constant");
+  EXPECT_NE(cal.rank_note.find("exp_blend (AICc undefined: n = 9 <= p + 1 = 9)"), std::string::npos) << cal.rank_note;
+  // Shown as such in the table (printed and in summary.md) and in the model file's ranking.
+  const std::string table = ranking_table(cal);
+  EXPECT_NE(table.find("| 3 | exp_blend | 8 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| inf (n <= p + 1) |"), std::string::npos) << table;
+  EXPECT_NE(table.find("exp_blend (n = 9, p = 8); ranked last by AICc"), std::string::npos) << table;
+  EXPECT_EQ(ranking_summary(cal),
+            "ranked by aicc: filtered constant exp_blend (AICc undefined: n = 9 <= p + 1 = 9)");
+  const ssdrag::CorrectionModel m = make_model(cal.best(), data, spec, ranking_summary(cal));
+  EXPECT_NE(m.provenance().note.find("ranked by aicc: filtered constant exp_blend (AICc undefined"), std::string::npos);
+
+  // The default criterion, AIC, is defined for every form: the order is that of the AIC values.
+  spec.rank_by = RankBy::aic;
+  const Calibration by_aic = calibrate(data, spec);
+  EXPECT_EQ(by_aic.rank_by, RankBy::aic);
+  EXPECT_TRUE(by_aic.rank_note.empty()) << by_aic.rank_note;
+  for (std::size_t i = 1; i < by_aic.ranked.size(); ++i) {
+    EXPECT_LT(by_aic.ranked[i - 1].fit.aic, by_aic.ranked[i].fit.aic);
+    EXPECT_EQ(by_aic.ranked[i].score, by_aic.ranked[i].fit.aic);
+  }
+  EXPECT_EQ(ranking_summary(by_aic).find("undefined"), std::string::npos);
+}
+
+// The same for cross-validation: a form whose folds are all skipped (too few training points for its
+// parameters) ranks last under cv_run; the others keep their CV ranking instead of everybody falling back to AIC.
+TEST(Calibration, CrossValidationRanksAFormWithSkippedFoldsLast) {
+  const Dataset data = nine_points();
+  FitSpec spec = quick_spec();
+  spec.forms = {"exp_blend", "constant", "filtered"};
+  spec.bootstrap.replicates = 0;
+  spec.rank_by = RankBy::cv_run;
+  const Calibration cal = calibrate(data, spec);
+  ASSERT_EQ(cal.ranked.size(), 3u);
+  EXPECT_EQ(cal.rank_by, RankBy::cv_run);
+  EXPECT_EQ(cal.ranked.back().fit.name(), "exp_blend");
+  EXPECT_FALSE(cal.ranked.back().cv_run.available);  // 6 training points for 8 parameters in every fold
+  EXPECT_EQ(cal.ranked.back().cv_run.folds.size(), 3u);
+  for (const CvFold& f : cal.ranked.back().cv_run.folds) EXPECT_TRUE(f.skipped) << f.held_out;
+  EXPECT_LT(cal.ranked[0].cv_run.weighted_rms, cal.ranked[1].cv_run.weighted_rms);
+  EXPECT_EQ(cal.ranked[0].score, cal.ranked[0].cv_run.weighted_rms);
+  EXPECT_EQ(cal.ranked[0].cv_run.n_predicted, 9u);
+  EXPECT_NE(cal.rank_note.find("ranked last (no cv_run score): exp_blend (leave-one-run-out CV predicted 0 of the 9"),
+            std::string::npos) << cal.rank_note;
+  EXPECT_NE(ranking_summary(cal).find("exp_blend (CV incomplete: 0 of 9 points predicted)"), std::string::npos)
+      << ranking_summary(cal);
 }
 
 TEST(Calibration, UnknownFormListsTheValidOnes) {

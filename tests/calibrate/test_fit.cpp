@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "calibrate/bootstrap.hpp"
 #include "calibrate/dataset.hpp"
@@ -187,4 +188,29 @@ TEST(Fit, OptionErrors) {
   EXPECT_LE(f.theta[1], 1.0);
   EXPECT_TRUE(f.at_bound[1]);  // the truth, 1.5, is outside
   EXPECT_NE(f.covariance_note.find("at a bound"), std::string::npos);
+}
+
+// The small-sample AIC has no value with n <= p + 1 points: +inf, never the plain AIC (which would drop the
+// correction exactly where it is largest).
+TEST(Fit, SmallSampleAiccIsInfiniteWithTooFewPoints) {
+  EXPECT_DOUBLE_EQ(small_sample_aicc(10.0, 100, 4), 10.0 + 40.0 / 95.0);
+  EXPECT_DOUBLE_EQ(small_sample_aicc(10.0, 10, 8), 10.0 + 144.0);  // n - p - 1 = 1
+  EXPECT_EQ(small_sample_aicc(10.0, 9, 8), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(small_sample_aicc(10.0, 5, 8), std::numeric_limits<double>::infinity());
+
+  // A fit on p + 1 points (the fewest fit_form accepts) and on p + 2.
+  SyntheticSpec s = test::filtered_spec(3);
+  s.ratios = {5.0};
+  s.stream_fraction = {0.16};
+  s.replicates = 1;
+  s.delta_star = {1.0, 1.5, 2.0, 3.0, 4.0};
+  const auto& form = ssdrag::correction_form("filtered");
+  const FitResult five = fit_form(form, observations_of(synthetic_dataset(s).points), {});
+  ASSERT_EQ(five.n, 5u);
+  EXPECT_DOUBLE_EQ(five.aic, five.chi2 + 8.0);
+  EXPECT_EQ(five.aicc, std::numeric_limits<double>::infinity());
+  s.delta_star.push_back(5.0);
+  const FitResult six = fit_form(form, observations_of(synthetic_dataset(s).points), {});
+  ASSERT_EQ(six.n, 6u);
+  EXPECT_DOUBLE_EQ(six.aicc, six.aic + 40.0);  // 2 p (p + 1) / (n - p - 1) = 40 / 1
 }

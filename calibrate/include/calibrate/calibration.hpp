@@ -33,7 +33,11 @@ struct Calibration {
 
 /// Fits spec.forms (every registered form when empty) to `data`. Throws FitError (e.g. too few points for a
 /// form's parameters, naming the form), SpecError for an unknown form (listing the valid names).
-/// A cv_* criterion that is not available for every form (one run or one ratio only) falls back to AIC.
+/// A form whose criterion is undefined ranks last, after every form that has one (and such forms by AIC),
+/// with a rank_note naming it: under aicc a form with n <= p + 1 (AICc infinite); under cv_* a form whose
+/// cross-validation predicted fewer held-out points than another form's (folds skipped for too few training
+/// points: its score would be on other points). A cv_* criterion that no form has (one run or ratio only, or
+/// --no-cv) falls back to AIC, with a note.
 Calibration calibrate(const Dataset& data, const FitSpec& spec);
 
 /// The closure model of one outcome: parameters, covariance, validity box = range of the data, provenance

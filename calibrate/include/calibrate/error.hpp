@@ -25,4 +25,11 @@ class FitError : public ssdrag::Error {
   using ssdrag::Error::Error;
 };
 
+/// An output cannot be written (its directory cannot be made, a write or rename fails: the message names the
+/// final path and the system's reason), or it would overwrite an input or another output (naming both).
+class OutputError : public ssdrag::Error {
+ public:
+  using ssdrag::Error::Error;
+};
+
 }  // namespace ssdrag::calibrate

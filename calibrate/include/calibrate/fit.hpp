@@ -72,7 +72,7 @@ struct FitResult {
   double weighted_rms = 0.0;       ///< sqrt(chi2 / n): RMS of (omega_fit - omega) / sem
   double rms = 0.0;                ///< RMS of omega_fit - omega
   double aic = 0.0;                ///< chi2 + 2 p
-  double aicc = 0.0;               ///< aic + 2 p (p + 1) / (n - p - 1) (aic when n - p - 1 <= 0)
+  double aicc = 0.0;               ///< small_sample_aicc(aic, n, p): +inf when n <= p + 1 (undefined)
   double bic = 0.0;                ///< chi2 + p ln n
   std::vector<StageReport> stages;
   int evaluations = 0;             ///< all stages
@@ -86,6 +86,11 @@ struct FitResult {
   /// omega at x with the fitted parameters (clamped into `clamp_to` when set).
   [[nodiscard]] double omega(const CorrectionPoint& x) const;
 };
+
+/// AICc = aic + 2 p (p + 1) / (n - p - 1), the small-sample AIC (Hurvich & Tsai, Biometrika 76, 1989).
+/// Undefined when n <= p + 1: returns +infinity then, never the plain AIC -- the correction grows without
+/// bound as n approaches p + 1, and dropping it would favour exactly the form with too many parameters.
+double small_sample_aicc(double aic, std::size_t n, std::size_t p);
 
 /// Observations of a set of points (weights from their sems).
 std::vector<Observation> observations_of(const std::vector<DataPoint>& points);

@@ -39,18 +39,28 @@ struct ReportStatus {
   std::string figures_message;     ///< the plotting command and, on failure, why
 };
 
-/// Writes the report of `cal` on `data` into `directory` (created). Throws DataError if a file cannot be
-/// written; a failing plotting script is reported in the status (the tables and summary are still written).
+/// Writes the report of `cal` on `data` into `directory` (created). Throws OutputError (naming the file and the
+/// system's reason) if a file cannot be written; a failing plotting script is reported in the status, its exit
+/// code or signal decoded (the tables and summary are still written).
 ReportStatus write_report(const std::filesystem::path& directory, const Dataset& data, const Calibration& cal,
                           const FitSpec& spec, const ReportOptions& options);
+
+/// Every file write_report may write into `directory` (the figures, plot.log included when `figures`), to check
+/// before any work that none of them is an input.
+std::vector<std::filesystem::path> report_files(const std::filesystem::path& directory, bool figures);
 
 /// A Calibration holding one model evaluated on `data` (no refit; bands from its covariance), for
 /// `ssdrag-calibrate report MODEL.toml RUN.h5...`: omega as the closure gives it with the default policy,
 /// clamped into the model's validity box (FitResult::clamp_to).
 Calibration evaluate_model(const CorrectionModel& model, const Dataset& data);
 
-/// The ranking as a text table (also printed by the command line).
+/// The ranking as a text table (also printed by the command line). An undefined AICc (n <= p + 1) is shown as
+/// "inf (n <= p + 1)", with a line after the table naming the forms.
 std::string ranking_table(const Calibration& cal);
+
+/// One line for the model file's provenance note: "ranked by aicc: filtered constant exp_blend (AICc undefined:
+/// n = 9 <= p + 1 = 9)" -- the criterion, the forms best first, and why a form without a score is last.
+std::string ranking_summary(const Calibration& cal);
 
 /// When a sem floor raised sems: how many, and the best form's chi2/dof with the measured sems (the floor then
 /// stands for a model discrepancy, and chi2/dof near 1 is partly its doing). Empty when nothing was raised.

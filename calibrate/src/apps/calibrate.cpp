@@ -5,6 +5,9 @@
 ///   ssdrag-calibrate report MODEL.toml RUN.h5... --out DIR
 ///   ssdrag-calibrate synthetic -o DIR [--form NAME] [--param V]... [--noise X] [--seed N] ...
 ///   ssdrag-calibrate forms
+///
+/// Exit codes (calibrate/README.md): 0 success (also --help, --version); 1 unexpected failure; 2 bad command line,
+/// data, spec, fit or output path; 3 figures failed (model and tables written).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -12,12 +15,12 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 #include "calibrate/calibration.hpp"
 #include "calibrate/dataset.hpp"
 #include "calibrate/error.hpp"
 #include "calibrate/fit_spec.hpp"
+#include "calibrate/output.hpp"
 #include "calibrate/report.hpp"
 #include "calibrate/synthetic.hpp"
 #include "ssdrag/correction_registry.hpp"
@@ -27,6 +30,10 @@
 namespace cal = ssdrag::calibrate;
 
 namespace {
+
+constexpr int exit_unexpected = 1;
+constexpr int exit_usage = 2;  // bad command line, data, spec, fit or output path
+constexpr int exit_figures = 3;
 
 struct ExcludeFlags {
   std::vector<std::string> runs;
@@ -114,6 +121,7 @@ int main(int argc, char** argv) {
   CLI::App app{"ssdrag-calibrate: fit the coarse-grid correction omega(Delta*, r, alpha_s) of Syamlal's solid-solid "
                "drag to DEM run files and write the closure's model file"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "ssdrag " + cal::software_version());
 
   // fit
   auto* fit = app.add_subcommand("fit", "fit forms to run files and write the best model");
@@ -137,7 +145,8 @@ int main(int argc, char** argv) {
   fit->add_option("--bootstrap", replicates, "block-bootstrap replicates (0: none)");
   fit->add_option("--global", global_algo, "NLopt global algorithm (GN_DIRECT_L, GN_MLSL_LDS, none)");
   fit->add_option("--local", local_algo, "NLopt local algorithm (LD_SLSQP, LD_LBFGS, LN_BOBYQA)");
-  fit->add_option("--rank-by", rank_by, "aic, aicc, bic, cv_run, cv_ratio");
+  fit->add_option("--rank-by", rank_by, "ranking criterion")
+      ->check(CLI::IsMember({"aic", "aicc", "bic", "cv_run", "cv_ratio"}));
   fit->add_flag("--no-cv", no_cv, "skip cross-validation");
   fit->add_flag("--no-scale-covariance", no_scale, "take the sems as exact (do not scale by reduced chi2)");
   fit->add_flag("--no-figures", no_figures, "report tables and summary only");
@@ -181,7 +190,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // prints the help, the version or CLI11's message
+    return code == 0 ? 0 : exit_usage;  // CLI11's own codes (105, 106, ...) are not ours
   }
 
   try {
@@ -194,6 +204,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (syn->parsed()) {
+      cal::check_outputs({{syn_dir, "-o", true}}, {});
       const auto paths = cal::write_synthetic_runs(ss, syn_dir);
       for (const auto& p : paths) std::cout << p << "\n";
       return 0;
@@ -202,6 +213,14 @@ int main(int argc, char** argv) {
       cal::FitSpec spec;
       if (!rep_spec.empty()) cal::load_fit_spec(rep_spec, spec);
       apply(rxf, spec.exclude);
+      {  // before any work: no output may be an input
+        std::vector<cal::NamedPath> inputs{{rep_model, "model file"}};
+        for (const auto& r : rep_runs) inputs.push_back({r, "run file"});
+        if (!rep_spec.empty()) inputs.push_back({rep_spec, "--spec file"});
+        std::vector<cal::NamedPath> outputs{{rep_out, "--out", true}};
+        for (const auto& f : cal::report_files(rep_out, !no_figures)) outputs.push_back({f, "--out"});
+        cal::check_outputs(outputs, inputs);
+      }
       const ssdrag::CorrectionModel model = ssdrag::load_model(rep_model);
       const cal::Dataset data = cal::load_dataset(rep_runs, spec.exclude);
       print_exclusions(data);
@@ -218,7 +237,7 @@ int main(int argc, char** argv) {
                 << (model.coverage() ? "" : " (it has no [coverage]: its whole validity box counts)")
                 << "; at the others its omega is an extrapolation or clamped to its box\n";
       std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
-      return st.figures_ok || no_figures ? 0 : 3;
+      return st.figures_ok || no_figures ? 0 : exit_figures;
     }
     // fit
     cal::FitSpec spec;
@@ -234,6 +253,25 @@ int main(int argc, char** argv) {
     if (no_cv) spec.cross_validation = false;
     if (no_scale) spec.fit.scale_covariance = false;
     apply(xf, spec.exclude);
+    {  // before any work: no output may be an input or another output, and each must be writable
+      std::vector<cal::NamedPath> inputs;
+      for (const auto& r : runs) inputs.push_back({r, "run file"});
+      if (!spec_file.empty()) inputs.push_back({spec_file, "--spec file"});
+      std::vector<cal::NamedPath> outputs{{out_model, "-o"}};
+      if (!models_dir.empty()) {
+        outputs.push_back({models_dir, "--models-dir", true});
+        std::vector<std::string> names = spec.forms;
+        if (names.empty()) {
+          for (const auto* f : ssdrag::correction_forms()) names.emplace_back(f->name());
+        }
+        for (const auto& n : names) outputs.push_back({std::filesystem::path(models_dir) / (n + ".toml"), "--models-dir"});
+      }
+      if (!report_dir.empty()) {
+        outputs.push_back({report_dir, "--report", true});
+        for (const auto& f : cal::report_files(report_dir, !no_figures)) outputs.push_back({f, "--report"});
+      }
+      cal::check_outputs(outputs, inputs);
+    }
 
     const cal::Dataset data = cal::load_dataset(runs, spec.exclude);
     print_exclusions(data);
@@ -244,17 +282,14 @@ int main(int argc, char** argv) {
     std::cout << cal::ranking_table(c);
     if (!c.rank_note.empty()) std::cout << c.rank_note << "\n";
     if (const std::string floor = cal::sem_floor_summary(data, c); !floor.empty()) std::cout << floor << "\n";
-    std::ostringstream ranks;
-    ranks << "ranked by " << cal::to_string(c.rank_by) << ":";
-    for (const auto& o : c.ranked) ranks << " " << o.fit.name();
-    const ssdrag::CorrectionModel model = cal::make_model(c.best(), data, spec, ranks.str());
-    ssdrag::save_model(model, out_model);
+    const std::string ranks = cal::ranking_summary(c);
+    const ssdrag::CorrectionModel model = cal::make_model(c.best(), data, spec, ranks);
+    cal::write_model_file(model, out_model);
     std::cout << "wrote " << out_model << " (form " << c.best().fit.name() << ")\n";
     if (!models_dir.empty()) {
-      std::filesystem::create_directories(models_dir);
       for (const auto& o : c.ranked) {
         const auto path = std::filesystem::path(models_dir) / (o.fit.name() + ".toml");
-        ssdrag::save_model(cal::make_model(o, data, spec, ranks.str()), path);
+        cal::write_model_file(cal::make_model(o, data, spec, ranks), path);
         std::cout << "wrote " << path.string() << "\n";
       }
     }
@@ -266,24 +301,27 @@ int main(int argc, char** argv) {
       std::cout << "report written to " << report_dir << "\n";
       if (!st.figures_ok && !no_figures) {
         std::cerr << "warning: figures failed: " << st.figures_message << "\n";
-        return 3;
+        return exit_figures;
       }
     }
     return 0;
   } catch (const cal::DataError& e) {
     std::cerr << "ssdrag-calibrate: data error: " << e.what() << "\n";
-    return 2;
+    return exit_usage;
   } catch (const cal::SpecError& e) {
     std::cerr << "ssdrag-calibrate: spec error: " << e.what() << "\n";
-    return 2;
+    return exit_usage;
   } catch (const cal::FitError& e) {
     std::cerr << "ssdrag-calibrate: fit error: " << e.what() << "\n";
-    return 2;
+    return exit_usage;
+  } catch (const cal::OutputError& e) {
+    std::cerr << "ssdrag-calibrate: output error: " << e.what() << "\n";
+    return exit_usage;
   } catch (const ssdrag::Error& e) {
     std::cerr << "ssdrag-calibrate: " << e.what() << "\n";
-    return 2;
+    return exit_usage;
   } catch (const std::exception& e) {
     std::cerr << "ssdrag-calibrate: unexpected error: " << e.what() << "\n";
-    return 1;
+    return exit_unexpected;
   }
 }

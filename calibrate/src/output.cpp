@@ -1,0 +1,124 @@
+#include "calibrate/output.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "calibrate/error.hpp"
+#include "ssdrag/model_file.hpp"
+
+namespace ssdrag::calibrate {
+namespace fs = std::filesystem;
+namespace {
+
+std::string quoted(const fs::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
+
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(p, ec);
+  if (ec) r = fs::absolute(p, ec).lexically_normal();
+  return r;
+}
+
+/// The output's directory exists and is writable, or can be created: its nearest existing ancestor is.
+void check_writable(const NamedPath& o) {
+  const std::string name = o.what + " " + quoted(o.path);
+  std::error_code ec;
+  const fs::file_status st = fs::status(o.path, ec);
+  if (fs::exists(st)) {
+    if (o.directory && !fs::is_directory(st)) throw OutputError(name + ": exists and is not a directory");
+    if (!o.directory && fs::is_directory(st)) throw OutputError(name + ": is a directory, not a file");
+  }
+  fs::path dir = o.directory ? o.path : o.path.parent_path();
+  if (dir.empty()) dir = ".";
+  fs::path existing = fs::absolute(dir, ec).lexically_normal();
+  while (!fs::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec)) {
+    throw OutputError(name + ": cannot create the directory " + quoted(dir) + ": " + quoted(existing) +
+                      " is not a directory");
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    const int err = errno;
+    throw OutputError(name + ": cannot write into " + quoted(existing) + ": " + std::strerror(err));
+  }
+}
+
+}  // namespace
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ea, eb, ec;
+  if (fs::exists(a, ea) && fs::exists(b, eb)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  return resolved(a) == resolved(b);
+}
+
+void check_outputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    const NamedPath& o = outputs[k];
+    for (const NamedPath& in : inputs) {
+      if (same_file(o.path, in.path)) {
+        throw OutputError(o.what + " " + quoted(o.path) + " is the " + in.what + " " + quoted(in.path) +
+                          ": refusing to overwrite an input (choose another output path)");
+      }
+    }
+    // Outputs of one option (a report's files) are distinct by construction; across options the later would
+    // silently replace the earlier (e.g. -o models/filtered.toml with --models-dir models).
+    for (std::size_t j = 0; j < k; ++j) {
+      if (outputs[j].what != o.what && same_file(o.path, outputs[j].path)) {
+        throw OutputError(o.what + " " + quoted(o.path) + " is also written as " + outputs[j].what + " " +
+                          quoted(outputs[j].path) + ": one would replace the other (choose another output path)");
+      }
+    }
+    check_writable(o);
+  }
+}
+
+void write_model_file(const CorrectionModel& model, const fs::path& path) {
+  const std::string text = format_model(model);
+  const std::string what = "cannot write model file " + quoted(path) + ": ";
+  std::error_code ec;
+  if (const fs::path parent = path.parent_path(); !parent.empty()) {
+    fs::create_directories(parent, ec);
+    if (ec) throw OutputError(what + "cannot create the directory " + quoted(parent) + ": " + ec.message());
+  }
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int err = errno;
+    throw OutputError(what + "cannot create the temporary file " + quoted(tmp) + ": " + std::strerror(err));
+  }
+  const auto give_up = [&](const std::string& step, int err) {
+    ::close(fd);
+    fs::remove(tmp, ec);  // nothing half-written is left
+    return OutputError(what + step + " " + quoted(tmp) + ": " + std::strerror(err));
+  };
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) throw give_up("writing the temporary file", errno);
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0) throw give_up("flushing the temporary file", errno);  // durable before it becomes visible
+  if (::close(fd) != 0) {
+    const int err = errno;
+    fs::remove(tmp, ec);
+    throw OutputError(what + "closing the temporary file " + quoted(tmp) + ": " + std::strerror(err));
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    const std::string reason = ec.message();
+    fs::remove(tmp, ec);
+    throw OutputError(what + "cannot rename the temporary file " + quoted(tmp) + " into place: " + reason);
+  }
+}
+
+}  // namespace ssdrag::calibrate

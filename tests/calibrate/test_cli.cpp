@@ -1,0 +1,206 @@
+/// \file test_cli.cpp
+/// \brief The `ssdrag-calibrate` program: exit codes of the command line (0 for --help and --version, 2 for bad
+/// usage, never CLI11's own), outputs that would overwrite an input refused before any work, output directories
+/// created or refused early, and a figures failure decoded.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "calibrate/calibration.hpp"
+#include "helpers.hpp"
+#include "ssdrag/model_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace ssdrag::calibrate;
+
+const std::string exe = SSDRAG_CALIBRATE_EXE;
+
+struct Result {
+  int code = -1;       // exit code; -1 when killed by a signal
+  std::string output;  // stdout and stderr
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// Runs ssdrag-calibrate with `args` in `dir` (relative paths are relative to it), `env` prefixed (VAR=value).
+Result run(const fs::path& dir, const std::string& args, const std::string& env = "") {
+  const fs::path log = dir / "cli.log";
+  const std::string cmd =
+      "cd '" + dir.string() + "' && " + env + " '" + exe + "' " + args + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = slurp(log);
+  return r;
+}
+
+/// Three small run files (one per ratio, five CV edges) in dir/runs.
+void write_runs(const fs::path& dir) {
+  SyntheticSpec s = test::filtered_spec(41);
+  s.replicates = 1;
+  s.delta_star = {1.0, 1.5, 2.0, 3.0, 4.0};
+  write_synthetic_runs(s, (dir / "runs").string());
+}
+
+const std::string runs = "runs/synthetic_r5_0.h5 runs/synthetic_r10_0.h5 runs/synthetic_r15_0.h5";
+const std::string quick = " --form constant --no-cv --bootstrap 0 --no-figures -q";
+
+/// The work has not started: the data were not even read.
+void expect_no_work(const Result& r) { EXPECT_EQ(r.output.find("points from"), std::string::npos) << r.output; }
+
+}  // namespace
+
+// D7: command-line errors exit with 2 (README: bad usage), with CLI11's message; --help and --version with 0.
+TEST(CommandLine, ExitCodesOfTheCommandLine) {
+  const fs::path dir = test::scratch("cli_codes");
+  Result r = run(dir, "");
+  EXPECT_EQ(r.code, 2) << r.output;  // CLI11's RequiredError is 106
+  EXPECT_NE(r.output.find("A subcommand is required"), std::string::npos) << r.output;
+  r = run(dir, "fit");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("runs is required"), std::string::npos) << r.output;
+  r = run(dir, "fit nope.h5 -o x.toml");
+  EXPECT_EQ(r.code, 2) << r.output;  // CLI11's ValidationError is 105
+  EXPECT_NE(r.output.find("File does not exist: nope.h5"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.toml"));
+  r = run(dir, "fit nope.h5 -o x.toml --rank-by best");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = run(dir, "fitt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  write_runs(dir);
+  r = run(dir, "fit " + runs + " -o x.toml --rank-by best");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--rank-by: best not in {aic,aicc,bic,cv_run,cv_ratio}"), std::string::npos) << r.output;
+  r = run(dir, "--help");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("fit"), std::string::npos) << r.output;
+  r = run(dir, "fit --help");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("--rank-by"), std::string::npos) << r.output;
+  // R11: --version prints the project version, as ssdrag-dem does.
+  r = run(dir, "--version");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output, "ssdrag " + software_version() + "\n");
+  EXPECT_NE(software_version(), "unknown");
+}
+
+// D6: an output that is an input (same path spelled otherwise, a symbolic link, the spec) is refused with exit
+// code 2 before any work, naming both; the input is left as it was.
+TEST(CommandLine, OutputThatIsAnInputIsRefused) {
+  const fs::path dir = test::scratch("cli_clobber");
+  write_runs(dir);
+  const std::string before = slurp(dir / "runs/synthetic_r5_0.h5");
+  ASSERT_GT(before.size(), 1000u);
+  const auto expect_refused = [&](const Result& r, const std::string& output, const std::string& input) {
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(output), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(input), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("refusing to overwrite an input"), std::string::npos) << r.output;
+    expect_no_work(r);
+    EXPECT_EQ(slurp(dir / "runs/synthetic_r5_0.h5"), before) << "the run file was changed";
+  };
+  expect_refused(run(dir, "fit " + runs + quick + " -o runs/synthetic_r5_0.h5"),
+                 "-o 'runs/synthetic_r5_0.h5' is the run file 'runs/synthetic_r5_0.h5'", "");
+  expect_refused(run(dir, "fit " + runs + quick + " -o runs/../runs/./synthetic_r5_0.h5"),
+                 "-o 'runs/../runs/./synthetic_r5_0.h5'", "run file 'runs/synthetic_r5_0.h5'");
+  expect_refused(run(dir, "fit " + runs + quick + " -o " + (dir / "runs/synthetic_r5_0.h5").string()),
+                 "-o '" + (dir / "runs/synthetic_r5_0.h5").string() + "'", "run file 'runs/synthetic_r5_0.h5'");
+  fs::create_symlink("runs/synthetic_r5_0.h5", dir / "link.h5");
+  expect_refused(run(dir, "fit " + runs + quick + " -o link.h5"), "-o 'link.h5'", "run file 'runs/synthetic_r5_0.h5'");
+  fs::create_hard_link(dir / "runs/synthetic_r5_0.h5", dir / "hard.h5");
+  expect_refused(run(dir, "fit " + runs + quick + " -o hard.h5"), "-o 'hard.h5'", "run file 'runs/synthetic_r5_0.h5'");
+  // The spec is an input too.
+  std::ofstream(dir / "fit.toml") << "[fit]\nseed = 2\n";
+  expect_refused(run(dir, "fit " + runs + quick + " --spec fit.toml -o fit.toml"), "-o 'fit.toml'",
+                 "--spec file 'fit.toml'");
+  EXPECT_EQ(slurp(dir / "fit.toml"), "[fit]\nseed = 2\n");
+  // The report's directory, and a file in it, may not be inputs either.
+  expect_refused(run(dir, "fit " + runs + quick + " -o m.toml --report runs/synthetic_r10_0.h5"),
+                 "--report 'runs/synthetic_r10_0.h5'", "run file 'runs/synthetic_r10_0.h5'");
+  fs::copy_file(dir / "runs/synthetic_r5_0.h5", dir / "points.csv");
+  expect_refused(run(dir, "fit points.csv runs/synthetic_r10_0.h5" + quick + " -o m.toml --report ."),
+                 "--report './points.csv'", "run file 'points.csv'");
+  EXPECT_EQ(slurp(dir / "points.csv"), before);
+  // ... and for `report`: its model file and runs.
+  ASSERT_EQ(run(dir, "fit " + runs + quick + " -o m.toml").code, 0);
+  const std::string model = slurp(dir / "m.toml");
+  expect_refused(run(dir, "report m.toml " + runs + " --no-figures --out runs/synthetic_r5_0.h5"),
+                 "--out 'runs/synthetic_r5_0.h5'", "run file 'runs/synthetic_r5_0.h5'");
+  fs::create_directories(dir / "rep");
+  fs::copy_file(dir / "m.toml", dir / "rep/summary.md");
+  expect_refused(run(dir, "report rep/summary.md " + runs + " --no-figures --out rep"), "--out 'rep/summary.md'",
+                 "model file 'rep/summary.md'");
+  EXPECT_EQ(slurp(dir / "rep/summary.md"), model);
+  // Two outputs that are one file: the later would replace the earlier.
+  const Result both = run(dir, "fit " + runs + quick + " -o models/constant.toml --models-dir models");
+  EXPECT_EQ(both.code, 2) << both.output;
+  EXPECT_NE(both.output.find("--models-dir 'models/constant.toml' is also written as -o 'models/constant.toml'"),
+            std::string::npos) << both.output;
+  expect_no_work(both);
+  EXPECT_FALSE(fs::exists(dir / "models"));
+}
+
+// R7: -o's missing directories are created, as --report's and --models-dir's are; an output that cannot be
+// written is refused before the fit, naming the option, the path and why.
+TEST(CommandLine, OutputDirectoriesAreCreatedOrRefusedEarly) {
+  const fs::path dir = test::scratch("cli_outdir");
+  write_runs(dir);
+  Result r = run(dir, "fit " + runs + quick + " -o nodir/sub/m.toml --report nodir2/rep --models-dir nodir3/models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(ssdrag::load_model(dir / "nodir/sub/m.toml").form().name(), "constant");
+  EXPECT_TRUE(fs::exists(dir / "nodir2/rep/summary.md"));
+  EXPECT_EQ(ssdrag::load_model(dir / "nodir3/models/constant.toml").form().name(), "constant");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "nodir/sub"), fs::directory_iterator{}), 1)
+      << "only the model file, no temporary";
+
+  // Through a regular file: no directory can be made there.
+  r = run(dir, "fit " + runs + quick + " -o runs/synthetic_r5_0.h5/m.toml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'runs/synthetic_r5_0.h5/m.toml': cannot create the directory 'runs/synthetic_r5_0.h5'"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("synthetic_r5_0.h5' is not a directory"), std::string::npos) << r.output;
+  expect_no_work(r);
+  r = run(dir, "fit " + runs + quick + " -o m.toml --report runs/synthetic_r5_0.h5/rep");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--report 'runs/synthetic_r5_0.h5/rep': cannot create the directory"), std::string::npos)
+      << r.output;
+  expect_no_work(r);
+  EXPECT_FALSE(fs::exists(dir / "m.toml"));
+  r = run(dir, "fit " + runs + quick + " -o nodir");  // an existing directory
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'nodir': is a directory, not a file"), std::string::npos) << r.output;
+  expect_no_work(r);
+  r = run(dir, "synthetic -o runs/synthetic_r5_0.h5/more");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'runs/synthetic_r5_0.h5/more': cannot create the directory"), std::string::npos)
+      << r.output;
+}
+
+// R11: a plotting interpreter that cannot be run is reported as exit 127 and said so (std::system's raw status
+// is 32512), with exit code 3; the model and tables are written.
+TEST(CommandLine, FiguresFailureIsDecoded) {
+  const fs::path dir = test::scratch("cli_figfail");
+  write_runs(dir);
+  const Result r = run(dir, "fit " + runs + " --form constant --no-cv --bootstrap 0 -q -o m.toml --report figfail",
+                       "SSDRAG_PYTHON=/nonexistent/python");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("failed (exit 127: the interpreter '/nonexistent/python' could not be run (not found))"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("32512"), std::string::npos) << r.output;
+  EXPECT_NE(slurp(dir / "figfail/summary.md").find("exit 127: the interpreter"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "m.toml"));
+  EXPECT_TRUE(fs::exists(dir / "figfail/points.csv"));
+}
