@@ -7,7 +7,7 @@
 #
 #   bash tools/main_job.sh [BUILD_DIR] [CAMPAIGN] [OUT_DIR]
 # CAMPAIGN is a directory of case files: data/campaigns/reference (default: the fifteen full 0.2 s cases the
-# built-in default model was fitted to, ~3 min on 2 cores; the fit is compared with the built-in default
+# built-in default model was fitted to, 1½–2½ min on 2 cores; the fit is compared with the built-in default
 # at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model),
 # data/campaigns/narrow (section 3.4: streams narrower than the CVs, ~35 s) or data/cases for the paper's three
 # full cases. Runs resume where they stopped: rerun the same command.
