@@ -27,8 +27,13 @@ if(SSDRAG_PYTHON3)
   add_test(NAME tools.make_campaign COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_make_campaign.py)
   add_test(NAME tools.default_model COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_default_model.py)
   add_test(NAME tools.order_runs COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_order_runs.py)
-  # Needs h5py and matplotlib (Debian's python3-h5py, python3-matplotlib): skipped without them.
-  add_test(NAME tools.plot_run COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_run.py)
+  # Needs h5py and matplotlib (Debian's python3-h5py, python3-matplotlib): skipped without them. Debian's own
+  # interpreter first, as tools/main_job.sh draws its figures with it (a python3 earlier on PATH may lack them).
+  find_program(SSDRAG_PLOT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT SSDRAG_PLOT_PYTHON3)
+    set(SSDRAG_PLOT_PYTHON3 ${SSDRAG_PYTHON3})
+  endif()
+  add_test(NAME tools.plot_run COMMAND ${SSDRAG_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_run.py)
   set_tests_properties(tools.plot_run PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
