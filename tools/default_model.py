@@ -10,6 +10,7 @@ report's points.csv, full precision): the closure's tests check the default agai
 Standard library only (tomllib: Python >= 3.11).
 """
 import csv
+import os
 import sys
 import tomllib
 from pathlib import Path
@@ -62,7 +63,11 @@ def compare(out_dir):
         print(f"fitted form {fm['form']} differs from the built-in default's {dm['form']}")
         return 1
     worst = max(abs(a - b) / max(abs(b), 1e-300) for a, b in zip(fm["parameters"], dm["parameters"]))
-    same_runs = fitted["provenance"]["runs"] == default["provenance"]["runs"]
+    # File names and case hashes, not directories: the main job may have written the runs to an OUT_DIR of
+    # its own (tools/main_job.sh BUILD CAMPAIGN OUT_DIR).
+    def runs(m):
+        return [(os.path.basename(entry.split(" ")[0]), entry.split(" ")[-1]) for entry in m["provenance"]["runs"]]
+    same_runs = runs(fitted) == runs(default)
     # Where the model applies: the validity box and the coverage (absent from models older than it). Their
     # numbers are the data's alpha_s extremes, which move in the last digits with the floating-point details
     # of the averaging (libm, compiler, the overlap formulas): the same within a relative 1e-9.

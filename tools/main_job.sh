@@ -16,7 +16,7 @@
 # Output: OUT_DIR, default out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
 # side by side, the longest expected first (tools/order_runs.py): SSDRAG_JOBS runs at once (default: as many
 # as cores, at most the runs to do), each with SSDRAG_THREADS threads (default: cores / jobs); with more than
-# one job each run's progress goes to out/<campaign>/<case>.log.
+# one job each run's progress goes to OUT_DIR/<case>.log.
 set -euo pipefail
 caller=$PWD
 cd "$(dirname "$0")/.."
@@ -26,8 +26,9 @@ from_caller() {  # PATH: as given if absolute or if it exists from the caller's 
     *) if [ -e "$caller/$1" ] && [ "$caller" != "$PWD" ]; then echo "$caller/$1"; else echo "$1"; fi ;;
   esac
 }
-build=$(from_caller "${1:-build}")
-campaign=$(from_caller "${2:-data/campaigns/reference}")
+build=build campaign=data/campaigns/reference  # the defaults are the repository's
+if [ -n "${1:-}" ]; then build=$(from_caller "$1"); fi
+if [ -n "${2:-}" ]; then campaign=$(from_caller "$2"); fi
 campaign=${campaign%/}
 name=$(basename "$campaign")
 out=out/$name
@@ -83,7 +84,7 @@ threads=${SSDRAG_THREADS:-$(( cores / (parallel > 0 ? parallel : 1) > 0 ? cores 
 [[ $parallel =~ ^[1-9][0-9]*$ ]] || { echo "main job: SSDRAG_JOBS = '$parallel': a positive integer, please" >&2; exit 2; }
 [[ $threads =~ ^[1-9][0-9]*$ ]] || { echo "main job: SSDRAG_THREADS = '$threads': a positive integer, please" >&2; exit 2; }
 
-dem_run() {  # CASE: one DEM run into out/<campaign>/<case>.h5, resumable (exec: the job's pid is the run's)
+dem_run() {  # CASE: one DEM run into OUT_DIR/<case>.h5, resumable (exec: the job's pid is the run's)
   exec "$build/dem/ssdrag-dem" run "$1" -o "$out/$(basename "$1" .toml).h5" --threads "$threads" --resume \
     --progress plain
 }

@@ -17,7 +17,11 @@ int main() {
     const std::string name(form.name());
     const char* f = name.c_str();
     std::vector<double> th(form.initial_guess().begin(), form.initial_guess().end());
-    for (std::size_t k = 0; k < th.size(); ++k) th[k] += 0.13 * (k + 1);
+    for (std::size_t k = 0; k < th.size(); ++k) {  // off the initial guess, inside the form's bounds (the
+      th[k] += 0.13 * (k + 1);                       // model refuses parameters outside them)
+      const double lo = form.lower_bounds()[k], hi = form.upper_bounds()[k];
+      if (!(th[k] <= hi)) th[k] = hi - 0.25 * (hi - lo);
+    }
     ssdrag::ValidityBox box; box.delta_star = {0.5, 40.0}; box.ratio = {5, 15}; box.alpha_s = {0.001, 0.3};
     ssdrag::CorrectionModel model(form, th, box);
     for (int rdf = 0; rdf < 3; ++rdf) {

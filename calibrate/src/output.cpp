@@ -73,6 +73,8 @@ void check_outputs(const std::vector<NamedPath>& outputs, const std::vector<Name
     // Outputs of one option (a report's files) are distinct by construction; across options the later would
     // silently replace the earlier (e.g. -o models/filtered.toml with --models-dir models).
     for (std::size_t j = 0; j < k; ++j) {
+      // Two output directories may be one (--report D --models-dir D): their files are compared one by one.
+      if (o.directory && outputs[j].directory) continue;
       if (outputs[j].what != o.what && same_file(o.path, outputs[j].path)) {
         throw OutputError(o.what + " " + quoted(o.path) + " is also written as " + outputs[j].what + " " +
                           quoted(outputs[j].path) + ": one would replace the other (choose another output path)");

@@ -49,14 +49,16 @@ module ssdrag
   end type ssdrag_model_t
 
   interface
+    ! intent(inout), not out: the C side writes these only on success, and what the caller set before must
+    ! survive a failure (an intent(out) actual argument is undefined on entry).
     integer(c_int) function c_model_default(out) bind(c, name="ssdrag_model_default")
       import :: c_int, c_ptr
-      type(c_ptr), intent(out) :: out
+      type(c_ptr), intent(inout) :: out
     end function
     integer(c_int) function c_model_load(path, out) bind(c, name="ssdrag_model_load")
       import :: c_int, c_ptr, c_char
       character(kind=c_char), intent(in) :: path(*)
-      type(c_ptr), intent(out) :: out
+      type(c_ptr), intent(inout) :: out
     end function
     subroutine c_model_free(model) bind(c, name="ssdrag_model_free")
       import :: c_ptr
@@ -70,12 +72,12 @@ module ssdrag
     integer(c_int) function c_model_form(model, name) bind(c, name="ssdrag_model_form")
       import :: c_int, c_ptr
       type(c_ptr), value :: model
-      type(c_ptr), intent(out) :: name  ! const char**: a static string
+      type(c_ptr), intent(inout) :: name  ! const char**: a static string
     end function
     integer(c_int) function c_model_validity(model, box) bind(c, name="ssdrag_model_validity")
       import :: c_int, c_double, c_ptr
       type(c_ptr), value :: model
-      real(c_double), intent(out) :: box(6)
+      real(c_double), intent(inout) :: box(6)
     end function
     type(c_ptr) function c_last_error() bind(c, name="ssdrag_last_error")
       import :: c_ptr

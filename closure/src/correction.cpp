@@ -59,7 +59,7 @@ void check_parameters(const CorrectionForm& form, std::span<const double> theta)
     msg.precision(15);
     msg << "parameter '" << form.parameter_names()[i] << "' (entry " << i << ") of form '" << form.name()
         << "' = " << theta[i] << " is out of range; allowed: [" << lo << ", " << hi
-        << "] (the form's bounds, inside which omega is positive and finite)";
+        << "] (the form's bounds, inside which omega is positive and finite for delta_star >= 1)";
     throw InvalidArgument(msg.str());
   }
 }
@@ -82,6 +82,30 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
   check_interval("delta_star", box_.delta_star);
   check_interval("ratio", box_.ratio);
   check_interval("alpha_s", box_.alpha_s);
+  // The bounds keep omega positive and finite for delta_star >= 1; a box reaching below (CVs smaller than
+  // d_s + d_b) can still make it <= 0 inside the bounds (exp_plateau's plateau term grows there). Checked on a
+  // 5 x 5 x 5 grid of the box, its corners included: the box is where omega is evaluated (points are clamped
+  // into it).
+  if (box_.delta_star[0] > 0.0 && box_.ratio[0] >= 1.0 && box_.alpha_s[0] >= 0.0 && box_.alpha_s[1] < 1.0) {
+    constexpr int kGrid = 5;
+    const auto node = [](const std::array<double, 2>& iv, int i) {
+      return iv[0] + (iv[1] - iv[0]) * static_cast<double>(i) / static_cast<double>(kGrid - 1);
+    };
+    for (int a = 0; a < kGrid; ++a)
+      for (int b = 0; b < kGrid; ++b)
+        for (int c = 0; c < kGrid; ++c) {
+          const CorrectionPoint x{node(box_.delta_star, a), node(box_.ratio, b), node(box_.alpha_s, c)};
+          const double w = form.value(theta_, x);
+          if (w > 0.0 && std::isfinite(w)) continue;
+          std::ostringstream msg;
+          msg.precision(15);
+          msg << "correction model: omega = " << w << " at delta_star = " << x.delta_star << ", ratio = " << x.ratio
+              << ", alpha_s = " << x.alpha_s << " inside the validity box (form '" << form.name()
+              << "'): omega must be positive and finite wherever the model is used; shrink the box (delta_star "
+                 ">= 1 keeps every form's omega positive within its bounds) or change the parameters";
+          throw InvalidArgument(msg.str());
+        }
+  }
   if (coverage_) {
     coverage_->validate();
     // Inside the box, so that a covered point is not clamped (beyond the 1e-9 node tolerance of Coverage).

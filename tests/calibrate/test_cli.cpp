@@ -151,6 +151,11 @@ TEST(CommandLine, OutputThatIsAnInputIsRefused) {
             std::string::npos) << both.output;
   expect_no_work(both);
   EXPECT_FALSE(fs::exists(dir / "models"));
+  // One directory for the report and the models is fine: no file of one is a file of the other.
+  const Result shared = run(dir, "fit " + runs + quick + " -o m2.toml --report out --models-dir out --no-figures");
+  EXPECT_EQ(shared.code, 0) << shared.output;
+  EXPECT_TRUE(fs::exists(dir / "out/summary.md"));
+  EXPECT_TRUE(fs::exists(dir / "out/constant.toml"));
 }
 
 // R7: -o's missing directories are created, as --report's and --models-dir's are; an output that cannot be

@@ -1,5 +1,6 @@
 // ssdrag-closure eval: what it prints (omega is the model's, also where K_sb = 0) and how it fails.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 
@@ -75,7 +76,8 @@ TEST(Cli, ScalarErrorsNameTheInputNotACell) {
 
 TEST(Cli, ModelWithAParameterOutsideItsBoundsIsRefused) {
   // lambda = 0 gave omega = -nan with exit 0 before models were checked against the form's bounds
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "ssdrag_cli_zero_lambda.toml";
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                         ("ssdrag_cli_zero_lambda." + std::to_string(::getpid()) + ".toml");
   std::ofstream(path) << R"([model]
 form = "exp_plateau"
 parameters = [1.2, 0.7, 0, 0.3, 0.2]

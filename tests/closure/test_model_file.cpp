@@ -175,6 +175,19 @@ TEST(ModelFile, ParametersOutsideTheFormsBoundsAreRefused) {
                InvalidArgument);
 }
 
+// Within its bounds a form keeps omega positive for delta_star >= 1 only: a box reaching below is checked on a
+// grid of its points (exp_plateau's plateau term exceeds 1 there and can take omega below 0).
+TEST(ModelFile, ABoxWhereOmegaIsNotPositiveIsRefused) {
+  const std::string params = "[1.2, 0.7, 0.8, 0.3, 0.2]";
+  const std::string negative = replace(replace(kValid, params, "[0.5, 1.0, 0.05, 0.0, 0.0]"),
+                                       "delta_star = [1.0, 3.0]", "delta_star = [0.85, 3.0]");
+  expect_error(negative, "inside the validity box (form 'exp_plateau')");
+  expect_error(negative, "at delta_star = 0.85");
+  // The same parameters on a box from delta_star = 1 load: omega >= omega_inf there.
+  const CorrectionModel ok = parse_model(replace(kValid, params, "[0.5, 1.0, 0.05, 0.0, 0.0]"), "ok.toml");
+  EXPECT_GT(ok.omega({1.0, 10.0, 0.1}), 0.0);
+}
+
 // Every registered form's bounds hold the values a fit may reach: its initial guess and both corners load.
 TEST(ModelFile, EveryFormLoadsOnItsBoundsAndNotJustOutside) {
   for (const CorrectionForm* f : correction_forms()) {

@@ -36,8 +36,9 @@ class CorrectionForm {
   /// Parameter names, in the order of the parameter vector.
   [[nodiscard]] virtual std::span<const std::string_view> parameter_names() const = 0;
   /// Bounds on each parameter that keep omega positive and finite over any validity box with
-  /// delta_star > 0, ratio >= 1 and alpha_s > 0: calibration's default fit bounds (a fit stays inside
-  /// them), and what every CorrectionModel of the form is checked against (check_parameters).
+  /// delta_star >= 1, ratio >= 1 and alpha_s > 0: calibration's default fit bounds (a fit stays inside
+  /// them), and what every CorrectionModel of the form is checked against (check_parameters; a box reaching
+  /// below delta_star = 1 is checked on a grid of its points by the CorrectionModel constructor).
   [[nodiscard]] virtual std::span<const double> lower_bounds() const = 0;
   [[nodiscard]] virtual std::span<const double> upper_bounds() const = 0;
   /// A sensible starting point for a fit (the uncorrected model where the form can express it).

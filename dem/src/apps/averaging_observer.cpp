@@ -2,13 +2,26 @@
 /// \brief The averaging as a run observer (see averaging_observer.hpp).
 #include "averaging_observer.hpp"
 
+#include <sstream>
+
 #include "dem/averaging/options.hpp"
+#include "dem/case/case_error.hpp"
 
 namespace ssdrag::dem::apps {
 
 std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, int threads) {
   std::optional<averaging::Config> cfg = averaging::config_from_case(c);
   if (!cfg) return std::nullopt;
+  // A run that would end with no window is refused before it starts (here, not in config_from_case: a run
+  // file of such a case can still be averaged again with a shorter window).
+  if (cfg->window_count() == 0) {
+    const double run_s = static_cast<double>(cfg->total_steps) * cfg->time_step_s;
+    std::ostringstream msg;
+    msg << c.file << ": averaging.window = " << cfg->options.window_s << " s is longer than the run ("
+        << cfg->total_steps << " steps = " << run_s << " s): no window would be complete; allowed range (0, "
+        << run_s << "] s";
+    throw CaseError(msg.str());
+  }
   return std::optional<AveragingObserver>(std::in_place, std::move(*cfg), threads);
 }
 

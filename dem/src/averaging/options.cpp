@@ -174,12 +174,6 @@ std::optional<Config> config_from_case(const CaseSpec& c, bool even_without_sect
   cfg.time_step_s = c.time.step_s;
   cfg.total_steps = c.step_count();
   validate(cfg);
-  if (c.averaging && cfg.window_count() == 0) {  // the run would end with no window: refused before it starts
-    const double run_s = static_cast<double>(cfg.total_steps) * cfg.time_step_s;
-    throw CaseError(c.file + ": averaging.window = " + num(cfg.options.window_s) + " s is longer than the run (" +
-                    std::to_string(cfg.total_steps) + " steps = " + num(run_s) +
-                    " s): no window would be complete; allowed range (0, " + num(run_s) + "] s");
-  }
   return cfg;
 }
 

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -403,13 +402,12 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
   validate(cfg);
   if (cfg.window_count() == 0) {  // nothing to average: an error, not a file of NaN
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "averaging: window = %.6g s (%llu steps) is longer than the run in %s (%llu steps = "
-                  "%.6g s): no complete window; choose a window of at most %.6g s", cfg.options.window_s,
-                  static_cast<unsigned long long>(cfg.window_steps()), path.c_str(),
-                  static_cast<unsigned long long>(cfg.total_steps),
-                  static_cast<double>(cfg.total_steps) * cfg.time_step_s, static_cast<double>(cfg.total_steps) * cfg.time_step_s);
-    throw ssdrag::InvalidArgument(buf);
+    const double run_s = static_cast<double>(cfg.total_steps) * cfg.time_step_s;
+    std::ostringstream msg;
+    msg << "averaging: window = " << cfg.options.window_s << " s (" << cfg.window_steps()
+        << " steps) is longer than the run in " << path << " (" << cfg.total_steps << " steps = " << run_s
+        << " s): no complete window; choose a window of at most " << run_s << " s";
+    throw ssdrag::InvalidArgument(msg.str());
   }
   const std::vector<double> edges = cfg.edges_m();
   RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source);

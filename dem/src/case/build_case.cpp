@@ -177,12 +177,13 @@ BuiltCase build_case(const CaseSpec& c, int threads) {
                       std::to_string(stream_count(box)) + " particles, more than this DEM handles");
     }
     const bool relaxed = st.placement == StreamSpec::Placement::relaxed;
-    const StreamResult placed = relaxed ? place_relaxed_stream(box, obstacles, st.sweeps) : place_stream(box, obstacles);
+    RelaxationStats how;
+    const StreamResult placed =
+        relaxed ? place_relaxed_stream(box, obstacles, st.sweeps, &how) : place_stream(box, obstacles);
     if (!placed.complete && relaxed) {
       throw CaseError(c.file + ": stream.solid_fraction = " + fmt(st.solid_fraction) +
-                      " could not be placed by the relaxed placement (its random sequential addition of smaller "
-                      "spheres, within stream.max_attempts, or the relaxation did not finish); lower "
-                      "stream.solid_fraction or enlarge the stream box");
+                      " could not be placed by the relaxed placement: " + how.failure +
+                      "; lower stream.solid_fraction or enlarge the stream box");
     }
     if (!placed.complete) {
       throw CaseError(c.file + ": stream.solid_fraction = " + fmt(st.solid_fraction) +

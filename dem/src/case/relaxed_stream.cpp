@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <numbers>
 #include <random>
 
@@ -16,11 +18,17 @@ class MovableGrid {
  public:
   MovableGrid(const Vec3& lo, const Vec3& hi, double min_cell, std::size_t n) : lo_(lo) {
     const Vec3 e = hi - lo;
-    // Never many more cells than spheres (cbrt only sizes the cells: it does not change the result).
-    const double max_cells = 8.0 * static_cast<double>(n) + 4096.0;
-    const double cell = std::max(min_cell, std::cbrt(std::max(e.x, min_cell) * std::max(e.y, min_cell) *
-                                                     std::max(e.z, min_cell) / max_cells));
     const double ext[3] = {e.x, e.y, e.z};
+    // Never many more cells than spheres; sized by multiplications only (the cells decide the order in which
+    // a sphere's neighbours push it, hence the last bits of its position).
+    const double max_cells = 8.0 * static_cast<double>(n) + 4096.0;
+    double cell = min_cell;
+    const auto cells = [&](double c) {
+      double k = 1.0;
+      for (const double x : ext) k *= std::max(1.0, std::floor(x / c));
+      return k;
+    };
+    while (cells(cell) > max_cells) cell *= 1.5;
     for (int a = 0; a < 3; ++a) {
       dim_[a] = std::max<long>(1, static_cast<long>(std::floor(ext[a] / cell)));
       inv_[a] = ext[a] > 0.0 ? static_cast<double>(dim_[a]) / ext[a] : 0.0;  // cells >= `cell` wide
@@ -102,7 +110,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   const Vec3 hi{box.hi_m.x - r, box.hi_m.y - r, box.hi_m.z - r};
   const std::uint64_t n = stream_count(box);
 
-  // 1. Random sequential addition of spheres of d' <= d (fraction 0.3 of them), centres in [lo, hi], kept
+  // 1. Random sequential addition of spheres of d' <= d (fraction 0.25 of them), centres in [lo, hi], kept
   //    the full d / 2 clear of the obstacles (their diameters enlarged by d - d').
   constexpr double kRsaFraction = 0.25;
   const double ds = box.solid_fraction > kRsaFraction ? d * cube_root(kRsaFraction / box.solid_fraction) : d;
@@ -118,6 +126,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   for (Obstacle& o : enlarged) o.diameter_m += d - ds;
   StreamResult res = place_stream(small, enlarged);
   res.requested_count = n;
+  st.failure = "the random sequential addition of the smaller spheres gave up (stream.max_attempts)";
   const Vec3 outer = box.hi_m - box.lo_m;
   const double sphere = std::numbers::pi / 6.0 * d * d * d;
   const auto finish = [&](bool complete) {
@@ -127,6 +136,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
     return res;
   };
   if (!res.complete || res.centres_m.size() != n) return finish(false);
+  st.failure.clear();
   std::vector<Vec3>& x = res.centres_m;
 
   std::vector<Obstacle> near;  // obstacles that can touch a sphere of the box (few: brute force)
@@ -153,7 +163,10 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   //    none closer than d ends it).
   const double d2 = d * d;
   const double D = d * (1.0 + 1.0e-6), D2 = D * D;
-  constexpr std::uint64_t kMaxRelaxationSweeps = 20000;
+  // Given up when the overlaps stop decreasing (a sphere wedged between a face and an explicit particle
+  // would otherwise cost the full budget: ~35 ms a sweep at 165,000 spheres).
+  constexpr std::uint64_t kMaxRelaxationSweeps = 20000, kStalledSweeps = 500;
+  std::uint64_t fewest = std::numeric_limits<std::uint64_t>::max(), fewest_at = 0;
   const auto none_overlap = [&]() {
     for (std::size_t i = 0; i < x.size(); ++i) {
       bool bad = hits_obstacle(x[i]);
@@ -200,7 +213,15 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
     // A sweep that found no pair closer than d may still have nudged one below it (by the hair of the pairs
     // between d and D): the end is a pass that moves nothing and finds none.
     if (overlapping == 0 && none_overlap()) break;
-    if (st.relaxation_sweeps >= kMaxRelaxationSweeps) return finish(false);
+    if (overlapping < fewest) {
+      fewest = overlapping;
+      fewest_at = st.relaxation_sweeps;
+    }
+    if (st.relaxation_sweeps >= kMaxRelaxationSweeps || st.relaxation_sweeps - fewest_at >= kStalledSweeps) {
+      st.failure = "the relaxation stopped making progress after " + std::to_string(st.relaxation_sweeps) +
+                   " sweeps (" + std::to_string(fewest) + " overlaps left)";
+      return finish(false);
+    }
   }
 
   // 3. Hard-sphere Monte Carlo.

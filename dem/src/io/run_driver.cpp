@@ -123,8 +123,10 @@ void check_output_paths(const RunPaths& paths, const std::string& case_path) {
     std::error_code ec;
     const fs::file_status st = fs::status(out, ec);
     if (fs::is_directory(st)) {
-      throw ssdrag::InvalidArgument("-o/--output: " + out + " is a directory; give the run file's path, e.g. " +
-                                    (fs::path(out) / "run.h5").string());
+      throw ssdrag::InvalidArgument("-o/--output: " + out + " is a directory" +
+                                    (out == paths.output ? "; give the run file's path, e.g. " +
+                                                               (fs::path(out) / "run.h5").string()
+                                                         : " (a file the run writes beside " + paths.output + ")"));
     }
     if (fs::exists(st) && fs::equivalent(out, case_path, ec)) {
       throw ssdrag::InvalidArgument("-o/--output: " + out + " is the case file " + case_path +

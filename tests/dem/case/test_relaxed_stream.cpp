@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <vector>
 
@@ -137,6 +138,31 @@ TEST(RelaxedStream, ReproducibleFromTheSeed) {
     ASSERT_EQ(a.centres_m[i].z, b.centres_m[i].z);
   }
   EXPECT_NE(a.centres_m[0].x, c.centres_m[0].x);
+}
+
+/// FNV-1a over the bytes of every coordinate, in order.
+std::uint64_t positions_hash(const StreamResult& r) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const Vec3& p : r.centres_m) {
+    for (const double c : {p.x, p.y, p.z}) {
+      std::uint64_t b = 0;
+      std::memcpy(&b, &c, sizeof b);
+      for (int k = 0; k < 8; ++k) h = (h ^ ((b >> (8 * k)) & 0xffU)) * 1099511628211ULL;
+    }
+  }
+  return h;
+}
+
+// The same spheres in every build (compiled without FMA contraction, no libm on the path to the positions):
+// the hashes of the default x86-64 build, which -O2/-O3 with -march=native or haswell reproduce (measured;
+// with contraction, as before, -march=native gave 0x9d33dc7988cb2cd9 and 0x3db4049348502227).
+TEST(RelaxedStream, TheSameSpheresInEveryBuild) {
+  const StreamResult dense = place_relaxed_stream(cube(3.0e-3, 0.45, 7), {}, 20);
+  ASSERT_TRUE(dense.complete);
+  EXPECT_EQ(positions_hash(dense), 0x8f18621f7c8a99ddULL);
+  const StreamResult sequential = place_stream(cube(3.0e-3, 0.2, 7));
+  ASSERT_TRUE(sequential.complete);
+  EXPECT_EQ(positions_hash(sequential), 0x796089344cf03739ULL);
 }
 
 TEST(RelaxedStream, ObstaclesAreRespected) {

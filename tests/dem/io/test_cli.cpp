@@ -149,6 +149,12 @@ TEST(Cli, AverageRefusesAWindowLongerThanTheRunAndMakesTheOutputsDirectory) {
   const Result nested = run(dir, "average '" + dir.file("a.h5") + "' -o '" + dir.file("new/sub/e.h5") + "'");
   EXPECT_EQ(nested.code, 0) << nested.output;
   EXPECT_TRUE(ssdrag::dem::io::RunReader(dir.file("new/sub/e.h5")).has("/averaging/omega"));
+  // A run of a case whose own window is too long (run without the averaging) is averaged with a shorter one.
+  const std::string long_window = dir.write("long_window.toml", replace(example_case(), "window = 2.5e-4", "window = 2.0e-3"));
+  ASSERT_EQ(run(dir, "run '" + long_window + "' -o '" + dir.file("lw.h5") + "' --threads 1 -q --no-averaging").code, 0);
+  const Result rescued = run(dir, "average '" + dir.file("lw.h5") + "' --window 2.5e-4 -o '" + dir.file("lw2.h5") + "'");
+  EXPECT_EQ(rescued.code, 0) << rescued.output;
+  EXPECT_NE(rescued.output.find("4 windows of 1000 steps"), std::string::npos) << rescued.output;
 }
 
 TEST(Cli, CheckPrintsCountsContactTimeAndMemory) {

@@ -6,8 +6,9 @@
 ///
 /// Recipe (reproducible from the seed on every platform: only +, -, *, /, sqrt and comparisons):
 /// 1. Random sequential addition (place_stream, the same seed) of the requested count of spheres of a smaller
-///    diameter d' = d (0.25 / fraction)^(1/3), which it reaches easily even in small boxes, centres in the same region as the
-///    d spheres' (the box shrunk by d / 2) and kept d / 2 clear of the obstacles' surfaces.
+///    diameter d' = d min(1, (0.25 / fraction)^(1/3)), a fraction it reaches easily even in small boxes,
+///    centres in the same region as the d spheres' (the box shrunk by d / 2) and kept d / 2 clear of the
+///    obstacles' surfaces.
 /// 2. Relaxation sweeps at diameter d: each sphere in turn is moved by half of each overlap it has with a
 ///    neighbour (plus 5 %, so that pairs end a hair apart rather than at exactly d) along their line of
 ///    centres, pushed out of the obstacles, and clamped into the box, until no pair is closer than d.
@@ -20,6 +21,7 @@
 /// (ties y, x) like place_stream's. Randomness: the RSA's, then one std::mt19937_64(seed + 1) for the Monte
 /// Carlo (x, y, z per proposal, unit_interval of stream.hpp).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem/case/stream.hpp"
@@ -37,6 +39,7 @@ struct RelaxationStats {
   std::uint64_t relaxation_sweeps = 0;
   std::uint64_t proposals = 0, accepted = 0;
   double final_step_m = 0.0;         ///< delta after the last Monte Carlo sweep
+  std::string failure;               ///< why it did not complete (empty if it did)
 };
 
 /// Places the stream as described above. Never throws for an unreachable fraction: returns complete = false
