@@ -36,8 +36,15 @@ with tempfile.TemporaryDirectory() as tmp:
     dense_base = pathlib.Path(tmp) / "dense_base.toml"
     dense_base.write_text((ROOT / "data/cases/paper_db5.toml").read_text().replace(
         "solid_fraction = 0.16", "solid_fraction = 0.16\nplacement = \"relaxed\""))
-    dense = run(dense_base, "--ratios", 5, "--fractions", 0.45, "-o", pathlib.Path(tmp) / "dense")
+    dense = run(dense_base, "--ratios", 5, 10, 15, "--fractions", 0.35, 0.45, "-o", pathlib.Path(tmp) / "dense")
     check(dense.returncode == 0, f"relaxed base, 0.45: {dense.returncode} {dense.stderr}")
+    # data/campaigns/dense is what it writes from that base, key for key.
+    shipped = ROOT / "data/campaigns/dense"
+    dense_names = sorted(p.name for p in shipped.glob("db*.toml"))
+    check(dense_names == sorted(p.name for p in (pathlib.Path(tmp) / "dense").glob("db*.toml")), f"dense: {dense_names}")
+    for name in dense_names:
+        mine, theirs = (tomllib.loads((d / name).read_text()) for d in (pathlib.Path(tmp) / "dense", shipped))
+        check(mine == theirs, f"{name}: differs from data/campaigns/dense/{name}")
     sequential = run(ROOT / "data/cases/paper_db5.toml", "--ratios", 5, "--fractions", 0.45, "-o", pathlib.Path(tmp) / "seq")
     check(sequential.returncode == 2 and "relaxed" in sequential.stderr, f"sequential, 0.45: {sequential.stderr}")
 
