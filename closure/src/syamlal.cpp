@@ -68,7 +68,10 @@ double g0(const Mixture& mix, double alpha_s, double alpha_b) {
 }
 
 double syamlal_coefficient(const Mixture& mix, double alpha_s, double alpha_b, double slip_m_s) {
-  // Checked here first, in the batched call's order, so that a bad input is not reported as "cell 0".
+  // Checked here first, in the batched call's order, so that a bad input is not reported as "cell 0" (~6 ns
+  // of ~25 per call, measured). Not instead by catching the batched call's error and checking again: GCC 12
+  // takes a target_clones function called in its own translation unit for nothrow and drops the handler
+  // (no landing pad in the assembly; the "cell 0" message went through).
   validate(mix);
   validate_cell(alpha_s, alpha_b, slip_m_s);
   double K = 0.0;
