@@ -83,7 +83,9 @@ TimeStepCheck check_time_step(const CaseSpec& c) {
   r.allowed_step_s = c.time.dt_fraction * r.contact_time_s;
   r.ok = c.time.step_s <= r.allowed_step_s;
   if (!r.ok) {
-    r.message = c.file + ": time.step = " + fmt(c.time.step_s) + " s is too large: the Hertz contact time of " +
+    std::string where = c.file;  // FILE:LINE of time.step (built in steps: GCC 12 warns on ":" + to_string)
+    if (c.time.step_line > 0) where.append(":").append(std::to_string(c.time.step_line));
+    r.message = where + ": time.step = " + fmt(c.time.step_s) + " s is too large: the Hertz contact time of " +
                 r.pair + " at the largest expected impact speed " + fmt(r.impact_speed_m_s) + " m/s is " +
                 fmt(r.contact_time_s) + " s, and a step may be at most time.dt_fraction = " +
                 fmt(c.time.dt_fraction) + " of it; time.step = " + fmt(r.allowed_step_s) +

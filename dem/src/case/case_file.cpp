@@ -454,6 +454,7 @@ void parse_time(const Section& top, CaseSpec& c) {
   if (t == nullptr) top.fail(nullptr, "missing section [time] (keys step, end)");
   Section s(top.context(), *t, "time", {"step", "end", "max_impact_speed", "dt_fraction"});
   c.time.step_s = s.number("step", positive, "s");
+  c.time.step_line = static_cast<int>(s.require("step").source().begin.line);
   c.time.end_s = s.number("end", positive, "s");
   c.time.max_impact_speed_m_s = s.opt_number("max_impact_speed", positive, "m/s");
   c.time.dt_fraction = s.number_or("dt_fraction", c.time.dt_fraction, dt_fraction_range, "");

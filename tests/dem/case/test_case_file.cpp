@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "case_text.hpp"
@@ -223,8 +224,11 @@ TEST(CaseFileErrors, PlacementKeys) {
 }
 
 TEST(CaseFileErrors, TimeStepTooLarge) {
-  const std::string m = error_of(replace(example_case(), "step = 2.5e-7", "step = 1.0e-6"), "big_dt.toml");
-  EXPECT_NE(m.find("big_dt.toml"), std::string::npos) << m;
+  const std::string text = replace(example_case(), "step = 2.5e-7", "step = 1.0e-6");
+  const std::string m = error_of(text, "big_dt.toml");
+  // FILE:LINE of the key, as every other case-file error.
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find("\nstep = ") + 1), '\n');
+  EXPECT_NE(m.find("big_dt.toml:" + std::to_string(line) + ": time.step"), std::string::npos) << m;
   EXPECT_NE(m.find("time.step = 1e-06 s is too large"), std::string::npos) << m;
   EXPECT_NE(m.find("Hertz contact time"), std::string::npos) << m;
   EXPECT_NE(m.find("or less would do"), std::string::npos) << m;

@@ -78,6 +78,7 @@ struct TimeSpec {
   /// Largest expected impact speed [m/s]; default: impact_speed_factor x the largest initial particle speed.
   std::optional<double> max_impact_speed_m_s;
   double dt_fraction = 0.05;  ///< largest allowed step as a fraction of the Hertz contact time
+  int step_line = 0;          ///< line of time.step in the case file (0: unknown), for the time-step check's message
 };
 
 /// `[averaging]` (used by the averaging of issue 4; parsed and checked here so that the file is checked once).
