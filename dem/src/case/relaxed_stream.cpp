@@ -192,8 +192,10 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
         touched = true;
         overlapping += r2 < d2 ? 1 : 0;
         const double dist = std::sqrt(r2);
-        // Half of the overlap each (the partner gets its half when its turn comes), 5 % more: ends apart.
-        if (dist > 0.0) push = push + dx * (0.525 * (D - dist) / dist);
+        // The whole overlap (the partner does the same on its turn): over-relaxed, the pair ends about as far
+        // beyond D as it was inside. 3.4x fewer sweeps than moving by half of it (49 against 169 at 0.45 for
+        // the paper's 165,012 spheres; 75 against 167-ish at 0.50), and fewer pairs left touching.
+        if (dist > 0.0) push = push + dx * ((D - dist) / dist);
       });
       for (const auto& o : near) {  // out of the obstacles, to a hair beyond their reach (as the pairs)
         const Vec3 q = x[i] + push - o.centre_m;

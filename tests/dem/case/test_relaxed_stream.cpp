@@ -155,11 +155,11 @@ std::uint64_t positions_hash(const StreamResult& r) {
 
 // The same spheres in every build (compiled without FMA contraction, no libm on the path to the positions):
 // the hashes of the default x86-64 build, which -O2/-O3 with -march=native or haswell reproduce (measured;
-// with contraction, as before, -march=native gave 0x9d33dc7988cb2cd9 and 0x3db4049348502227).
+// with contraction, as before, -march=native gave 0x10872612828ca5d8 and 0x3db4049348502227).
 TEST(RelaxedStream, TheSameSpheresInEveryBuild) {
   const StreamResult dense = place_relaxed_stream(cube(3.0e-3, 0.45, 7), {}, 20);
   ASSERT_TRUE(dense.complete);
-  EXPECT_EQ(positions_hash(dense), 0x8f18621f7c8a99ddULL);
+  EXPECT_EQ(positions_hash(dense), 0xe590baf1d34be0e6ULL);
   const StreamResult sequential = place_stream(cube(3.0e-3, 0.2, 7));
   ASSERT_TRUE(sequential.complete);
   EXPECT_EQ(positions_hash(sequential), 0x796089344cf03739ULL);

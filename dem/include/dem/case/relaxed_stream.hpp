@@ -9,13 +9,13 @@
 ///    diameter d' = d min(1, (0.25 / fraction)^(1/3)), a fraction it reaches easily even in small boxes,
 ///    centres in the same region as the d spheres' (the box shrunk by d / 2) and kept d / 2 clear of the
 ///    obstacles' surfaces.
-/// 2. Relaxation sweeps at diameter d: each sphere in turn is moved by half of each overlap it has with a
-///    neighbour (plus 5 %, so that pairs end a hair apart rather than at exactly d) along their line of
-///    centres, pushed out of the obstacles, and clamped into the box, until no pair is closer than d.
+/// 2. Relaxation sweeps at diameter d: each sphere in turn is moved by each overlap it has with a neighbour
+///    along their line of centres (the whole overlap: over-relaxed, converging ~3x faster than half of it),
+///    pushed out of the obstacles, and clamped into the box, until no pair is closer than d.
 /// 3. `sweeps` hard-sphere Monte Carlo sweeps: each sphere in turn is moved by a uniform random displacement in
 ///    a cube of half-edge delta, accepted if it overlaps nothing and stays in the box; delta adapts after each
 ///    sweep towards 30-50 % acceptance. They loosen the contacts the relaxation leaves (a shell of
-///    neighbours at ~d: the pair distribution's first 0.02 d bin ~17 at fraction 0.45 after relaxation, ~8
+///    neighbours at ~d: the pair distribution's first 0.02 d bin ~16 at fraction 0.45 after relaxation, ~8
 ///    after 200 sweeps; an equilibrium hard-sphere fluid has ~4.5, Carnahan-Starling).
 /// The result is random, homogeneous and isotropic but not an equilibrium hard-sphere fluid; it is sorted by z
 /// (ties y, x) like place_stream's. Randomness: the RSA's, then one std::mt19937_64(seed + 1) for the Monte
