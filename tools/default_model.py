@@ -66,7 +66,8 @@ def compare(out_dir):
     # File names and case hashes, not directories: the main job may have written the runs to an OUT_DIR of
     # its own (tools/main_job.sh BUILD CAMPAIGN OUT_DIR).
     def runs(m):
-        return [(os.path.basename(entry.split(" ")[0]), entry.split(" ")[-1]) for entry in m["provenance"]["runs"]]
+        return [(os.path.basename(path), digest) for path, _, digest in
+                (entry.rpartition(" ") for entry in m["provenance"]["runs"])]
     same_runs = runs(fitted) == runs(default)
     # Where the model applies: the validity box and the coverage (absent from models older than it). Their
     # numbers are the data's alpha_s extremes, which move in the last digits with the floating-point details

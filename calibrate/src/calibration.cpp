@@ -77,6 +77,16 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
     }
   }
   std::vector<std::string> last;  // forms whose criterion is undefined: ranked after every form that has one
+  // What the closure checks of a model (its constructor), on the box make_model gives it, before anything is
+  // ranked or written: a fit is free to make omega <= 0 where the data's box has no point.
+  const ValidityBox box = data.range();
+  for (auto& o : cal.ranked) {
+    try {
+      (void)CorrectionModel(*o.fit.form, o.fit.theta, box);
+    } catch (const InvalidArgument& e) {
+      o.unusable = e.what();
+    }
+  }
   for (auto& o : cal.ranked) {
     o.delta_aic = o.fit.aic - min_aic;
     switch (cal.rank_by) {
@@ -98,13 +108,26 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
                      " held-out points that others did; its skipped folds say why)");
     }
   }
+  std::vector<std::string> refused;
+  for (auto& o : cal.ranked) {
+    if (o.unusable.empty()) continue;
+    o.score = std::numeric_limits<double>::infinity();
+    refused.push_back(o.fit.name());
+  }
   if (!last.empty()) {
     std::string note = "ranked last (no " + to_string(cal.rank_by) + " score):";
     for (std::size_t i = 0; i < last.size(); ++i) note += (i == 0 ? " " : ", ") + last[i];
     cal.rank_note += (cal.rank_note.empty() ? "" : "; ") + note;
   }
-  // Among forms without a score, the one with the lower AIC first.
+  if (!refused.empty()) {
+    std::string note = "not usable as closure models, ranked last and not written:";
+    for (std::size_t i = 0; i < refused.size(); ++i) note += (i == 0 ? " " : ", ") + refused[i];
+    note += " (omega not positive in the data's box; see each form's note, or exclude points with --delta-min 1)";
+    cal.rank_note += (cal.rank_note.empty() ? "" : "; ") + note;
+  }
+  // Among forms without a score, the one with the lower AIC first; unusable forms after every other.
   std::stable_sort(cal.ranked.begin(), cal.ranked.end(), [](const FormOutcome& a, const FormOutcome& b) {
+    if (a.unusable.empty() != b.unusable.empty()) return a.unusable.empty();
     if (std::isinf(a.score) && std::isinf(b.score)) return a.fit.aic < b.fit.aic;
     return a.score < b.score;
   });

@@ -49,8 +49,8 @@ module ssdrag
   end type ssdrag_model_t
 
   interface
-    ! intent(inout), not out: the C side writes these only on success, and what the caller set before must
-    ! survive a failure (an intent(out) actual argument is undefined on entry).
+    ! intent(inout), not out: the C side writes these only on success, and the value the wrapper sets before
+    ! the call must survive a failure (an intent(out) actual argument is undefined on entry).
     integer(c_int) function c_model_default(out) bind(c, name="ssdrag_model_default")
       import :: c_int, c_ptr
       type(c_ptr), intent(inout) :: out

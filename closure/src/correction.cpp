@@ -82,19 +82,23 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
   check_interval("delta_star", box_.delta_star);
   check_interval("ratio", box_.ratio);
   check_interval("alpha_s", box_.alpha_s);
-  // The bounds keep omega positive and finite for delta_star >= 1; a box reaching below (CVs smaller than
-  // d_s + d_b) can still make it <= 0 inside the bounds (exp_plateau's plateau term grows there). Checked on a
-  // 5 x 5 x 5 grid of the box, its corners included: the box is where omega is evaluated (points are clamped
-  // into it).
-  if (box_.delta_star[0] > 0.0 && box_.ratio[0] >= 1.0 && box_.alpha_s[0] >= 0.0 && box_.alpha_s[1] < 1.0) {
+  // The bounds keep omega positive and finite for delta_star >= 1; the part of a box below (CVs smaller than
+  // d_s + d_b) can still make it <= 0 inside the bounds (the plateau term grows there): checked on a
+  // 5 x 5 x 5 grid of that part, its corners included (points are clamped into the box, so that is where omega
+  // is evaluated). The ratio and alpha_s ranges are cut to physical values for the grid (r <= 1000, alpha_s <=
+  // 0.99: ValidityBox's defaults are open-ended).
+  if (box_.delta_star[0] > 0.0 && box_.delta_star[0] < 1.0 && box_.ratio[0] >= 1.0 && box_.alpha_s[0] >= 0.0) {
     constexpr int kGrid = 5;
-    const auto node = [](const std::array<double, 2>& iv, int i) {
-      return iv[0] + (iv[1] - iv[0]) * static_cast<double>(i) / static_cast<double>(kGrid - 1);
+    const auto node = [](double lo, double hi, int i) {
+      return lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(kGrid - 1);
     };
+    const double d_hi = std::min(box_.delta_star[1], 1.0), r_hi = std::max(box_.ratio[0], std::min(box_.ratio[1], 1000.0));
+    const double a_hi = std::max(box_.alpha_s[0], std::min(box_.alpha_s[1], 0.99));
     for (int a = 0; a < kGrid; ++a)
       for (int b = 0; b < kGrid; ++b)
         for (int c = 0; c < kGrid; ++c) {
-          const CorrectionPoint x{node(box_.delta_star, a), node(box_.ratio, b), node(box_.alpha_s, c)};
+          const CorrectionPoint x{node(box_.delta_star[0], d_hi, a), node(box_.ratio[0], r_hi, b),
+                                  node(box_.alpha_s[0], a_hi, c)};
           const double w = form.value(theta_, x);
           if (w > 0.0 && std::isfinite(w)) continue;
           std::ostringstream msg;

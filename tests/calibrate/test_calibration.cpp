@@ -151,6 +151,37 @@ Dataset nine_points() {
   return build_dataset(make_synthetic_runs(s), {});
 }
 
+// A fit the closure would refuse as a model (omega <= 0 at a point of the data's box, which reaches below
+// Delta* = 1 here: exp_plateau's plateau term P exceeds 1 there) ranks last, with a note, before anything is
+// written; with only such forms there is nothing to write (ssdrag-calibrate then stops with a FitError).
+TEST(Calibration, AFitTheClosureWouldRefuseRanksLastAndIsMarked) {
+  SyntheticSpec s = test::filtered_spec(41);
+  s.ratios = {5.0, 8.0};
+  s.delta_star = {0.9, 1.0, 1.5, 2.0, 3.0};  // the smallest CV edge may be below d_s + d_b (above d_b: r <= 9)
+  s.replicates = 1;
+  const Dataset data = build_dataset(make_synthetic_runs(s), {});
+  ASSERT_LT(data.range().delta_star[0], 1.0);
+  FitSpec spec = quick_spec();
+  spec.forms = {"exp_plateau", "constant"};
+  spec.bootstrap.replicates = 0;
+  spec.cross_validation = false;
+  // Held where omega_inf - (omega_inf - omega_1) exp(0.1 / lambda) < 0 at Delta* = 0.9.
+  spec.form_bounds["exp_plateau"] = {{"omega_1", {0.1, 0.11}}, {"omega_inf", {2.0, 2.1}}, {"lambda", {0.05, 0.06}}};
+  const Calibration cal = calibrate(data, spec);
+  ASSERT_EQ(cal.ranked.size(), 2u);
+  EXPECT_EQ(cal.best().fit.name(), "constant");
+  EXPECT_TRUE(cal.best().unusable.empty()) << cal.best().unusable;
+  const FormOutcome& plateau = cal.ranked.back();
+  ASSERT_EQ(plateau.fit.name(), "exp_plateau");
+  EXPECT_NE(plateau.unusable.find("inside the validity box"), std::string::npos) << plateau.unusable;
+  EXPECT_NE(cal.rank_note.find("not usable as closure models, ranked last and not written: exp_plateau"),
+            std::string::npos) << cal.rank_note;
+  EXPECT_NO_THROW((void)make_model(cal.best(), data, spec, ranking_summary(cal)));
+  spec.forms = {"exp_plateau"};
+  const Calibration only = calibrate(data, spec);
+  EXPECT_FALSE(only.best().unusable.empty());
+}
+
 // D4: under aicc a form with n <= p + 1 ranks last (its AICc is infinite), it does not win with the plain AIC.
 TEST(Calibration, AiccRanksAFormWithTooFewPointsLast) {
   const Dataset data = nine_points();

@@ -22,6 +22,9 @@ struct FormOutcome {
   BootstrapResult bootstrap;
   double score = 0.0;     ///< the ranking criterion's value (lower is better)
   double delta_aic = 0.0; ///< AIC minus the smallest AIC
+  /// Why the fit cannot be a closure model (empty if it can): the closure refuses it, e.g. omega <= 0 at a
+  /// point of the data's box where no point is (a box reaching below Delta* = 1). Ranked last, never written.
+  std::string unusable;
 };
 
 struct Calibration {
@@ -37,7 +40,8 @@ struct Calibration {
 /// with a rank_note naming it: under aicc a form with n <= p + 1 (AICc infinite); under cv_* a form whose
 /// cross-validation predicted fewer held-out points than another form's (folds skipped for too few training
 /// points: its score would be on other points). A cv_* criterion that no form has (one run or ratio only, or
-/// --no-cv) falls back to AIC, with a note.
+/// --no-cv) falls back to AIC, with a note. A fit the closure would refuse as a model (FormOutcome::unusable)
+/// ranks after all of them.
 Calibration calibrate(const Dataset& data, const FitSpec& spec);
 
 /// The closure model of one outcome: parameters, covariance, validity box = range of the data, provenance

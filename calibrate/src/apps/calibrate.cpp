@@ -283,11 +283,19 @@ int main(int argc, char** argv) {
     if (!c.rank_note.empty()) std::cout << c.rank_note << "\n";
     if (const std::string floor = cal::sem_floor_summary(data, c); !floor.empty()) std::cout << floor << "\n";
     const std::string ranks = cal::ranking_summary(c);
+    if (!c.best().unusable.empty()) {  // every form: nothing to write
+      throw cal::FitError("no fitted form is usable as a closure model; " + c.best().fit.name() + ": " +
+                          c.best().unusable + " (exclude points with --delta-min 1, or fit other forms)");
+    }
     const ssdrag::CorrectionModel model = cal::make_model(c.best(), data, spec, ranks);
     cal::write_model_file(model, out_model);
     std::cout << "wrote " << out_model << " (form " << c.best().fit.name() << ")\n";
     if (!models_dir.empty()) {
       for (const auto& o : c.ranked) {
+        if (!o.unusable.empty()) {
+          std::cout << "not written: " << o.fit.name() << " (" << o.unusable << ")\n";
+          continue;
+        }
         const auto path = std::filesystem::path(models_dir) / (o.fit.name() + ".toml");
         cal::write_model_file(cal::make_model(o, data, spec, ranks), path);
         std::cout << "wrote " << path.string() << "\n";

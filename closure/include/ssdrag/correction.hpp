@@ -37,8 +37,9 @@ class CorrectionForm {
   [[nodiscard]] virtual std::span<const std::string_view> parameter_names() const = 0;
   /// Bounds on each parameter that keep omega positive and finite over any validity box with
   /// delta_star >= 1, ratio >= 1 and alpha_s > 0: calibration's default fit bounds (a fit stays inside
-  /// them), and what every CorrectionModel of the form is checked against (check_parameters; a box reaching
-  /// below delta_star = 1 is checked on a grid of its points by the CorrectionModel constructor).
+  /// them), and what every CorrectionModel of the form is checked against (check_parameters; the part of a box
+  /// below delta_star = 1 is checked on a grid of its points by the CorrectionModel constructor). Up to
+  /// rounding: at extreme corners of the bounds a form can round to omega = 0.
   [[nodiscard]] virtual std::span<const double> lower_bounds() const = 0;
   [[nodiscard]] virtual std::span<const double> upper_bounds() const = 0;
   /// A sensible starting point for a fit (the uncorrected model where the form can express it).

@@ -190,11 +190,11 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
         const double r2 = dot(dx, dx);
         if (!(r2 < D2)) return;
         touched = true;
-        overlapping += r2 < d2 ? 1 : 0;
+        overlapping += r2 < d2 && q > self ? 1 : 0;  // each pair once
         const double dist = std::sqrt(r2);
-        // The whole overlap (the partner does the same on its turn): over-relaxed, the pair ends about as far
-        // beyond D as it was inside. 3.4x fewer sweeps than moving by half of it (49 against 169 at 0.45 for
-        // the paper's 165,012 spheres; 75 against 167-ish at 0.50), and fewer pairs left touching.
+        // The whole overlap, applied at once (Gauss-Seidel: an isolated pair is apart after the first of the
+        // two turns): fewer sweeps than half of it each (49 against 169 at 0.45 for the paper's 165,012
+        // spheres; 75 against 167 at 0.50).
         if (dist > 0.0) push = push + dx * ((D - dist) / dist);
       });
       for (const auto& o : near) {  // out of the obstacles, to a hair beyond their reach (as the pairs)
@@ -221,7 +221,10 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
     }
     if (st.relaxation_sweeps >= kMaxRelaxationSweeps || st.relaxation_sweeps - fewest_at >= kStalledSweeps) {
       st.failure = "the relaxation stopped making progress after " + std::to_string(st.relaxation_sweeps) +
-                   " sweeps (" + std::to_string(fewest) + " overlaps left)";
+                   " sweeps (" +
+                   (fewest > 0 ? std::to_string(fewest) + " overlapping pairs or obstacle contacts left"
+                               : std::string("pairs kept being pushed back within a hair of contact")) +
+                   ")";
       return finish(false);
     }
   }

@@ -10,7 +10,7 @@
 ///    centres in the same region as the d spheres' (the box shrunk by d / 2) and kept d / 2 clear of the
 ///    obstacles' surfaces.
 /// 2. Relaxation sweeps at diameter d: each sphere in turn is moved by each overlap it has with a neighbour
-///    along their line of centres (the whole overlap: over-relaxed, converging ~3x faster than half of it),
+///    along their line of centres (the whole overlap at once: 3.4x fewer sweeps than half of it at 0.45),
 ///    pushed out of the obstacles, and clamped into the box, until no pair is closer than d.
 /// 3. `sweeps` hard-sphere Monte Carlo sweeps: each sphere in turn is moved by a uniform random displacement in
 ///    a cube of half-edge delta, accepted if it overlaps nothing and stays in the box; delta adapts after each
