@@ -151,7 +151,11 @@ int main(int argc, char** argv) {
       const ssdrag::dem::CaseSpec c = ssdrag::dem::load_case(check_case);
       const ssdrag::dem::TimeStepCheck t = ssdrag::dem::check_time_step(c);
       if (!t.ok) throw ssdrag::dem::CaseError(t.message);
-      const ssdrag::dem::BuiltCase b = ssdrag::dem::build_case(c, check_threads);
+      // A relaxed stream is placed without its Monte Carlo sweeps: they only move spheres that stay apart, so
+      // whether the case can be placed is known without them (~6 s of ~8 at 165,000 spheres).
+      ssdrag::dem::CaseSpec placeable = c;
+      if (placeable.stream) placeable.stream->sweeps = 0;
+      const ssdrag::dem::BuiltCase b = ssdrag::dem::build_case(placeable, check_threads);
       ssdrag::dem::io::print_case_summary(stdout, c, b);
       const ssdrag::dem::Simulation sim(b.setup);  // the engine's own checks of the setup
       const auto averaging = ssdrag::dem::apps::AveragingObserver::for_case(c, 1);  // and the averaging's options

@@ -165,6 +165,13 @@ TEST(Cli, CheckPrintsCountsContactTimeAndMemory) {
   for (const char* s : {"particles:", "achieved", "contact time:", "time step:", "memory estimate:", "ok"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
+  // A dense stream: checked (placed without its Monte Carlo sweeps), the sweeps the run will do reported.
+  const std::string dense = dir.write("dense.toml", replace(example_case(), "solid_fraction = 0.16",
+                                                            "solid_fraction = 0.45\nplacement = \"relaxed\""));
+  const Result d = run(dir, "check '" + dense + "'");
+  EXPECT_EQ(d.code, 0) << d.output;
+  EXPECT_NE(d.output.find("achieved 0.45"), std::string::npos) << d.output;
+  EXPECT_NE(d.output.find("relaxed, 200 Monte Carlo sweeps"), std::string::npos) << d.output;
 }
 
 TEST(Cli, RunStopResumeAndInfo) {
