@@ -42,5 +42,19 @@ r = compare(box_off)
 check(r.returncode == 1 and "validity box DIFFERENT" in r.stdout, f"box changed: exit {r.returncode}: {r.stdout}")
 r = compare(DEFAULT.replace("[coverage]", "[coverage_gone]", 1))
 check(r.returncode == 1 and "coverage DIFFERENT" in r.stdout, f"no coverage: exit {r.returncode}: {r.stdout}")
+# The runs of a main job with an OUT_DIR of its own (another directory, even with a space): the same runs;
+# another file name or case hash: different.
+moved = DEFAULT.replace("'out/reference/", "'/tmp/my out/reference/")
+check(moved != DEFAULT, "the default's provenance names no out/reference/ runs")
+r = compare(moved)
+check(r.returncode == 0 and "case hashes the same" in r.stdout, f"runs elsewhere: exit {r.returncode}: {r.stdout}")
+renamed = DEFAULT.replace("out/reference/db10_f03.h5", "out/reference/db10_f03b.h5", 1)
+r = compare(renamed)
+check(r.returncode == 1 and "case hashes DIFFERENT" in r.stdout, f"a run renamed: exit {r.returncode}: {r.stdout}")
+rehashed = re.sub(r"(db10_f03\.h5 sha256:)([0-9a-f])", lambda m: m.group(1) + ("0" if m.group(2) != "0" else "1"),
+                  DEFAULT, count=1)
+check(rehashed != DEFAULT, "no hash to change")
+r = compare(rehashed)
+check(r.returncode == 1 and "case hashes DIFFERENT" in r.stdout, f"a hash changed: exit {r.returncode}: {r.stdout}")
 
 finish("default_model compare")
