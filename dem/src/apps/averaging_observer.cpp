@@ -17,7 +17,9 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, 
   if (cfg->window_count() == 0) {
     const double run_s = static_cast<double>(cfg->total_steps) * cfg->time_step_s;
     std::ostringstream msg;
-    msg << c.file << ": averaging.window = " << cfg->options.window_s << " s is longer than the run ("
+    msg << c.file;
+    if (c.averaging && c.averaging->window_line > 0) msg << ":" << c.averaging->window_line;
+    msg << ": averaging.window = " << cfg->options.window_s << " s is longer than the run ("
         << cfg->total_steps << " steps = " << run_s << " s): no window would be complete; allowed range (0, "
         << run_s << "] s";
     throw CaseError(msg.str());

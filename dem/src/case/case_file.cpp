@@ -476,6 +476,7 @@ void parse_averaging(const Section& top, CaseSpec& c) {
             {"window", "edges", "sample_every", "normalization", "steady_tolerance", "steady_trim", "block_min"});
   AveragingSpec a;
   a.window_s = s.number_or("window", a.window_s, positive, "s");
+  if (const toml::node* w = s.find("window")) a.window_line = static_cast<int>(w->source().begin.line);
   if (const toml::node* e = s.find("edges")) {
     a.edges = s.numbers_of(*e, "averaging.edges", positive, "d_s + d_b");
     if (a.edges.empty()) s.fail(e, "averaging.edges: give at least one CV edge");

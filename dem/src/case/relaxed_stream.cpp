@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
 #include <numbers>
 #include <random>
+#include <string>
 
 namespace ssdrag::dem {
 
@@ -19,8 +19,8 @@ class MovableGrid {
   MovableGrid(const Vec3& lo, const Vec3& hi, double min_cell, std::size_t n) : lo_(lo) {
     const Vec3 e = hi - lo;
     const double ext[3] = {e.x, e.y, e.z};
-    // Never many more cells than spheres; sized by multiplications only (the cells decide the order in which
-    // a sphere's neighbours push it, hence the last bits of its position).
+    // Never many more cells than spheres; sized with IEEE arithmetic only, no libm (the cells decide the order
+    // in which a sphere's neighbours push it, hence the last bits of its position).
     const double max_cells = 8.0 * static_cast<double>(n) + 4096.0;
     double cell = min_cell;
     const auto cells = [&](double c) {
