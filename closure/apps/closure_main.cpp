@@ -58,7 +58,9 @@ void print_table(const ssdrag::CorrectionModel& model) {
 int main(int argc, char** argv) {
   CLI::App app{"ssdrag-closure: coarse-grid corrected Syamlal solid-solid drag"};
   app.set_version_flag("--version", std::string(ssdrag::version_string));
-  app.require_subcommand(1);
+  // At most one command, checked after parsing: an unknown word is then named by CLI11 ("not expected")
+  // instead of "A subcommand is required".
+  app.require_subcommand(0, 1);
   std::string model_path;
 
   auto* table = app.add_subcommand("table", "Print K_sb, omega and K_cg for the paper's mixtures");
@@ -94,7 +96,13 @@ int main(int argc, char** argv) {
   auto* model_cmd = app.add_subcommand("model", "Print the model file in effect");
   model_cmd->add_option("--model", model_path, "Correction model file (TOML)")->check(CLI::ExistingFile);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+    if (app.get_subcommands().empty()) throw CLI::RequiredError("a command (table, eval, forms, model)");
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help, the version or CLI11's message
+    return code == 0 ? 0 : 2;      // a bad command line exits 2, as ssdrag-dem and ssdrag-calibrate (not 105, 106)
+  }
   try {
     if (*table) {
       print_table(model_from(model_path));

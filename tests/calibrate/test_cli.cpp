@@ -68,7 +68,7 @@ TEST(CommandLine, ExitCodesOfTheCommandLine) {
   const fs::path dir = test::scratch("cli_codes");
   Result r = run(dir, "");
   EXPECT_EQ(r.code, 2) << r.output;  // CLI11's RequiredError is 106
-  EXPECT_NE(r.output.find("A subcommand is required"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("a command (fit, report, synthetic, forms) is required"), std::string::npos) << r.output;
   r = run(dir, "fit");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("runs is required"), std::string::npos) << r.output;
@@ -80,6 +80,7 @@ TEST(CommandLine, ExitCodesOfTheCommandLine) {
   EXPECT_EQ(r.code, 2) << r.output;
   r = run(dir, "fitt");
   EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not expected: fitt"), std::string::npos) << r.output;  // the word named
   write_runs(dir);
   r = run(dir, "fit " + runs + " -o x.toml --rank-by best");
   EXPECT_EQ(r.code, 2) << r.output;

@@ -21,8 +21,8 @@ struct CliRun {
   std::map<std::string, std::string> values;  // "key = value" lines
 };
 
-CliRun eval(const std::string& args) {
-  const std::string cmd = std::string(SSDRAG_CLOSURE_CLI) + " eval " + args + " 2>&1";
+CliRun cli(const std::string& args) {
+  const std::string cmd = std::string(SSDRAG_CLOSURE_CLI) + " " + args + " 2>&1";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return run;
@@ -37,6 +37,8 @@ CliRun eval(const std::string& args) {
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
 }
+
+CliRun eval(const std::string& args) { return cli("eval " + args); }
 
 double number(const CliRun& run, const std::string& key) {
   const auto it = run.values.find(key);
@@ -63,6 +65,19 @@ TEST(Cli, OmegaIsTheModelsAlsoWhereKsbIsZero) {
       EXPECT_NEAR(number(run, "K_cg"), want * number(run, "K_sb"), 1e-14 * number(run, "K_cg"));
     }
   }
+}
+
+// A bad command line exits 2 (CLI11's own codes were 105, 106), an unknown command named; --help exits 0.
+TEST(Cli, ExitCodesOfTheCommandLine) {
+  const CliRun unknown = cli("evl");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("not expected: evl"), std::string::npos) << unknown.output;
+  const CliRun none = cli("");
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_NE(none.output.find("a command (table, eval, forms, model) is required"), std::string::npos) << none.output;
+  EXPECT_EQ(cli("eval --alpha-s 0.1").exit_code, 2);
+  EXPECT_EQ(cli("--help").exit_code, 0);
+  EXPECT_EQ(cli("forms").exit_code, 0);
 }
 
 TEST(Cli, ScalarErrorsNameTheInputNotACell) {

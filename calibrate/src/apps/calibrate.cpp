@@ -120,7 +120,9 @@ void print_fit(const cal::FormOutcome& o) {
 int main(int argc, char** argv) {
   CLI::App app{"ssdrag-calibrate: fit the coarse-grid correction omega(Delta*, r, alpha_s) of Syamlal's solid-solid "
                "drag to DEM run files and write the closure's model file"};
-  app.require_subcommand(1);
+  // At most one command, checked after parsing: an unknown word is then named by CLI11 ("not expected")
+  // instead of "A subcommand is required".
+  app.require_subcommand(0, 1);
   app.set_version_flag("--version", "ssdrag " + cal::software_version());
 
   // fit
@@ -189,6 +191,7 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) throw CLI::RequiredError("a command (fit, report, synthetic, forms)");
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints the help, the version or CLI11's message
     return code == 0 ? 0 : exit_usage;  // CLI11's own codes (105, 106, ...) are not ours
