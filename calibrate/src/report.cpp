@@ -170,16 +170,25 @@ std::string ranking_table(const Calibration& cal) {
 
 std::string ranking_summary(const Calibration& cal) {
   std::string s = "ranked by " + to_string(cal.rank_by) + ":";
+  // The held-out points of the form(s) that predicted the most: what a form with skipped folds is short of
+  // (the rank note's count, calibration.cpp).
+  std::size_t most_predicted = 0;
+  for (const FormOutcome& o : cal.ranked) {
+    const CvResult& cv = cal.rank_by == RankBy::cv_run ? o.cv_run : o.cv_ratio;
+    if (cv.available) most_predicted = std::max(most_predicted, cv.n_predicted);
+  }
   for (const FormOutcome& o : cal.ranked) {
     s += ' ';
     s += o.fit.name();
     if (!std::isinf(o.score)) continue;
-    if (cal.rank_by == RankBy::aicc) {
+    if (!o.unusable.empty()) {
+      s += " (not usable as a closure model)";
+    } else if (cal.rank_by == RankBy::aicc) {
       s += " (AICc undefined: n = " + std::to_string(o.fit.n) + " <= p + 1 = " + std::to_string(o.fit.p + 1) + ")";
     } else if (cal.rank_by == RankBy::cv_run || cal.rank_by == RankBy::cv_ratio) {
       const CvResult& cv = cal.rank_by == RankBy::cv_run ? o.cv_run : o.cv_ratio;
-      s += " (CV incomplete: " + std::to_string(cv.n_predicted) + " of " + std::to_string(o.fit.n) +
-           " points predicted)";
+      s += " (CV incomplete: " + std::to_string(cv.n_predicted) + " of the " + std::to_string(most_predicted) +
+           " held-out points others predicted)";
     }
   }
   return s;

@@ -177,6 +177,8 @@ TEST(Calibration, AFitTheClosureWouldRefuseRanksLastAndIsMarked) {
   EXPECT_NE(cal.rank_note.find("not usable as closure models, ranked last and not written: exp_plateau"),
             std::string::npos) << cal.rank_note;
   EXPECT_NO_THROW((void)make_model(cal.best(), data, spec, ranking_summary(cal)));
+  EXPECT_NE(ranking_summary(cal).find("exp_plateau (not usable as a closure model)"), std::string::npos)
+      << ranking_summary(cal);
   spec.forms = {"exp_plateau"};
   const Calibration only = calibrate(data, spec);
   EXPECT_FALSE(only.best().unusable.empty());
@@ -246,7 +248,8 @@ TEST(Calibration, CrossValidationRanksAFormWithSkippedFoldsLast) {
   EXPECT_EQ(cal.ranked[0].cv_run.n_predicted, 9u);
   EXPECT_NE(cal.rank_note.find("ranked last (no cv_run score): exp_blend (leave-one-run-out CV predicted 0 of the 9"),
             std::string::npos) << cal.rank_note;
-  EXPECT_NE(ranking_summary(cal).find("exp_blend (CV incomplete: 0 of 9 points predicted)"), std::string::npos)
+  EXPECT_NE(ranking_summary(cal).find("exp_blend (CV incomplete: 0 of the 9 held-out points others predicted)"),
+            std::string::npos)
       << ranking_summary(cal);
 }
 
