@@ -9,6 +9,8 @@
 #include <random>
 #include <string>
 
+#include "placement.hpp"
+
 namespace ssdrag::dem {
 
 namespace {
@@ -127,11 +129,9 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   StreamResult res = place_stream(small, enlarged);
   res.requested_count = n;
   st.failure = "the random sequential addition of the smaller spheres gave up (stream.max_attempts)";
-  const Vec3 outer = box.hi_m - box.lo_m;
-  const double sphere = std::numbers::pi / 6.0 * d * d * d;
   const auto finish = [&](bool complete) {
     res.complete = complete;
-    res.achieved_solid_fraction = static_cast<double>(res.centres_m.size()) * sphere / (outer.x * outer.y * outer.z);
+    res.achieved_solid_fraction = placement::achieved_fraction(box, res.centres_m.size());
     if (stats != nullptr) *stats = st;
     return res;
   };
@@ -139,22 +139,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   st.failure.clear();
   std::vector<Vec3>& x = res.centres_m;
 
-  std::vector<Obstacle> near;  // obstacles that can touch a sphere of the box (few: brute force)
-  for (const auto& o : obstacles) {
-    const double reach = 0.5 * (o.diameter_m + d);
-    if (o.centre_m.x + reach > lo.x && o.centre_m.x - reach < hi.x && o.centre_m.y + reach > lo.y &&
-        o.centre_m.y - reach < hi.y && o.centre_m.z + reach > lo.z && o.centre_m.z - reach < hi.z) {
-      near.push_back(o);
-    }
-  }
-  const auto hits_obstacle = [&](const Vec3& p) {
-    for (const auto& o : near) {
-      const Vec3 q = p - o.centre_m;
-      const double reach = 0.5 * (o.diameter_m + d);
-      if (dot(q, q) < reach * reach) return true;
-    }
-    return false;
-  };
+  const std::vector<Obstacle> near = placement::obstacles_near(obstacles, lo, hi, d);
 
   MovableGrid grid(lo, hi, d, x.size());
   for (std::size_t i = 0; i < x.size(); ++i) grid.insert(static_cast<int>(i), x[i]);
@@ -169,7 +154,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   std::uint64_t fewest = std::numeric_limits<std::uint64_t>::max(), fewest_at = 0;
   const auto none_overlap = [&]() {
     for (std::size_t i = 0; i < x.size(); ++i) {
-      bool bad = hits_obstacle(x[i]);
+      bool bad = placement::hits_obstacle(x[i], near, d);
       grid.for_near(x[i], [&](int q) {
         const Vec3 dx = x[i] - x[static_cast<std::size_t>(q)];
         bad = bad || (q != static_cast<int>(i) && dot(dx, dx) < d2);
@@ -246,7 +231,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
         const Vec3 dx = x[static_cast<std::size_t>(q)] - p;
         blocked = dot(dx, dx) < d2;
       });
-      if (blocked || hits_obstacle(p)) continue;
+      if (blocked || placement::hits_obstacle(p, near, d)) continue;
       x[i] = p;
       grid.moved(self, p);
       ++accepted;
@@ -259,9 +244,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   }
   st.final_step_m = delta;
 
-  std::sort(x.begin(), x.end(), [](const Vec3& a, const Vec3& b) {
-    return a.z != b.z ? a.z < b.z : a.y != b.y ? a.y < b.y : a.x < b.x;
-  });
+  placement::sort_by_height(x);
   res.attempts += st.proposals;
   return finish(true);
 }

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <random>
 
+#include "placement.hpp"
+
 namespace ssdrag::dem {
 
 std::uint64_t stream_count(const StreamBox& box) {
@@ -79,15 +81,7 @@ StreamResult place_stream(const StreamBox& box, const std::vector<Obstacle>& obs
   const Vec3 hi{box.hi_m.x - r, box.hi_m.y - r, box.hi_m.z - r};
   const Vec3 span = hi - lo;
 
-  // Obstacles that can touch the box at all (checked by brute force; there are few).
-  std::vector<Obstacle> near;
-  for (const auto& o : obstacles) {
-    const double reach = 0.5 * (o.diameter_m + d);
-    if (o.centre_m.x + reach > lo.x && o.centre_m.x - reach < hi.x && o.centre_m.y + reach > lo.y &&
-        o.centre_m.y - reach < hi.y && o.centre_m.z + reach > lo.z && o.centre_m.z - reach < hi.z) {
-      near.push_back(o);
-    }
-  }
+  const std::vector<Obstacle> near = placement::obstacles_near(obstacles, lo, hi, d);
 
   // Cells of edge >= d (so 27 cells hold every possible neighbour), but never many more cells than spheres, so
   // that a large, sparse box does not allocate a huge grid.
@@ -107,14 +101,7 @@ StreamResult place_stream(const StreamBox& box, const std::vector<Obstacle>& obs
       const double uy = unit_interval(rng());
       const double uz = unit_interval(rng());
       const Vec3 p{lo.x + ux * span.x, lo.y + uy * span.y, lo.z + uz * span.z};
-      if (grid.overlaps(p, res.centres_m, d2)) continue;
-      bool hit = false;
-      for (const auto& o : near) {
-        const Vec3 q = o.centre_m - p;
-        const double reach = 0.5 * (o.diameter_m + d);
-        if (dot(q, q) < reach * reach) { hit = true; break; }
-      }
-      if (hit) continue;
+      if (grid.overlaps(p, res.centres_m, d2) || placement::hits_obstacle(p, near, d)) continue;
       grid.insert(p, static_cast<int>(res.centres_m.size()));
       res.centres_m.push_back(p);
       placed = true;
@@ -122,15 +109,8 @@ StreamResult place_stream(const StreamBox& box, const std::vector<Obstacle>& obs
     }
     if (!placed) { res.complete = false; break; }
   }
-  // Numbered by height (ties, practically never, by y, x): whatever visits a range of heights of the stream
-  // (a control volume, the neighbourhood of the big sphere) touches a few stretches of the arrays instead of
-  // all of them.
-  std::sort(res.centres_m.begin(), res.centres_m.end(), [](const Vec3& a, const Vec3& b) {
-    return a.z != b.z ? a.z < b.z : a.y != b.y ? a.y < b.y : a.x < b.x;
-  });
-  const Vec3 e = box.hi_m - box.lo_m;
-  const double sphere = std::numbers::pi / 6.0 * d * d * d;
-  res.achieved_solid_fraction = static_cast<double>(res.centres_m.size()) * sphere / (e.x * e.y * e.z);
+  placement::sort_by_height(res.centres_m);
+  res.achieved_solid_fraction = placement::achieved_fraction(box, res.centres_m.size());
   return res;
 }
 
