@@ -42,16 +42,28 @@ std::string output_error(F&& f) {
   return "";
 }
 
+/// A small calibration (synthetic runs, the constant form only, no CV or bootstrap) to write out.
+struct ConstantFit {
+  Dataset data;
+  FitSpec spec;
+  Calibration cal;
+};
+ConstantFit constant_fit(std::uint64_t seed) {
+  SyntheticSpec s = test::filtered_spec(seed);
+  s.delta_star = {1.0, 2.0, 3.0};
+  ConstantFit f;
+  f.data = build_dataset(make_synthetic_runs(s), {});
+  f.spec.forms = {"constant"};
+  f.spec.bootstrap.replicates = 0;
+  f.spec.cross_validation = false;
+  f.cal = calibrate(f.data, f.spec);
+  return f;
+}
+
 /// A small fitted model (constant form) to write.
 ssdrag::CorrectionModel constant_model() {
-  SyntheticSpec s = test::filtered_spec(43);
-  s.delta_star = {1.0, 2.0, 3.0};
-  const Dataset data = build_dataset(make_synthetic_runs(s), {});
-  FitSpec spec;
-  spec.forms = {"constant"};
-  spec.bootstrap.replicates = 0;
-  spec.cross_validation = false;
-  return make_model(calibrate(data, spec).best(), data, spec);
+  const ConstantFit f = constant_fit(43);
+  return make_model(f.cal.best(), f.data, f.spec);
 }
 
 }  // namespace
@@ -116,14 +128,7 @@ TEST(OutputFiles, WriteModelFileCreatesDirectoriesAndSaysWhyItFails) {
 // A report file that cannot be written: the file and the system's reason.
 TEST(OutputFiles, ReportFileThatCannotBeWritten) {
   const fs::path dir = test::scratch("output_report");
-  SyntheticSpec s = test::filtered_spec(42);
-  s.delta_star = {1.0, 2.0, 3.0};
-  const Dataset data = build_dataset(make_synthetic_runs(s), {});
-  FitSpec spec;
-  spec.forms = {"constant"};
-  spec.bootstrap.replicates = 0;
-  spec.cross_validation = false;
-  const Calibration cal = calibrate(data, spec);
+  const auto [data, spec, cal] = constant_fit(42);
   fs::create_directories(dir / "rep" / "forms.csv");  // a directory where the table goes
   ReportOptions ro;
   ro.figures = false;
