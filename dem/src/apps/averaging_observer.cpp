@@ -15,7 +15,7 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, 
   // A run that would end with no window is refused before it starts (here, not in config_from_case: a run
   // file of such a case can still be averaged again with a shorter window).
   if (cfg->window_count() == 0) {
-    const double run_s = static_cast<double>(cfg->total_steps) * cfg->time_step_s;
+    const double run_s = cfg->run_s();
     std::ostringstream msg;
     msg << c.file;
     if (c.averaging && c.averaging->window_line > 0) msg << ":" << c.averaging->window_line;

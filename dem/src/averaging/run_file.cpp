@@ -402,7 +402,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
   validate(cfg);
   if (cfg.window_count() == 0) {  // nothing to average: an error, not a file of NaN
-    const double run_s = static_cast<double>(cfg.total_steps) * cfg.time_step_s;
+    const double run_s = cfg.run_s();
     std::ostringstream msg;
     msg << "averaging: window = " << cfg.options.window_s << " s (" << cfg.window_steps()
         << " steps) is longer than the run in " << path << " (" << cfg.total_steps << " steps = " << run_s

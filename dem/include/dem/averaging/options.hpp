@@ -61,6 +61,8 @@ struct Config {
   [[nodiscard]] std::uint64_t window_steps() const;
   /// Number of complete windows.
   [[nodiscard]] std::uint64_t window_count() const { return total_steps / window_steps(); }
+  /// The run's length [s]: total_steps x dt.
+  [[nodiscard]] double run_s() const { return static_cast<double>(total_steps) * time_step_s; }
 };
 
 /// Throws InvalidArgument if the options or the mixture are invalid, dt <= 0, or the smallest CV does not
