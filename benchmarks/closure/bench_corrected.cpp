@@ -114,6 +114,33 @@ void BM_Syamlal(benchmark::State& state) {
   set_counters(state, n);
 }
 
+/// One call per cell (a solver's cell loop calling the single-point functions): their checks and the call
+/// around the batched kernel, per cell; cells_per_s is calls per second.
+void BM_ScalarSyamlal(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Cells c(n);
+  const ssdrag::Mixture mix = paper_mixture();
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) c.K[i] = ssdrag::syamlal_coefficient(mix, c.alpha_s[i], c.alpha_b[i], c.slip[i]);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, n);
+}
+
+void BM_ScalarCorrected(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Cells c(n);
+  const ssdrag::CorrectionModel& model = ssdrag::default_model();
+  const ssdrag::Mixture mix = paper_mixture();
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) {
+      c.K[i] = ssdrag::corrected_coefficient(model, mix, c.alpha_s[i], c.alpha_b[i], c.slip[i], c.delta[i]);
+    }
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, n);
+}
+
 // 1 << 22 cells = 160 MiB of traffic per pass (far beyond cache): the memory-bound regime the target is about.
 // 1 << 12 cells stay in L1/L2 and show the compute cost.
 constexpr int64_t kLarge = 1 << 22, kSmall = 1 << 12;
@@ -129,4 +156,6 @@ BENCHMARK_CAPTURE(BM_Corrected, filtered, std::string("filtered"))->Arg(kSmall)-
 BENCHMARK_CAPTURE(BM_Corrected, exp_blend, std::string("exp_blend"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, default, std::string("default"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK(BM_Covered)->Arg(kSmall)->Arg(kLarge);
+BENCHMARK(BM_ScalarSyamlal)->Arg(kSmall);
+BENCHMARK(BM_ScalarCorrected)->Arg(kSmall);
 BENCHMARK_MAIN();
