@@ -15,81 +15,6 @@ namespace ssdrag::dem {
 
 namespace {
 
-/// Cells of edge >= d over the region of the centres, with doubly linked lists: a sphere can change cells.
-class MovableGrid {
- public:
-  MovableGrid(const Vec3& lo, const Vec3& hi, double min_cell, std::size_t n) : lo_(lo) {
-    const Vec3 e = hi - lo;
-    const double ext[3] = {e.x, e.y, e.z};
-    // Never many more cells than spheres; sized with IEEE arithmetic only, no libm (the cells decide the order
-    // in which a sphere's neighbours push it, hence the last bits of its position).
-    const double max_cells = 8.0 * static_cast<double>(n) + 4096.0;
-    double cell = min_cell;
-    const auto cells = [&](double c) {
-      double k = 1.0;
-      for (const double x : ext) k *= std::max(1.0, std::floor(x / c));
-      return k;
-    };
-    while (cells(cell) > max_cells) cell *= 1.5;
-    for (int a = 0; a < 3; ++a) {
-      dim_[a] = std::max<long>(1, static_cast<long>(std::floor(ext[a] / cell)));
-      inv_[a] = ext[a] > 0.0 ? static_cast<double>(dim_[a]) / ext[a] : 0.0;  // cells >= `cell` wide
-    }
-    head_.assign(static_cast<std::size_t>(dim_[0] * dim_[1] * dim_[2]), -1);
-    next_.assign(n, -1);
-    prev_.assign(n, -1);
-    cell_.assign(n, 0);
-  }
-
-  [[nodiscard]] std::size_t cell_index(const Vec3& p, long c[3]) const {
-    const double q[3] = {(p.x - lo_.x) * inv_[0], (p.y - lo_.y) * inv_[1], (p.z - lo_.z) * inv_[2]};
-    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<long>(q[a]), 0L, dim_[a] - 1);
-    return static_cast<std::size_t>((c[2] * dim_[1] + c[1]) * dim_[0] + c[0]);
-  }
-
-  void insert(int i, const Vec3& p) {
-    long c[3];
-    const std::size_t to = cell_index(p, c);
-    const auto k = static_cast<std::size_t>(i);
-    cell_[k] = to;
-    prev_[k] = -1;
-    next_[k] = head_[to];
-    if (head_[to] >= 0) prev_[static_cast<std::size_t>(head_[to])] = i;
-    head_[to] = i;
-  }
-
-  /// Sphere i now sits at p: relinked if its cell changed.
-  void moved(int i, const Vec3& p) {
-    long c[3];
-    const auto k = static_cast<std::size_t>(i);
-    if (cell_index(p, c) == cell_[k]) return;
-    if (prev_[k] >= 0) next_[static_cast<std::size_t>(prev_[k])] = next_[k];
-    else head_[cell_[k]] = next_[k];
-    if (next_[k] >= 0) prev_[static_cast<std::size_t>(next_[k])] = prev_[k];
-    insert(i, p);
-  }
-
-  /// f(j) for every sphere j in the 27 cells around p (p's own sphere included: callers skip it).
-  template <class F>
-  void for_near(const Vec3& p, F&& f) const {
-    long c[3];
-    (void)cell_index(p, c);
-    for (long z = std::max(0L, c[2] - 1); z <= std::min(dim_[2] - 1, c[2] + 1); ++z)
-      for (long y = std::max(0L, c[1] - 1); y <= std::min(dim_[1] - 1, c[1] + 1); ++y)
-        for (long x = std::max(0L, c[0] - 1); x <= std::min(dim_[0] - 1, c[0] + 1); ++x)
-          for (int q = head_[static_cast<std::size_t>((z * dim_[1] + y) * dim_[0] + x)]; q >= 0;
-               q = next_[static_cast<std::size_t>(q)])
-            f(q);
-  }
-
- private:
-  Vec3 lo_;
-  double inv_[3] = {0, 0, 0};
-  long dim_[3] = {1, 1, 1};
-  std::vector<int> head_, next_, prev_;
-  std::vector<std::size_t> cell_;
-};
-
 /// a^(1/3) for a in (0, 1] by Newton's iteration: the same bits everywhere (std::cbrt's last bit is the
 /// library's), and d' decides every position of the stream.
 double cube_root(double a) {
@@ -141,7 +66,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
 
   const std::vector<Obstacle> near = placement::obstacles_near(obstacles, lo, hi, d);
 
-  MovableGrid grid(lo, hi, d, x.size());
+  placement::SphereGrid grid(lo, hi, d, x.size());
   for (std::size_t i = 0; i < x.size(); ++i) grid.insert(static_cast<int>(i), x[i]);
 
   // 2. Relaxation at d: pairs closer than D are pushed apart (D a hair above d, so that a sweep that finds
@@ -154,12 +79,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
   std::uint64_t fewest = std::numeric_limits<std::uint64_t>::max(), fewest_at = 0;
   const auto none_overlap = [&]() {
     for (std::size_t i = 0; i < x.size(); ++i) {
-      bool bad = placement::hits_obstacle(x[i], near, d);
-      grid.for_near(x[i], [&](int q) {
-        const Vec3 dx = x[i] - x[static_cast<std::size_t>(q)];
-        bad = bad || (q != static_cast<int>(i) && dot(dx, dx) < d2);
-      });
-      if (bad) return false;
+      if (placement::hits_obstacle(x[i], near, d) || grid.overlaps(x[i], static_cast<int>(i), x, d2)) return false;
     }
     return true;
   };
@@ -225,13 +145,7 @@ StreamResult place_relaxed_stream(const StreamBox& box, const std::vector<Obstac
                    x[i].z + delta * (2.0 * uz - 1.0)};
       if (p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y || p.z < lo.z || p.z > hi.z) continue;
       const int self = static_cast<int>(i);
-      bool blocked = false;
-      grid.for_near(p, [&](int q) {
-        if (blocked || q == self) return;
-        const Vec3 dx = x[static_cast<std::size_t>(q)] - p;
-        blocked = dot(dx, dx) < d2;
-      });
-      if (blocked || placement::hits_obstacle(p, near, d)) continue;
+      if (grid.overlaps(p, self, x, d2) || placement::hits_obstacle(p, near, d)) continue;
       x[i] = p;
       grid.moved(self, p);
       ++accepted;
