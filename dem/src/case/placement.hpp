@@ -102,25 +102,27 @@ class SphereGrid {
     insert(i, p);
   }
 
-  /// True if a sphere of diameter sqrt(d2) at p overlaps one of the grid other than `self` (-1: none).
+  /// True if a sphere of diameter sqrt(d2) at p overlaps one of the grid other than `self` (-1: none); stops
+  /// at the first (most RSA candidates fail).
   [[nodiscard]] bool overlaps(const Vec3& p, int self, const std::vector<Vec3>& centres, double d2) const {
-    long c[3];
-    (void)cell_index(p, c);
-    for (long z = std::max(0L, c[2] - 1); z <= std::min(dim_[2] - 1, c[2] + 1); ++z)
-      for (long y = std::max(0L, c[1] - 1); y <= std::min(dim_[1] - 1, c[1] + 1); ++y)
-        for (long x = std::max(0L, c[0] - 1); x <= std::min(dim_[0] - 1, c[0] + 1); ++x)
-          for (int q = head_[static_cast<std::size_t>((z * dim_[1] + y) * dim_[0] + x)]; q >= 0;
-               q = next_[static_cast<std::size_t>(q)]) {
-            if (q == self) continue;
-            const Vec3 r = centres[static_cast<std::size_t>(q)] - p;
-            if (dot(r, r) < d2) return true;  // the first is enough (most RSA candidates fail)
-          }
-    return false;
+    return any_near(p, [&](int q) {
+      const Vec3 r = centres[static_cast<std::size_t>(q)] - p;
+      return q != self && dot(r, r) < d2;
+    });
   }
 
   /// f(j) for every sphere j in the 27 cells around p (p's own sphere included: callers skip it).
   template <class F>
   void for_near(const Vec3& p, F&& f) const {
+    (void)any_near(p, [&](int q) {
+      f(q);
+      return false;
+    });
+  }
+
+  /// pred(j) for the spheres j in the 27 cells around p until one returns true; whether one did.
+  template <class Pred>
+  [[nodiscard]] bool any_near(const Vec3& p, Pred&& pred) const {
     long c[3];
     (void)cell_index(p, c);
     for (long z = std::max(0L, c[2] - 1); z <= std::min(dim_[2] - 1, c[2] + 1); ++z)
@@ -128,7 +130,8 @@ class SphereGrid {
         for (long x = std::max(0L, c[0] - 1); x <= std::min(dim_[0] - 1, c[0] + 1); ++x)
           for (int q = head_[static_cast<std::size_t>((z * dim_[1] + y) * dim_[0] + x)]; q >= 0;
                q = next_[static_cast<std::size_t>(q)])
-            f(q);
+            if (pred(q)) return true;
+    return false;
   }
 
  private:
