@@ -144,14 +144,21 @@ class Filtered final : public CorrectionForm {
       guess_{-1.0, 1.0, 0.0, 0.0};
 };
 
-/// Two limits -- small cells (D = 1) and the large-cell plateau -- each a power law in r and alpha_s with
-/// its own exponents and a common curvature in ln alpha_s, blended by exp(-(D - 1)/lambda).
+/// Two limits -- small cells (D = 1) and the large-cell plateau -- each a power law in r and alpha_s with a
+/// curvature in ln alpha_s, blended by exp(-(D - 1)/lambda). exp_blend: one curvature for both limits.
+/// exp_blend_coupled (`Coupled`): a curvature per limit, and alpha_s exponents that change with ln r (the
+/// DEM's omega falls more steeply with alpha_s the larger the ratio: data/models/README.md).
+template <bool Coupled>
 class Blend final : public CorrectionForm {
  public:
-  std::string_view name() const override { return "exp_blend"; }
+  static constexpr std::size_t p = Coupled ? 10 : 8;
+
+  std::string_view name() const override { return Coupled ? "exp_blend_coupled" : "exp_blend"; }
   std::string_view formula() const override {
-    return "omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = omega_k (r/10)^a_k "
-           "(alpha_s/0.1)^(-b_k) exp(-c_alpha ln^2(alpha_s/0.1)), k = 1, inf";
+    return Coupled ? "omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = omega_k (r/10)^a_k "
+                     "(alpha_s/0.1)^(-b_k - e_ratio ln(r/10) - c_k ln(alpha_s/0.1)), k = 1, inf"
+                   : "omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = omega_k (r/10)^a_k "
+                     "(alpha_s/0.1)^(-b_k) exp(-c_alpha ln^2(alpha_s/0.1)), k = 1, inf";
   }
   std::span<const std::string_view> parameter_names() const override { return names_; }
   std::span<const double> lower_bounds() const override { return lo_; }
@@ -175,13 +182,20 @@ class Blend final : public CorrectionForm {
     gradient[4] = B * q.lr;
     gradient[5] = -A * q.la;
     gradient[6] = -B * q.la;
-    gradient[7] = -omega * q.la * q.la;
+    if constexpr (Coupled) {
+      gradient[7] = -A * q.la * q.la;
+      gradient[8] = -B * q.la * q.la;
+      gradient[9] = -omega * q.lr * q.la;
+    } else {
+      gradient[7] = -omega * q.la * q.la;
+    }
     return omega;
   }
 
   void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,
                const double* alpha_s, double* omega) const override {
-    detail::omega_n(detail::exp_blend_kernel(theta, ratio), n, delta_star, alpha_s, omega);
+    detail::omega_n(Coupled ? detail::exp_blend_coupled_kernel(theta, ratio) : detail::exp_blend_kernel(theta, ratio),
+                    n, delta_star, alpha_s, omega);
   }
 
  private:
@@ -193,18 +207,40 @@ class Blend final : public CorrectionForm {
     q.lr = std::log(x.ratio / ratio_ref);
     q.la = log_alpha(x.alpha_s);
     q.P = std::exp(-(x.delta_star - 1.0) / theta[2]);
-    const double curve = theta[7] * q.la * q.la;
-    q.E1 = std::exp(theta[3] * q.lr - theta[5] * q.la - curve);
-    q.Einf = std::exp(theta[4] * q.lr - theta[6] * q.la - curve);
+    if constexpr (Coupled) {
+      const double coupling = theta[9] * q.lr * q.la;
+      q.E1 = std::exp(theta[3] * q.lr - theta[5] * q.la - theta[7] * q.la * q.la - coupling);
+      q.Einf = std::exp(theta[4] * q.lr - theta[6] * q.la - theta[8] * q.la * q.la - coupling);
+    } else {
+      const double curve = theta[7] * q.la * q.la;
+      q.E1 = std::exp(theta[3] * q.lr - theta[5] * q.la - curve);
+      q.Einf = std::exp(theta[4] * q.lr - theta[6] * q.la - curve);
+    }
     q.L1 = theta[0] * q.E1;
     q.Linf = theta[1] * q.Einf;
     return q;
   }
-  static constexpr std::array<std::string_view, 8> names_{"omega_1", "omega_inf", "lambda", "a_1",
-                                                          "a_inf",   "b_1",       "b_inf",  "c_alpha"};
-  static constexpr std::array<double, 8> lo_{0.01, 0.01, 0.05, -3.0, -3.0, -3.0, -3.0, -1.0};
-  static constexpr std::array<double, 8> hi_{10.0, 10.0, 20.0, 3.0, 3.0, 3.0, 3.0, 1.0};
-  static constexpr std::array<double, 8> guess_{1.0, 0.7, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  static constexpr std::array<std::string_view, 8> blend_names_{"omega_1", "omega_inf", "lambda", "a_1",
+                                                                "a_inf",   "b_1",       "b_inf",  "c_alpha"};
+  static constexpr std::array<std::string_view, 10> coupled_names_{
+      "omega_1", "omega_inf", "lambda", "a_1", "a_inf", "b_1", "b_inf", "c_1", "c_inf", "e_ratio"};
+  static constexpr std::array<double, 8> blend_lo_{0.01, 0.01, 0.05, -3.0, -3.0, -3.0, -3.0, -1.0};
+  static constexpr std::array<double, 8> blend_hi_{10.0, 10.0, 20.0, 3.0, 3.0, 3.0, 3.0, 1.0};
+  static constexpr std::array<double, 10> coupled_lo_{0.01, 0.01, 0.05, -3.0, -3.0, -3.0, -3.0, -1.0, -1.0, -3.0};
+  static constexpr std::array<double, 10> coupled_hi_{10.0, 10.0, 20.0, 3.0, 3.0, 3.0, 3.0, 1.0, 1.0, 3.0};
+  static constexpr std::span<const std::string_view> names_ =
+      Coupled ? std::span<const std::string_view>(coupled_names_) : std::span<const std::string_view>(blend_names_);
+  static constexpr std::span<const double> lo_ =
+      Coupled ? std::span<const double>(coupled_lo_) : std::span<const double>(blend_lo_);
+  static constexpr std::span<const double> hi_ =
+      Coupled ? std::span<const double>(coupled_hi_) : std::span<const double>(blend_hi_);
+  static constexpr std::array<double, p> guess_ = [] {
+    std::array<double, p> g{};
+    g[0] = 1.0;
+    g[1] = 0.7;
+    g[2] = 1.0;
+    return g;
+  }();
 };
 
 }  // namespace
@@ -213,7 +249,8 @@ std::unique_ptr<CorrectionForm> make_constant() { return std::make_unique<Consta
 std::unique_ptr<CorrectionForm> make_exp_plateau() { return std::make_unique<Plateau<true>>(); }
 std::unique_ptr<CorrectionForm> make_power_plateau() { return std::make_unique<Plateau<false>>(); }
 std::unique_ptr<CorrectionForm> make_filtered() { return std::make_unique<Filtered>(); }
-std::unique_ptr<CorrectionForm> make_exp_blend() { return std::make_unique<Blend>(); }
+std::unique_ptr<CorrectionForm> make_exp_blend() { return std::make_unique<Blend<false>>(); }
+std::unique_ptr<CorrectionForm> make_exp_blend_coupled() { return std::make_unique<Blend<true>>(); }
 
 }  // namespace ssdrag::forms
 
@@ -234,9 +271,12 @@ FormKernel form_kernel(const CorrectionForm& form, std::span<const double> theta
   } else if (dynamic_cast<const Filtered*>(&form) != nullptr) {
     k.kind = FormKernel::Kind::filtered;
     k.filtered = filtered_kernel(theta, ratio);
-  } else if (dynamic_cast<const Blend*>(&form) != nullptr) {
+  } else if (dynamic_cast<const Blend<false>*>(&form) != nullptr) {
     k.kind = FormKernel::Kind::exp_blend;
     k.exp_blend = exp_blend_kernel(theta, ratio);
+  } else if (dynamic_cast<const Blend<true>*>(&form) != nullptr) {
+    k.kind = FormKernel::Kind::exp_blend;  // the same functor, other constants
+    k.exp_blend = exp_blend_coupled_kernel(theta, ratio);
   }
   return k;
 }

@@ -36,7 +36,13 @@ FilteredOmega filtered_kernel(std::span<const double> theta, double ratio) {
 BlendOmega exp_blend_kernel(std::span<const double> theta, double ratio) {
   const double lr = std::log(ratio / forms::ratio_ref);
   return {theta[0] * std::exp(theta[3] * lr), theta[1] * std::exp(theta[4] * lr), 1.0 / theta[2], theta[5], theta[6],
-          theta[7]};
+          theta[7], theta[7]};
+}
+
+BlendOmega exp_blend_coupled_kernel(std::span<const double> theta, double ratio) {
+  const double lr = std::log(ratio / forms::ratio_ref);
+  return {theta[0] * std::exp(theta[3] * lr), theta[1] * std::exp(theta[4] * lr), 1.0 / theta[2],
+          theta[5] + theta[9] * lr, theta[6] + theta[9] * lr, theta[7], theta[8]};
 }
 
 SSDRAG_MULTIVERSION void omega_n(const PlateauOmega<true>& w, std::size_t n, const double* delta_star,

@@ -17,7 +17,7 @@ struct Registry {
   std::vector<const CorrectionForm*> forms;
   Registry() {
     for (auto make : {forms::make_constant, forms::make_exp_plateau, forms::make_power_plateau, forms::make_filtered,
-                      forms::make_exp_blend}) {
+                      forms::make_exp_blend, forms::make_exp_blend_coupled}) {
       owned.push_back(make());
       forms.push_back(owned.back().get());
     }

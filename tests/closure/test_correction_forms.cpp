@@ -15,7 +15,8 @@ namespace {
 TEST(CorrectionForms, RegistryHasTheDocumentedForms) {
   std::vector<std::string> names;
   for (const CorrectionForm* f : correction_forms()) names.emplace_back(f->name());
-  EXPECT_EQ(names, (std::vector<std::string>{"constant", "exp_plateau", "power_plateau", "filtered", "exp_blend"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"constant", "exp_plateau", "power_plateau", "filtered", "exp_blend",
+                                             "exp_blend_coupled"}));
   for (const CorrectionForm* f : correction_forms()) {
     EXPECT_EQ(f->lower_bounds().size(), f->parameter_count());
     EXPECT_EQ(f->upper_bounds().size(), f->parameter_count());
@@ -30,7 +31,7 @@ TEST(CorrectionForms, RegistryHasTheDocumentedForms) {
     (void)correction_form("exp-plateau");
     FAIL();
   } catch (const UnknownName& e) {
-    EXPECT_NE(std::string(e.what()).find("valid forms are: constant, exp_plateau, power_plateau, filtered, exp_blend"),
+    EXPECT_NE(std::string(e.what()).find("valid forms are: constant, exp_plateau, power_plateau, filtered, exp_blend, exp_blend_coupled"),
               std::string::npos);
   }
 }
@@ -49,6 +50,10 @@ TEST(CorrectionForms, HandValues) {
   // 1.2 1.5^0.3 1.6^-0.2 e^(-0.1 ln^2 1.6) e^-1.25 + 0.7 1.5^-0.2 1.6^-0.5 e^(-0.1 ln^2 1.6) (1 - e^-1.25)
   const std::vector<double> blend{1.2, 0.7, 0.8, 0.3, -0.2, 0.2, 0.5, 0.1};
   EXPECT_NEAR(correction_form("exp_blend").value(blend, x), 0.701855689635168419575282322492, 1e-14);
+  // 1.2 1.5^0.3 1.6^-(0.2 + 0.25 ln 1.5 + 0.1 ln 1.6) e^-1.25
+  //   + 0.7 1.5^-0.2 1.6^-(0.5 + 0.25 ln 1.5 - 0.05 ln 1.6) (1 - e^-1.25)
+  const std::vector<double> coupled{1.2, 0.7, 0.8, 0.3, -0.2, 0.2, 0.5, 0.1, -0.05, 0.25};
+  EXPECT_NEAR(correction_form("exp_blend_coupled").value(coupled, x), 0.680641795040614307079538590618, 1e-14);
 }
 
 TEST(CorrectionForms, ShapesTheFormsPromise) {
@@ -75,6 +80,26 @@ TEST(CorrectionForms, ShapesTheFormsPromise) {
     const double w = blend.value(nested, x);
     EXPECT_NEAR(w, correction_form("exp_plateau").value(p, x), 1e-14 * w);
   }
+  // exp_blend_coupled: exp_blend when both curvatures are c_alpha and e_ratio = 0; e_ratio steepens the fall
+  // with alpha_s at large r and flattens it at small r, and leaves r = r_ref alone
+  const CorrectionForm& coupled = correction_form("exp_blend_coupled");
+  const std::vector<double> as_blend{1.0, 0.6, 0.7, 0.4, 0.2, 0.1, 0.5, 0.05, 0.05, 0.0};
+  for (const CorrectionPoint& x : {CorrectionPoint{1.3, 5.0, 0.03}, CorrectionPoint{2.5, 15.0, 0.25}}) {
+    const double w = coupled.value(as_blend, x);
+    EXPECT_NEAR(w, blend.value(b, x), 1e-14 * w);
+  }
+  std::vector<double> with_e = as_blend;
+  with_e[9] = 0.2;
+  const auto alpha_slope = [&](const std::vector<double>& t, double r) {  // d ln omega / d ln alpha_s
+    return std::log(coupled.value(t, {2.0, r, 0.2}) / coupled.value(t, {2.0, r, 0.1})) / std::log(2.0);
+  };
+  EXPECT_LT(alpha_slope(with_e, 15.0), alpha_slope(as_blend, 15.0));
+  EXPECT_GT(alpha_slope(with_e, 5.0), alpha_slope(as_blend, 5.0));
+  EXPECT_NEAR(alpha_slope(with_e, 10.0), alpha_slope(as_blend, 10.0), 1e-14);
+  std::vector<double> own_curvature = as_blend;  // c_inf alone: small cells keep exp_blend's value
+  own_curvature[8] = 0.3;
+  EXPECT_NEAR(coupled.value(own_curvature, {1.0, 15.0, 0.3}), blend.value(b, {1.0, 15.0, 0.3}), 1e-15);
+  EXPECT_LT(coupled.value(own_curvature, {1e6, 15.0, 0.3}), blend.value(b, {1e6, 15.0, 0.3}));
   // filtered: exactly 1 at D = 1, bounded in (0, 1] for D >= 1
   const CorrectionForm& f = correction_form("filtered");
   const std::vector<double> q{0.0, 1.0, 0.5, 0.5};

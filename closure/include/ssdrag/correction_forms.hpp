@@ -26,6 +26,12 @@
 ///     L_k = omega_k (r / r_ref)^a_k (a / alpha_ref)^(-b_k) exp(-c_alpha ln^2(a / alpha_ref)),  k = 1, inf.
 ///   exp_plateau is the case a_1 = a_inf, b_1 = b_inf, c_alpha = 0. The DEM finds the alpha_s exponent larger
 ///   in large cells than in small ones and steeper at high alpha_s (c_alpha > 0): data/models/README.md.
+/// - `exp_blend_coupled` (theta = [omega_1, omega_inf, lambda, a_1, a_inf, b_1, b_inf, c_1, c_inf, e_ratio]):
+///   exp_blend with a curvature per limit and alpha_s exponents that change with the size ratio,
+///     L_k = omega_k (r / r_ref)^a_k (a / alpha_ref)^(-(b_k + e_ratio ln(r / r_ref) + c_k ln(a / alpha_ref))),
+///   i.e. ln L_k is a full quadratic in (ln r, ln a) but for the ln^2 r term (three ratios cannot fix it).
+///   exp_blend is the case c_1 = c_inf = c_alpha, e_ratio = 0. e_ratio > 0: the larger the ratio, the
+///   steeper omega falls with alpha_s (the DEM's finding, data/models/README.md).
 ///
 /// The power laws and plateaus are positive for D >= 1 inside the default parameter bounds; for D < 1
 /// (cells finer than d_s + d_b) the forms extrapolate, and models clamp D into their validity box.
@@ -44,5 +50,6 @@ std::unique_ptr<CorrectionForm> make_exp_plateau();
 std::unique_ptr<CorrectionForm> make_power_plateau();
 std::unique_ptr<CorrectionForm> make_filtered();
 std::unique_ptr<CorrectionForm> make_exp_blend();
+std::unique_ptr<CorrectionForm> make_exp_blend_coupled();
 
 }  // namespace ssdrag::forms

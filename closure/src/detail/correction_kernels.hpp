@@ -46,17 +46,18 @@ struct FilteredOmega {
   }
 };
 
-/// omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = W_k exp(-(b_k + c l) l) with
-/// l = ln(max(a, floor)/alpha_ref) and W_k = omega_k (r / r_ref)^a_k precomputed.
+/// omega = L_1 P + L_inf (1 - P), P = exp(-(D - 1)/lambda), L_k = W_k exp(-(b_k + c_k l) l) with
+/// l = ln(max(a, floor)/alpha_ref) and, for one r, W_k = omega_k (r / r_ref)^a_k and b_k precomputed
+/// (exp_blend: b_k as fitted, c_1 = c_inf = c_alpha; exp_blend_coupled: b_k + e ln(r / r_ref)).
 struct BlendOmega {
-  double W1, Winf, inv_lambda, b1, binf, c;
+  double W1, Winf, inv_lambda, b1, binf, c1, cinf;
   double operator()(double D, double alpha_s) const {
     constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
     const double a = alpha_s > floor ? alpha_s : floor;
     const double l = fast_log(a * inv_ref);
     const double P = fast_exp((1.0 - D) * inv_lambda);
-    const double L1 = W1 * fast_exp(-(b1 + c * l) * l);
-    const double Linf = Winf * fast_exp(-(binf + c * l) * l);
+    const double L1 = W1 * fast_exp(-(b1 + c1 * l) * l);
+    const double Linf = Winf * fast_exp(-(binf + cinf * l) * l);
     return L1 * P + Linf * (1.0 - P);
   }
 };
@@ -69,7 +70,7 @@ struct FormKernel {
   PlateauOmega<true> exp_plateau{};
   PlateauOmega<false> power_plateau{};
   FilteredOmega filtered{};
-  BlendOmega exp_blend{};
+  BlendOmega exp_blend{};  // also exp_blend_coupled: the same functor
 };
 
 /// The kernel of `form` at parameters theta and size ratio r (implemented next to the forms).
@@ -79,6 +80,7 @@ PlateauOmega<true> exp_plateau_kernel(std::span<const double> theta, double rati
 PlateauOmega<false> power_plateau_kernel(std::span<const double> theta, double ratio);
 FilteredOmega filtered_kernel(std::span<const double> theta, double ratio);
 BlendOmega exp_blend_kernel(std::span<const double> theta, double ratio);
+BlendOmega exp_blend_coupled_kernel(std::span<const double> theta, double ratio);
 
 /// omega[i] = kernel(delta_star[i], alpha_s[i]) for the built-in forms.
 void omega_n(const PlateauOmega<true>& w, std::size_t n, const double* delta_star, const double* alpha_s,
