@@ -20,6 +20,7 @@ add_library(ssdrag_closure
   src/correction_registry.cpp
   src/corrected.cpp
   src/model_file.cpp
+  src/atomic_file.cpp
   src/c_api.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_model_text.cpp)
 add_library(ssdrag::closure ALIAS ssdrag_closure)

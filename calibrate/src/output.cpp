@@ -1,12 +1,12 @@
 #include "calibrate/output.hpp"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
 #include "calibrate/error.hpp"
+#include "ssdrag/detail/atomic_file.hpp"
 #include "ssdrag/model_file.hpp"
 
 namespace ssdrag::calibrate {
@@ -85,42 +85,15 @@ void check_outputs(const std::vector<NamedPath>& outputs, const std::vector<Name
 }
 
 void write_model_file(const CorrectionModel& model, const fs::path& path) {
-  const std::string text = format_model(model);
-  const std::string what = "cannot write model file " + quoted(path) + ": ";
-  std::error_code ec;
   if (const fs::path parent = path.parent_path(); !parent.empty()) {
+    std::error_code ec;
     fs::create_directories(parent, ec);
-    if (ec) throw OutputError(what + "cannot create the directory " + quoted(parent) + ": " + ec.message());
+    if (ec) {
+      throw OutputError("cannot write model file " + quoted(path) + ": cannot create the directory " +
+                        quoted(parent) + ": " + ec.message());
+    }
   }
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    const int err = errno;
-    throw OutputError(what + "cannot create the temporary file " + quoted(tmp) + ": " + std::strerror(err));
-  }
-  const auto give_up = [&](const std::string& step, int err) {
-    ::close(fd);
-    fs::remove(tmp, ec);  // nothing half-written is left
-    return OutputError(what + step + " " + quoted(tmp) + ": " + std::strerror(err));
-  };
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w < 0) throw give_up("writing the temporary file", errno);
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) throw give_up("flushing the temporary file", errno);  // durable before it becomes visible
-  if (::close(fd) != 0) {
-    const int err = errno;
-    fs::remove(tmp, ec);
-    throw OutputError(what + "closing the temporary file " + quoted(tmp) + ": " + std::strerror(err));
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    const std::string reason = ec.message();
-    fs::remove(tmp, ec);
-    throw OutputError(what + "cannot rename the temporary file " + quoted(tmp) + " into place: " + reason);
-  }
+  ssdrag::detail::write_file_atomically<OutputError>(path, format_model(model), "model file");
 }
 
 }  // namespace ssdrag::calibrate

@@ -1,8 +1,5 @@
 #include "ssdrag/model_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -10,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "ssdrag/correction_registry.hpp"
+#include "ssdrag/detail/atomic_file.hpp"
 #include "ssdrag/error.hpp"
 #include "ssdrag/version.hpp"
 
@@ -299,28 +297,7 @@ std::string format_model(const CorrectionModel& model) {
 }
 
 void save_model(const CorrectionModel& model, const std::filesystem::path& path) {
-  const std::string text = format_model(model);
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw ModelFileError(path.string() + ": cannot write (temporary " + tmp.string() + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw ModelFileError(path.string() + ": write failed");
-    }
-  }
-  if (const int fd = ::open(tmp.c_str(), O_RDONLY); fd >= 0) {  // durable before it becomes visible
-    ::fsync(fd);
-    ::close(fd);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw ModelFileError(path.string() + ": cannot rename temporary file into place: " + ec.message());
-  }
+  detail::write_file_atomically<ModelFileError>(path, format_model(model), "model file");
 }
 
 const CorrectionModel& default_model() {

@@ -1,6 +1,6 @@
 ssdrag_add_gtest(test_closure
   SOURCES test_radial_distribution.cpp test_syamlal.cpp test_correction_forms.cpp test_corrected.cpp
-          test_model_file.cpp test_coverage.cpp test_c_api.cpp test_fast_math.cpp test_default_model.cpp
+          test_model_file.cpp test_atomic_file.cpp test_coverage.cpp test_c_api.cpp test_fast_math.cpp test_default_model.cpp
   LIBS ssdrag::closure)
 target_compile_definitions(test_closure PRIVATE SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}"
                                                 SSDRAG_DEFAULT_POINTS_PATH="${SSDRAG_DEFAULT_POINTS_FILE}"
@@ -16,7 +16,8 @@ ssdrag_set_warnings(test_c_header)
 add_test(NAME closure.c_header_smoke COMMAND test_c_header)
 
 # Every public header compiles on its own.
-file(GLOB _public_headers RELATIVE ${PROJECT_SOURCE_DIR}/closure/include ${PROJECT_SOURCE_DIR}/closure/include/ssdrag/*.hpp)
+file(GLOB _public_headers RELATIVE ${PROJECT_SOURCE_DIR}/closure/include ${PROJECT_SOURCE_DIR}/closure/include/ssdrag/*.hpp
+     ${PROJECT_SOURCE_DIR}/closure/include/ssdrag/detail/*.hpp)
 set(_tus "")
 foreach(h IN LISTS _public_headers)
   string(MAKE_C_IDENTIFIER "${h}" id)

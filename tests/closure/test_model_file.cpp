@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <vector>
 #include <filesystem>
 #include <fstream>
@@ -249,6 +251,31 @@ TEST(ModelFile, MissingFileNamesThePath) {
   } catch (const ModelFileError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/model.toml"), std::string::npos);
   }
+}
+
+// A model file that cannot be written: the message names the file and the system's reason (tests may run as
+// root, for whom a read-only directory is writable, so the parents here are a regular file and a missing one).
+TEST(ModelFile, SaveThatFailsNamesTheFileAndTheSystemsReason) {
+  const CorrectionModel m = parse_model(kValid, "test");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ssdrag_save_model_fails";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "file") << "x";
+  const auto message = [&](const std::filesystem::path& path) {
+    try {
+      save_model(m, path);
+    } catch (const ModelFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no ModelFileError)");
+  };
+  const std::string under_file = message(dir / "file" / "m.toml");
+  EXPECT_NE(under_file.find((dir / "file" / "m.toml").string()), std::string::npos) << under_file;
+  EXPECT_NE(under_file.find(std::strerror(ENOTDIR)), std::string::npos) << under_file;
+  const std::string missing_dir = message(dir / "missing" / "m.toml");
+  EXPECT_NE(missing_dir.find((dir / "missing" / "m.toml").string()), std::string::npos) << missing_dir;
+  EXPECT_NE(missing_dir.find(std::strerror(ENOENT)), std::string::npos) << missing_dir;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
 CorrectionModel load_model(const std::filesystem::path& path);
 /// The model-file text of a model (round-trips through parse_model).
 std::string format_model(const CorrectionModel& model);
-/// Writes a model file atomically (temporary file in the same directory, then rename).
+/// Writes a model file atomically (temporary file in the same directory, fsync, rename); ModelFileError naming
+/// the file and the system's reason if it cannot.
 void save_model(const CorrectionModel& model, const std::filesystem::path& path);
 
 /// The model built into the library from data/models/default.toml (parsed once, thread-safe).

@@ -1,13 +1,16 @@
 /// \file bytes.cpp
-/// \brief FNV-1a and atomic file writes (POSIX: write, fsync, rename, fsync of the directory).
+/// \brief FNV-1a, whole-file reads, and atomic whole-file writes (through the closure library's one writer).
 #include "dem/io/bytes.hpp"
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <span>
 
 #include <fcntl.h>
 #include <unistd.h>
+
+#include "ssdrag/detail/atomic_file.hpp"
 
 namespace ssdrag::dem::io {
 
@@ -26,33 +29,10 @@ namespace {
 }
 }  // namespace
 
-void sync_directory_of(const std::string& path) {
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd < 0) return;  // best effort: some file systems do not allow opening directories
-  (void)::fsync(fd);
-  ::close(fd);
-}
+void sync_directory_of(const std::string& path) { ssdrag::detail::sync_directory_of(path); }
 
 void write_file_atomically(const std::string& path, const std::vector<std::byte>& bytes) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("create", tmp);
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail("write", tmp);
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) { ::close(fd); fail("fsync", tmp); }
-  if (::close(fd) != 0) fail("close", tmp);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename to " + path, tmp);
-  sync_directory_of(path);
+  ssdrag::detail::write_file_atomically<RunFileError>(path, std::span<const std::byte>(bytes));
 }
 
 std::vector<std::byte> read_whole_file(const std::string& path) {

@@ -2,8 +2,13 @@
 /// \brief Checkpoint files (round trip, corruption detected, atomic write) and the progress line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "../case/case_text.hpp"
 #include "dem/io/bytes.hpp"
@@ -12,6 +17,13 @@
 
 namespace ssdrag::dem::io {
 namespace {
+
+std::vector<std::string> entries_of(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 Checkpoint sample() {
   Checkpoint c;
@@ -45,7 +57,7 @@ TEST(Checkpoint, RoundTripIsExact) {
   const test::ScratchDir dir;
   const Checkpoint a = sample();
   write_checkpoint(dir.file("ck.bin"), a);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("ck.bin.tmp")));
+  EXPECT_EQ(entries_of(dir.path()), std::vector<std::string>{"ck.bin"}) << "no temporary is left";
   const Checkpoint b = read_checkpoint(dir.file("ck.bin"));
   EXPECT_EQ(b.case_hash, a.case_hash);
   EXPECT_EQ(b.threads, 2);
@@ -96,6 +108,17 @@ TEST(Checkpoint, AtomicWriteReplacesWholeFile) {
   const auto back = read_whole_file(p);
   EXPECT_EQ(back, std::vector<std::byte>(10, std::byte{2}));
   EXPECT_THROW(write_file_atomically("/nonexistent-dir/f.bin", {}), RunFileError);
+  // A failed write (the target is a directory, so the rename fails) names the file and the system's reason and
+  // leaves no temporary behind.
+  std::filesystem::create_directories(dir.file("adir"));
+  try {
+    write_file_atomically(dir.file("adir"), std::vector<std::byte>(10, std::byte{3}));
+    ADD_FAILURE() << "no RunFileError";
+  } catch (const RunFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + dir.file("adir") + "'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::strerror(EISDIR)), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entries_of(dir.path()), (std::vector<std::string>{"adir", "f.bin"})) << "no temporary is left";
 }
 
 TEST(Progress, Formatting) {

@@ -95,8 +95,9 @@ class ByteReader {
   std::string what_;
 };
 
-/// Writes a whole file atomically: PATH.tmp is written, flushed and fsync'ed, renamed to PATH, and the
-/// directory is fsync'ed, so PATH holds either the old or the new content after a crash at any moment.
+/// Writes a whole file atomically (ssdrag::detail::write_file_atomically: a temporary beside PATH is written
+/// and fsync'ed, renamed to PATH, and the directory fsync'ed), so PATH holds either the old or the new content
+/// after a crash at any moment. RunFileError naming PATH and the system's reason; no temporary is left.
 void write_file_atomically(const std::string& path, const std::vector<std::byte>& bytes);
 /// Reads a whole file; RunFileError if it cannot.
 [[nodiscard]] std::vector<std::byte> read_whole_file(const std::string& path);

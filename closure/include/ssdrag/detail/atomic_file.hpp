@@ -1,0 +1,50 @@
+#pragma once
+/// \file atomic_file.hpp
+/// \brief The one atomic whole-file writer of the ssdrag programs (model files, checkpoints, snapshots).
+///
+/// Internal, not part of the documented API: it lives in the closure library because dem and calibrate both
+/// link it. POSIX only (open, write, fsync, rename).
+#include <concepts>
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "ssdrag/error.hpp"
+
+namespace ssdrag::detail {
+
+/// \brief Writes `bytes` to `path` so that `path` holds either its old or its new content after a crash.
+///
+/// A temporary file in the same directory (PATH.tmp.PID, so two processes do not share one) is written,
+/// fsync'ed and renamed over `path`; the directory is then fsync'ed (best effort) to make the rename durable.
+/// \param what  what the file is, for the message ("model file", "file")
+/// \return empty on success; otherwise why it failed, naming `path`, the step, the temporary and the OS reason
+///         (strerror), e.g. "cannot write model file 'm.toml': cannot create the temporary file
+///         'm.toml.tmp.42': Not a directory". The temporary is removed on every failure.
+[[nodiscard]] std::string write_file_atomically_or_say_why(const std::filesystem::path& path,
+                                                           std::span<const std::byte> bytes,
+                                                           std::string_view what = "file");
+
+/// fsync of the directory holding `path`, which makes a rename into it durable (best effort: silent where a
+/// file system does not allow opening directories).
+void sync_directory_of(const std::filesystem::path& path);
+
+/// write_file_atomically_or_say_why that throws `ErrorType` (each caller keeps its own error type:
+/// ModelFileError, calibrate::OutputError, dem's RunFileError) with the reason as the message.
+template <class ErrorType = ModelFileError>
+  requires std::derived_from<ErrorType, Error>
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes,
+                           std::string_view what = "file") {
+  if (std::string why = write_file_atomically_or_say_why(path, bytes, what); !why.empty()) throw ErrorType(why);
+}
+
+/// Text form of write_file_atomically (model files).
+template <class ErrorType = ModelFileError>
+  requires std::derived_from<ErrorType, Error>
+void write_file_atomically(const std::filesystem::path& path, std::string_view text, std::string_view what = "file") {
+  write_file_atomically<ErrorType>(path, std::as_bytes(std::span(text.data(), text.size())), what);
+}
+
+}  // namespace ssdrag::detail

@@ -1,0 +1,66 @@
+/// \file atomic_file.cpp
+/// \brief The atomic whole-file writer (POSIX: write a temporary, fsync, rename, fsync of the directory).
+#include "ssdrag/detail/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace ssdrag::detail {
+namespace {
+
+// Built by appending: "'" + p.string() + "'" trips GCC 12's false -Wrestrict warning.
+std::string quoted(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
+
+}  // namespace
+
+void sync_directory_of(const std::filesystem::path& path) {
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: some file systems do not allow opening directories
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+std::string write_file_atomically_or_say_why(const std::filesystem::path& path, std::span<const std::byte> bytes,
+                                             std::string_view what) {
+  const std::string failed = "cannot write " + std::string(what) + " " + quoted(path) + ": ";
+  // Same directory as the target, so the rename cannot cross file systems.
+  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int err = errno;  // before anything else can change it
+    return failed + "cannot create the temporary file " + quoted(tmp) + ": " + std::strerror(err);
+  }
+  // Closes (if still open) and removes the temporary, so nothing half-written is left, and says why.
+  const auto give_up = [&](const std::string& step, int err, bool close_first) {
+    if (close_first) ::close(fd);
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    return failed + step + " " + quoted(tmp) + ": " + std::strerror(err);
+  };
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) return give_up("writing the temporary file", errno, true);
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0) return give_up("flushing the temporary file", errno, true);  // durable before visible
+  if (::close(fd) != 0) return give_up("closing the temporary file", errno, false);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    return give_up("cannot rename into place the temporary file", errno, false);
+  }
+  sync_directory_of(path);
+  return {};
+}
+
+}  // namespace ssdrag::detail

@@ -1,0 +1,94 @@
+// The one atomic whole-file writer (ssdrag/detail/atomic_file.hpp): content, replacement, and failures that
+// name the file and the system's reason, throw the caller's error type and leave no temporary behind.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ssdrag/detail/atomic_file.hpp"
+#include "ssdrag/error.hpp"
+
+namespace ssdrag::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh directory for one test, removed at the end.
+struct ScratchDir {
+  explicit ScratchDir(const std::string& name) : path(fs::temp_directory_path() / ("ssdrag_atomic_" + name)) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> entries_of(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// An error type of another library, as dem and calibrate have.
+class OtherLibrarysError : public Error {
+ public:
+  using Error::Error;
+};
+
+TEST(AtomicFile, WritesAndReplacesLeavingOnlyTheTarget) {
+  const ScratchDir dir("writes");
+  write_file_atomically(dir.path / "f.txt", std::string_view("first"));
+  EXPECT_EQ(slurp(dir.path / "f.txt"), "first");
+  const std::vector<std::byte> bytes{std::byte{0}, std::byte{'b'}, std::byte{0xff}};
+  write_file_atomically(dir.path / "f.txt", std::span<const std::byte>(bytes));
+  EXPECT_EQ(slurp(dir.path / "f.txt"), std::string("\0b\xff", 3));
+  EXPECT_EQ(entries_of(dir.path), std::vector<std::string>{"f.txt"}) << "no temporary is left";
+}
+
+TEST(AtomicFile, FailuresNameTheFileAndTheSystemsReasonInTheCallersType) {
+  const ScratchDir dir("fails");
+  std::ofstream(dir.path / "file") << "x";
+  fs::create_directories(dir.path / "adir");
+  const auto message = [](const fs::path& path) {
+    try {
+      write_file_atomically<OtherLibrarysError>(path, std::string_view("text"), "thing");
+    } catch (const OtherLibrarysError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no OtherLibrarysError)");
+  };
+  // Parent is a regular file: the temporary cannot be created (ENOTDIR, also for root).
+  const std::string under_file = message(dir.path / "file" / "t");
+  EXPECT_NE(under_file.find("cannot write thing '" + (dir.path / "file" / "t").string() + "'"), std::string::npos)
+      << under_file;
+  EXPECT_NE(under_file.find(std::strerror(ENOTDIR)), std::string::npos) << under_file;
+  // Parent does not exist.
+  const std::string missing = message(dir.path / "missing" / "t");
+  EXPECT_NE(missing.find(std::strerror(ENOENT)), std::string::npos) << missing;
+  // The target is a directory: the temporary is written, the rename fails, the temporary goes.
+  const std::string onto_dir = message(dir.path / "adir");
+  EXPECT_NE(onto_dir.find("cannot write thing '" + (dir.path / "adir").string() + "'"), std::string::npos) << onto_dir;
+  EXPECT_NE(onto_dir.find(std::strerror(EISDIR)), std::string::npos) << onto_dir;
+  EXPECT_EQ(entries_of(dir.path), (std::vector<std::string>{"adir", "file"})) << "no temporary is left";
+  EXPECT_TRUE(fs::is_empty(dir.path / "adir"));
+}
+
+}  // namespace
+}  // namespace ssdrag::detail
