@@ -39,7 +39,7 @@ target_compile_definitions(ssdrag_calibrate PRIVATE
 ssdrag_set_warnings(ssdrag_calibrate)
 
 add_executable(ssdrag-calibrate src/apps/calibrate.cpp)
-target_link_libraries(ssdrag-calibrate PRIVATE ssdrag::calibrate CLI11::CLI11)
+target_link_libraries(ssdrag-calibrate PRIVATE ssdrag::calibrate ssdrag_app_support)
 ssdrag_set_warnings(ssdrag-calibrate)
 
 install(TARGETS ssdrag-calibrate)

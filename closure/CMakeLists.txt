@@ -59,6 +59,11 @@ ssdrag_set_warnings(ssdrag_fortran)
 
 # Command-line front end: evaluates the closure (the main job until the DEM and calibration land).
 find_package(CLI11 CONFIG REQUIRED)
+# What the three command-line programs share (header-only, over CLI11): ssdrag-dem and ssdrag-calibrate link
+# it too. Not installed: only executables use it.
+add_library(ssdrag_app_support INTERFACE)
+target_include_directories(ssdrag_app_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_link_libraries(ssdrag_app_support INTERFACE CLI11::CLI11)
 add_executable(ssdrag-closure apps/closure_main.cpp)
-target_link_libraries(ssdrag-closure PRIVATE ssdrag::closure CLI11::CLI11)
+target_link_libraries(ssdrag-closure PRIVATE ssdrag::closure ssdrag_app_support)
 ssdrag_set_warnings(ssdrag-closure)

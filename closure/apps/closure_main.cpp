@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ssdrag/ssdrag.hpp"
+#include "unknown_command.hpp"
 
 namespace {
 
@@ -58,8 +59,8 @@ void print_table(const ssdrag::CorrectionModel& model) {
 int main(int argc, char** argv) {
   CLI::App app{"ssdrag-closure: coarse-grid corrected Syamlal solid-solid drag"};
   app.set_version_flag("--version", std::string(ssdrag::version_string));
-  // At most one command, checked after parsing: an unknown word is then named by CLI11 ("not expected")
-  // instead of "A subcommand is required".
+  // At most one command: a missing one is reported after parsing (with the list of commands), an unknown
+  // first word before it (ssdrag::apps::reject_unknown_command, worded as in ssdrag-dem).
   app.require_subcommand(0, 1);
   std::string model_path;
 
@@ -96,6 +97,7 @@ int main(int argc, char** argv) {
   auto* model_cmd = app.add_subcommand("model", "Print the model file in effect");
   model_cmd->add_option("--model", model_path, "Correction model file (TOML)")->check(CLI::ExistingFile);
 
+  if (ssdrag::apps::reject_unknown_command(app, "ssdrag-closure", argc, argv)) return 2;
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) throw CLI::RequiredError("a command (table, eval, forms, model)");

@@ -63,7 +63,8 @@ void expect_no_work(const Result& r) { EXPECT_EQ(r.output.find("points from"), s
 
 }  // namespace
 
-// D7: command-line errors exit with 2 (README: bad usage), with CLI11's message; --help and --version with 0.
+// D7: command-line errors exit with 2 (README: bad usage), with CLI11's message or (an unknown command) ours;
+// --help and --version with 0.
 TEST(CommandLine, ExitCodesOfTheCommandLine) {
   const fs::path dir = test::scratch("cli_codes");
   Result r = run(dir, "");
@@ -80,7 +81,11 @@ TEST(CommandLine, ExitCodesOfTheCommandLine) {
   EXPECT_EQ(r.code, 2) << r.output;
   r = run(dir, "fitt");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("not expected: fitt"), std::string::npos) << r.output;  // the word named
+  // The word and the commands named, worded as ssdrag-dem and ssdrag-closure word it.
+  EXPECT_NE(r.output.find("ssdrag-calibrate: error: unknown command 'fitt' (commands: fit, report, synthetic, forms; "
+                          "see ssdrag-calibrate --help)"),
+            std::string::npos)
+      << r.output;
   write_runs(dir);
   r = run(dir, "fit " + runs + " -o x.toml --rank-by best");
   EXPECT_EQ(r.code, 2) << r.output;

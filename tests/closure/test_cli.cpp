@@ -71,7 +71,11 @@ TEST(Cli, OmegaIsTheModelsAlsoWhereKsbIsZero) {
 TEST(Cli, ExitCodesOfTheCommandLine) {
   const CliRun unknown = cli("evl");
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
-  EXPECT_NE(unknown.output.find("not expected: evl"), std::string::npos) << unknown.output;
+  // Worded as ssdrag-dem and ssdrag-calibrate word it (closure/apps/unknown_command.hpp).
+  EXPECT_NE(unknown.output.find("ssdrag-closure: error: unknown command 'evl' (commands: table, eval, forms, model; "
+                                "see ssdrag-closure --help)"),
+            std::string::npos)
+      << unknown.output;
   const CliRun none = cli("");
   EXPECT_EQ(none.exit_code, 2) << none.output;
   EXPECT_NE(none.output.find("a command (table, eval, forms, model) is required"), std::string::npos) << none.output;

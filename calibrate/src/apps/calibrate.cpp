@@ -26,6 +26,7 @@
 #include "ssdrag/correction_registry.hpp"
 #include "ssdrag/error.hpp"
 #include "ssdrag/model_file.hpp"
+#include "unknown_command.hpp"
 
 namespace cal = ssdrag::calibrate;
 
@@ -120,8 +121,8 @@ void print_fit(const cal::FormOutcome& o) {
 int main(int argc, char** argv) {
   CLI::App app{"ssdrag-calibrate: fit the coarse-grid correction omega(Delta*, r, alpha_s) of Syamlal's solid-solid "
                "drag to DEM run files and write the closure's model file"};
-  // At most one command, checked after parsing: an unknown word is then named by CLI11 ("not expected")
-  // instead of "A subcommand is required".
+  // At most one command: a missing one is reported after parsing (with the list of commands), an unknown
+  // first word before it (ssdrag::apps::reject_unknown_command, worded as in ssdrag-dem).
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", "ssdrag " + cal::software_version());
 
@@ -189,6 +190,7 @@ int main(int argc, char** argv) {
 
   auto* lst = app.add_subcommand("forms", "list the registered correction forms");
 
+  if (ssdrag::apps::reject_unknown_command(app, "ssdrag-calibrate", argc, argv)) return exit_usage;
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) throw CLI::RequiredError("a command (fit, report, synthetic, forms)");

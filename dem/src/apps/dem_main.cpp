@@ -17,6 +17,7 @@
 #include <omp.h>
 
 #include "averaging_observer.hpp"
+#include "unknown_command.hpp"
 #include "dem/averaging/run_file.hpp"
 #include "dem/case/build_case.hpp"
 #include "dem/case/case_error.hpp"
@@ -125,20 +126,7 @@ int main(int argc, char** argv) {
   CLI::App* info_cmd = app.add_subcommand("info", "list the contents of a run file");
   info_cmd->add_option("run", info_path, "run file (HDF5)")->required();
 
-  // An unknown command word: CLI11 would say only "A subcommand is required", without the word.
-  if (argc > 1 && argv[1][0] != '-') {
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-      known = known || sub->check_name(argv[1]);
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-    }
-    if (!known) {
-      std::fprintf(stderr, "ssdrag-dem: error: unknown command '%s' (commands: %s; see ssdrag-dem --help)\n", argv[1],
-                   names.c_str());
-      return exit_case;
-    }
-  }
+  if (ssdrag::apps::reject_unknown_command(app, "ssdrag-dem", argc, argv)) return exit_case;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

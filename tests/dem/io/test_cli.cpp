@@ -103,7 +103,11 @@ TEST(Cli, MissingCaseFileAndBadUsage) {
   EXPECT_EQ(run(dir, "run").code, 2);
   const Result unknown = run(dir, "runn x.toml");
   EXPECT_EQ(unknown.code, 2);
-  EXPECT_NE(unknown.output.find("unknown command 'runn'"), std::string::npos) << unknown.output;
+  // Worded as ssdrag-closure and ssdrag-calibrate word it (closure/apps/unknown_command.hpp).
+  EXPECT_NE(unknown.output.find("ssdrag-dem: error: unknown command 'runn' (commands: run, check, average, info; "
+                                "see ssdrag-dem --help)"),
+            std::string::npos)
+      << unknown.output;
   EXPECT_EQ(run(dir, "--help").code, 0);
 }
 
