@@ -15,14 +15,11 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, 
   // A run that would end with no window is refused before it starts (here, not in config_from_case: a run
   // file of such a case can still be averaged again with a shorter window).
   if (cfg->window_count() == 0) {
-    const double run_s = cfg->run_s();
-    std::ostringstream msg;
-    msg << c.file;
-    if (c.averaging && c.averaging->window_line > 0) msg << ":" << c.averaging->window_line;
-    msg << ": averaging.window = " << cfg->options.window_s << " s is longer than the run ("
-        << cfg->total_steps << " steps = " << run_s << " s): no window would be complete; allowed range (0, "
-        << run_s << "] s";
-    throw CaseError(msg.str());
+    std::ostringstream where;
+    where << c.file;
+    if (c.averaging && c.averaging->window_line > 0) where << ":" << c.averaging->window_line;
+    throw CaseError(where.str() + ": " +
+                    averaging::window_longer_than_run(*cfg, "averaging.window", "", "averaging.window"));
   }
   return std::optional<AveragingObserver>(std::in_place, std::move(*cfg), threads);
 }

@@ -64,6 +64,14 @@ std::uint64_t Config::window_steps() const {
   return n < 1.0 ? 1 : static_cast<std::uint64_t>(n);
 }
 
+std::string window_longer_than_run(const Config& c, const std::string& value, const std::string& run,
+                                   const std::string& change) {
+  const std::string run_s = num(c.run_s());
+  return value + " = " + num(c.options.window_s) + " s (" + std::to_string(c.window_steps()) +
+         " steps) is longer than the run" + run + " (" + std::to_string(c.total_steps) + " steps = " + run_s +
+         " s): no window would be complete; choose " + change + " in (0, " + run_s + "] s";
+}
+
 void validate(const Config& c) {
   validate(c.options);
   ssdrag::validate(c.mixture);

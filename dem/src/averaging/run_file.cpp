@@ -402,12 +402,9 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
   validate(cfg);
   if (cfg.window_count() == 0) {  // nothing to average: an error, not a file of NaN
-    const double run_s = cfg.run_s();
-    std::ostringstream msg;
-    msg << "averaging: window = " << cfg.options.window_s << " s (" << cfg.window_steps()
-        << " steps) is longer than the run in " << path << " (" << cfg.total_steps << " steps = " << run_s
-        << " s): no complete window; choose a window of at most " << run_s << " s";
-    throw ssdrag::InvalidArgument(msg.str());
+    // Without --window the run file's own window (its case's averaging.window) is the one too long.
+    const std::string value = o.window_s ? "--window" : "the run's averaging.window";
+    throw ssdrag::InvalidArgument("averaging: " + window_longer_than_run(cfg, value, " in " + path, "--window"));
   }
   const std::vector<double> edges = cfg.edges_m();
   RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source);

@@ -3,6 +3,7 @@
 /// leaves no run file behind; check; run; --stop-after-steps + --resume; a real SIGKILL mid-run and resume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <csignal>
@@ -147,7 +148,12 @@ TEST(Cli, AverageRefusesAWindowLongerThanTheRunAndMakesTheOutputsDirectory) {
   ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("a.h5") + "' --threads 1 -q").code, 0);
   const Result too_long = run(dir, "average '" + dir.file("a.h5") + "' --window 1 -o '" + dir.file("w.h5") + "'");
   EXPECT_EQ(too_long.code, 2) << too_long.output;
-  EXPECT_NE(too_long.output.find("longer than the run"), std::string::npos) << too_long.output;
+  // Worded as the case file's refusal (WindowLongerThanTheRunIsRefusedAlikeByCheckAndByAverage).
+  EXPECT_NE(too_long.output.find("averaging: --window = 1 s (4000000 steps) is longer than the run in " +
+                                 dir.file("a.h5") + " (4000 steps = 0.001 s): no window would be complete; "
+                                 "choose --window in (0, 0.001] s"),
+            std::string::npos)
+      << too_long.output;
   EXPECT_FALSE(fs::exists(dir.file("w.h5")));
   EXPECT_FALSE(fs::exists(dir.file("w.h5.averaging-tmp")));
   const Result nested = run(dir, "average '" + dir.file("a.h5") + "' -o '" + dir.file("new/sub/e.h5") + "'");
@@ -159,6 +165,33 @@ TEST(Cli, AverageRefusesAWindowLongerThanTheRunAndMakesTheOutputsDirectory) {
   const Result rescued = run(dir, "average '" + dir.file("lw.h5") + "' --window 2.5e-4 -o '" + dir.file("lw2.h5") + "'");
   EXPECT_EQ(rescued.code, 0) << rescued.output;
   EXPECT_NE(rescued.output.find("4 windows of 1000 steps"), std::string::npos) << rescued.output;
+}
+
+// The two refusals of a window longer than the run - a case file's averaging.window (check, run) and a run
+// file's window in `average` - name the value, the run's length in seconds and what to change, in one wording.
+TEST(Cli, WindowLongerThanTheRunIsRefusedAlikeByCheckAndByAverage) {
+  const ScratchDir dir;
+  const std::string text = replace(example_case(), "window = 2.5e-4", "window = 2.0e-3");
+  const std::string file = dir.write("long_window.toml", text);
+  const auto window_at = text.begin() + static_cast<std::ptrdiff_t>(text.find("window = 2.0e-3"));
+  const auto line = 1 + std::count(text.begin(), window_at, '\n');
+  const std::string run_part = " (8000 steps) is longer than the run";
+  const std::string length_part = " (4000 steps = 0.001 s): no window would be complete; choose ";
+  const Result chk = run(dir, "check '" + file + "'");
+  EXPECT_EQ(chk.code, 2) << chk.output;
+  EXPECT_NE(chk.output.find(file + ":" + std::to_string(line) + ": averaging.window = 0.002 s" + run_part +
+                            length_part + "averaging.window in (0, 0.001] s"),
+            std::string::npos)
+      << chk.output;
+  // The run file of that case (run without the averaging) keeps the window: `average` without --window
+  // refuses it.
+  ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("lw.h5") + "' --threads 1 -q --no-averaging").code, 0);
+  const Result avg = run(dir, "average '" + dir.file("lw.h5") + "' -o '" + dir.file("lw2.h5") + "'");
+  EXPECT_EQ(avg.code, 2) << avg.output;
+  EXPECT_NE(avg.output.find("averaging: the run's averaging.window = 0.002 s" + run_part + " in " + dir.file("lw.h5") +
+                            length_part + "--window in (0, 0.001] s"),
+            std::string::npos)
+      << avg.output;
 }
 
 TEST(Cli, CheckPrintsCountsContactTimeAndMemory) {

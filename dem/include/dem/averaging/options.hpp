@@ -69,6 +69,16 @@ struct Config {
 /// contain the big particle.
 void validate(const Config& c);
 
+/// \brief The refusal of a window longer than the run (c.window_count() == 0), in one wording for a case
+/// file's `averaging.window` and `ssdrag-dem average --window`:
+/// "<value> = W s (N steps) is longer than the run<run> (M steps = T s): no window would be complete;
+/// choose <change> in (0, T] s".
+/// \param value   what holds the window ("averaging.window", "--window")
+/// \param run     the run, after "the run" ("" for the case's own run, " in r.h5" for a run file)
+/// \param change  what the user should change; the caller puts FILE:LINE or "averaging: " in front
+[[nodiscard]] std::string window_longer_than_run(const Config& c, const std::string& value, const std::string& run,
+                                                 const std::string& change);
+
 /// Reads the `[averaging]` keys (window, edges, sample_every, normalization, steady_tolerance, steady_trim,
 /// block_min) from case-file text; absent keys keep their defaults. CaseError naming `file` and the key on a
 /// wrong type or range. Keys it does not know are left to the case parser.
