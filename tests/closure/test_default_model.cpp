@@ -66,10 +66,11 @@ TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
   }
   const double n = static_cast<double>(points().size());
   const double dof = n - static_cast<double>(m.parameters().size());
-  // Measured at the fit: chi2/dof = 1.09, worst |z| = 2.5 (d_b = 5 d_s, fraction 0.03, Delta* = 1.25), in the
-  // sems as fitted (raised to 5 % of omega: with the DEM's own sems chi2/dof is 3.6, data/models/README.md).
-  EXPECT_LT(chi2 / dof, 1.3);
-  EXPECT_LT(worst, 3.0);
+  // Measured at the fit: chi2/dof = 0.38, worst |z| = 1.32 (d_b = 10 d_s, fraction 0.06, Delta* = 1.25), in the
+  // sems as fitted (raised to 5 % of omega: with the DEM's own sems chi2/dof is 1.17, data/models/README.md;
+  // exp_blend, the default before, 1.09 and 2.5 here).
+  EXPECT_LT(chi2 / dof, 0.6);
+  EXPECT_LT(worst, 2.0);
   // The provenance residual is the weighted RMS of the same residuals, as the calibration computed it, and its
   // reduced chi2 the same chi2 per degree of freedom.
   EXPECT_NEAR(m.provenance().residual, std::sqrt(chi2 / n), 1e-8);
@@ -77,8 +78,8 @@ TEST(DefaultModel, ReproducesTheDemPointsWithinTheirErrors) {
   ASSERT_TRUE(m.provenance().reduced_chi2.has_value());
   EXPECT_NEAR(*m.provenance().reduced_chi2, chi2 / dof, 1e-8);
   ASSERT_TRUE(m.provenance().cv_leave_one_run_out.has_value());
-  EXPECT_LT(*m.provenance().cv_leave_one_run_out, 1.6);  // held-out runs predicted within 1.6 sems RMS (1.33)
-  EXPECT_LT(*m.provenance().cv_leave_one_ratio_out, 1.9);  // held-out ratios (1.62)
+  EXPECT_LT(*m.provenance().cv_leave_one_run_out, 1.0);  // held-out runs predicted within 1 sem RMS (0.71)
+  EXPECT_LT(*m.provenance().cv_leave_one_ratio_out, 1.5);  // held-out ratios (1.22)
 }
 
 TEST(DefaultModel, FallsWithCellSizeTowardsAPlateauAndWithFractionAndRatio) {
