@@ -112,10 +112,13 @@ class Filtered final : public CorrectionForm {
   std::span<const double> upper_bounds() const override { return hi_; }
   std::span<const double> initial_guess() const override { return guess_; }
 
+  // omega = 1 - f h = (t + E) / (1 + t) with E = 1 - f = exp(-(D - 1)/lambda) and t = exp(-z): a sum of two
+  // positive terms, so omega keeps its relative precision where f h -> 1 (1 - f h lost all of it there).
   double value(std::span<const double> theta, const CorrectionPoint& x) const override {
-    const double f = 1.0 - std::exp(-(x.delta_star - 1.0) / theta[1]);
+    const double E = std::exp(-(x.delta_star - 1.0) / theta[1]);
     const double z = theta[0] - theta[2] * std::log(x.ratio / ratio_ref) + theta[3] * log_alpha(x.alpha_s);
-    return 1.0 - f / (1.0 + std::exp(-z));
+    const double t = std::exp(-z);
+    return (t + E) / (1.0 + t);
   }
 
   double value_and_gradient(std::span<const double> theta, const CorrectionPoint& x,
@@ -124,13 +127,14 @@ class Filtered final : public CorrectionForm {
     const double E = std::exp(-(x.delta_star - 1.0) / lam);
     const double f = 1.0 - E;
     const double lr = std::log(x.ratio / ratio_ref), la = log_alpha(x.alpha_s);
-    const double h = 1.0 / (1.0 + std::exp(-(theta[0] - theta[2] * lr + theta[3] * la)));
-    const double dh = h * (1.0 - h);  // dh/dz
+    const double t = std::exp(-(theta[0] - theta[2] * lr + theta[3] * la));
+    const double h = 1.0 / (1.0 + t);
+    const double dh = h * (t * h);  // dh/dz = h (1 - h), 1 - h = t h without cancellation
     gradient[0] = -f * dh;
     gradient[1] = h * E * (x.delta_star - 1.0) / (lam * lam);  // -h df/dlambda
     gradient[2] = f * dh * lr;
     gradient[3] = -f * dh * la;
-    return 1.0 - f * h;
+    return (t + E) * h;  // 1 - f h, as in value()
   }
 
   void value_n(std::span<const double> theta, double ratio, std::size_t n, const double* delta_star,

@@ -109,6 +109,19 @@ TEST(CorrectionForms, ShapesTheFormsPromise) {
     EXPECT_GT(w, 0.0);
     EXPECT_LT(w, 1.0);
   }
+  // ... and keeps its relative precision where f h -> 1 (a corner inside the bounds: h_0 = 10, lambda = 0.05,
+  // b_alpha = 5), in the scalar, gradient and batched paths; 40-digit values of 1 - f h.
+  const std::vector<double> corner{10.0, 0.05, 0.0, 5.0};
+  const std::vector<CorrectionPoint> xs{{3.0, 15.0, 0.5}, {2.0, 5.0, 0.3}};
+  const std::vector<double> exact{1.45279773171813788135584080351e-8, 1.88892105008432596777918931974e-7};
+  std::vector<double> grad(4);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    EXPECT_NEAR(f.value(corner, xs[i]), exact[i], 1e-14 * exact[i]) << i;
+    EXPECT_NEAR(f.value_and_gradient(corner, xs[i], grad), exact[i], 1e-14 * exact[i]) << i;
+    double batched = 0.0;
+    f.value_n(corner, xs[i].ratio, 1, &xs[i].delta_star, &xs[i].alpha_s, &batched);
+    EXPECT_NEAR(batched, exact[i], 1e-14 * exact[i]) << i;
+  }
 }
 
 TEST(CorrectionForms, AnalyticGradientMatchesCentralDifferences) {

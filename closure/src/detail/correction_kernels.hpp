@@ -34,15 +34,16 @@ struct PlateauOmega {
   }
 };
 
-/// omega = 1 - (1 - exp(-(D - 1)/lambda)) / (1 + exp(-(z0 + b ln(max(a, floor)/alpha_ref)))).
+/// omega = 1 - (1 - E) / (1 + t) = (t + E) / (1 + t), E = exp(-(D - 1)/lambda),
+/// t = exp(-(z0 + b ln(max(a, floor)/alpha_ref))): two positive terms, no cancellation where omega -> 0.
 struct FilteredOmega {
   double z0, inv_lambda, b_alpha;
   double operator()(double D, double alpha_s) const {
     constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
     const double a = alpha_s > floor ? alpha_s : floor;
-    const double f = 1.0 - fast_exp((1.0 - D) * inv_lambda);
-    const double h = 1.0 / (1.0 + fast_exp(-(z0 + b_alpha * fast_log(a * inv_ref))));
-    return 1.0 - f * h;
+    const double E = fast_exp((1.0 - D) * inv_lambda);
+    const double t = fast_exp(-(z0 + b_alpha * fast_log(a * inv_ref)));
+    return (t + E) / (1.0 + t);
   }
 };
 
