@@ -26,5 +26,10 @@ target_include_directories(ssdrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(ssdrag_dem PUBLIC ssdrag::closure OpenMP::OpenMP_CXX Threads::Threads
                       PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 ZLIB::ZLIB)
 ssdrag_set_warnings(ssdrag_dem)
+# No FMA contraction anywhere in the DEM (and in what includes its headers: the tests, the program): the fast
+# path must do the reference engine's roundings bit for bit, and a seed must place the same stream, whatever
+# the instruction set (-march=native or a target_clones version with FMA would otherwise contract some
+# products into FMAs and not others). The default baseline x86-64 build has no FMA, so this costs it nothing.
+target_compile_options(ssdrag_dem PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake OPTIONAL)

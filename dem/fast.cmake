@@ -7,11 +7,11 @@ list(APPEND SSDRAG_DEM_FAST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/fast_si
      ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/small_grid.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_ahead.cpp)
 # The per-step kernels are compiled for AVX-512, AVX2 and baseline (target_clones); without FMA contraction
-# all three do the reference engine's roundings.
+# (the whole library: dem/CMakeLists.txt) all three do the reference engine's roundings.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/fast/active_kernels.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/fast_simulation.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/free_flight_catch_up.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/later_sampler.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/small_grid.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_ahead.cpp
-                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -13,11 +13,8 @@ set(SSDRAG_DEM_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io/run_reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io/run_writer.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io/run_driver.cpp)
-# The stream placements promise the same positions on every platform: no FMA contraction (-march=native, or
-# aarch64, would contract a*b+c and move every sphere by rounding).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/case/stream.cpp
-                            ${CMAKE_CURRENT_SOURCE_DIR}/src/case/relaxed_stream.cpp
-                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The stream placements promise the same positions on every platform: the library is compiled without FMA
+# contraction (dem/CMakeLists.txt; -march=native, or aarch64, would contract a*b+c and move every sphere).
 # The version stored in run files (used when closure's ssdrag/version.hpp does not exist).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/run_driver.cpp
   PROPERTIES COMPILE_DEFINITIONS "SSDRAG_DEM_VERSION=\"${PROJECT_VERSION}\"")

@@ -2,7 +2,8 @@
 # Fresh Debian 12 machine -> installed dependencies -> Release build -> the main job or the test suite.
 #   bash tools/bootstrap.sh main   install, build, run the main job (tools/main_job.sh)
 #   bash tools/bootstrap.sh test   install, build, run the whole CTest suite, then the threaded parts
-#                                  under ThreadSanitizer (a second build in BUILD-tsan)
+#                                  under ThreadSanitizer (a second build in BUILD-tsan), then the same-bits
+#                                  checks in a -march=native build (BUILD-native) and across x86-64 levels
 # Environment: SSDRAG_BUILD_DIR (default build), SSDRAG_JOBS (default: all cores; the main job also runs
 # that many DEM runs at a time).
 set -euo pipefail
@@ -51,3 +52,15 @@ TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" setarch "$(uname -m)" -R 
   ctest --test-dir "$tsan" --output-on-failure -j "$jobs" \
   --timeout 600 --no-tests=error \
   -R '^(AveragingWorker|Averager|BackgroundFiles|H5Chunks|FastPath\.BuildsFoundAhead|BuildAhead\.|Cli\.TwoThreads|Cli\.SigtermOnTwoThreads)'
+# The same bits on every instruction set: the DEM's fast path against its reference engine and the stream
+# placements' golden hashes in a -march=native build (FMA, AVX-512 here), and the closure's batched kernels
+# compiled for baseline x86-64, x86-64-v3 and -v4 against the multiversioned library (x86-64 only).
+native=${build%/}-native
+cmake -S . -B "$native" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSSDRAG_NATIVE=ON -DSSDRAG_BUILD_BENCHMARKS=OFF \
+  -DSSDRAG_BUILD_CALIBRATE=OFF > /dev/null
+cmake --build "$native" -j "$jobs" --target test_dem_fast test_dem_case test_closure
+native_suites='FastPath|CaseFile|CaseFileErrors|Stream|RelaxedStream|BuildCase'  # the three binaries' suites
+native_suites+='|RadialDistribution|Syamlal|CorrectionForms|Corrected|ModelFile|AtomicFile|Coverage'
+native_suites+='|CorrectionModelCoverage|CoveredCells|ModelFileCoverage|CApi|FastMath|DefaultModel'
+ctest --test-dir "$native" --output-on-failure -j "$jobs" --timeout 600 --no-tests=error -R "^($native_suites)\."
+if [ "$(uname -m)" = x86_64 ]; then sh benchmarks/closure/isa_bits.sh "$build"; fi
