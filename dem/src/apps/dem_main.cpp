@@ -58,7 +58,9 @@ int info(const std::string& path) {
 
 int main(int argc, char** argv) {
   CLI::App app{"ssdrag-dem: the internal DEM of ssdrag (stream of small spheres past fixed big ones)"};
-  app.require_subcommand(1);
+  // At most one command: a missing one is reported after parsing with the list of commands, as the other two
+  // programs do (CLI11's own "A subcommand is required" names none).
+  app.require_subcommand(0, 1);
   app.set_version_flag("--version", ssdrag::dem::io::software_version());
 
   ssdrag::dem::io::RunOptions run_opts;
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
   if (ssdrag::apps::reject_unknown_command(app, "ssdrag-dem", argc, argv)) return exit_case;
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) throw CLI::RequiredError("a command (run, check, average, info)");
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints the help, the version or the error
     return code == 0 ? 0 : exit_case;

@@ -109,6 +109,10 @@ TEST(Cli, MissingCaseFileAndBadUsage) {
                                 "see ssdrag-dem --help)"),
             std::string::npos)
       << unknown.output;
+  // No command at all: named like the other two programs do (a command (...) is required).
+  const Result none = run(dir, "");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.output.find("a command (run, check, average, info) is required"), std::string::npos) << none.output;
   EXPECT_EQ(run(dir, "--help").code, 0);
 }
 
