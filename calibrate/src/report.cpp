@@ -205,9 +205,16 @@ std::string sem_floor_summary(const Dataset& data, const Calibration& cal) {
   std::ostringstream os;
   os << "The sem floor raised " << raised << " of " << data.points.size() << " points' sems; with the measured sems "
      << f.name() << " has chi2 = " << fmt(chi2) << ", chi2/dof = " << fmt(chi2 / dof)
-     << " (against " << fmt(f.reduced_chi2) << " as fitted): "
-     << (2 * raised > data.points.size() ? "the floor acts as a model-discrepancy term on most points."
-                                         : "the floor matters on a few points.");
+     << " (against " << fmt(f.reduced_chi2) << " as fitted): ";
+  // Beyond 3 standard deviations of chi2/dof (sqrt(2/dof)) the form misses the points by more than their own
+  // errors, and a floor that raised most sems stands in for that misfit; within it, the floor is the larger.
+  if (chi2 / dof > 1.0 + 3.0 * std::sqrt(2.0 / dof)) {
+    os << (2 * raised > data.points.size() ? "the floor acts as a model-discrepancy term on most points."
+                                           : "the floor matters on a few points.");
+  } else {
+    os << "the fit is within the measured errors, so the floor is larger than the misfit and only keeps the most "
+          "precise points from dominating.";
+  }
   return os.str();
 }
 

@@ -350,7 +350,9 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   EXPECT_EQ(rows, 2u * 3u * 60u);
 }
 
-// A sem floor that raises every sem: the summary says so, with the chi2 of the measured sems (larger).
+// A sem floor that raises every sem: the summary says so, with the chi2 of the measured sems (larger), and
+// tells a floor standing in for a misfit (constant fitted to filtered data) from one larger than the misfit
+// (the form the data were drawn from).
 TEST(Report, SemFloorSummaryGivesTheMeasuredChi2) {
   ExclusionRules rules;
   rules.sem_floor_relative = 0.2;  // far above the synthetic runs' 5 % window noise
@@ -370,7 +372,13 @@ TEST(Report, SemFloorSummaryGivesTheMeasuredChi2) {
   expect << std::setprecision(4) << chi2 / dof;
   EXPECT_NE(s.find("chi2/dof = " + expect.str()), std::string::npos) << s << " (expected " << expect.str() << ")";
   EXPECT_GT(chi2 / dof, cal.best().fit.reduced_chi2);
-  EXPECT_NE(s.find("model-discrepancy"), std::string::npos) << s;
+  EXPECT_LT(chi2 / dof, 1.0 + 3.0 * std::sqrt(2.0 / dof));  // the true form: within the measured errors
+  EXPECT_NE(s.find("the floor is larger than the misfit"), std::string::npos) << s;
+  EXPECT_EQ(s.find("model-discrepancy"), std::string::npos) << s;
+  FitSpec wrong = spec;
+  wrong.forms = {"constant"};
+  const std::string misfit = sem_floor_summary(data, calibrate(data, wrong));
+  EXPECT_NE(misfit.find("model-discrepancy"), std::string::npos) << misfit;
   // No floor: nothing to say.
   const Dataset plain = build_dataset(make_synthetic_runs(test::filtered_spec(36)), {});
   EXPECT_EQ(sem_floor_summary(plain, calibrate(plain, spec)), "");

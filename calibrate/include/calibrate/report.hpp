@@ -62,8 +62,10 @@ std::string ranking_table(const Calibration& cal);
 /// n = 9 <= p + 1 = 9)" -- the criterion, the forms best first, and why a form without a score is last.
 std::string ranking_summary(const Calibration& cal);
 
-/// When a sem floor raised sems: how many, and the best form's chi2/dof with the measured sems (the floor then
-/// stands for a model discrepancy, and chi2/dof near 1 is partly its doing). Empty when nothing was raised.
+/// When a sem floor raised sems: how many, the best form's chi2/dof with the measured sems, and what the floor
+/// does -- stands for a model discrepancy when that chi2/dof exceeds 1 + 3 sqrt(2/dof) (chi2/dof near 1 as
+/// fitted is then partly its doing), else only keeps the most precise points from dominating. Empty when
+/// nothing was raised.
 std::string sem_floor_summary(const Dataset& data, const Calibration& cal);
 
 }  // namespace ssdrag::calibrate
