@@ -269,7 +269,7 @@ contains
     call finish(c_model_set_policy(model%ptr, int(policy, c_int)), ierr)
   end subroutine
 
-  !> The model's correction form, e.g. "exp_blend" ("" on failure).
+  !> The model's correction form, e.g. "exp_blend_coupled" ("" on failure).
   subroutine ssdrag_model_form(model, name, ierr)
     type(ssdrag_model_t), intent(in) :: model
     character(len=:), allocatable, intent(out) :: name

@@ -48,16 +48,27 @@ std::string write_file_atomically_or_say_why(const std::filesystem::path& path, 
     std::filesystem::remove(tmp, ignored);
     return failed + step + " " + quoted(tmp) + ": " + std::strerror(err);
   };
+  // errno is read into `err` before give_up's string argument is built (an allocation may change it).
   for (std::size_t done = 0; done < bytes.size();) {
     const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (w < 0 && errno == EINTR) continue;
-    if (w < 0) return give_up("writing the temporary file", errno, true);
+    if (w <= 0) {  // 0 bytes for a non-empty request would loop for ever: an I/O error
+      const int err = w < 0 ? errno : EIO;
+      return give_up("writing the temporary file", err, true);
+    }
     done += static_cast<std::size_t>(w);
   }
-  if (::fsync(fd) != 0) return give_up("flushing the temporary file", errno, true);  // durable before visible
-  if (::close(fd) != 0) return give_up("closing the temporary file", errno, false);
+  if (::fsync(fd) != 0) {  // durable before it becomes visible
+    const int err = errno;
+    return give_up("flushing the temporary file", err, true);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    return give_up("closing the temporary file", err, false);
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return give_up("cannot rename into place the temporary file", errno, false);
+    const int err = errno;
+    return give_up("renaming into place the temporary file", err, false);
   }
   sync_directory_of(path);
   return {};

@@ -1,6 +1,7 @@
 // The one atomic whole-file writer (ssdrag/detail/atomic_file.hpp): content, replacement, and failures that
 // name the file and the system's reason, throw the caller's error type and leave no temporary behind.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -21,7 +22,9 @@ namespace fs = std::filesystem;
 
 /// A fresh directory for one test, removed at the end.
 struct ScratchDir {
-  explicit ScratchDir(const std::string& name) : path(fs::temp_directory_path() / ("ssdrag_atomic_" + name)) {
+  // The process id in the name: two builds' suites may run at once.
+  explicit ScratchDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("ssdrag_atomic_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path);
     fs::create_directories(path);
   }
