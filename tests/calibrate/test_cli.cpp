@@ -215,3 +215,23 @@ TEST(CommandLine, FiguresFailureIsDecoded) {
   EXPECT_TRUE(fs::exists(dir / "m.toml"));
   EXPECT_TRUE(fs::exists(dir / "figfail/points.csv"));
 }
+
+// `report` says how many points the model covers, and what it does at the others only when there are others.
+TEST(CommandLine, ReportNamesTheUncoveredPointsOnlyWhenThereAreSome) {
+  const fs::path dir = test::scratch("cli_covers");
+  write_runs(dir);
+  ASSERT_EQ(run(dir, "fit " + runs + quick + " -o all.toml").code, 0);
+  ASSERT_EQ(run(dir, "fit " + runs + quick + " --delta-max 2.0 -o small.toml").code, 0);  // Delta* <= 2 only
+  const auto covers_line = [](const std::string& output) {
+    const std::size_t at = output.find("the model covers ");
+    return at == std::string::npos ? std::string() : output.substr(at, output.find('\n', at) - at);
+  };
+  const Result all = run(dir, "report all.toml " + runs + " --no-figures --out rep_all");
+  ASSERT_EQ(all.code, 0) << all.output;
+  EXPECT_EQ(covers_line(all.output), "the model covers 15 of the 15 points") << all.output;
+  const Result small = run(dir, "report small.toml " + runs + " --no-figures --out rep_small");
+  ASSERT_EQ(small.code, 0) << small.output;
+  EXPECT_EQ(covers_line(small.output),
+            "the model covers 9 of the 15 points; at the others its omega is an extrapolation or clamped to its box")
+      << small.output;
+}

@@ -240,7 +240,9 @@ int main(int argc, char** argv) {
       for (const cal::DataPoint& p : data.points) covered += model.covers(p.x) ? 1 : 0;
       std::cout << "the model covers " << covered << " of the " << data.points.size() << " points"
                 << (model.coverage() ? "" : " (it has no [coverage]: its whole validity box counts)")
-                << "; at the others its omega is an extrapolation or clamped to its box\n";
+                << (covered < data.points.size() ? "; at the others its omega is an extrapolation or clamped to its box"
+                                                 : "")
+                << "\n";
       std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
       return st.figures_ok || no_figures ? 0 : exit_figures;
     }
