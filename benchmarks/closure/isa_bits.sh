@@ -12,7 +12,17 @@ KERNELS="syamlal corrected correction_kernels correction_forms"
 c++ -O2 -std=c++20 -I$S/closure/include -I$B/closure/include $S/benchmarks/closure/isa_bits.cpp \
   -L$B/closure -lssdrag -o $T/isa_bits
 LD_LIBRARY_PATH=$B/closure $T/isa_bits > $T/multiversioned.txt
-for isa in default v3 v4; do
+# The levels this CPU can run (glibc's loader knows: "x86-64-v4 (supported, searched)"); a level it cannot run
+# is skipped and said so, not failed.
+levels=default
+for v in v3 v4; do
+  if /lib64/ld-linux-x86-64.so.2 --help 2>/dev/null | grep -q "x86-64-$v (supported"; then
+    levels="$levels $v"
+  else
+    echo "isa_bits: this CPU cannot run x86-64-$v: not compared"
+  fi
+done
+for isa in $levels; do
   mkdir -p $T/$isa
   case $isa in default) M="" ;; v3) M="-march=x86-64-v3" ;; v4) M="-march=x86-64-v4" ;; esac
   for f in $KERNELS; do
@@ -25,9 +35,14 @@ for isa in default v3 v4; do
     -ltomlplusplus
   LD_LIBRARY_PATH=$T/$isa $T/isa_bits > $T/$isa.txt
 done
-md5sum $T/multiversioned.txt $T/default.txt $T/v3.txt $T/v4.txt
-if cmp -s $T/default.txt $T/v3.txt && cmp -s $T/v3.txt $T/v4.txt && cmp -s $T/v4.txt $T/multiversioned.txt; then
-  echo "same bits at every ISA level"; rm -rf $T
+same=yes
+for isa in $levels; do
+  md5sum $T/$isa.txt
+  cmp -s $T/$isa.txt $T/multiversioned.txt || same=no
+done
+md5sum $T/multiversioned.txt
+if [ $same = yes ]; then
+  echo "same bits at every ISA level ($levels, multiversioned)"; rm -rf $T
 else
   echo "DIFFERENT bits (outputs kept in $T)"; exit 1
 fi

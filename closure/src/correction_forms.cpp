@@ -113,7 +113,7 @@ class Filtered final : public CorrectionForm {
   std::span<const double> initial_guess() const override { return guess_; }
 
   // omega = 1 - f h = (t + E) / (1 + t) with E = 1 - f = exp(-(D - 1)/lambda) and t = exp(-z): a sum of two
-  // positive terms, so omega keeps its relative precision where f h -> 1 (1 - f h lost all of it there).
+  // positive terms, so omega keeps its relative precision where f h -> 1 (1 - f h lost ~8 digits there).
   double value(std::span<const double> theta, const CorrectionPoint& x) const override {
     const double E = std::exp(-(x.delta_star - 1.0) / theta[1]);
     const double z = theta[0] - theta[2] * std::log(x.ratio / ratio_ref) + theta[3] * log_alpha(x.alpha_s);
