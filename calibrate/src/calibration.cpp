@@ -45,7 +45,14 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
   const std::vector<Observation> obs = observations_of(data.points);
   Calibration cal;
   cal.rank_by = spec.rank_by;
+  // With every registered form asked for, a form with more parameters than the data can fix (fit_form needs
+  // p + 1 points) is left out and named; a form asked for by name is fitted, or its error stops the fit.
+  std::vector<std::string> too_few;
   for (const CorrectionForm* f : forms) {
+    if (spec.forms.empty() && obs.size() <= f->parameter_count()) {
+      too_few.push_back(std::string(f->name()) + " (" + std::to_string(f->parameter_count()) + " parameters)");
+      continue;
+    }
     FormOutcome out;
     const FitOptions opt = spec.options_for(f->name());
     out.fit = fit_form(*f, obs, opt);
@@ -56,6 +63,14 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
     BootstrapOptions bo = spec.bootstrap;
     out.bootstrap = block_bootstrap(data, out.fit, opt, bo);
     cal.ranked.push_back(std::move(out));
+  }
+  if (cal.ranked.empty()) {
+    throw FitError("no registered form can be fitted to " + std::to_string(obs.size()) +
+                   " data points (each needs one more point than its parameters; more runs or CV edges)");
+  }
+  if (!too_few.empty()) {
+    cal.rank_note = "not fitted, more parameters than " + std::to_string(obs.size()) + " points can fix:";
+    for (std::size_t i = 0; i < too_few.size(); ++i) cal.rank_note += (i == 0 ? " " : ", ") + too_few[i];
   }
   double min_aic = std::numeric_limits<double>::infinity();
   for (const auto& o : cal.ranked) min_aic = std::min(min_aic, o.fit.aic);
@@ -69,7 +84,8 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
       if (cv_of(o).available) most_predicted = std::max(most_predicted, cv_of(o).n_predicted);
     }
     if (most_predicted == 0) {
-      cal.rank_note = to_string(cal.rank_by) + " was asked for but cross-validation is not available for any form "
+      cal.rank_note += std::string(cal.rank_note.empty() ? "" : "; ") + to_string(cal.rank_by) +
+                       " was asked for but cross-validation is not available for any form "
                       "(it needs two or more runs/ratios, and folds with more training points than parameters); "
                       "ranked by aic instead";
       cal.rank_by = RankBy::aic;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -182,6 +183,32 @@ TEST(Calibration, AFitTheClosureWouldRefuseRanksLastAndIsMarked) {
   spec.forms = {"exp_plateau"};
   const Calibration only = calibrate(data, spec);
   EXPECT_FALSE(only.best().unusable.empty());
+}
+
+// Every registered form asked for (no forms named): a form with as many parameters as points or more
+// (exp_blend_coupled, 10, on nine points) is left out and named, the others fitted and ranked; named, it stops
+// the fit with the FitError that says why.
+TEST(Calibration, EveryFormLeavesOutAFormWithMoreParametersThanPoints) {
+  const Dataset data = nine_points();
+  ASSERT_EQ(data.points.size(), 9u);
+  FitSpec spec = quick_spec();
+  spec.bootstrap.replicates = 0;
+  spec.cross_validation = false;
+  const Calibration cal = calibrate(data, spec);  // spec.forms empty: every registered form
+  std::vector<std::string> fitted;
+  for (const FormOutcome& o : cal.ranked) fitted.push_back(o.fit.name());
+  std::sort(fitted.begin(), fitted.end());
+  EXPECT_EQ(fitted, (std::vector<std::string>{"constant", "exp_blend", "exp_plateau", "filtered", "power_plateau"}));
+  EXPECT_NE(cal.rank_note.find("not fitted, more parameters than 9 points can fix: exp_blend_coupled (10 parameters)"),
+            std::string::npos) << cal.rank_note;
+  spec.forms = {"exp_blend_coupled"};
+  try {
+    (void)calibrate(data, spec);
+    FAIL() << "a named form with too few points must stop the fit";
+  } catch (const FitError& e) {
+    EXPECT_NE(std::string(e.what()).find("'exp_blend_coupled' has 10 parameters but only 9 data points"),
+              std::string::npos) << e.what();
+  }
 }
 
 // D4: under aicc a form with n <= p + 1 ranks last (its AICc is infinite), it does not win with the plain AIC.

@@ -35,7 +35,9 @@ struct Calibration {
 };
 
 /// Fits spec.forms (every registered form when empty) to `data`. Throws FitError (e.g. too few points for a
-/// form's parameters, naming the form), SpecError for an unknown form (listing the valid names).
+/// named form's parameters, naming the form), SpecError for an unknown form (listing the valid names). With
+/// every registered form, those with as many parameters as points or more are left out, named in rank_note
+/// (FitError only when no form is left).
 /// A form whose criterion is undefined ranks last, after every form that has one (and such forms by AIC),
 /// with a rank_note naming it: under aicc a form with n <= p + 1 (AICc infinite); under cv_* a form whose
 /// cross-validation predicted fewer held-out points than another form's (folds skipped for too few training
