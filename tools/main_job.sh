@@ -14,7 +14,8 @@
 # data/cases for the paper's three full cases. Runs resume where they stopped: rerun the same command.
 # Relative BUILD_DIR, CAMPAIGN and OUT_DIR are taken from where the command is given, else (if nothing is
 # there) from the repository root.
-# Output: OUT_DIR, default out/<campaign>/ (run files, model.toml, report/, figures/). The DEM runs of a campaign run
+# Output: OUT_DIR, default out/<campaign>/ in the repository for its own campaigns, in the directory the command
+# is given from for any other (run files, model.toml, report/, figures/). The DEM runs of a campaign run
 # side by side, the longest expected first (tools/order_runs.py): SSDRAG_JOBS runs at once (default: as many
 # as cores, at most the runs to do), each with SSDRAG_THREADS threads (default: cores / jobs); with more than
 # one job each run's progress goes to OUT_DIR/<case>.log.
@@ -32,16 +33,23 @@ if [ -n "${1:-}" ]; then build=$(from_caller "$1"); fi
 if [ -n "${2:-}" ]; then campaign=$(from_caller "$2"); fi
 campaign=${campaign%/}
 name=$(basename "$campaign")
-out=out/$name
+[ -d "$campaign" ] || { echo "main job: $campaign: no such campaign directory" >&2; exit 2; }
+repo=$(pwd -P)
+campaign_path=$(realpath "$campaign")
+# The repository's own campaigns write into its out/; a user's campaign elsewhere next to where the command is
+# given, so that the repository is not written into and two campaigns of one name do not meet.
+case "$campaign_path/" in
+  "$repo"/*) out=out/$name ;;
+  *) out=$caller/out/$name ;;
+esac
 if [ -n "${3:-}" ]; then
   case "$3" in /*) out=$3 ;; *) out=$caller/$3 ;; esac  # a new output directory: from the caller's directory
 fi
-[ -d "$campaign" ] || { echo "main job: $campaign: no such campaign directory" >&2; exit 2; }
 
 shopt -s nullglob
 cases=()
 for f in "$campaign"/*.toml; do [ "$(basename "$f")" = fit.toml ] || cases+=("$f"); done
-[ "$name" = cases ] && cases=("$campaign"/paper_db*.toml)
+[ "$campaign_path" = "$repo/data/cases" ] && cases=("$campaign"/paper_db*.toml)
 # The campaign's fit options (ssdrag-calibrate's fit spec) live with it in fit.toml; without one, those of
 # data/campaigns/reference/fit.toml: seed 1, each sem raised to at least 5 % of its omega, CVs as wide as the
 # stream or wider excluded. `selection` (which points, with which errors) serves the fit and the report alike.
@@ -148,21 +156,25 @@ echo "== calibration: ${#runs[@]} run files -> $out/model.toml"
 "$build/calibrate/ssdrag-calibrate" fit "${runs[@]}" -o "$out/model.toml" --report "$out/report" \
   --models-dir "$out/models" "${fit_options[@]}" --campaign "$name"
 
-if [ "$name" = reference ]; then
+if [ "$campaign_path" = "$repo/data/campaigns/reference" ]; then
   echo "== the fit against the model built into the closure (data/models/default.toml)"
   python3 tools/default_model.py compare "$out" | sed 's/^/   /' || echo "   (to build this fit in: python3 tools/default_model.py install $out, then rebuild)"
 else
-  echo "== the built-in default model (data/models/default.toml) on these runs -> $out/default_model/summary.md"
+  # The model built into this build's closure library (data/models/default.toml unless the build was
+  # configured with another -DSSDRAG_DEFAULT_MODEL_FILE), as the library itself gives it.
+  "$build/closure/ssdrag-closure" model > "$out/built_in_model.toml"
+  echo "== the closure's built-in default model ($out/built_in_model.toml) on these runs -> $out/default_model/summary.md"
   # with the campaign's own exclusions and sem floor, as its fit
-  "$build/calibrate/ssdrag-calibrate" report data/models/default.toml "${runs[@]}" --out "$out/default_model" "${selection[@]}" \
-    > "$out/default_model.log" 2>&1 || { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }
+  "$build/calibrate/ssdrag-calibrate" report "$out/built_in_model.toml" "${runs[@]}" --out "$out/default_model" \
+    "${selection[@]}" > "$out/default_model.log" 2>&1 ||
+    { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }
   awk -F'|' -v summary="$out/default_model/summary.md" \
     '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/n = %s on these runs (%s)\n", $3, $6, summary; exit}' \
     "$out/default_model.log"
   grep -m1 '^the model covers' "$out/default_model.log" | sed 's/^the model/   it/' || true
 fi
 
-echo "== the closure with the fitted model ($out/model.toml)"
+echo "== the closure with the fitted model ($out/model.toml), for the paper's glass mixtures (ssdrag-closure table)"
 "$build/closure/ssdrag-closure" table --model "$out/model.toml"
 
 if /usr/bin/python3 -c "import h5py, matplotlib" 2>/dev/null; then

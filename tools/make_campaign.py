@@ -103,7 +103,9 @@ def main(argv):
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    print(f"wrote {a.output}: {len(names)} cases and fit.toml; run: bash tools/main_job.sh build {a.output}")
+    # Paths that work from any directory (the main job's output then goes to ./out/<campaign>/ from here).
+    print(f"wrote {a.output}: {len(names)} case{'' if len(names) == 1 else 's'} and fit.toml; run: "
+          f"bash {ROOT / 'tools/main_job.sh'} {ROOT / 'build'} {Path(a.output).resolve()}")
     return 0
 
 
