@@ -194,8 +194,8 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
   }
 
   const toml::table& prov = r.table(root, "provenance");
-  r.only_keys(prov, "provenance", {"campaign", "software_version", "residual", "created", "note", "runs", "points",
-                                   "reduced_chi2", "cv_leave_one_run_out", "cv_leave_one_ratio_out"});
+  r.only_keys(prov, "provenance", {"campaign", "software_version", "residual", "created", "note", "runs", "materials",
+                                   "points", "reduced_chi2", "cv_leave_one_run_out", "cv_leave_one_ratio_out"});
   Provenance p;
   p.campaign = r.string(prov, "provenance", "campaign", true);
   p.software_version = r.string(prov, "provenance", "software_version", true);
@@ -215,15 +215,20 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
     if (!v || *v < 0) r.fail("provenance.points", "must be an integer >= 0");
     p.points = static_cast<std::size_t>(*v);
   }
-  if (const toml::node* runs = prov.get("runs")) {
-    const toml::array* a = runs->as_array();
-    if (a == nullptr) r.fail("provenance.runs", "must be an array of strings");
+  auto optional_strings = [&](const char* key, std::vector<std::string>& out) {
+    const toml::node* n = prov.get(key);
+    if (n == nullptr) return;
+    const std::string full = std::string("provenance.") + key;
+    const toml::array* a = n->as_array();
+    if (a == nullptr) r.fail(full, "must be an array of strings");
     for (std::size_t i = 0; i < a->size(); ++i) {
       const auto s = a->get(i)->value<std::string>();
-      if (!s) r.fail("provenance.runs", "entry " + std::to_string(i) + " is not a string");
-      p.runs.push_back(*s);
+      if (!s) r.fail(full, "entry " + std::to_string(i) + " is not a string");
+      out.push_back(*s);
     }
-  }
+  };
+  optional_strings("runs", p.runs);
+  optional_strings("materials", p.materials);
   try {
     return CorrectionModel(*form, std::move(theta), box, std::move(p), std::move(covariance), std::move(coverage));
   } catch (const InvalidArgument& e) {
@@ -278,6 +283,11 @@ std::string format_model(const CorrectionModel& model) {
     toml::array runs;
     for (const auto& s : p.runs) runs.push_back(s);
     pr.insert("runs", runs);
+  }
+  if (!p.materials.empty()) {
+    toml::array materials;
+    for (const auto& s : p.materials) materials.push_back(s);
+    pr.insert("materials", materials);
   }
   if (p.points) pr.insert("points", static_cast<int64_t>(*p.points));
   if (p.reduced_chi2) pr.insert("reduced_chi2", *p.reduced_chi2);

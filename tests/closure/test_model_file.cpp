@@ -60,6 +60,18 @@ TEST(ModelFile, ParsesAValidFile) {
   EXPECT_EQ(m.provenance().residual, 1.5);
   EXPECT_FALSE(m.provenance().points.has_value());  // the fit-quality keys are optional
   EXPECT_FALSE(m.provenance().reduced_chi2.has_value());
+  EXPECT_TRUE(m.provenance().materials.empty());  // also optional: model files older than that key lack it
+}
+
+// The runs' materials: optional (older files load without them), a list of strings, kept in order.
+TEST(ModelFile, MaterialsAreAnOptionalListOfStrings) {
+  const std::string base = replace(kValid, "residual = 1.5\n",
+                                   "residual = 1.5\nmaterials = [\"big=sand{density=2650.0}\", \"big=glass\"]\n");
+  const CorrectionModel m = parse_model(base, "materials.toml");
+  EXPECT_EQ(m.provenance().materials, (std::vector<std::string>{"big=sand{density=2650.0}", "big=glass"}));
+  expect_error(replace(base, "materials = [\"big=sand{density=2650.0}\", \"big=glass\"]", "materials = \"big=sand\""),
+               "provenance.materials': must be an array of strings");
+  expect_error(replace(base, "\"big=glass\"", "2650.0"), "provenance.materials': entry 1 is not a string");
 }
 
 TEST(ModelFile, FitQualityKeysAreCheckedByName) {
@@ -75,7 +87,9 @@ TEST(ModelFile, FitQualityKeysAreCheckedByName) {
 
 TEST(ModelFile, RoundTripsExactly) {
   Provenance p{"campaign \"quoted\"", "0.1.0", "2026-12-13T00:00:00Z", "a note\nwith a newline", 0.123456789012345678,
-               {"run_r5.h5 sha256:abc", "run_r10.h5 sha256:def"}, {}, {}, {}, {}};
+               {"run_r5.h5 sha256:abc", "run_r10.h5 sha256:def"},
+               {"big=glass{density=2500.0};stream=glass{density=2500.0};contact={friction=0.15}", "say \"sand\""},
+               {}, {}, {}, {}};
   ValidityBox box;
   box.delta_star = {1.0, 3.0000000000000004};
   box.ratio = {5.0, 15.0};
@@ -101,11 +115,27 @@ TEST(ModelFile, RoundTripsExactly) {
   EXPECT_EQ(r.provenance().created, p.created);
   EXPECT_EQ(r.provenance().residual, p.residual);
   EXPECT_EQ(r.provenance().runs, p.runs);
+  EXPECT_EQ(r.provenance().materials, p.materials);
   EXPECT_EQ(r.provenance().points, p.points);
   EXPECT_EQ(r.provenance().reduced_chi2, p.reduced_chi2);
   EXPECT_EQ(r.provenance().cv_leave_one_run_out, p.cv_leave_one_run_out);
   EXPECT_FALSE(r.provenance().cv_leave_one_ratio_out.has_value());
   EXPECT_EQ(r.omega({2.0, 10.0, 0.1}), m.omega({2.0, 10.0, 0.1}));
+}
+
+// A model without materials (hand-written, or built in C++ without them) writes no key and reads back so.
+TEST(ModelFile, RoundTripsWithoutMaterials) {
+  Provenance p;
+  p.campaign = "hand-made";
+  p.software_version = "0.1.0";
+  ValidityBox box;
+  box.delta_star = {1.0, 3.0};
+  box.ratio = {5.0, 15.0};
+  box.alpha_s = {0.05, 0.2};
+  const CorrectionModel m(correction_form("constant"), {1.0}, box, p);
+  const std::string text = format_model(m);
+  EXPECT_EQ(text.find("materials"), std::string::npos) << text;
+  EXPECT_TRUE(parse_model(text, "no_materials.toml").provenance().materials.empty());
 }
 
 TEST(ModelFile, DefaultModelIsTheFileUnderData) {

@@ -88,6 +88,10 @@ struct Provenance {
   std::string note;              ///< anything a reader must know (e.g. "uncalibrated placeholder")
   double residual = 0.0;         ///< fit residual: weighted RMS of (omega_fit - omega_data) / sem [-]
   std::vector<std::string> runs; ///< run files (with case hashes) the fit used
+  /// The distinct material descriptions of those runs, as ssdrag-calibrate reads them (the cases' particle
+  /// materials and contact law): one entry when the runs agree, more only for a fit that allowed mixed
+  /// materials. Empty when not known (hand-written models, older model files).
+  std::vector<std::string> materials;
   // How good the fit is, for programs comparing models (empty when not known, e.g. a hand-written model):
   std::optional<std::size_t> points;           ///< data points fitted
   std::optional<double> reduced_chi2;          ///< chi^2 / (points - parameters)
