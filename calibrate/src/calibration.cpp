@@ -158,6 +158,7 @@ CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, cons
   prov.created = utc_now();
   prov.residual = outcome.fit.weighted_rms;
   prov.runs = data.provenance_runs();
+  prov.materials = data.materials();  // a model for sand says so, not only through its campaign's name
   prov.points = outcome.fit.n;
   if (std::isfinite(outcome.fit.reduced_chi2)) prov.reduced_chi2 = outcome.fit.reduced_chi2;
   if (outcome.cv_run.available && std::isfinite(outcome.cv_run.weighted_rms)) {

@@ -401,6 +401,25 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       md << "| `" << run.path << "` | `" << run.case_hash.substr(0, 19) << "…` | " << fmt(run.d_small_m) << " | "
          << fmt(run.d_big_m) << " | " << fmt(run.ratio()) << " | " << run.metadata_source << " | " << np << " |\n";
     }
+    {  // one line per distinct material description, as a fit's model file records them
+      const std::vector<std::string> materials = data.materials();
+      if (materials.empty()) {
+        md << "\nMaterials: the run files do not say.\n";
+      } else {
+        md << "\nMaterials"
+           << (materials.size() == 1
+                   ? " (the same in every run):"
+                   : ": " + std::to_string(materials.size()) +
+                         " different descriptions (runs of different materials were allowed):")
+           << "\n\n";
+        for (const std::string& m : materials) {
+          const auto runs = std::count_if(data.runs.begin(), data.runs.end(), [&](const RunData& r) {
+            return (r.materials.empty() ? std::string(unknown_materials) : r.materials) == m;
+          });
+          md << "- `" << m << "` (" << runs << (runs == 1 ? " run" : " runs") << ")\n";
+        }
+      }
+    }
     {
       const Coverage& c = coverage;
       md << "\n### Coverage\n\nThe points do not fill the box. Per Delta* the range of <alpha_s> and r they "

@@ -116,6 +116,56 @@ TEST(Calibration, ModelFileRoundTripsThroughTheClosure) {
   }
 }
 
+// The model file says which materials it is for: the runs' description (here from their case text, as of a
+// DEM run), and every distinct one of a fit that allowed mixed materials.
+TEST(Calibration, ModelFileRecordsTheRunsMaterials) {
+  const auto dir = test::scratch("model_materials");
+  SyntheticSpec sand_spec = test::filtered_spec(37);
+  sand_spec.material = "sand";
+  RunWriteOptions case_text_only;  // diameters and materials from the case text only, as in a DEM run file
+  case_text_only.diameter_attributes = false;
+  std::vector<std::string> paths;
+  for (const RunData& run : make_synthetic_runs(sand_spec)) {
+    paths.push_back((dir / run.path).string());
+    write_run_file(run, paths.back(), case_text_only);
+  }
+  FitSpec spec = quick_spec();
+  spec.forms = {"filtered"};
+  spec.bootstrap.replicates = 0;
+  spec.cross_validation = false;
+  const Dataset sand = load_dataset(paths, {});
+  ASSERT_EQ(sand.runs.front().metadata_source, "case TOML ([big].diameter, [stream].diameter)");
+  const ssdrag::CorrectionModel model = make_model(calibrate(sand, spec).best(), sand, spec);
+  ssdrag::save_model(model, dir / "sand.toml");
+  const std::vector<std::string> materials = ssdrag::load_model(dir / "sand.toml").provenance().materials;
+  ASSERT_EQ(materials.size(), 1u);
+  EXPECT_EQ(materials.front(), sand.runs.front().materials);
+  EXPECT_EQ(materials.front().find("big=sand{\"density\":2500.0,"), 0u) << materials.front();
+  EXPECT_NE(materials.front().find(";contact={"), std::string::npos) << materials.front();
+
+  // Glass runs and sand runs fitted together (require_same_materials = false): both descriptions, in the runs'
+  // order, once each.
+  std::vector<RunData> mixed = make_synthetic_runs(test::filtered_spec(37));
+  for (RunData run : make_synthetic_runs(sand_spec)) {
+    run.path = "sand_" + run.path;
+    mixed.push_back(std::move(run));
+  }
+  ExclusionRules allow;
+  allow.require_same_materials = false;
+  const Dataset both = build_dataset(mixed, allow);
+  const ssdrag::CorrectionModel m2 = make_model(calibrate(both, spec).best(), both, spec);
+  const ssdrag::CorrectionModel back = ssdrag::parse_model(ssdrag::format_model(m2), "mixed.toml");
+  EXPECT_EQ(back.provenance().materials, (std::vector<std::string>{"synthetic glass", "synthetic sand"}));
+  // The report's Data section: one line per description, with its runs.
+  ReportOptions ro;
+  ro.figures = false;
+  (void)write_report(dir / "report", both, calibrate(both, spec), spec, ro);
+  const std::string md = slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("Materials: 2 different descriptions (runs of different materials were allowed):\n\n"
+                    "- `synthetic glass` (6 runs)\n- `synthetic sand` (6 runs)\n"),
+            std::string::npos) << md;
+}
+
 TEST(Calibration, CrossValidationFoldsAndRanking) {
   const Dataset data = build_dataset(make_synthetic_runs(test::filtered_spec(32)), {});
   FitSpec spec = quick_spec();
@@ -354,6 +404,7 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   EXPECT_NE(md.find("leave-one-ratio-out cross-validation"), std::string::npos);
   EXPECT_NE(md.find("GN_DIRECT_L"), std::string::npos);
   EXPECT_NE(md.find("| 1 | filtered |"), std::string::npos);
+  EXPECT_NE(md.find("Materials (the same in every run):\n\n- `synthetic glass` (6 runs)\n"), std::string::npos) << md;
   // Where the points are: the coverage a fit of them writes, one column per Delta* of the data.
   ASSERT_NE(md.find("### Coverage"), std::string::npos);
   EXPECT_EQ(md.find("not the evaluated model's coverage"), std::string::npos);  // a fit's report: it is the model's

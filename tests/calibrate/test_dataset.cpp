@@ -147,6 +147,22 @@ TEST(Dataset, MismatchedMaterialsWhenForbidden) {
   EXPECT_NO_THROW((void)build_dataset(r, rules));
 }
 
+// What a fit's provenance records: each distinct description once, in the runs' order; a run that does not
+// say is named as such, and nothing is recorded when no run says.
+TEST(Dataset, DistinctMaterialsOfTheRuns) {
+  EXPECT_EQ(build_dataset(runs(), {}).materials(), (std::vector<std::string>{"synthetic glass"}));
+  auto r = runs();
+  r[1].materials = "steel";
+  r[3].materials = "";
+  r[5].materials = "steel";
+  ExclusionRules rules;
+  rules.require_same_materials = false;
+  EXPECT_EQ(build_dataset(r, rules).materials(),
+            (std::vector<std::string>{"synthetic glass", "steel", unknown_materials}));
+  for (RunData& run : r) run.materials.clear();
+  EXPECT_TRUE(build_dataset(r, rules).materials().empty());
+}
+
 TEST(Dataset, TooFewPointsForTheParameters) {
   ExclusionRules rules;
   rules.ratios = {5.0, 15.0};

@@ -47,8 +47,8 @@ struct Calibration {
 Calibration calibrate(const Dataset& data, const FitSpec& spec);
 
 /// The closure model of one outcome: parameters, covariance, validity box = range of the data, provenance
-/// (campaign, version, UTC date, residual = weighted RMS, runs with case hashes, a note with the CV errors,
-/// algorithms and ranking).
+/// (campaign, version, UTC date, residual = weighted RMS, runs with case hashes, their materials
+/// (Dataset::materials), a note with the CV errors, algorithms and ranking).
 CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, const FitSpec& spec,
                            const std::string& rank_summary = {});
 

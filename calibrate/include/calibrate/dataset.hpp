@@ -53,6 +53,9 @@ struct Exclusion {
   std::string reason;              ///< the rule, with the value that triggered it
 };
 
+/// How Dataset::materials() names the materials of a run file that does not give them.
+inline constexpr const char* unknown_materials = "unknown (the run file does not say)";
+
 struct Dataset {
   std::vector<RunData> runs;
   std::vector<DataPoint> points;
@@ -65,6 +68,10 @@ struct Dataset {
   /// The runs as a model's provenance names them ("file sha256:..."), in order: what a fit records and what
   /// tells whether a model is evaluated on the runs it was fitted to.
   [[nodiscard]] std::vector<std::string> provenance_runs() const;
+  /// The runs' distinct material descriptions (RunData::materials), in the order the runs give them: one when
+  /// they agree, more only when the rules allowed mixed materials; a run without one counts as
+  /// unknown_materials. Empty when no run has one. What a fit records in its model file's provenance.
+  [[nodiscard]] std::vector<std::string> materials() const;
   /// Distinct size ratios of the points, ascending (equal within 1e-6 relative).
   [[nodiscard]] std::vector<double> ratios() const;
   /// The validity box: the range of the points' Delta*, r and <alpha_s>.
