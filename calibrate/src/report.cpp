@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "calibrate/error.hpp"
@@ -202,18 +203,24 @@ std::string sem_floor_summary(const Dataset& data, const Calibration& cal) {
   double chi2 = 0.0;
   for (const DataPoint& p : data.points) chi2 += std::pow((f.omega(p.x) - p.omega) / p.sem_measured, 2);
   const double dof = f.dof > 0.0 ? f.dof : static_cast<double>(f.n);
+  // A model file evaluated on runs (the report command) was not fitted here: its chi2 is on these runs, per
+  // point on runs it was not fitted to (evaluate_model's dof = n), and its sems are the raised ones, not "as fitted".
+  const bool evaluated = f.clamp_to.has_value();
+  const char* per = evaluated && dof == static_cast<double>(f.n) ? "chi2/n" : "chi2/dof";
   std::ostringstream os;
   os << "The sem floor raised " << raised << " of " << data.points.size() << " points' sems; with the measured sems "
-     << f.name() << " has chi2 = " << fmt(chi2) << ", chi2/dof = " << fmt(chi2 / dof)
-     << " (against " << fmt(f.reduced_chi2) << " as fitted): ";
+     << f.name() << " has chi2 = " << fmt(chi2) << ", " << per << " = " << fmt(chi2 / dof)
+     << (evaluated ? " on these runs (against " + fmt(f.reduced_chi2) + " with the raised sems): "
+                   : " (against " + fmt(f.reduced_chi2) + " as fitted): ");
   // Beyond 3 standard deviations of chi2/dof (sqrt(2/dof)) the form misses the points by more than their own
   // errors, and a floor that raised most sems stands in for that misfit; within it, the floor is the larger.
   if (chi2 / dof > 1.0 + 3.0 * std::sqrt(2.0 / dof)) {
     os << (2 * raised > data.points.size() ? "the floor acts as a model-discrepancy term on most points."
                                            : "the floor matters on a few points.");
   } else {
-    os << "the fit is within the measured errors, so the floor is larger than the misfit and only keeps the most "
-          "precise points from dominating.";
+    os << (evaluated ? "the model is" : "the fit is")
+       << " within the measured errors, so the floor is larger than the misfit and only keeps the most precise "
+          "points from dominating.";
   }
   return os.str();
 }
@@ -390,9 +397,17 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     md << "\n\n## Data\n\n" << data.points.size() << " points from " << data.runs.size() << " runs; size ratios:";
     for (double r : ratios) md << " " << fmt(r);
     const ValidityBox box = data.range();
-    md << ". Range (validity box): Delta* [" << fmt(box.delta_star[0]) << ", " << fmt(box.delta_star[1]) << "], r ["
-       << fmt(box.ratio[0]) << ", " << fmt(box.ratio[1]) << "], <alpha_s> [" << fmt(box.alpha_s[0]) << ", "
-       << fmt(box.alpha_s[1]) << "].\n\n| run | case hash | d_s [m] | d_b [m] | r | diameters from | points |\n"
+    // A fit's validity box is the data's range; a model evaluated from its file (clamp_to) has its own.
+    const std::optional<ValidityBox>& model_box = cal.best().fit.clamp_to;
+    md << (model_box ? ". Range of the data: " : ". Range (validity box): ") << "Delta* [" << fmt(box.delta_star[0])
+       << ", " << fmt(box.delta_star[1]) << "], r [" << fmt(box.ratio[0]) << ", " << fmt(box.ratio[1])
+       << "], <alpha_s> [" << fmt(box.alpha_s[0]) << ", " << fmt(box.alpha_s[1]) << "]";
+    if (model_box) {
+      md << "; the model's validity box: Delta* [" << fmt(model_box->delta_star[0]) << ", "
+         << fmt(model_box->delta_star[1]) << "], r [" << fmt(model_box->ratio[0]) << ", " << fmt(model_box->ratio[1])
+         << "], alpha_s [" << fmt(model_box->alpha_s[0]) << ", " << fmt(model_box->alpha_s[1]) << "]";
+    }
+    md << ".\n\n| run | case hash | d_s [m] | d_b [m] | r | diameters from | points |\n"
        << "|---|---|---:|---:|---:|---|---:|\n";
     for (std::size_t r = 0; r < data.runs.size(); ++r) {
       std::size_t np = 0;

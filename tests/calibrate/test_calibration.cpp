@@ -404,6 +404,7 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   EXPECT_NE(md.find("leave-one-ratio-out cross-validation"), std::string::npos);
   EXPECT_NE(md.find("GN_DIRECT_L"), std::string::npos);
   EXPECT_NE(md.find("| 1 | filtered |"), std::string::npos);
+  EXPECT_NE(md.find("Range (validity box): Delta* [1, 5], r [5, 15]"), std::string::npos) << md;  // a fit's: the data's
   EXPECT_NE(md.find("Materials (the same in every run):\n\n- `synthetic glass` (6 runs)\n"), std::string::npos) << md;
   // Where the points are: the coverage a fit of them writes, one column per Delta* of the data.
   ASSERT_NE(md.find("### Coverage"), std::string::npos);
@@ -453,6 +454,20 @@ TEST(Report, SemFloorSummaryGivesTheMeasuredChi2) {
   EXPECT_LT(chi2 / dof, 1.0 + 3.0 * std::sqrt(2.0 / dof));  // the true form: within the measured errors
   EXPECT_NE(s.find("the floor is larger than the misfit"), std::string::npos) << s;
   EXPECT_EQ(s.find("model-discrepancy"), std::string::npos) << s;
+  EXPECT_NE(s.find(" as fitted): the fit is within"), std::string::npos) << s;
+  // The same model evaluated from its file (the report command) was not fitted there: the chi2 is on these
+  // runs, against the raised sems' chi2/dof; per point (chi2/n) on runs it was not fitted to.
+  const ssdrag::CorrectionModel model = make_model(cal.best(), data, spec);
+  const std::string own = sem_floor_summary(data, evaluate_model(model, data));
+  EXPECT_NE(own.find(", chi2/dof = " + expect.str() + " on these runs (against "), std::string::npos) << own;
+  EXPECT_NE(own.find(" with the raised sems): the model is within the measured errors"), std::string::npos) << own;
+  EXPECT_EQ(own.find("fitted"), std::string::npos) << own;
+  ExclusionRules others_rules = rules;
+  others_rules.runs = {data.runs.front().path};
+  const Dataset others = build_dataset(make_synthetic_runs(test::filtered_spec(36)), others_rules);
+  const std::string other = sem_floor_summary(others, evaluate_model(model, others));
+  EXPECT_NE(other.find(", chi2/n = "), std::string::npos) << other;
+  EXPECT_EQ(other.find("fitted"), std::string::npos) << other;
   FitSpec wrong = spec;
   wrong.forms = {"constant"};
   const std::string misfit = sem_floor_summary(data, calibrate(data, wrong));
@@ -487,6 +502,11 @@ TEST(Report, EvaluateModelFromItsFile) {
   ro.figures = false;
   (void)write_report(dir / "rep", data, ev, spec, ro);
   EXPECT_NE(slurp(dir / "rep" / "curves.csv").find("delta-method"), std::string::npos);
+  // The Data section tells the data's range from the model's box (here the same: its own runs).
+  const std::string md = slurp(dir / "rep" / "summary.md");
+  EXPECT_NE(md.find("Range of the data: Delta* [1, 5], r [5, 15], <alpha_s> ["), std::string::npos) << md;
+  EXPECT_NE(md.find("; the model's validity box: Delta* [1, 5], r [5, 15], alpha_s ["), std::string::npos) << md;
+  EXPECT_EQ(md.find("Range (validity box)"), std::string::npos) << md;
 
   // A model evaluated where its box does not reach: omega as the closure gives it, clamped into the box
   // (the synthetic points reach Delta* = 5; this model's box stops at 2).
@@ -514,6 +534,9 @@ TEST(Report, EvaluateModelFromItsFile) {
   // The report's curves and their bands are the clamped model's: omega inside its own band everywhere.
   (void)write_report(dir / "rep3", data, ev3, spec, ro);
   EXPECT_NE(slurp(dir / "rep3" / "summary.md").find("not the evaluated model's coverage"), std::string::npos);
+  EXPECT_NE(slurp(dir / "rep3" / "summary.md").find("Range of the data: Delta* [1, 5]"), std::string::npos);
+  EXPECT_NE(slurp(dir / "rep3" / "summary.md").find("the model's validity box: Delta* [1, 2], r [5, 15]"),
+            std::string::npos);
   std::size_t rows = 0, beyond_box = 0, wide = 0, past_one = 0;
   for (const std::vector<double>& v : curve_rows(dir / "rep3" / "curves.csv")) {
     ASSERT_GE(v.size(), 6u);

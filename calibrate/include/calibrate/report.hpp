@@ -65,7 +65,8 @@ std::string ranking_summary(const Calibration& cal);
 /// When a sem floor raised sems: how many, the best form's chi2/dof with the measured sems, and what the floor
 /// does -- stands for a model discrepancy when that chi2/dof exceeds 1 + 3 sqrt(2/dof) (chi2/dof near 1 as
 /// fitted is then partly its doing), else only keeps the most precise points from dominating. Empty when
-/// nothing was raised.
+/// nothing was raised. For a model evaluated from its file (evaluate_model) the numbers are said to be on these
+/// runs, against the chi2/dof with the raised sems, and as chi2/n on runs it was not fitted to.
 std::string sem_floor_summary(const Dataset& data, const Calibration& cal);
 
 }  // namespace ssdrag::calibrate
