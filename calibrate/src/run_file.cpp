@@ -8,6 +8,7 @@
 #include <hdf5.h>
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -164,18 +165,54 @@ std::optional<double> first_number(hid_t object, const std::array<const char*, N
   return std::nullopt;
 }
 
-std::string one_line(const toml::node& node) {
-  std::ostringstream os;
+/// A TOML value as compact JSON-like text on one line, tables with their keys in order and numbers in their
+/// shortest round-trip form (0.2, not 0.20000000000000001): readable in a model file's provenance, and equal
+/// exactly when the values are (every double has one shortest form; 2500 and 2500.0 read the same).
+void append_one_line(const toml::node& node, std::string& out) {
   if (const auto* t = node.as_table()) {
-    os << toml::json_formatter{*t, toml::format_flags::none};
-  } else {
+    out += '{';
+    bool first = true;
+    for (const auto& [key, value] : *t) {
+      if (!first) out += ',';
+      first = false;
+      out += '"';
+      out += key.str();
+      out += "\":";
+      append_one_line(value, out);
+    }
+    out += '}';
+  } else if (const auto* a = node.as_array()) {
+    out += '[';
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      if (i > 0) out += ',';
+      append_one_line(*a->get(i), out);
+    }
+    out += ']';
+  } else if (const auto* d = node.as_floating_point()) {
+    char buf[32];
+    const auto end = std::to_chars(buf, buf + sizeof buf, d->get()).ptr;
+    out.append(buf, end);
+  } else if (const auto* i = node.as_integer()) {
+    out += std::to_string(i->get());
+  } else if (const auto* b = node.as_boolean()) {
+    out += b->get() ? "true" : "false";
+  } else if (const auto* str = node.as_string()) {
+    out += '"';
+    for (char c : str->get()) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    out += '"';
+  } else {  // dates and times: TOML's own text
+    std::ostringstream os;
     node.visit([&](auto&& n) { os << n; });
+    out += os.str();
   }
-  std::string s = os.str();
+}
+
+std::string one_line(const toml::node& node) {
   std::string out;
-  for (char c : s) {
-    if (c != '\n' && c != '\r' && c != ' ' && c != '\t') out.push_back(c);
-  }
+  append_one_line(node, out);
   return out;
 }
 

@@ -140,8 +140,13 @@ TEST(Calibration, ModelFileRecordsTheRunsMaterials) {
   const std::vector<std::string> materials = ssdrag::load_model(dir / "sand.toml").provenance().materials;
   ASSERT_EQ(materials.size(), 1u);
   EXPECT_EQ(materials.front(), sand.runs.front().materials);
-  EXPECT_EQ(materials.front().find("big=sand{\"density\":2500.0,"), 0u) << materials.front();
+  EXPECT_EQ(materials.front().find("big=sand{\"density\":2500,"), 0u) << materials.front();
   EXPECT_NE(materials.front().find(";contact={"), std::string::npos) << materials.front();
+  // Numbers in their shortest round-trip form, readable (not 0.20000000000000001).
+  EXPECT_EQ(materials.front(),
+            "big=sand{\"density\":2500,\"poisson_ratio\":0.2,\"youngs_modulus\":1e+09};"
+            "stream=sand{\"density\":2500,\"poisson_ratio\":0.2,\"youngs_modulus\":1e+09};"
+            "contact={\"friction\":0.15,\"restitution\":0.95}");
 
   // Glass runs and sand runs fitted together (require_same_materials = false): both descriptions, in the runs'
   // order, once each.
