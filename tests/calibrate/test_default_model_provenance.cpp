@@ -45,6 +45,17 @@ TEST(DefaultModelProvenance, CaseHashesAreThoseOfTheCampaignsCaseFiles) {
   }
 }
 
+// The model says which material it is for: the paper's glass (Table 1), one description for all its runs, as
+// the campaign's case files have it.
+TEST(DefaultModelProvenance, NamesThePapersGlassAsItsMaterial) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
+  const std::vector<std::string>& materials = default_model().provenance().materials;
+  ASSERT_EQ(materials.size(), 1u);
+  const std::string glass = "glass{\"density\":2500,\"poisson_ratio\":0.2,\"youngs_modulus\":1e+09}";
+  EXPECT_EQ(materials.front(),
+            "big=" + glass + ";stream=" + glass + ";contact={\"friction\":0.15,\"restitution\":0.95}");
+}
+
 TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
   SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
