@@ -172,12 +172,14 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
   r.only_keys(val, "validity", {"delta_star", "ratio", "alpha_s"});
   ValidityBox box;
   // Physical ranges, those of the points a fit can have (ssdrag-calibrate's data points obey the same).
-  box.delta_star = r.interval(val, "delta_star", [](double v) { return v > 0.0 && std::isfinite(v); },
-                              "finite, > 0 (Delta* = Delta / (d_s + d_b))");
+  // The default ValidityBox's ends are allowed (Delta* from 0, alpha_s up to 1: no limit there; a cell has
+  // Delta* > 0 and alpha_s < 1 anyway), so a model built with it in C++ saves and loads again.
+  box.delta_star = r.interval(val, "delta_star", [](double v) { return v >= 0.0 && std::isfinite(v); },
+                              "finite, >= 0 (Delta* = Delta / (d_s + d_b))");
   box.ratio = r.interval(val, "ratio", [](double v) { return v >= 1.0 && std::isfinite(v); },
                          "finite, >= 1 (r = d_b / d_s)");
-  box.alpha_s = r.interval(val, "alpha_s", [](double v) { return v >= 0.0 && v < 1.0; },
-                           "[0, 1) (a volume fraction)");
+  box.alpha_s = r.interval(val, "alpha_s", [](double v) { return v >= 0.0 && v <= 1.0; },
+                           "[0, 1] (a volume fraction)");
 
   std::optional<Coverage> coverage;
   if (root.get("coverage") != nullptr) {

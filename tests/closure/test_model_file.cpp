@@ -85,6 +85,18 @@ TEST(ModelFile, FitQualityKeysAreCheckedByName) {
   expect_error(replace(base, "reduced_chi2 = 1.11", "cv_leave_one_run_out = -0.5"), "provenance.cv_leave_one_run_out");
 }
 
+// A model built in C++ with the default validity box (Delta* from 0, r from 1, alpha_s [0, 1]) saves and loads
+// again (the loader refused Delta* lo = 0 and alpha_s hi = 1).
+TEST(ModelFile, ADefaultValidityBoxRoundTrips) {
+  const ValidityBox box;
+  const CorrectionModel m(correction_form("constant"), std::vector<double>{0.8}, box);
+  const CorrectionModel r = parse_model(format_model(m), "default_box.toml");
+  EXPECT_EQ(r.validity().delta_star, box.delta_star);
+  EXPECT_EQ(r.validity().ratio, box.ratio);
+  EXPECT_EQ(r.validity().alpha_s, box.alpha_s);
+  EXPECT_EQ(r.omega({2.0, 10.0, 0.1}), 0.8);
+}
+
 TEST(ModelFile, RoundTripsExactly) {
   Provenance p{"campaign \"quoted\"", "0.1.0", "2026-12-13T00:00:00Z", "a note\nwith a newline", 0.123456789012345678,
                {"run_r5.h5 sha256:abc", "run_r10.h5 sha256:def"},
@@ -244,12 +256,11 @@ TEST(ModelFile, EveryFormLoadsOnItsBoundsAndNotJustOutside) {
 // campaign) or one cell size, and loads.
 TEST(ModelFile, ValidityBoxOutsidePhysicalRangesIsRefused) {
   expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [0.05, 1.5]"),
-               "key 'validity.alpha_s': hi = 1.5 is out of range; allowed: [0, 1)");
-  expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [0.05, 1.0]"), "key 'validity.alpha_s': hi = 1 ");
+               "key 'validity.alpha_s': hi = 1.5 is out of range; allowed: [0, 1]");
   expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [-0.1, 0.2]"),
-               "key 'validity.alpha_s': lo = -0.1 is out of range; allowed: [0, 1)");
-  expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [0.0, 3.0]"),
-               "key 'validity.delta_star': lo = 0 is out of range; allowed: finite, > 0");
+               "key 'validity.alpha_s': lo = -0.1 is out of range; allowed: [0, 1]");
+  expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [-0.5, 3.0]"),
+               "key 'validity.delta_star': lo = -0.5 is out of range; allowed: finite, >= 0");
   expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [1.0, inf]"),
                "key 'validity.delta_star': hi = inf is out of range");
   expect_error(replace(kValid, "ratio = [5, 15]", "ratio = [0.5, 15]"),
