@@ -172,6 +172,9 @@ else
     '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/n = %s on these runs (%s)\n", $3, $6, summary; exit}' \
     "$out/default_model.log"
   grep -m1 '^the model covers' "$out/default_model.log" | sed 's/^the model/   it/' || true
+  # ... and whether it was fitted to these runs' materials (the lines that say otherwise, if any)
+  sed -n '/^the model was fitted to other materials/,/^report written/{/^report written/d;s/^/   /;p}' \
+    "$out/default_model.log"
 fi
 
 echo "== the closure with the fitted model ($out/model.toml), for the paper's glass mixtures (ssdrag-closure table)"

@@ -235,3 +235,24 @@ TEST(CommandLine, ReportNamesTheUncoveredPointsOnlyWhenThereAreSome) {
             "the model covers 9 of the 15 points; at the others its omega is an extrapolation or clamped to its box")
       << small.output;
 }
+
+// `report` of a model on runs of another material says so, naming both (the built-in glass model on a user's
+// sand runs); on runs of its own material it says nothing of it.
+TEST(CommandLine, ReportSaysWhenTheRunsAreOfAnotherMaterial) {
+  const fs::path dir = test::scratch("cli_materials");
+  write_runs(dir);
+  SyntheticSpec sand = test::filtered_spec(41);
+  sand.replicates = 1;
+  sand.delta_star = {1.0, 1.5, 2.0, 3.0, 4.0};
+  sand.material = "sand";
+  write_synthetic_runs(sand, (dir / "sand").string());
+  ASSERT_EQ(run(dir, "fit " + runs + quick + " -o glass.toml").code, 0);
+  const Result own = run(dir, "report glass.toml " + runs + " --no-figures --out rep_own");
+  ASSERT_EQ(own.code, 0) << own.output;
+  EXPECT_EQ(own.output.find("fitted to other materials"), std::string::npos) << own.output;
+  const Result other = run(dir, "report glass.toml sand/synthetic_r5_0.h5 sand/synthetic_r10_0.h5 --no-figures --out rep");
+  ASSERT_EQ(other.code, 0) << other.output;
+  EXPECT_NE(other.output.find("the model was fitted to other materials than these runs':\n  fitted to: big=glass{"),
+            std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("\n  these runs: big=sand{"), std::string::npos) << other.output;
+}

@@ -243,6 +243,15 @@ int main(int argc, char** argv) {
                 << (covered < data.points.size() ? "; at the others its omega is an extrapolation or clamped to its box"
                                                  : "")
                 << "\n";
+      // A model fitted to one material evaluated on runs of another (the built-in glass model on a user's
+      // sand runs): said, since omega depends on the contact law too (data/models/README.md).
+      const std::vector<std::string>& fitted_to = model.provenance().materials;
+      const std::vector<std::string> runs_are = data.materials();
+      if (!fitted_to.empty() && !runs_are.empty() && fitted_to != runs_are) {
+        std::cout << "the model was fitted to other materials than these runs':\n";
+        for (const std::string& m : fitted_to) std::cout << "  fitted to: " << m << "\n";
+        for (const std::string& m : runs_are) std::cout << "  these runs: " << m << "\n";
+      }
       std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
       return st.figures_ok || no_figures ? 0 : exit_figures;
     }
