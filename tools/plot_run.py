@@ -156,9 +156,12 @@ def fig5(av, outdir, formats):
 
 
 def fig6(paths, outdir, formats):
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    many = len(paths) > 4  # a campaign's runs: the legend beside the axes, where it covers no point
+    fig, ax = plt.subplots(figsize=(8.5 if many else 5.5, 4))
     drawn = 0
-    for path in paths:
+    # More runs than the default colour cycle has colours: one colour each from a map, in the runs' order.
+    colours = plt.cm.viridis(np.linspace(0.0, 0.92, len(paths))) if len(paths) > 10 else [None] * len(paths)
+    for path, colour in zip(paths, colours):
         with h5py.File(path, "r") as f:
             if "summary/omega_mean" not in f:
                 continue
@@ -169,14 +172,17 @@ def fig6(paths, outdir, formats):
             e = read(f, "summary/omega_sem", np.zeros_like(y))
             r = f["summary"].attrs.get("ratio", f.attrs.get("ratio", np.nan))
             label = f"$d_b/d_s$ = {float(r):g}" + (f" ({os.path.basename(path)})" if len(paths) > 1 else "")
-            ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=label)
+            ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=label, color=colour)
             drawn += 1
     if drawn == 0:
         plt.close(fig)
         return False
     ax.set_xlabel(r"CV edge / $(d_s + d_b)$")
     ax.set_ylabel(r"steady $\omega$")
-    ax.legend()
+    if many:
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    else:
+        ax.legend()
     save(fig, outdir, "fig6_steady_omega", formats)
     return True
 
