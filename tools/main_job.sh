@@ -10,7 +10,7 @@
 # built-in default model was fitted to, 1½–2½ min on 2 cores; the fit is compared with the built-in default
 # at the end), data/campaigns/quick (~5 s, a demonstration: too few windows for a reference model),
 # data/campaigns/narrow (section 3.4: streams narrower than the CVs, 15-35 s), data/campaigns/dense (stream
-# fractions 0.35 and 0.45, ~8 min), data/campaigns/materials (other restitution and friction, ~35 s) or
+# fractions 0.35 and 0.45, ~8 min), data/campaigns/materials (other restitution, friction, stiffness, density, ~45 s) or
 # data/cases for the paper's three full cases. Runs resume where they stopped: rerun the same command.
 # Relative BUILD_DIR, CAMPAIGN and OUT_DIR are taken from where the command is given, else (if nothing is
 # there) from the repository root.
