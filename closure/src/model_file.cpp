@@ -172,12 +172,13 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
   r.only_keys(val, "validity", {"delta_star", "ratio", "alpha_s"});
   ValidityBox box;
   // Physical ranges, those of the points a fit can have (ssdrag-calibrate's data points obey the same).
-  // The default ValidityBox's ends are allowed (Delta* from 0, alpha_s up to 1: no limit there; a cell has
-  // Delta* > 0 and alpha_s < 1 anyway), so a model built with it in C++ saves and loads again.
-  box.delta_star = r.interval(val, "delta_star", [](double v) { return v >= 0.0 && std::isfinite(v); },
-                              "finite, >= 0 (Delta* = Delta / (d_s + d_b))");
+  // Delta* > 0: the check that omega stays positive below Delta* = 1 (CorrectionModel's constructor) needs the
+  // box's lower end (format_model refuses to write a box from 0, the default ValidityBox's open end).
+  box.delta_star = r.interval(val, "delta_star", [](double v) { return v > 0.0 && std::isfinite(v); },
+                              "finite, > 0 (Delta* = Delta / (d_s + d_b))");
   box.ratio = r.interval(val, "ratio", [](double v) { return v >= 1.0 && std::isfinite(v); },
                          "finite, >= 1 (r = d_b / d_s)");
+  // alpha_s up to 1 (the default ValidityBox's open end; a cell has alpha_s < 1 anyway)
   box.alpha_s = r.interval(val, "alpha_s", [](double v) { return v >= 0.0 && v <= 1.0; },
                            "[0, 1] (a volume fraction)");
 
@@ -248,6 +249,14 @@ CorrectionModel load_model(const std::filesystem::path& path) {
 
 std::string format_model(const CorrectionModel& model) {
   const CorrectionForm& form = model.form();
+  // What load_model would refuse is not written: a box from Delta* = 0 (ValidityBox's default) was never
+  // checked for omega > 0 below Delta* = 1, and a file of it would pass as checked.
+  if (!(model.validity().delta_star[0] > 0.0)) {
+    throw ModelFileError("cannot write a model whose validity box starts at delta_star = " +
+                         std::to_string(model.validity().delta_star[0]) +
+                         ": a model file needs delta_star > 0 (set ValidityBox::delta_star to the range the model "
+                         "was fitted on; omega is checked positive on the part of it below 1)");
+  }
   toml::array params, names;
   for (double v : model.parameters()) params.push_back(v);
   for (auto n : form.parameter_names()) names.push_back(std::string(n));

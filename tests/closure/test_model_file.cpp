@@ -85,12 +85,21 @@ TEST(ModelFile, FitQualityKeysAreCheckedByName) {
   expect_error(replace(base, "reduced_chi2 = 1.11", "cv_leave_one_run_out = -0.5"), "provenance.cv_leave_one_run_out");
 }
 
-// A model built in C++ with the default validity box (Delta* from 0, r from 1, alpha_s [0, 1]) saves and loads
-// again (the loader refused Delta* lo = 0 and alpha_s hi = 1).
-TEST(ModelFile, ADefaultValidityBoxRoundTrips) {
-  const ValidityBox box;
+// A model built in C++ with the default validity box (Delta* from 0, alpha_s up to 1) is refused when written,
+// with the reason, rather than written into a file that load_model refuses (as it was) or that would pass a
+// model never checked for omega > 0 below Delta* = 1; with a lower end above 0 it round-trips, alpha_s = 1 included.
+TEST(ModelFile, ADefaultValidityBoxIsRefusedWhenWrittenWithTheReason) {
+  ValidityBox box;
+  const CorrectionModel open_ended(correction_form("constant"), std::vector<double>{0.8}, box);
+  try {
+    (void)format_model(open_ended);
+    FAIL() << "a box from delta_star = 0 must not be written";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("a model file needs delta_star > 0"), std::string::npos) << e.what();
+  }
+  box.delta_star[0] = 0.5;
   const CorrectionModel m(correction_form("constant"), std::vector<double>{0.8}, box);
-  const CorrectionModel r = parse_model(format_model(m), "default_box.toml");
+  const CorrectionModel r = parse_model(format_model(m), "box.toml");
   EXPECT_EQ(r.validity().delta_star, box.delta_star);
   EXPECT_EQ(r.validity().ratio, box.ratio);
   EXPECT_EQ(r.validity().alpha_s, box.alpha_s);
@@ -259,8 +268,8 @@ TEST(ModelFile, ValidityBoxOutsidePhysicalRangesIsRefused) {
                "key 'validity.alpha_s': hi = 1.5 is out of range; allowed: [0, 1]");
   expect_error(replace(kValid, "alpha_s = [0.05, 0.2]", "alpha_s = [-0.1, 0.2]"),
                "key 'validity.alpha_s': lo = -0.1 is out of range; allowed: [0, 1]");
-  expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [-0.5, 3.0]"),
-               "key 'validity.delta_star': lo = -0.5 is out of range; allowed: finite, >= 0");
+  expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [0.0, 3.0]"),
+               "key 'validity.delta_star': lo = 0 is out of range; allowed: finite, > 0");
   expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [1.0, inf]"),
                "key 'validity.delta_star': hi = inf is out of range");
   expect_error(replace(kValid, "ratio = [5, 15]", "ratio = [0.5, 15]"),

@@ -40,10 +40,11 @@ namespace ssdrag {
 CorrectionModel parse_model(std::string_view toml_text, std::string_view origin);
 /// Reads and parses a model file.
 CorrectionModel load_model(const std::filesystem::path& path);
-/// The model-file text of a model (round-trips through parse_model).
+/// The model-file text of a model (round-trips through parse_model). ModelFileError for a validity box from
+/// delta_star = 0 (the default ValidityBox's open end), which a model file cannot hold.
 std::string format_model(const CorrectionModel& model);
 /// Writes a model file atomically (temporary file in the same directory, fsync, rename); ModelFileError naming
-/// the file and the system's reason if it cannot.
+/// the file and the system's reason if it cannot, or format_model's.
 void save_model(const CorrectionModel& model, const std::filesystem::path& path);
 
 /// The model built into the library from data/models/default.toml (parsed once, thread-safe).
