@@ -50,7 +50,8 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
   std::vector<std::string> too_few;
   for (const CorrectionForm* f : forms) {
     if (spec.forms.empty() && obs.size() <= f->parameter_count()) {
-      too_few.push_back(std::string(f->name()) + " (" + std::to_string(f->parameter_count()) + " parameters)");
+      too_few.push_back(std::string(f->name()) + " (" + std::to_string(f->parameter_count()) + " parameters, needs " +
+                        std::to_string(f->parameter_count() + 1) + " points)");
       continue;
     }
     FormOutcome out;
@@ -65,11 +66,12 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
     cal.ranked.push_back(std::move(out));
   }
   if (cal.ranked.empty()) {
-    throw FitError("no registered form can be fitted to " + std::to_string(obs.size()) +
-                   " data points (each needs one more point than its parameters; more runs or CV edges)");
+    throw FitError("no registered form can be fitted to " + std::to_string(obs.size()) + " data point" +
+                   (obs.size() == 1 ? "" : "s") +
+                   " (a form needs one more point than it has parameters: add runs, or CV edges to the cases)");
   }
   if (!too_few.empty()) {
-    cal.rank_note = "not fitted, more parameters than " + std::to_string(obs.size()) + " points can fix:";
+    cal.rank_note = "not fitted, too few points (" + std::to_string(obs.size()) + ") for their parameters:";
     for (std::size_t i = 0; i < too_few.size(); ++i) cal.rank_note += (i == 0 ? " " : ", ") + too_few[i];
   }
   double min_aic = std::numeric_limits<double>::infinity();

@@ -3,11 +3,13 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -239,9 +241,20 @@ Calibration evaluate_model(const CorrectionModel& model, const Dataset& data) {
   f.chi2 = 0.0;
   for (const Observation& x : obs) f.chi2 += std::pow((f.omega(x.x) - x.omega) / x.sem, 2);
   const auto nd = static_cast<double>(f.n), pd = static_cast<double>(f.p);
-  // Degrees of freedom: n - p on the runs the model was fitted to (same files and case hashes), n on others
-  // (nothing was fitted to them).
-  const bool own_data = data.provenance_runs() == model.provenance().runs;
+  // Degrees of freedom: n - p on the runs the model was fitted to (same file names and case hashes, wherever
+  // the files are now and however they are named on the command line), n on others (nothing was fitted to them).
+  const auto names_and_hashes = [](const std::vector<std::string>& runs) {  // "PATH sha256:HEX" -> "NAME HEX"
+    std::vector<std::string> out;
+    for (const std::string& run : runs) {
+      const std::size_t space = run.rfind(" sha256:");
+      const std::string path = space == std::string::npos ? run : run.substr(0, space);
+      out.push_back(std::filesystem::path(path).filename().string() +
+                    (space == std::string::npos ? "" : run.substr(space)));
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const bool own_data = names_and_hashes(data.provenance_runs()) == names_and_hashes(model.provenance().runs);
   f.dof = own_data ? nd - pd : nd;
   f.reduced_chi2 = f.dof > 0.0 ? f.chi2 / f.dof : std::nan("");
   f.weighted_rms = std::sqrt(f.chi2 / nd);
@@ -473,7 +486,11 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
       }
     }
     md << "\n## Ranking\n\nRanked by " << criterion_name(cal.rank_by) << " (lower is better). ";
-    if (!cal.rank_note.empty()) md << cal.rank_note << ". ";
+    if (!cal.rank_note.empty()) {  // a sentence of its own
+      std::string note = cal.rank_note;
+      note[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(note[0])));
+      md << note << ". ";
+    }
     md << "AIC = chi2 + 2p and BIC = chi2 + p ln n with chi2 the weighted sum of squares (weights 1/sem^2); "
           "CV scores are the weighted RMS of (omega_pred - omega)/sem over held-out points.\n\n"
        << ranking_table(cal);

@@ -10,6 +10,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <algorithm>
@@ -165,9 +166,34 @@ std::optional<double> first_number(hid_t object, const std::array<const char*, N
   return std::nullopt;
 }
 
+/// A number in its shortest round-trip form; integers as the double they are (2500 and 2500.0, 1000000000 and
+/// 1.0e9 read the same), -0 as 0.
+void append_number(double v, std::string& out) {
+  if (v == 0.0) v = 0.0;  // -0 -> 0
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  out.append(buf, end);
+}
+
+/// A quoted string with ", \ and control characters escaped, so that the text stays one line and unambiguous.
+void append_quoted(std::string_view text, std::string& out) {
+  out += '"';
+  for (char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default: out += c;
+    }
+  }
+  out += '"';
+}
+
 /// A TOML value as compact JSON-like text on one line, tables with their keys in order and numbers in their
 /// shortest round-trip form (0.2, not 0.20000000000000001): readable in a model file's provenance, and equal
-/// exactly when the values are (every double has one shortest form; 2500 and 2500.0 read the same).
+/// exactly when the values are.
 void append_one_line(const toml::node& node, std::string& out) {
   if (const auto* t = node.as_table()) {
     out += '{';
@@ -175,9 +201,8 @@ void append_one_line(const toml::node& node, std::string& out) {
     for (const auto& [key, value] : *t) {
       if (!first) out += ',';
       first = false;
-      out += '"';
-      out += key.str();
-      out += "\":";
+      append_quoted(key.str(), out);
+      out += ':';
       append_one_line(value, out);
     }
     out += '}';
@@ -189,20 +214,18 @@ void append_one_line(const toml::node& node, std::string& out) {
     }
     out += ']';
   } else if (const auto* d = node.as_floating_point()) {
-    char buf[32];
-    const auto end = std::to_chars(buf, buf + sizeof buf, d->get()).ptr;
-    out.append(buf, end);
+    append_number(d->get(), out);
   } else if (const auto* i = node.as_integer()) {
-    out += std::to_string(i->get());
+    constexpr std::int64_t exact = std::int64_t{1} << 53;  // integers a double holds exactly
+    if (i->get() >= -exact && i->get() <= exact) {
+      append_number(static_cast<double>(i->get()), out);
+    } else {
+      out += std::to_string(i->get());
+    }
   } else if (const auto* b = node.as_boolean()) {
     out += b->get() ? "true" : "false";
   } else if (const auto* str = node.as_string()) {
-    out += '"';
-    for (char c : str->get()) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
-    }
-    out += '"';
+    append_quoted(str->get(), out);
   } else {  // dates and times: TOML's own text
     std::ostringstream os;
     node.visit([&](auto&& n) { os << n; });

@@ -254,7 +254,8 @@ TEST(Calibration, EveryFormLeavesOutAFormWithMoreParametersThanPoints) {
   for (const FormOutcome& o : cal.ranked) fitted.push_back(o.fit.name());
   std::sort(fitted.begin(), fitted.end());
   EXPECT_EQ(fitted, (std::vector<std::string>{"constant", "exp_blend", "exp_plateau", "filtered", "power_plateau"}));
-  EXPECT_NE(cal.rank_note.find("not fitted, more parameters than 9 points can fix: exp_blend_coupled (10 parameters)"),
+  EXPECT_NE(cal.rank_note.find("not fitted, too few points (9) for their parameters: exp_blend_coupled (10 "
+                               "parameters, needs 11 points)"),
             std::string::npos) << cal.rank_note;
   spec.forms = {"exp_blend_coupled"};
   try {
@@ -502,6 +503,12 @@ TEST(Report, EvaluateModelFromItsFile) {
   const Calibration ev2 = evaluate_model(ssdrag::load_model(dir / "m.toml"), others);
   EXPECT_DOUBLE_EQ(ev2.best().fit.reduced_chi2, ev2.best().fit.chi2 / static_cast<double>(ev2.best().fit.n));
   EXPECT_NE(ev2.rank_note.find("not fitted to"), std::string::npos) << ev2.rank_note;
+  // Its own runs named by other paths (moved, or relative where the fit had absolute ones): still its own.
+  std::vector<RunData> moved = make_synthetic_runs(test::filtered_spec(35));
+  for (RunData& run : moved) run.path = "elsewhere/" + run.path;
+  const Calibration ev_moved = evaluate_model(ssdrag::load_model(dir / "m.toml"), build_dataset(moved, {}));
+  EXPECT_NEAR(ev_moved.best().fit.reduced_chi2, cal.best().fit.reduced_chi2, 1e-9 * cal.best().fit.reduced_chi2);
+  EXPECT_EQ(ev_moved.rank_note.find("not fitted to"), std::string::npos) << ev_moved.rank_note;
   for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(ev.best().fit.sigma[k], cal.best().fit.sigma[k], 1e-12);
   ReportOptions ro;
   ro.figures = false;

@@ -211,3 +211,28 @@ TEST(RunFile, MetadataFromThePaperCaseFiles) {
     EXPECT_EQ(back.materials, materials) << name;
   }
 }
+
+// The material text compares values, not spellings: 1.0e9 and 1000000000, 2500.0 and 2500, -0.0 and 0 are the
+// same material; 0.2 reads 0.2; a changed value is another material; names with quotes stay unambiguous.
+TEST(RunFile, MaterialTextComparesValuesNotSpellings) {
+  const auto dir = test::scratch("material_text");
+  const auto materials_of = [&](const std::string& name, const std::string& mat) {
+    RunData run = one_run();
+    run.case_text = "[materials.\"" + name + "\"]\n" + mat +
+                    "\n[contact]\nrestitution = 0.95\nfriction = 0.15\n"
+                    "[big]\nmaterial = \"" + name + "\"\ndiameter = 0.005\n"
+                    "[stream]\nmaterial = \"" + name + "\"\ndiameter = 0.0005\nwidth = 0.02\n";
+    const std::string path = (dir / (std::to_string(std::hash<std::string>{}(mat + name)) + ".h5")).string();
+    RunWriteOptions opt;
+    opt.diameter_attributes = false;
+    write_run_file(run, path, opt);
+    return read_run_file(path).materials;
+  };
+  const std::string a = materials_of("g", "density = 2500.0\nyoungs_modulus = 1.0e9\npoisson_ratio = 0.2\nx = -0.0");
+  const std::string b = materials_of("g", "density = 2500\nyoungs_modulus = 1000000000\npoisson_ratio = 0.2\nx = 0");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.find("\"density\":2500,\"poisson_ratio\":0.2,\"x\":0,\"youngs_modulus\":1e+09"), std::string::npos) << a;
+  EXPECT_NE(a, materials_of("g", "density = 2500.0\nyoungs_modulus = 1.0e9\npoisson_ratio = 0.25\nx = 0"));
+  const std::string quoted = materials_of("a\\\"b", "density = 2500.0");  // TOML a\"b: the name a"b
+  EXPECT_NE(quoted.find("big=a\"b{\"density\":2500}"), std::string::npos) << quoted;
+}

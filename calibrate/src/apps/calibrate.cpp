@@ -10,6 +10,7 @@
 /// data, spec, fit or output path; 3 figures failed (model and tables written).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -245,12 +246,16 @@ int main(int argc, char** argv) {
                 << "\n";
       // A model fitted to one material evaluated on runs of another (the built-in glass model on a user's
       // sand runs): said, since omega depends on the contact law too (data/models/README.md).
+      // Said when some run's material is none the model was fitted to (order and subsets do not count).
       const std::vector<std::string>& fitted_to = model.provenance().materials;
       const std::vector<std::string> runs_are = data.materials();
-      if (!fitted_to.empty() && !runs_are.empty() && fitted_to != runs_are) {
+      const auto fitted = [&](const std::string& m) {
+        return std::find(fitted_to.begin(), fitted_to.end(), m) != fitted_to.end();
+      };
+      if (!fitted_to.empty() && !std::all_of(runs_are.begin(), runs_are.end(), fitted)) {
         std::cout << "the model was fitted to other materials than these runs':\n";
         for (const std::string& m : fitted_to) std::cout << "  fitted to: " << m << "\n";
-        for (const std::string& m : runs_are) std::cout << "  these runs: " << m << "\n";
+        for (const std::string& m : runs_are) std::cout << "  these runs" << (fitted(m) ? " (fitted): " : ": ") << m << "\n";
       }
       std::cout << "report written to " << rep_out << (st.figures_ok || no_figures ? "" : " (figures failed: " + st.figures_message + ")") << "\n";
       return st.figures_ok || no_figures ? 0 : exit_figures;
