@@ -162,7 +162,8 @@ if [ "$campaign_path" = "$repo/data/campaigns/reference" ]; then
 else
   # The model built into this build's closure library (data/models/default.toml unless the build was
   # configured with another -DSSDRAG_DEFAULT_MODEL_FILE), as the library itself gives it.
-  "$build/closure/ssdrag-closure" model > "$out/built_in_model.toml"
+  "$build/closure/ssdrag-closure" model > "$out/built_in_model.toml" ||
+    { echo "main job: $build/closure/ssdrag-closure model failed: the build's default model cannot be reported" >&2; exit 1; }
   echo "== the closure's built-in default model ($out/built_in_model.toml) on these runs -> $out/default_model/summary.md"
   # with the campaign's own exclusions and sem floor, as its fit
   "$build/calibrate/ssdrag-calibrate" report "$out/built_in_model.toml" "${runs[@]}" --out "$out/default_model" \

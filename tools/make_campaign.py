@@ -10,6 +10,7 @@ not exist (nothing is overwritten); it appears complete or not at all. Standard 
 """
 import argparse
 import re
+import shlex
 import shutil
 import sys
 import tempfile
@@ -105,7 +106,8 @@ def main(argv):
         raise
     # Paths that work from any directory (the main job's output then goes to ./out/<campaign>/ from here).
     print(f"wrote {a.output}: {len(names)} case{'' if len(names) == 1 else 's'} and fit.toml; run: "
-          f"bash {ROOT / 'tools/main_job.sh'} {ROOT / 'build'} {Path(a.output).resolve()}")
+          f"bash {shlex.quote(str(ROOT / 'tools/main_job.sh'))} {shlex.quote(str(ROOT / 'build'))} "
+          f"{shlex.quote(str(Path(a.output).resolve()))}")
     return 0
 
 

@@ -50,6 +50,7 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
   std::vector<std::string> too_few;
   for (const CorrectionForm* f : forms) {
     if (spec.forms.empty() && obs.size() <= f->parameter_count()) {
+      cal.not_fitted.emplace_back(f->name());
       too_few.push_back(std::string(f->name()) + " (" + std::to_string(f->parameter_count()) + " parameters, needs " +
                         std::to_string(f->parameter_count() + 1) + " points)");
       continue;

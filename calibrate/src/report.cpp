@@ -194,6 +194,10 @@ std::string ranking_summary(const Calibration& cal) {
            " held-out points others predicted)";
     }
   }
+  if (!cal.not_fitted.empty()) {  // so that a model file says which registered forms were never tried
+    s += "; not fitted (too few points):";
+    for (const std::string& name : cal.not_fitted) s += " " + name;
+  }
   return s;
 }
 

@@ -257,6 +257,10 @@ TEST(Calibration, EveryFormLeavesOutAFormWithMoreParametersThanPoints) {
   EXPECT_NE(cal.rank_note.find("not fitted, too few points (9) for their parameters: exp_blend_coupled (10 "
                                "parameters, needs 11 points)"),
             std::string::npos) << cal.rank_note;
+  EXPECT_EQ(cal.not_fitted, std::vector<std::string>{"exp_blend_coupled"});
+  // The model file's ranking says so too.
+  EXPECT_NE(ranking_summary(cal).find("; not fitted (too few points): exp_blend_coupled"), std::string::npos)
+      << ranking_summary(cal);
   spec.forms = {"exp_blend_coupled"};
   try {
     (void)calibrate(data, spec);

@@ -31,6 +31,7 @@ struct Calibration {
   std::vector<FormOutcome> ranked;  ///< best first
   RankBy rank_by = RankBy::aic;
   std::string rank_note;            ///< e.g. that cv_run was asked for but not available and AIC was used
+  std::vector<std::string> not_fitted;  ///< registered forms left out: as many parameters as points, or more
   [[nodiscard]] const FormOutcome& best() const { return ranked.front(); }
 };
 
