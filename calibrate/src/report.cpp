@@ -489,7 +489,10 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
         md << "- `" << a.run << "` edge " << *a.edge << " (Delta* = " << fmt(a.delta_star) << "): " << a.reason << "\n";
       }
     }
-    md << "\n## Ranking\n\nRanked by " << criterion_name(cal.rank_by) << " (lower is better). ";
+    // One model evaluated from its file is scored, not ranked (its rank note says so).
+    const bool evaluated = !cal.ranked.empty() && cal.ranked.front().fit.clamp_to.has_value();
+    md << (evaluated ? "\n## Score\n\n"
+                     : "\n## Ranking\n\nRanked by " + criterion_name(cal.rank_by) + " (lower is better). ");
     if (!cal.rank_note.empty()) {  // a sentence of its own
       std::string note = cal.rank_note;
       note[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(note[0])));

@@ -523,6 +523,9 @@ TEST(Report, EvaluateModelFromItsFile) {
   EXPECT_NE(md.find("Range of the data: Delta* [1, 5], r [5, 15], <alpha_s> ["), std::string::npos) << md;
   EXPECT_NE(md.find("; the model's validity box: Delta* [1, 5], r [5, 15], alpha_s ["), std::string::npos) << md;
   EXPECT_EQ(md.find("Range (validity box)"), std::string::npos) << md;
+  // One model is scored, not ranked.
+  EXPECT_NE(md.find("\n## Score\n\nOne model evaluated from its file"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Ranked by"), std::string::npos) << md;
 
   // A model evaluated where its box does not reach: omega as the closure gives it, clamped into the box
   // (the synthetic points reach Delta* = 5; this model's box stops at 2).

@@ -5,12 +5,17 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "calibrate/fit.hpp"
 #include "calibrate/hash.hpp"
+#include "calibrate/run_file.hpp"
+#include "calibrate/synthetic.hpp"
 #include "default_points.hpp"
+#include "helpers.hpp"
 #include "ssdrag/model_file.hpp"
 
 namespace ssdrag::calibrate {
@@ -46,7 +51,7 @@ TEST(DefaultModelProvenance, CaseHashesAreThoseOfTheCampaignsCaseFiles) {
 }
 
 // The model says which material it is for: the paper's glass (Table 1), one description for all its runs, as
-// the campaign's case files have it.
+// the campaign's case files give it now (a changed material without a refit fails, like a changed case hash).
 TEST(DefaultModelProvenance, NamesThePapersGlassAsItsMaterial) {
   SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const std::vector<std::string>& materials = default_model().provenance().materials;
@@ -54,13 +59,32 @@ TEST(DefaultModelProvenance, NamesThePapersGlassAsItsMaterial) {
   const std::string glass = "glass{\"density\":2500,\"poisson_ratio\":0.2,\"youngs_modulus\":1e+09}";
   EXPECT_EQ(materials.front(),
             "big=" + glass + ";stream=" + glass + ";contact={\"friction\":0.15,\"restitution\":0.95}");
+  // Every case of the campaign, read as a run file of it would be (materials from its case text).
+  const auto dir = test::scratch("default_model_materials");
+  const std::filesystem::path campaign = source_dir() / "data/campaigns" / default_model().provenance().campaign;
+  std::size_t cases = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(campaign)) {
+    if (entry.path().extension() != ".toml" || entry.path().filename() == "fit.toml") continue;
+    RunData run = make_synthetic_runs(test::filtered_spec(1)).front();
+    std::ifstream in(entry.path());
+    std::ostringstream text;
+    text << in.rdbuf();
+    run.case_text = text.str();
+    RunWriteOptions from_case_text;
+    from_case_text.diameter_attributes = false;
+    const std::string path = (dir / (entry.path().stem().string() + ".h5")).string();
+    write_run_file(run, path, from_case_text);
+    EXPECT_EQ(read_run_file(path).materials, materials.front()) << entry.path();
+    ++cases;
+  }
+  EXPECT_EQ(cases, default_model().provenance().runs.size());
 }
 
 TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
   SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
   const CorrectionModel& m = default_model();
   std::vector<Observation> data;
-  for (const auto& p : test::read_reference_points(SSDRAG_DEFAULT_POINTS_PATH)) data.push_back({p.x, p.omega, p.sem});
+  for (const auto& p : ssdrag::test::read_reference_points(SSDRAG_DEFAULT_POINTS_PATH)) data.push_back({p.x, p.omega, p.sem});
   FitOptions options;  // the main job's fit: default algorithms and starts, seed 1
   options.seed = 1;
   const FitResult fit = fit_form(m.form(), data, options);
