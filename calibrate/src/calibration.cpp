@@ -47,12 +47,9 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
   cal.rank_by = spec.rank_by;
   // With every registered form asked for, a form with more parameters than the data can fix (fit_form needs
   // p + 1 points) is left out and named; a form asked for by name is fitted, or its error stops the fit.
-  std::vector<std::string> too_few;
   for (const CorrectionForm* f : forms) {
     if (spec.forms.empty() && obs.size() <= f->parameter_count()) {
       cal.not_fitted.emplace_back(f->name());
-      too_few.push_back(std::string(f->name()) + " (" + std::to_string(f->parameter_count()) + " parameters, needs " +
-                        std::to_string(f->parameter_count() + 1) + " points)");
       continue;
     }
     FormOutcome out;
@@ -71,9 +68,13 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
                    (obs.size() == 1 ? "" : "s") +
                    " (a form needs one more point than it has parameters: add runs, or CV edges to the cases)");
   }
-  if (!too_few.empty()) {
+  if (!cal.not_fitted.empty()) {
     cal.rank_note = "not fitted, too few points (" + std::to_string(obs.size()) + ") for their parameters:";
-    for (std::size_t i = 0; i < too_few.size(); ++i) cal.rank_note += (i == 0 ? " " : ", ") + too_few[i];
+    for (std::size_t i = 0; i < cal.not_fitted.size(); ++i) {
+      const std::size_t p = correction_form(cal.not_fitted[i]).parameter_count();
+      cal.rank_note += (i == 0 ? " " : ", ") + cal.not_fitted[i] + " (" + std::to_string(p) + " parameters, needs " +
+                       std::to_string(p + 1) + " points)";
+    }
   }
   double min_aic = std::numeric_limits<double>::infinity();
   for (const auto& o : cal.ranked) min_aic = std::min(min_aic, o.fit.aic);

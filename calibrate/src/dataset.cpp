@@ -38,7 +38,7 @@ std::vector<std::string> Dataset::materials() const {
   std::vector<std::string> out;
   if (std::all_of(runs.begin(), runs.end(), [](const RunData& r) { return r.materials.empty(); })) return out;
   for (const RunData& r : runs) {
-    const std::string m = r.materials.empty() ? unknown_materials : r.materials;
+    const std::string m = material_description(r);
     if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
   }
   return out;

@@ -446,7 +446,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
            << "\n\n";
         for (const std::string& m : materials) {
           const auto runs = std::count_if(data.runs.begin(), data.runs.end(), [&](const RunData& r) {
-            return (r.materials.empty() ? std::string(unknown_materials) : r.materials) == m;
+            return material_description(r) == m;
           });
           md << "- `" << m << "` (" << runs << (runs == 1 ? " run" : " runs") << ")\n";
         }

@@ -55,6 +55,10 @@ struct Exclusion {
 
 /// How Dataset::materials() names the materials of a run file that does not give them.
 inline constexpr const char* unknown_materials = "unknown (the run file does not say)";
+/// A run's material description as Dataset::materials() lists it (unknown_materials when it has none).
+inline std::string material_description(const RunData& run) {
+  return run.materials.empty() ? std::string(unknown_materials) : run.materials;
+}
 
 struct Dataset {
   std::vector<RunData> runs;

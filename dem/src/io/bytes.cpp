@@ -29,8 +29,6 @@ namespace {
 }
 }  // namespace
 
-void sync_directory_of(const std::string& path) { ssdrag::detail::sync_directory_of(path); }
-
 void write_file_atomically(const std::string& path, const std::vector<std::byte>& bytes) {
   ssdrag::detail::write_file_atomically<RunFileError>(path, std::span<const std::byte>(bytes));
 }

@@ -17,6 +17,7 @@
 
 #include "dem/io/bytes.hpp"
 #include "dem/io/checkpoint.hpp"
+#include "ssdrag/detail/atomic_file.hpp"
 #include "h5.hpp"
 
 namespace ssdrag::dem::io {
@@ -123,7 +124,7 @@ void RunWriter::start_fresh() {
   if (ec) throw RunFileError(paths_.spool_dir + ": cannot create the spool directory: " + ec.message());
   fd_ = ::open(paths_.force_spool.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) sys_fail("create", paths_.force_spool);
-  sync_directory_of(paths_.force_spool);
+  ssdrag::detail::sync_directory_of(paths_.force_spool);
   buffer_.clear();
   records_ = snapshots_ = interval_steps_ = 0;
   std::fill(interval_sum_.begin(), interval_sum_.end(), 0.0);
@@ -380,7 +381,7 @@ void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
   }
   fsync_file(paths_.partial);
   if (std::rename(paths_.partial.c_str(), paths_.output.c_str()) != 0) sys_fail("rename to " + paths_.output, paths_.partial);
-  sync_directory_of(paths_.output);
+  ssdrag::detail::sync_directory_of(paths_.output);
   write_xdmf(paths_.xdmf, fs::path(paths_.output).filename().string(), xdmf);
   std::error_code ec;
   fs::remove_all(paths_.spool_dir, ec);

@@ -101,7 +101,5 @@ class ByteReader {
 void write_file_atomically(const std::string& path, const std::vector<std::byte>& bytes);
 /// Reads a whole file; RunFileError if it cannot.
 [[nodiscard]] std::vector<std::byte> read_whole_file(const std::string& path);
-/// fsync of the directory holding `path` (makes a rename durable).
-void sync_directory_of(const std::string& path);
 
 }  // namespace ssdrag::dem::io
