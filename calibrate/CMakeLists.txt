@@ -20,6 +20,7 @@ add_library(ssdrag_calibrate STATIC
   src/run_file.cpp
   src/dataset.cpp
   src/fit.cpp
+  src/nested_forms.cpp
   src/bootstrap.cpp
   src/selection.cpp
   src/synthetic.cpp

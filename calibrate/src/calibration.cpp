@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "calibrate/error.hpp"
+#include "calibrate/nested_forms.hpp"
 #include "ssdrag/correction_registry.hpp"
 #include "ssdrag/error.hpp"
 
@@ -42,6 +43,10 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
       }
     }
   }
+  // Simpler forms first: each richer form also starts from the optima of the forms it contains.
+  std::stable_sort(forms.begin(), forms.end(), [](const CorrectionForm* a, const CorrectionForm* b) {
+    return a->parameter_count() < b->parameter_count();
+  });
   const std::vector<Observation> obs = observations_of(data.points);
   Calibration cal;
   cal.rank_by = spec.rank_by;
@@ -54,7 +59,15 @@ Calibration calibrate(const Dataset& data, const FitSpec& spec) {
     }
     FormOutcome out;
     const FitOptions opt = spec.options_for(f->name());
-    out.fit = fit_form(*f, obs, opt);
+    std::vector<std::vector<double>> nested_starts;
+    std::vector<std::string> nested_origins;
+    for (const FormOutcome& done : cal.ranked) {
+      if (auto theta = embed_parameters(*done.fit.form, done.fit.theta, *f)) {
+        nested_starts.push_back(std::move(*theta));
+        nested_origins.push_back(done.fit.name() + " optimum");
+      }
+    }
+    out.fit = fit_form(*f, obs, opt, nested_starts, nested_origins);
     if (spec.cross_validation) {
       out.cv_run = cross_validate(*f, data, opt, CvGrouping::run, &out.fit);
       out.cv_ratio = cross_validate(*f, data, opt, CvGrouping::ratio, &out.fit);
@@ -183,7 +196,12 @@ CorrectionModel make_model(const FormOutcome& outcome, const Dataset& data, cons
   note << "; covariance = (J^T J)^-1" << (spec.fit.scale_covariance ? " x reduced chi2" : " (sems as exact)");
   if (!outcome.fit.covariance_ok) note << " [" << outcome.fit.covariance_note << "]";
   note << "; NLopt " << spec.fit.global_algorithm << " then " << spec.fit.local_algorithm << " from "
-       << spec.fit.starts << " starts, seed " << spec.fit.seed;
+       << spec.fit.starts << (spec.fit.starts == 1 ? " start" : " starts");
+  const std::vector<std::string>& from = outcome.fit.started_from;  // the optima of forms inside this one
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    note << (i == 0 ? " plus the " : i + 1 == from.size() ? " and the " : ", the ") << from[i];
+  }
+  note << ", seed " << spec.fit.seed;
   if (!data.exclusions.empty()) note << "; " << data.exclusions.size() << " exclusions";
   if (!rank_summary.empty()) note << "; " << rank_summary;
   if (!spec.note.empty()) note << "; " << spec.note;

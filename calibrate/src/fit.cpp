@@ -134,7 +134,8 @@ std::pair<std::vector<double>, double> refine(const CorrectionForm& form, std::s
 }
 
 FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data, const FitOptions& options,
-                   std::span<const std::vector<double>> extra_starts) {
+                   std::span<const std::vector<double>> extra_starts,
+                   std::span<const std::string> extra_start_origins) {
   const std::size_t p = form.parameter_count();
   const auto n = static_cast<unsigned>(p);
   if (data.size() <= p) {
@@ -171,6 +172,7 @@ FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data
 
   Objective obj{&form, data, std::vector<double>(p), 0};
   std::vector<std::vector<double>> starts;
+  std::vector<std::string> origins;  // why a start is there, for its stage label ("" for the usual ones)
 
   // Global stage.
   if (options.global_algorithm != "none" && !options.global_algorithm.empty()) {
@@ -200,24 +202,33 @@ FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data
     const nlopt_result r = nlopt_optimize(g.get(), x.data(), &f);
     res.stages.push_back({"global", algo_label, result_name(r), obj.evaluations, f});
     res.evaluations += obj.evaluations;
-    if (r > 0 || r == NLOPT_ROUNDOFF_LIMITED || std::isfinite(f)) starts.push_back(x);
+    if (r > 0 || r == NLOPT_ROUNDOFF_LIMITED || std::isfinite(f)) {
+      starts.push_back(x);
+      origins.emplace_back();
+    }
   }
   {
     std::vector<double> guess(form.initial_guess().begin(), form.initial_guess().end());
     clamp_into(guess, res.lower, res.upper);
     starts.push_back(guess);
+    origins.emplace_back();
   }
-  for (const auto& s : extra_starts) {
-    if (s.size() != p) continue;
-    std::vector<double> x = s;
+  std::size_t extras = 0;
+  for (std::size_t e = 0; e < extra_starts.size(); ++e) {
+    if (extra_starts[e].size() != p) continue;
+    std::vector<double> x = extra_starts[e];
     clamp_into(x, res.lower, res.upper);
     starts.push_back(x);
+    origins.push_back(e < extra_start_origins.size() ? extra_start_origins[e] : std::string{});
+    if (!origins.back().empty()) res.started_from.push_back(origins.back());
+    ++extras;
   }
   std::mt19937_64 rng(options.seed);
-  while (starts.size() < std::max<std::size_t>(options.starts, 1) + extra_starts.size()) {
+  while (starts.size() < std::max<std::size_t>(options.starts, 1) + extras) {
     std::vector<double> x(p);
     for (std::size_t k = 0; k < p; ++k) x[k] = res.lower[k] + uniform01(rng) * (res.upper[k] - res.lower[k]);
     starts.push_back(x);
+    origins.emplace_back();
   }
 
   // Local stage from every start; keep the best.
@@ -231,7 +242,8 @@ FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data
     obj.evaluations = 0;
     const nlopt_result r = nlopt_optimize(opt.get(), x.data(), &f);
     if (!std::isfinite(f) || f >= 1.0e300) f = chi_square(form, data, x);
-    res.stages.push_back({"local #" + std::to_string(s), options.local_algorithm, result_name(r), obj.evaluations, f});
+    const std::string label = "local #" + std::to_string(s) + (origins[s].empty() ? "" : " (" + origins[s] + ")");
+    res.stages.push_back({label, options.local_algorithm, result_name(r), obj.evaluations, f});
     res.evaluations += obj.evaluations;
     // A gradient method that fails or stops at once (SLSQP does this far from the optimum, where chi^2
     // is huge and badly scaled) is retried derivative-free from the same start.
@@ -243,7 +255,7 @@ FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data
       obj.evaluations = 0;
       const nlopt_result ry = nlopt_optimize(fb.get(), y.data(), &fy);
       if (!std::isfinite(fy) || fy >= 1.0e300) fy = chi_square(form, data, y);
-      res.stages.push_back({"local #" + std::to_string(s) + " retry", "LN_BOBYQA", result_name(ry), obj.evaluations, fy});
+      res.stages.push_back({label + " retry", "LN_BOBYQA", result_name(ry), obj.evaluations, fy});
       res.evaluations += obj.evaluations;
       if (fy < f) {
         f = fy;

@@ -75,6 +75,7 @@ struct FitResult {
   double aicc = 0.0;               ///< small_sample_aicc(aic, n, p): +inf when n <= p + 1 (undefined)
   double bic = 0.0;                ///< chi2 + p ln n
   std::vector<StageReport> stages;
+  std::vector<std::string> started_from;  ///< the named extra starts tried (e.g. "exp_blend optimum")
   int evaluations = 0;             ///< all stages
 
   /// Set when a model file is evaluated (report on a model, evaluate_model): its validity box, so that omega
@@ -95,13 +96,17 @@ double small_sample_aicc(double aic, std::size_t n, std::size_t p);
 /// Observations of a set of points (weights from their sems).
 std::vector<Observation> observations_of(const std::vector<DataPoint>& points);
 
-/// Fits `form` to `data`. `extra_starts` are tried as local starts too (e.g. a previous optimum).
+/// Fits `form` to `data`. `extra_starts` are tried as local starts too (e.g. a previous optimum, or a simpler
+/// form's optimum embedded in this form: nested_forms.hpp); `extra_start_origins` names them in the stage
+/// labels ("local #2 (exp_blend optimum)"). NLopt returns the best point it evaluated, the start first, so
+/// the best start bounds the fit's chi^2.
 /// Deterministic for given data and options. Not to be called from several threads at once when the global
 /// algorithm uses NLopt's random generator (MLSL): nlopt_srand() seeds process-wide state.
 /// Throws FitError when data.size() <= parameter count, when a bound override names an unknown parameter
 /// or lies outside the form's bounds, or when no local start returns a finite chi^2.
 FitResult fit_form(const CorrectionForm& form, std::span<const Observation> data, const FitOptions& options,
-                   std::span<const std::vector<double>> extra_starts = {});
+                   std::span<const std::vector<double>> extra_starts = {},
+                   std::span<const std::string> extra_start_origins = {});
 
 /// Local refinement only, from `start` (bootstrap replicates, cross-validation folds). Returns theta and chi2.
 std::pair<std::vector<double>, double> refine(const CorrectionForm& form, std::span<const Observation> data,
