@@ -74,11 +74,11 @@ for case in "${cases[@]}"; do
 done
 
 # Every case to run is checked first: a bad key stops the job before any run starts, naming file and key.
-bad=0
-for case in "${todo[@]}"; do
-  "$build/dem/ssdrag-dem" check "$case" > /dev/null || bad=1
-done
-((bad == 0)) || { echo "main job: fix the case file(s) above; nothing was run" >&2; exit 2; }
+# The checks place each stream (up to ~3 s for a dense one), so they run side by side, one per core.
+if ((${#todo[@]})); then
+  printf '%s\0' "${todo[@]}" | xargs -0 -n 1 -P "$(nproc)" "$build/dem/ssdrag-dem" check > /dev/null ||
+    { echo "main job: fix the case file(s) above; nothing was run" >&2; exit 2; }
+fi
 # Longest expected run first (tools/order_runs.py), so that it does not run alone at the end.
 # Without python3 (or if it fails) the runs keep the file-name order.
 if ((${#todo[@]} > 1)) && ordered=$(python3 tools/order_runs.py "${todo[@]}" 2>/dev/null); then
