@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 
 #include "calibrate/error.hpp"
 #include "ssdrag/detail/atomic_file.hpp"
@@ -94,6 +95,18 @@ void write_model_file(const CorrectionModel& model, const fs::path& path) {
     }
   }
   ssdrag::detail::write_file_atomically<OutputError>(path, format_model(model), "model file");
+}
+
+bool remove_earlier_model_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::string first;
+  if (!in || !std::getline(in, first) || first.rfind(ssdrag::model_file_header, 0) != 0) return false;
+  in.close();
+  std::error_code ec;
+  if (!fs::remove(path, ec) && ec) {
+    throw OutputError("cannot remove the earlier model file " + quoted(path) + ": " + ec.message());
+  }
+  return true;
 }
 
 }  // namespace ssdrag::calibrate

@@ -305,7 +305,7 @@ std::string format_model(const CorrectionModel& model) {
   if (p.cv_leave_one_run_out) pr.insert("cv_leave_one_run_out", *p.cv_leave_one_run_out);
   if (p.cv_leave_one_ratio_out) pr.insert("cv_leave_one_ratio_out", *p.cv_leave_one_ratio_out);
   std::ostringstream out;
-  out << "# ssdrag correction model (written by ssdrag " << version_string << ")\n";
+  out << model_file_header << " (written by ssdrag " << version_string << ")\n";
   out << "# formula: " << form.formula() << "\n\n";
   out << toml::table{{"model", m}} << "\n\n" << toml::table{{"validity", v}} << "\n\n";
   if (model.coverage()) {

@@ -164,6 +164,30 @@ TEST(CommandLine, OutputThatIsAnInputIsRefused) {
   EXPECT_TRUE(fs::exists(dir / "out/constant.toml"));
 }
 
+// --models-dir holds this fit's forms only: a form's file from an earlier fit that this one did not write
+// (too few points for it now) is removed, and said so; a file of that name ssdrag did not write stays.
+TEST(CommandLine, ModelsDirKeepsNoEarlierFitsForm) {
+  const fs::path dir = test::scratch("cli_models_dir");
+  write_runs(dir);
+  const std::string every = " --no-cv --bootstrap 0 --no-figures -q";
+  Result r = run(dir, "fit " + runs + every + " -o m.toml --models-dir models");  // 15 points: all six forms
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(dir / "models/exp_blend_coupled.toml")) << r.output;
+  const std::string two = "runs/synthetic_r5_0.h5 runs/synthetic_r10_0.h5";  // 10 points: not the 10-parameter form
+  r = run(dir, "fit " + two + every + " -o m.toml --models-dir models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "models/exp_blend_coupled.toml")) << r.output;
+  EXPECT_NE(r.output.find("removed models/exp_blend_coupled.toml (an earlier fit's; this one did not write "
+                          "exp_blend_coupled)"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(ssdrag::load_model(dir / "models/exp_blend.toml").provenance().points, 10u);
+  std::ofstream(dir / "models/exp_blend_coupled.toml") << "# my notes on the coupled form\n";
+  r = run(dir, "fit " + two + every + " -o m.toml --models-dir models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(slurp(dir / "models/exp_blend_coupled.toml"), "# my notes on the coupled form\n");
+  EXPECT_EQ(r.output.find("removed"), std::string::npos) << r.output;
+}
+
 // R7: -o's missing directories are created, as --report's and --models-dir's are; an output that cannot be
 // written is refused before the fit, naming the option, the path and why.
 TEST(CommandLine, OutputDirectoriesAreCreatedOrRefusedEarly) {

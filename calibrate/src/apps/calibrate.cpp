@@ -312,14 +312,24 @@ int main(int argc, char** argv) {
     cal::write_model_file(model, out_model);
     std::cout << "wrote " << out_model << " (form " << c.best().fit.name() << ")\n";
     if (!models_dir.empty()) {
+      std::vector<std::string> not_written = c.not_fitted;
       for (const auto& o : c.ranked) {
         if (!o.unusable.empty()) {
           std::cout << "not written: " << o.fit.name() << " (" << o.unusable << ")\n";
+          not_written.push_back(o.fit.name());
           continue;
         }
         const auto path = std::filesystem::path(models_dir) / (o.fit.name() + ".toml");
         cal::write_model_file(cal::make_model(o, data, spec, ranks), path);
         std::cout << "wrote " << path.string() << "\n";
+      }
+      // A model file of a form this fit did not write is from an earlier fit on other data: left there it
+      // would read as this fit's.
+      for (const std::string& name : not_written) {
+        if (cal::remove_earlier_model_file(std::filesystem::path(models_dir) / (name + ".toml"))) {
+          std::cout << "removed " << (std::filesystem::path(models_dir) / (name + ".toml")).string()
+                    << " (an earlier fit's; this one did not write " << name << ")\n";
+        }
       }
     }
     if (!report_dir.empty()) {

@@ -40,6 +40,8 @@ namespace ssdrag {
 CorrectionModel parse_model(std::string_view toml_text, std::string_view origin);
 /// Reads and parses a model file.
 CorrectionModel load_model(const std::filesystem::path& path);
+/// How format_model's text begins (then " (written by ssdrag VERSION)"): tells ssdrag's model files from others.
+inline constexpr std::string_view model_file_header = "# ssdrag correction model";
 /// The model-file text of a model (round-trips through parse_model). ModelFileError for a validity box from
 /// delta_star = 0 (the default ValidityBox's open end), which a model file cannot hold.
 std::string format_model(const CorrectionModel& model);
