@@ -48,8 +48,12 @@ def save(fig, out_dir, name):
 def main(out_dir):
     points = read_csv(os.path.join(out_dir, "points.csv"))
     curves = read_csv(os.path.join(out_dir, "curves.csv"))
-    forms = [r["form"] for r in sorted(read_csv(os.path.join(out_dir, "forms.csv")), key=lambda r: int(r["rank"]))]
+    rows = sorted(read_csv(os.path.join(out_dir, "forms.csv")), key=lambda r: int(r["rank"]))
+    forms = [r["form"] for r in rows]
     best = forms[0]
+    # What the figures call a form's omega: the form for a fit, "FILE: form" for an evaluated model file
+    # (the column is absent from reports before it).
+    form_label = {r["form"]: r.get("label") or r["form"] for r in rows}
     ratios = sorted({num(p, "ratio") for p in points})
     colours = {r: plt.cm.viridis(i / max(1, len(ratios) - 1)) for i, r in enumerate(ratios)}
     styles = ["-", "--", "-.", ":"]
@@ -68,13 +72,13 @@ def main(out_dir):
             x = [num(c, "delta_star") for c in cs]
             ax.plot(x, [num(c, "omega") for c in cs], styles[k % len(styles)], color=colours[r],
                     lw=1.6 if form == best else 0.9, alpha=1.0 if form == best else 0.6,
-                    label=form if r == ratios[0] else None)
+                    label=form_label[form] if r == ratios[0] else None)
             if form == best:
                 ax.fill_between(x, [num(c, "lo") for c in cs], [num(c, "hi") for c in cs], color=colours[r],
                                 alpha=0.2, lw=0)
     ax.set_xlabel(r"$\Delta^* = L/(d_s+d_b)$")
     ax.set_ylabel(r"$\omega$")
-    ax.set_title(f"steady $\\omega$ vs CV size (band: {best})")
+    ax.set_title(f"steady $\\omega$ vs CV size (band: {form_label[best]})")
     ax.legend(fontsize=7, ncol=2)
     save(fig, out_dir, "omega_vs_delta")
 
@@ -86,7 +90,7 @@ def main(out_dir):
                     yerr=[num(p, "sem") for p in pts], fmt="o", color=colours[r], ms=4, capsize=2,
                     label=f"data, r = {r:g}")
         ax.plot([num(p, "alpha_s") for p in pts], [num(p, f"pred_{best}") for p in pts], "x", color=colours[r],
-                ms=6, label=f"{best}, r = {r:g}")
+                ms=6, label=f"{form_label[best]}, r = {r:g}")
     ax.set_xlabel(r"$\langle\alpha_s\rangle$ in the CV")
     ax.set_ylabel(r"$\omega$")
     ax.legend(fontsize=7, ncol=2)
@@ -104,7 +108,7 @@ def main(out_dir):
             ax.axhline(y, color="k", lw=0.5, ls=":")
         ax.set_xlabel(label)
     axes[0].set_ylabel(r"$(\omega - \omega_{fit})/\mathrm{sem}$")
-    fig.suptitle(f"normalised residuals, {best}")
+    fig.suptitle(f"normalised residuals, {form_label[best]}")
     save(fig, out_dir, "residuals")
 
     # parity
@@ -120,7 +124,7 @@ def main(out_dir):
     pad = 0.05 * (hi - lo if hi > lo else 1.0)
     ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k-", lw=0.8)
     ax.set_xlabel(r"$\omega$ (data)")
-    ax.set_ylabel(rf"$\omega$ ({best})")
+    ax.set_ylabel(rf"$\omega$ ({form_label[best]})")
     ax.set_aspect("equal")
     ax.legend(fontsize=7)
     save(fig, out_dir, "parity")

@@ -66,6 +66,16 @@ double interpolate(const std::vector<std::pair<double, double>>& prof, double d)
   return prof.back().second;
 }
 
+/// A CSV field in double quotes, inner quotes doubled (RFC 4180): paths and labels may hold commas and quotes.
+std::string csv_field(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += "\"\"";
+    else out.push_back(c);
+  }
+  return out + "\"";
+}
+
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
@@ -305,7 +315,7 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
     for (const auto& o : cal.ranked) out << ",pred_" << o.fit.name() << ",z_" << o.fit.name();
     out << "\n";
     for (const DataPoint& p : data.points) {
-      out << '"' << data.runs[p.run].path << "\"," << p.edge << "," << p.x.ratio << "," << p.x.delta_star << ","
+      out << csv_field(data.runs[p.run].path) << "," << p.edge << "," << p.x.ratio << "," << p.x.delta_star << ","
           << p.x.alpha_s << "," << p.omega << "," << p.sem << "," << p.window_omega.size();
       for (const auto& o : cal.ranked) {
         const double w = o.fit.omega(p.x);
@@ -349,13 +359,18 @@ ReportStatus write_report(const std::filesystem::path& directory, const Dataset&
   }
   {  // forms.csv
     auto out = open_out(directory / "forms.csv");
-    out << "rank,form,p,chi2,reduced_chi2,aic,aicc,bic,cv_run_wrms,cv_ratio_wrms\n";
+    // label: what the figures call the form's omega -- the form for a fit, the model file for an evaluated
+    // model (the built-in default's report must not read as a fit of these runs).
+    out << "rank,form,p,chi2,reduced_chi2,aic,aicc,bic,cv_run_wrms,cv_ratio_wrms,label\n";
     for (std::size_t i = 0; i < cal.ranked.size(); ++i) {
       const auto& o = cal.ranked[i];
+      const std::string label = o.fit.clamp_to && !options.model_file.empty()
+                                    ? std::filesystem::path(options.model_file).filename().string() + ": " + o.fit.name()
+                                    : o.fit.name();
       out << i + 1 << "," << o.fit.name() << "," << o.fit.p << "," << o.fit.chi2 << "," << o.fit.reduced_chi2 << ","
           << o.fit.aic << "," << o.fit.aicc << "," << o.fit.bic << ","
           << (o.cv_run.available ? o.cv_run.weighted_rms : std::nan("")) << ","
-          << (o.cv_ratio.available ? o.cv_ratio.weighted_rms : std::nan("")) << "\n";
+          << (o.cv_ratio.available ? o.cv_ratio.weighted_rms : std::nan("")) << "," << csv_field(label) << "\n";
     }
     status.files.push_back((directory / "forms.csv").string());
   }

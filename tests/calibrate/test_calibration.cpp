@@ -409,6 +409,8 @@ TEST(Report, TablesAndSummaryWithoutFigures) {
   const ReportStatus st = write_report(dir, data, cal, spec, ro);
   for (const char* f : {"points.csv", "curves.csv", "forms.csv", "coverage.csv", "summary.md"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // A fit's figures call each form's omega by the form's name.
+  EXPECT_NE(slurp(dir / "forms.csv").find(",\"filtered\"\n"), std::string::npos) << slurp(dir / "forms.csv");
   const std::string md = slurp(dir / "summary.md");
   EXPECT_NE(md.find("## Ranking"), std::string::npos);
   EXPECT_NE(md.find("leave-one-ratio-out cross-validation"), std::string::npos);
@@ -516,8 +518,12 @@ TEST(Report, EvaluateModelFromItsFile) {
   for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(ev.best().fit.sigma[k], cal.best().fit.sigma[k], 1e-12);
   ReportOptions ro;
   ro.figures = false;
+  ro.model_file = (dir / "m.toml").string();
   (void)write_report(dir / "rep", data, ev, spec, ro);
   EXPECT_NE(slurp(dir / "rep" / "curves.csv").find("delta-method"), std::string::npos);
+  // The figures call its omega the model file's, not a fit's (forms.csv's label column).
+  EXPECT_NE(slurp(dir / "rep" / "forms.csv").find(",\"m.toml: filtered\"\n"), std::string::npos)
+      << slurp(dir / "rep" / "forms.csv");
   // The Data section tells the data's range from the model's box (here the same: its own runs).
   const std::string md = slurp(dir / "rep" / "summary.md");
   EXPECT_NE(md.find("Range of the data: Delta* [1, 5], r [5, 15], <alpha_s> ["), std::string::npos) << md;
