@@ -7,13 +7,13 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <numbers>
-#include <algorithm>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -233,6 +233,19 @@ void append_one_line(const toml::node& node, std::string& out) {
   }
 }
 
+/// A material name: bare when it is a TOML bare key (letters, digits, '_', '-'; the usual names, whose text
+/// stays as before), quoted otherwise, so that a name holding '{', ';' or '=' is not read as the text around it.
+void append_name(std::string_view name, std::string& out) {
+  const bool bare = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (bare) {
+    out += name;
+  } else {
+    append_quoted(name, out);
+  }
+}
+
 std::string one_line(const toml::node& node) {
   std::string out;
   append_one_line(node, out);
@@ -262,7 +275,7 @@ void metadata_from_case(RunData& run) {
     const auto name = tbl[part]["material"].value<std::string>();
     mats += std::string(part) + "=";
     if (name) {
-      mats += *name;
+      append_name(*name, mats);
       if (const auto* m = tbl["materials"][*name].node()) mats += one_line(*m);
     }
     mats += ";";

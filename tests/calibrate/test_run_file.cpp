@@ -213,7 +213,7 @@ TEST(RunFile, MetadataFromThePaperCaseFiles) {
 }
 
 // The material text compares values, not spellings: 1.0e9 and 1000000000, 2500.0 and 2500, -0.0 and 0 are the
-// same material; 0.2 reads 0.2; a changed value is another material; names with quotes stay unambiguous.
+// same material; 0.2 reads 0.2; a changed value is another material; names with separators or quotes stay unambiguous.
 TEST(RunFile, MaterialTextComparesValuesNotSpellings) {
   const auto dir = test::scratch("material_text");
   const auto materials_of = [&](const std::string& name, const std::string& mat) {
@@ -233,6 +233,12 @@ TEST(RunFile, MaterialTextComparesValuesNotSpellings) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a.find("\"density\":2500,\"poisson_ratio\":0.2,\"x\":0,\"youngs_modulus\":1e+09"), std::string::npos) << a;
   EXPECT_NE(a, materials_of("g", "density = 2500.0\nyoungs_modulus = 1.0e9\npoisson_ratio = 0.25\nx = 0"));
+  // A name is written bare when it is a plain TOML key, quoted (JSON escapes) otherwise: one holding the
+  // text's own separators or quotes cannot be read as part of the text around it.
+  EXPECT_NE(materials_of("sand-2_b", "density = 2500.0").find("big=sand-2_b{\"density\":2500};stream=sand-2_b{"),
+            std::string::npos);
+  const std::string odd = materials_of("my;sand{x}=", "density = 2500.0");
+  EXPECT_NE(odd.find("big=\"my;sand{x}=\"{\"density\":2500};stream=\"my;sand{x}=\"{"), std::string::npos) << odd;
   const std::string quoted = materials_of("a\\\"b", "density = 2500.0");  // TOML a\"b: the name a"b
-  EXPECT_NE(quoted.find("big=a\"b{\"density\":2500}"), std::string::npos) << quoted;
+  EXPECT_NE(quoted.find("big=\"a\\\"b\"{\"density\":2500}"), std::string::npos) << quoted;
 }
