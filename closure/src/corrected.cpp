@@ -42,14 +42,10 @@ namespace {
 /// `index` empty for a single-point call: the message names no cell.
 [[noreturn]] void reject_outside(const CorrectionModel& model, std::optional<std::size_t> index, double delta_star,
                                  double ratio, double alpha_s) {
-  const ValidityBox& b = model.validity();
   std::ostringstream msg;
-  msg.precision(15);
   if (index) msg << "cell " << *index << ": ";
-  msg << "correction model '" << model.form().name()
-      << "' (strict): point outside its validity box: delta_star = " << delta_star << " (box [" << b.delta_star[0]
-      << ", " << b.delta_star[1] << "]), ratio = " << ratio << " (box [" << b.ratio[0] << ", " << b.ratio[1]
-      << "]), alpha_s = " << alpha_s << " (box [" << b.alpha_s[0] << ", " << b.alpha_s[1] << "])";
+  msg << "correction model '" << model.form().name() << "' (strict): point outside its validity box: "
+      << model.validity().outside({delta_star, ratio, alpha_s});
   throw OutOfValidity(msg.str());
 }
 

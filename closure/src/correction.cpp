@@ -29,6 +29,34 @@ CorrectionPoint ValidityBox::clamp(const CorrectionPoint& x, bool* clamped) cons
 
 namespace {
 
+std::string with_digits(double v, int digits) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::string ValidityBox::outside(const CorrectionPoint& x) const {
+  std::string out;
+  const auto one = [&](const char* name, double v, const std::array<double, 2>& iv) {
+    if (v >= iv[0] && v <= iv[1]) return;
+    // 6 digits, more where the value would print as the bound it lies beyond (0.269891 not in [.., 0.269891])
+    const double bound = v < iv[0] ? iv[0] : iv[1];
+    int digits = 6;
+    while (digits < 17 && with_digits(v, digits) == with_digits(bound, digits)) ++digits;
+    out += (out.empty() ? "" : "; ") + std::string(name) + " = " + with_digits(v, digits) + " not in [" +
+           with_digits(iv[0], digits) + ", " + with_digits(iv[1], digits) + "]";
+  };
+  one("delta_star", x.delta_star, delta_star);
+  one("ratio", x.ratio, ratio);
+  one("alpha_s", x.alpha_s, alpha_s);
+  return out;
+}
+
+namespace {
+
 void check_interval(const char* name, const std::array<double, 2>& iv) {
   if (!(iv[0] <= iv[1]) || std::isnan(iv[0]) || std::isnan(iv[1])) {
     std::ostringstream msg;
@@ -154,15 +182,8 @@ double CorrectionModel::omega(const CorrectionPoint& x, bool* clamped) const {
   bool moved = false;
   const CorrectionPoint c = box_.clamp(x, &moved);
   if (moved && policy_ == ValidityPolicy::strict) {
-    std::ostringstream msg;
-    msg.precision(15);
-    msg << "correction model '" << form_->name() << "' (strict): point outside its validity box:";
-    if (c.delta_star != x.delta_star)
-      msg << " delta_star = " << x.delta_star << " not in [" << box_.delta_star[0] << ", " << box_.delta_star[1] << "]";
-    if (c.ratio != x.ratio) msg << " ratio = " << x.ratio << " not in [" << box_.ratio[0] << ", " << box_.ratio[1] << "]";
-    if (c.alpha_s != x.alpha_s)
-      msg << " alpha_s = " << x.alpha_s << " not in [" << box_.alpha_s[0] << ", " << box_.alpha_s[1] << "]";
-    throw OutOfValidity(msg.str());
+    throw OutOfValidity("correction model '" + std::string(form_->name()) +
+                        "' (strict): point outside its validity box: " + box_.outside(x));
   }
   if (clamped != nullptr) *clamped = moved;
   return form_->value(theta_, c);

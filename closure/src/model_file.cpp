@@ -1,6 +1,9 @@
 #include "ssdrag/model_file.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -240,10 +243,21 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
 }
 
 CorrectionModel load_model(const std::filesystem::path& path) {
+  // An ifstream opens a directory and reads nothing: the error would be about a missing [model].
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ModelFileError(path.string() + ": cannot open model file: is a directory");
+  }
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelFileError(path.string() + ": cannot open model file");
+  if (!in) {
+    const int why = errno;
+    throw ModelFileError(path.string() + ": cannot open model file" +
+                         (why != 0 ? ": " + std::string(std::strerror(why)) : std::string{}));
+  }
   std::ostringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw ModelFileError(path.string() + ": cannot read model file");
   return parse_model(text.str(), path.string());
 }
 

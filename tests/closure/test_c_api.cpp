@@ -225,7 +225,11 @@ TEST(CApi, ScalarCallsNameNoCell) {
   EXPECT_EQ(ssdrag_corrected(model, &m, 0.1, 0.05, 0.5, 1.0, &out), SSDRAG_ERR_OUT_OF_VALIDITY);
   const std::string strict = ssdrag_last_error();
   EXPECT_EQ(strict.rfind("correction model '", 0), 0u) << strict;
-  EXPECT_NE(strict.find("point outside its validity box: delta_star = 181.818181818182"), std::string::npos) << strict;
+  // only the coordinate that is out, with the box's interval for it
+  const char* form = nullptr;
+  ASSERT_EQ(ssdrag_model_form(model, &form), SSDRAG_OK);
+  EXPECT_EQ(strict, "correction model '" + std::string(form) +
+                        "' (strict): point outside its validity box: delta_star = 181.818 not in [1, 3]");
   // the batched call still names the cell (0 here)
   const double as = -0.1, ab = 0.05, slip = 0.5, delta = 3e-3;
   EXPECT_EQ(ssdrag_corrected_n(model, &m, 1, &as, &ab, &slip, &delta, &out), SSDRAG_ERR_INVALID_ARGUMENT);

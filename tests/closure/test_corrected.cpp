@@ -88,7 +88,31 @@ TEST(Corrected, StrictModeReportsTheCoordinate) {
   } catch (const OutOfValidity& e) {
     EXPECT_NE(std::string(e.what()).find("alpha_s = 0.3"), std::string::npos) << e.what();
   }
-  EXPECT_THROW((void)corrected_coefficient(model, m, 0.16, 0.05, 0.5, 1e-2 * (m.d_s_m + m.d_b_m)), OutOfValidity);
+  // Only the coordinates that are out, each with its interval, in as many digits as tell it from the bound.
+  const auto message = [&](const CorrectionPoint& x) {
+    try {
+      (void)model.omega(x);
+    } catch (const OutOfValidity& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no OutOfValidity)");
+  };
+  const std::string both = message({0.5, 15.0, 0.3});
+  EXPECT_NE(both.find(": point outside its validity box: delta_star = 0.5 not in [1, 3]; alpha_s = 0.3 not in "
+                      "[0.05, 0.2]"),
+            std::string::npos) << both;
+  const std::string near = message({2.0, 15.0, 0.2000001});
+  EXPECT_NE(near.find("alpha_s = 0.2000001 not in [0.05, 0.2]"), std::string::npos) << near;
+  EXPECT_EQ(near.find("ratio"), std::string::npos) << near;
+  // the single-cell call says the same
+  try {
+    (void)corrected_coefficient(model, m, 0.16, 0.05, 0.5, 1e-2 * (m.d_s_m + m.d_b_m));
+    ADD_FAILURE() << "no OutOfValidity";
+  } catch (const OutOfValidity& e) {
+    EXPECT_NE(std::string(e.what()).find("(strict): point outside its validity box: delta_star = 0.01 not in [1, 3]"),
+              std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("alpha_s"), std::string::npos) << e.what();
+  }
   EXPECT_NO_THROW((void)corrected_coefficient(model, m, 0.16, 0.05, 0.5, 2.0 * (m.d_s_m + m.d_b_m)));
   // a cell with K = 0 evaluates no omega, so it is never out of validity
   EXPECT_EQ(corrected_coefficient(model, m, 0.0, 0.05, 0.5, 1e-9), 0.0);

@@ -294,13 +294,23 @@ TEST(ModelFile, BuiltInDefaultStillLoads) {
   }
 }
 
-TEST(ModelFile, MissingFileNamesThePath) {
-  try {
-    (void)load_model("/nonexistent/dir/model.toml");
-    FAIL();
-  } catch (const ModelFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/model.toml"), std::string::npos);
-  }
+// A model file that cannot be read: the message names the path and the system's reason; a directory is
+// said to be one (an ifstream opens it and reads nothing, which read as a file without [model]).
+TEST(ModelFile, MissingFileNamesThePathAndTheReason) {
+  const auto message = [](const std::filesystem::path& path) {
+    try {
+      (void)load_model(path);
+    } catch (const ModelFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no ModelFileError)");
+  };
+  EXPECT_EQ(message("/nonexistent/dir/model.toml"),
+            "/nonexistent/dir/model.toml: cannot open model file: " + std::string(std::strerror(ENOENT)));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ssdrag_load_dir.toml";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(message(dir), dir.string() + ": cannot open model file: is a directory");
+  std::filesystem::remove_all(dir);
 }
 
 // A model file that cannot be written: the message names the file and the system's reason (tests may run as

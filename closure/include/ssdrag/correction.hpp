@@ -66,6 +66,9 @@ struct ValidityBox {
   [[nodiscard]] bool contains(const CorrectionPoint& x) const;
   /// The point moved to the nearest point of the box; `clamped` is set when it moved.
   [[nodiscard]] CorrectionPoint clamp(const CorrectionPoint& x, bool* clamped = nullptr) const;
+  /// What of x lies outside the box, e.g. "alpha_s = 0.5 not in [0.0166412, 0.269891]" (every coordinate
+  /// outside, "; "-separated; 6 significant digits); empty when x is inside.
+  [[nodiscard]] std::string outside(const CorrectionPoint& x) const;
 };
 
 /// \brief Throws InvalidArgument unless theta has the form's parameter count and every entry is finite and

@@ -23,7 +23,9 @@ extern "C" {
 #define SSDRAG_ERR_INVALID_ARGUMENT 1 /* NaN, negative or impossible input; null pointer */
 #define SSDRAG_ERR_OUT_OF_VALIDITY 2  /* outside the model's validity box in strict mode */
 #define SSDRAG_ERR_MODEL_FILE 3       /* model file missing, unreadable or malformed */
-#define SSDRAG_ERR_UNKNOWN_NAME 4     /* unknown correction form or g0 form */
+#define SSDRAG_ERR_UNKNOWN_NAME 4     /* an unknown name; no entry point takes one now (an unknown form in a
+                                         model file is SSDRAG_ERR_MODEL_FILE, an unknown rdf
+                                         SSDRAG_ERR_INVALID_ARGUMENT): kept for the ABI */
 #define SSDRAG_ERR_INTERNAL 5         /* anything else (out of memory, a bug) */
 
 /* g0 forms (ssdrag_mixture.rdf); see radial_distribution.hpp for the formulas. */
@@ -46,7 +48,7 @@ typedef struct ssdrag_mixture {
 
 typedef struct ssdrag_model ssdrag_model;
 
-/* The version string, e.g. "0.1.0". */
+/* The library's version string, e.g. "0.2.0" (the library linked, not the header compiled against). */
 const char *ssdrag_version(void);
 
 /* Models: the built-in default (a new handle each call), or a TOML model file. Free with ssdrag_model_free. */
