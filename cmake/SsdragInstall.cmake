@@ -13,7 +13,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/closure/include/ssdrag DESTINATION ${CMA
 install(FILES ${PROJECT_BINARY_DIR}/closure/include/ssdrag/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ssdrag)
 install(DIRECTORY ${PROJECT_BINARY_DIR}/closure/fortran_modules/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ssdrag/fortran
         FILES_MATCHING PATTERN "*.mod")
-install(FILES ${PROJECT_SOURCE_DIR}/data/models/default.toml DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/models)
+# the built-in default (for reference) and the shipped model for dense cells (to load: data/models/README.md)
+install(FILES ${PROJECT_SOURCE_DIR}/data/models/default.toml ${PROJECT_SOURCE_DIR}/data/models/dense.toml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/models)
 
 set(SSDRAG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ssdrag)
 install(EXPORT ssdragTargets NAMESPACE ssdrag:: DESTINATION ${SSDRAG_CMAKE_DIR})

@@ -96,5 +96,47 @@ TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
   EXPECT_LT(fit.reduced_chi2, 1.5);
 }
 
+// The shipped dense model (data/models/dense.toml) likewise: a fit of every case of the campaigns its
+// provenance names ("reference+dense"), their case files unchanged since, and its points give its parameters.
+TEST(DenseModelProvenance, CaseHashesAreThoseOfItsCampaignsCaseFiles) {
+  const CorrectionModel m = load_model(source_dir() / "data/models/dense.toml");
+  const Provenance& prov = m.provenance();
+  ASSERT_EQ(prov.campaign, "reference+dense");
+  std::size_t case_files = 0;
+  for (const char* campaign : {"reference", "dense"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(source_dir() / "data/campaigns" / campaign)) {
+      case_files += entry.path().extension() == ".toml" && entry.path().filename() != "fit.toml";
+    }
+  }
+  EXPECT_EQ(prov.runs.size(), case_files);
+  for (const std::string& run : prov.runs) {
+    // "out/<campaign>/<case>.h5 sha256:<hex>"
+    const auto space = run.find(" sha256:");
+    ASSERT_NE(space, std::string::npos) << run;
+    const std::filesystem::path h5(run.substr(0, space));
+    const std::filesystem::path toml =
+        source_dir() / "data/campaigns" / h5.parent_path().filename() / (h5.stem().string() + ".toml");
+    ASSERT_TRUE(std::filesystem::exists(toml)) << run;
+    EXPECT_EQ(run.substr(space + 8), sha256_file_hex(toml))
+        << toml << " changed since the dense model was fitted: rerun tools/combined_fit.sh and install it";
+  }
+}
+
+TEST(DenseModelProvenance, RefitOfItsPointsGivesItsParameters) {
+  const CorrectionModel m = load_model(source_dir() / "data/models/dense.toml");
+  std::vector<Observation> data;
+  for (const auto& p : ssdrag::test::read_reference_points((source_dir() / "data/models/dense_points.csv").string())) {
+    data.push_back({p.x, p.omega, p.sem});
+  }
+  FitOptions options;  // tools/combined_fit.sh's fit: the reference fit spec (default algorithms and starts), seed 1
+  options.seed = 1;
+  const FitResult fit = fit_form(m.form(), data, options);
+  ASSERT_EQ(fit.theta.size(), m.parameters().size());
+  for (std::size_t k = 0; k < fit.theta.size(); ++k) {
+    EXPECT_NEAR(fit.theta[k], m.parameters()[k], 1e-6 * std::abs(m.parameters()[k])) << m.form().parameter_names()[k];
+  }
+  EXPECT_NEAR(fit.weighted_rms, m.provenance().residual, 1e-9);
+}
+
 }  // namespace
 }  // namespace ssdrag::calibrate

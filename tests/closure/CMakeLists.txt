@@ -1,10 +1,13 @@
 ssdrag_add_gtest(test_closure
   SOURCES test_radial_distribution.cpp test_syamlal.cpp test_correction_forms.cpp test_corrected.cpp
           test_model_file.cpp test_atomic_file.cpp test_coverage.cpp test_c_api.cpp test_fast_math.cpp test_default_model.cpp
+          test_dense_model.cpp
   LIBS ssdrag::closure)
 target_compile_definitions(test_closure PRIVATE SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}"
                                                 SSDRAG_DEFAULT_POINTS_PATH="${SSDRAG_DEFAULT_POINTS_FILE}"
-                                                SSDRAG_DEFAULT_MODEL_IS_SHIPPED=${SSDRAG_DEFAULT_MODEL_IS_SHIPPED})
+                                                SSDRAG_DEFAULT_MODEL_IS_SHIPPED=${SSDRAG_DEFAULT_MODEL_IS_SHIPPED}
+                                                SSDRAG_DENSE_MODEL_PATH="${PROJECT_SOURCE_DIR}/data/models/dense.toml"
+                                                SSDRAG_DENSE_POINTS_PATH="${PROJECT_SOURCE_DIR}/data/models/dense_points.csv")
 # test_fast_math.cpp tests an internal header of the library
 target_include_directories(test_closure PRIVATE ${PROJECT_SOURCE_DIR}/closure/src)
 

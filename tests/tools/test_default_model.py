@@ -23,10 +23,10 @@ def scale_first_coverage_min(text, factor):
     return head + "[coverage]" + tail[: m.start(1)] + repr(value) + tail[m.end(1):]
 
 
-def compare(model_text):
+def compare(model_text, *model):
     with tempfile.TemporaryDirectory() as tmp:
         (pathlib.Path(tmp) / "model.toml").write_text(model_text)
-        return subprocess.run([sys.executable, str(TOOL), "compare", tmp], capture_output=True, text=True)
+        return subprocess.run([sys.executable, str(TOOL), "compare", tmp, *model], capture_output=True, text=True)
 
 
 r = compare(DEFAULT)
@@ -56,5 +56,15 @@ rehashed = re.sub(r"(db10_f03\.h5 sha256:)([0-9a-f])", lambda m: m.group(1) + ("
 check(rehashed != DEFAULT, "no hash to change")
 r = compare(rehashed)
 check(r.returncode == 1 and "case hashes DIFFERENT" in r.stdout, f"a hash changed: exit {r.returncode}: {r.stdout}")
+
+# A shipped model beside the default: compared with its own file, named so; the default is not it.
+DENSE = (ROOT / "data/models/dense.toml").read_text()
+r = compare(DENSE, "--model", "dense")
+check(r.returncode == 0 and "vs data/models/dense.toml" in r.stdout and "difference 0.00e+00" in r.stdout,
+      f"dense against itself: exit {r.returncode}: {r.stdout} {r.stderr}")
+r = compare(DENSE)
+check(r.returncode == 1 and "case hashes DIFFERENT" in r.stdout, f"dense against the default: exit {r.returncode}: {r.stdout}")
+r = compare(DENSE, "--model", "../default")
+check(r.returncode == 2 and "a model name is letters, digits and '_'" in r.stderr, f"a path as name: {r.stderr}")
 
 finish("default_model compare")

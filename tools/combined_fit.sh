@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# One fit of the runs of several campaigns together (e.g. the reference campaign and the dense one):
+#   bash tools/combined_fit.sh BUILD_DIR CAMPAIGN CAMPAIGN...
+#   bash tools/combined_fit.sh build data/campaigns/reference data/campaigns/dense   # data/models/dense.toml
+# Each campaign is run by tools/main_job.sh first (its runs resume or are up to date, its own fit and report
+# are written as always), then every run file is fitted at once with the first campaign's fit spec
+# (fit.toml) into out/<name>+<name>.../ (model.toml, report/, models/), its provenance naming the campaign
+# "<name>+<name>...". When data/models/ ships a model of that combination (dense.toml: reference+dense) the
+# fit is compared with it; `tools/default_model.py install OUT --model NAME` ships a new one.
+set -euo pipefail
+caller=$PWD
+cd "$(dirname "$0")/.."
+usage() { echo "usage: bash tools/combined_fit.sh BUILD_DIR CAMPAIGN CAMPAIGN... (at least two campaigns)" >&2; exit 2; }
+(($# >= 3)) || usage
+from_caller() {  # as tools/main_job.sh: as given if absolute or if it exists from the caller's directory
+  case "$1" in
+    /*) echo "$1" ;;
+    *) if [ -e "$caller/$1" ] && [ "$caller" != "$PWD" ]; then echo "$caller/$1"; else echo "$1"; fi ;;
+  esac
+}
+build=$(from_caller "$1")
+shift
+campaigns=() names=()
+for c in "$@"; do
+  c=$(from_caller "${c%/}")
+  [ -d "$c" ] || { echo "combined fit: $c: no such campaign directory" >&2; exit 2; }
+  campaigns+=("$c")
+  names+=("$(basename "$c")")
+done
+name=$(IFS=+; echo "${names[*]}")
+
+runs=()
+for c in "${campaigns[@]}"; do
+  echo "== main job: $c"
+  out=$(bash tools/main_job.sh "$build" "$c" | tee /dev/stderr | sed -n 's/^== calibration: [0-9]* run files -> \(.*\)\/model.toml$/\1/p')
+  [ -n "$out" ] || { echo "combined fit: the main job of $c did not say where its runs are" >&2; exit 1; }
+  shopt -s nullglob
+  produced=("$out"/*.h5)
+  shopt -u nullglob
+  ((${#produced[@]})) || { echo "combined fit: no run files in $out" >&2; exit 1; }
+  runs+=("${produced[@]}")
+done 2>&1
+
+spec=()
+[ -f "${campaigns[0]}/fit.toml" ] && spec=(--spec "${campaigns[0]}/fit.toml")
+case "$(realpath "${campaigns[0]}")/" in
+  "$(pwd -P)"/*) out=out/$name ;;
+  *) out=$caller/out/$name ;;
+esac
+mkdir -p "$out"
+echo "== combined calibration: ${#runs[@]} run files of ${names[*]} -> $out/model.toml"
+"$build/calibrate/ssdrag-calibrate" fit "${runs[@]}" -o "$out/model.toml" --report "$out/report" \
+  --models-dir "$out/models" "${spec[@]}" --campaign "$name"
+
+shipped=""
+for m in data/models/*.toml; do
+  grep -q "^campaign = '$name'$\|^campaign = \"$name\"$" "$m" && shipped=$(basename "$m" .toml)
+done
+if [ -n "$shipped" ]; then
+  echo "== the fit against data/models/$shipped.toml"
+  python3 tools/default_model.py compare "$out" --model "$shipped" | sed 's/^/   /' ||
+    echo "   (to ship this fit: python3 tools/default_model.py install $out --model $shipped)"
+else
+  echo "== no model in data/models/ is of $name (to ship this fit: python3 tools/default_model.py install $out --model NAME)"
+fi
