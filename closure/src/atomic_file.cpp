@@ -3,11 +3,13 @@
 #include "ssdrag/detail/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 namespace ssdrag::detail {
 namespace {
@@ -18,6 +20,27 @@ std::string quoted(const std::filesystem::path& p) {
   s += p.string();
   s += '\'';
   return s;
+}
+
+/// Removes what a writer of `path` that died mid-write left beside it: PATH.tmp.PID of a process that no longer
+/// exists on this machine (kill(PID, 0) fails with ESRCH). Best effort, after a successful write only; a live
+/// writer's temporary (another process writing the same path) is left alone.
+void remove_dead_writers_temporaries(const std::filesystem::path& path) {
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  const std::string prefix = path.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to ask (EPERM): keep it
+    std::error_code ignored;
+    std::filesystem::remove(it->path(), ignored);
+  }
 }
 
 }  // namespace
@@ -71,6 +94,7 @@ std::string write_file_atomically_or_say_why(const std::filesystem::path& path, 
     return give_up("renaming into place the temporary file", err, false);
   }
   sync_directory_of(path);
+  remove_dead_writers_temporaries(path);
   return {};
 }
 

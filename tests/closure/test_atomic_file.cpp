@@ -1,6 +1,7 @@
 // The one atomic whole-file writer (ssdrag/detail/atomic_file.hpp): content, replacement, and failures that
 // name the file and the system's reason, throw the caller's error type and leave no temporary behind.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -63,6 +64,27 @@ TEST(AtomicFile, WritesAndReplacesLeavingOnlyTheTarget) {
   write_file_atomically(dir.path / "f.txt", std::span<const std::byte>(bytes));
   EXPECT_EQ(slurp(dir.path / "f.txt"), std::string("\0b\xff", 3));
   EXPECT_EQ(entries_of(dir.path), std::vector<std::string>{"f.txt"}) << "no temporary is left";
+}
+
+// A writer killed mid-write (SIGKILL, power loss) leaves PATH.tmp.PID; the next write of PATH removes it when
+// that process is gone, and keeps a live writer's and anything else's.
+TEST(AtomicFile, ADeadWritersTemporaryIsRemovedByTheNextWrite) {
+  const ScratchDir dir("dead_writer");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);  // reaped: its pid names no process now
+  const std::string dead = "f.txt.tmp." + std::to_string(child);
+  const std::string live = "f.txt.tmp." + std::to_string(::getppid());  // the test runner: alive
+  for (const std::string& name : {dead, live, std::string("f.txt.tmp.notapid"), std::string("g.txt.tmp.1")}) {
+    std::ofstream(dir.path / name) << "half-written";
+  }
+  write_file_atomically(dir.path / "f.txt", std::string_view("whole"));
+  EXPECT_EQ(slurp(dir.path / "f.txt"), "whole");
+  std::vector<std::string> expect{"f.txt", "f.txt.tmp.notapid", "g.txt.tmp.1", live};
+  std::sort(expect.begin(), expect.end());
+  EXPECT_EQ(entries_of(dir.path), expect);
 }
 
 TEST(AtomicFile, FailuresNameTheFileAndTheSystemsReasonInTheCallersType) {

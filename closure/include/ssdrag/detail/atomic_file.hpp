@@ -19,6 +19,8 @@ namespace ssdrag::detail {
 ///
 /// A temporary file in the same directory (PATH.tmp.PID, so two processes do not share one) is written,
 /// fsync'ed and renamed over `path`; the directory is then fsync'ed (best effort) to make the rename durable.
+/// After a successful write, temporaries of `path` left by writers that died mid-write (PATH.tmp.PID of a
+/// process that no longer exists on this machine) are removed; a live one's is kept.
 /// \param what  what the file is, for the message ("model file", "file")
 /// \return empty on success; otherwise why it failed, naming `path`, the step, the temporary and the OS reason
 ///         (strerror), e.g. "cannot write model file 'm.toml': cannot create the temporary file
