@@ -1,12 +1,14 @@
 # ssdrag::closure - corrected Syamlal solid-solid drag (C++ API, C API, Fortran module).
 find_package(tomlplusplus REQUIRED)
 
-# The default model file is compiled into the library.
+# The model files compiled into the library: the default (replaceable) and the model for dense cells.
 set(SSDRAG_DEFAULT_MODEL_FILE "${PROJECT_SOURCE_DIR}/data/models/default.toml" CACHE FILEPATH
     "Correction model built into the closure library")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SSDRAG_DEFAULT_MODEL_FILE}")
+set(SSDRAG_DENSE_MODEL_FILE "${PROJECT_SOURCE_DIR}/data/models/dense.toml")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SSDRAG_DEFAULT_MODEL_FILE}" "${SSDRAG_DENSE_MODEL_FILE}")
 file(READ "${SSDRAG_DEFAULT_MODEL_FILE}" SSDRAG_DEFAULT_MODEL_TEXT)
-configure_file(src/default_model_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_model_text.cpp @ONLY)
+file(READ "${SSDRAG_DENSE_MODEL_FILE}" SSDRAG_DENSE_MODEL_TEXT)
+configure_file(src/built_in_model_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/built_in_model_texts.cpp @ONLY)
 configure_file(include/ssdrag/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/ssdrag/version.hpp @ONLY)
 
 add_library(ssdrag_closure
@@ -22,7 +24,7 @@ add_library(ssdrag_closure
   src/model_file.cpp
   src/atomic_file.cpp
   src/c_api.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/default_model_text.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/built_in_model_texts.cpp)
 add_library(ssdrag::closure ALIAS ssdrag_closure)
 # Before 1.0 a minor version may change the C++ ABI (0.2.0 did: CorrectionModel gained a coverage), so the
 # soname carries major.minor; the C API only grows.

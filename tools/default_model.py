@@ -34,7 +34,7 @@ HEADER = """\
 # A shipped model that is not built in: fitted to the runs of several campaigns together.
 HEADER_SHIPPED = """\
 # ssdrag correction model '{name}', shipped beside the default (installed as share/ssdrag/models/{name}.toml;
-# load it with ssdrag::load_model in C++, ssdrag_model_load in C and Fortran).
+# how to use it -- 'dense' is also built into the closure library by name -- in data/models/README.md).
 #
 # Fitted to the runs of the campaigns {campaigns} together by
 # `bash tools/combined_fit.sh build {campaign_dirs}` (every registered form fitted and ranked, report in

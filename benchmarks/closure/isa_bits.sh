@@ -31,7 +31,7 @@ for isa in $levels; do
   done
   others=$(ls $O/src/*.o | grep -vE '/(syamlal|corrected|correction_kernels|correction_forms)\.cpp\.o$')
   soname=$(basename "$(readlink "$B/closure/libssdrag.so")")
-  c++ -shared -Wl,-soname,$soname -o $T/$isa/$soname $T/$isa/*.o $others $O/default_model_text.cpp.o \
+  c++ -shared -Wl,-soname,$soname -o $T/$isa/$soname $T/$isa/*.o $others $O/built_in_model_texts.cpp.o \
     -ltomlplusplus
   LD_LIBRARY_PATH=$T/$isa $T/isa_bits > $T/$isa.txt
 done

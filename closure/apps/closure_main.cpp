@@ -1,21 +1,34 @@
 // ssdrag-closure: evaluate the corrected Syamlal coefficient from the command line.
-//   ssdrag-closure table [--model FILE]         the paper's mixtures over a grid of alpha_s and cell sizes
-//   ssdrag-closure eval --alpha-s A --alpha-b B --slip U --delta D [mixture options] [--model FILE] [--strict]
-//   ssdrag-closure forms                        registered correction forms and their formulas
-//   ssdrag-closure model [--model FILE]         the model file in effect
+//   ssdrag-closure table [--model FILE | --built-in NAME]   the paper's mixtures over a grid of alpha_s and cell sizes
+//   ssdrag-closure eval --alpha-s A --alpha-b B --slip U --delta D [mixture options] [--model FILE | --built-in NAME]
+//                       [--strict]
+//   ssdrag-closure forms                                    registered correction forms and their formulas
+//   ssdrag-closure model [--model FILE | --built-in NAME]   the model file in effect
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "ssdrag/ssdrag.hpp"
 #include "unknown_command.hpp"
 
 namespace {
 
-ssdrag::CorrectionModel model_from(const std::string& path) {
-  return path.empty() ? ssdrag::default_model() : ssdrag::load_model(path);
+/// --model FILE, else --built-in NAME, else the built-in default.
+ssdrag::CorrectionModel model_from(const std::string& path, const std::string& built_in) {
+  if (!path.empty()) return ssdrag::load_model(path);
+  return built_in.empty() ? ssdrag::default_model() : ssdrag::built_in_model(built_in);
+}
+
+/// --model FILE and --built-in NAME on `cmd`, one of them at most.
+void add_model_options(CLI::App* cmd, std::string& path, std::string& built_in) {
+  std::string names;
+  for (std::string_view n : ssdrag::built_in_model_names()) names += (names.empty() ? "" : ", ") + std::string(n);
+  auto* file = cmd->add_option("--model", path, "Correction model file (TOML); default: the built-in default")
+                   ->check(CLI::ExistingFile);
+  cmd->add_option("--built-in", built_in, "A model built into the library: " + names)->excludes(file);
 }
 
 void print_table(const ssdrag::CorrectionModel& model) {
@@ -62,11 +75,10 @@ int main(int argc, char** argv) {
   // At most one command: a missing one is reported after parsing (with the list of commands), an unknown
   // first word before it (ssdrag::apps::reject_unknown_command, worded as in ssdrag-dem).
   app.require_subcommand(0, 1);
-  std::string model_path;
+  std::string model_path, built_in;
 
   auto* table = app.add_subcommand("table", "Print K_sb, omega and K_cg for the paper's mixtures");
-  table->add_option("--model", model_path, "Correction model file (TOML); default: the built-in model")
-      ->check(CLI::ExistingFile);
+  add_model_options(table, model_path, built_in);
 
   auto* eval = app.add_subcommand("eval", "Evaluate one cell");
   ssdrag::Mixture mix;
@@ -91,11 +103,11 @@ int main(int argc, char** argv) {
   eval->add_option("--max-packing", mix.max_packing, "Limit on alpha_s + alpha_b in g0")->capture_default_str();
   eval->add_option("--rdf", rdf, "g0 form: lebowitz, mansoori, carnahan_starling")->capture_default_str();
   eval->add_flag("--strict", strict, "Error instead of clamping outside the model's validity box");
-  eval->add_option("--model", model_path, "Correction model file (TOML)")->check(CLI::ExistingFile);
+  add_model_options(eval, model_path, built_in);
 
   auto* forms = app.add_subcommand("forms", "List the registered correction forms");
   auto* model_cmd = app.add_subcommand("model", "Print the model file in effect");
-  model_cmd->add_option("--model", model_path, "Correction model file (TOML)")->check(CLI::ExistingFile);
+  add_model_options(model_cmd, model_path, built_in);
 
   if (ssdrag::apps::reject_unknown_command(app, "ssdrag-closure", argc, argv)) return 2;
   try {
@@ -107,10 +119,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (*table) {
-      print_table(model_from(model_path));
+      print_table(model_from(model_path, built_in));
     } else if (*eval) {
       mix.rdf = ssdrag::radial_distribution_from_name(rdf);
-      ssdrag::CorrectionModel model = model_from(model_path);
+      ssdrag::CorrectionModel model = model_from(model_path, built_in);
       if (strict) model.set_policy(ssdrag::ValidityPolicy::strict);
       // K_sb and K_cg first: they check every input (and, in strict mode, the box where K_cg uses omega).
       const double K = ssdrag::syamlal_coefficient(mix, alpha_s, alpha_b, slip);
@@ -134,7 +146,7 @@ int main(int argc, char** argv) {
         std::cout << ")\n    " << f->formula() << "\n";
       }
     } else if (*model_cmd) {
-      std::cout << ssdrag::format_model(model_from(model_path));
+      std::cout << ssdrag::format_model(model_from(model_path, built_in));
     }
   } catch (const ssdrag::Error& e) {
     std::cerr << "ssdrag-closure: error: " << e.what() << "\n";

@@ -88,6 +88,14 @@ int ssdrag_model_default(ssdrag_model** out) {
   });
 }
 
+int ssdrag_model_builtin(const char* name, ssdrag_model** out) {
+  return guarded([&] {
+    require(name, "name");
+    require(out, "out");
+    *out = new ssdrag_model{ssdrag::built_in_model(name)};
+  });
+}
+
 int ssdrag_model_load(const char* path, ssdrag_model** out) {
   return guarded([&] {
     require(path, "path");

@@ -1,5 +1,6 @@
 #include "ssdrag/model_file.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -338,6 +339,23 @@ void save_model(const CorrectionModel& model, const std::filesystem::path& path)
 const CorrectionModel& default_model() {
   static const CorrectionModel model = parse_model(default_model_text(), "<built-in default model>");
   return model;
+}
+
+namespace {
+constexpr std::array<std::string_view, 2> built_in_names{"default", "dense"};
+}  // namespace
+
+std::span<const std::string_view> built_in_model_names() { return built_in_names; }
+
+const CorrectionModel& built_in_model(std::string_view name) {
+  if (name == "default") return default_model();
+  if (name == "dense") {
+    static const CorrectionModel model = parse_model(dense_model_text(), "<built-in dense model>");
+    return model;
+  }
+  std::string valid;
+  for (std::string_view n : built_in_names) valid += (valid.empty() ? "" : ", ") + std::string(n);
+  throw UnknownName("no built-in model '" + std::string(name) + "' (built in: " + valid + ")");
 }
 
 }  // namespace ssdrag

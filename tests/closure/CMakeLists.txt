@@ -35,5 +35,6 @@ ssdrag_set_warnings(test_closure_headers)
 
 # The command-line front end, run as a user would.
 ssdrag_add_gtest(test_closure_cli SOURCES test_cli.cpp LIBS ssdrag::closure)
-target_compile_definitions(test_closure_cli PRIVATE SSDRAG_CLOSURE_CLI="$<TARGET_FILE:ssdrag-closure>")
+target_compile_definitions(test_closure_cli PRIVATE SSDRAG_CLOSURE_CLI="$<TARGET_FILE:ssdrag-closure>"
+                                                    SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}")
 add_dependencies(test_closure_cli ssdrag-closure)

@@ -247,6 +247,24 @@ TEST(CApi, DefaultModelHandle) {
   ssdrag_model_free(model);
 }
 
+// Built-in models by name: the C++ ones; an unknown name is SSDRAG_ERR_UNKNOWN_NAME naming the valid ones
+// and leaves the handle untouched.
+TEST(CApi, BuiltInModelsByName) {
+  for (const char* name : {"default", "dense"}) {
+    ssdrag_model* model = nullptr;
+    ASSERT_EQ(ssdrag_model_builtin(name, &model), SSDRAG_OK) << ssdrag_last_error();
+    double w = 0;
+    ASSERT_EQ(ssdrag_omega(model, 2.0, 10.0, 0.4, &w), SSDRAG_OK);
+    EXPECT_EQ(w, ssdrag::built_in_model(name).omega({2.0, 10.0, 0.4})) << name;
+    ssdrag_model_free(model);
+  }
+  ssdrag_model* untouched = reinterpret_cast<ssdrag_model*>(0x1);
+  EXPECT_EQ(ssdrag_model_builtin("sand", &untouched), SSDRAG_ERR_UNKNOWN_NAME);
+  EXPECT_STREQ(ssdrag_last_error(), "no built-in model 'sand' (built in: default, dense)");
+  EXPECT_EQ(untouched, reinterpret_cast<ssdrag_model*>(0x1));
+  EXPECT_EQ(ssdrag_model_builtin(nullptr, &untouched), SSDRAG_ERR_INVALID_ARGUMENT);
+}
+
 /// kModel with the hand-made coverage (nodes Delta* = 1, 2, 4: hand_made_coverage.hpp).
 std::string model_with_coverage() { return ssdrag::test::with_hand_made_coverage(kModel); }
 

@@ -84,6 +84,22 @@ TEST(Cli, ExitCodesOfTheCommandLine) {
   EXPECT_EQ(cli("forms").exit_code, 0);
 }
 
+// --built-in NAME: a model built into the library (dense for denser cells); an unknown name exits 1 naming the
+// valid ones; with --model it is a bad command line.
+TEST(Cli, BuiltInModelsByName) {
+  const CliRun dense = eval("--alpha-s 0.4 --alpha-b 0.05 --slip 0.5 --delta 0.006 --built-in dense");
+  ASSERT_EQ(dense.exit_code, 0) << dense.output;
+  EXPECT_EQ(number(dense, "omega"), ssdrag::built_in_model("dense").omega({0.006 * (1.0 / kDSum), 5.0, 0.4}));
+  EXPECT_EQ(dense.values.at("clamped"), "no");  // alpha_s 0.4 is inside its box (the default's ends at 0.27)
+  EXPECT_NE(cli("model --built-in dense").output.find("campaign = 'reference+dense'"), std::string::npos);
+  EXPECT_EQ(cli("model --built-in default").output, cli("model").output);
+  const CliRun unknown = cli("model --built-in sand");
+  EXPECT_EQ(unknown.exit_code, 1) << unknown.output;
+  EXPECT_NE(unknown.output.find("ssdrag-closure: error: no built-in model 'sand' (built in: default, dense)"),
+            std::string::npos) << unknown.output;
+  EXPECT_EQ(cli(std::string("table --built-in dense --model ") + SSDRAG_DEFAULT_MODEL_PATH).exit_code, 2);
+}
+
 TEST(Cli, ScalarErrorsNameTheInputNotACell) {
   const CliRun run = eval("--alpha-s -0.1 --alpha-b 0.05 --slip 0.5 --delta 0.003");
   EXPECT_EQ(run.exit_code, 1);

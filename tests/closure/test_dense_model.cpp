@@ -8,23 +8,38 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "default_points.hpp"
 #include "ssdrag/coverage.hpp"
+#include "ssdrag/error.hpp"
 #include "ssdrag/model_file.hpp"
 
 namespace ssdrag {
 namespace {
 
-const CorrectionModel& dense() {
-  static const CorrectionModel m = load_model(SSDRAG_DENSE_MODEL_PATH);
-  return m;
-}
+const CorrectionModel& dense() { return built_in_model("dense"); }
 
 const std::vector<test::ReferencePoint>& points() {
   static const std::vector<test::ReferencePoint> p = test::read_reference_points(SSDRAG_DENSE_POINTS_PATH);
   return p;
+}
+
+// Built in by name, it is the shipped file (which the install puts in share/ssdrag/models/).
+TEST(DenseModel, TheBuiltInIsTheShippedFile) {
+  const CorrectionModel file = load_model(SSDRAG_DENSE_MODEL_PATH);
+  EXPECT_EQ(format_model(dense()), format_model(file));
+  EXPECT_EQ(&built_in_model("dense"), &dense());  // parsed once
+  EXPECT_EQ(&built_in_model("default"), &default_model());
+  EXPECT_EQ(std::vector<std::string_view>(built_in_model_names().begin(), built_in_model_names().end()),
+            (std::vector<std::string_view>{"default", "dense"}));
+  try {
+    (void)built_in_model("Dense");
+    ADD_FAILURE() << "no UnknownName";
+  } catch (const UnknownName& e) {
+    EXPECT_STREQ(e.what(), "no built-in model 'Dense' (built in: default, dense)");
+  }
 }
 
 TEST(DenseModel, IsAFitOfTheReferenceAndDenseCampaignsTogether) {

@@ -30,6 +30,7 @@
 /// Errors throw ModelFileError naming the file (or "<built-in default>") and the key.
 #include <filesystem>
 #include <string>
+#include <span>
 #include <string_view>
 
 #include "ssdrag/correction.hpp"
@@ -53,5 +54,14 @@ void save_model(const CorrectionModel& model, const std::filesystem::path& path)
 const CorrectionModel& default_model();
 /// The text of the built-in default model file.
 std::string_view default_model_text();
+
+/// The names of the models built into the library: "default" (default_model()) and "dense"
+/// (data/models/dense.toml: the reference and dense DEM campaigns fitted together, for cells up to
+/// alpha_s = 0.47, where the default clamps at 0.27; data/models/README.md).
+std::span<const std::string_view> built_in_model_names();
+/// A built-in model by name (parsed once, thread-safe); UnknownName naming the valid ones otherwise.
+const CorrectionModel& built_in_model(std::string_view name);
+/// The text of the built-in dense model file.
+std::string_view dense_model_text();
 
 }  // namespace ssdrag

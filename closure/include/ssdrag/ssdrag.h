@@ -23,9 +23,9 @@ extern "C" {
 #define SSDRAG_ERR_INVALID_ARGUMENT 1 /* NaN, negative or impossible input; null pointer */
 #define SSDRAG_ERR_OUT_OF_VALIDITY 2  /* outside the model's validity box in strict mode */
 #define SSDRAG_ERR_MODEL_FILE 3       /* model file missing, unreadable or malformed */
-#define SSDRAG_ERR_UNKNOWN_NAME 4     /* an unknown name; no entry point takes one now (an unknown form in a
-                                         model file is SSDRAG_ERR_MODEL_FILE, an unknown rdf
-                                         SSDRAG_ERR_INVALID_ARGUMENT): kept for the ABI */
+#define SSDRAG_ERR_UNKNOWN_NAME 4     /* no built-in model of that name (ssdrag_model_builtin); an unknown form
+                                         in a model file is SSDRAG_ERR_MODEL_FILE, an unknown rdf
+                                         SSDRAG_ERR_INVALID_ARGUMENT */
 #define SSDRAG_ERR_INTERNAL 5         /* anything else (out of memory, a bug) */
 
 /* g0 forms (ssdrag_mixture.rdf); see radial_distribution.hpp for the formulas. */
@@ -54,6 +54,9 @@ const char *ssdrag_version(void);
 /* Models: the built-in default (a new handle each call), or a TOML model file. Free with ssdrag_model_free. */
 int ssdrag_model_default(ssdrag_model **out);
 int ssdrag_model_load(const char *path, ssdrag_model **out);
+/* A built-in model by name: "default" or "dense" (for cells up to alpha_s = 0.47; data/models/README.md);
+   SSDRAG_ERR_UNKNOWN_NAME, naming the valid ones, for another. A new handle each call. */
+int ssdrag_model_builtin(const char *name, ssdrag_model **out);
 void ssdrag_model_free(ssdrag_model *model);
 /* SSDRAG_POLICY_CLAMP (default) or SSDRAG_POLICY_STRICT; a handle is not to be changed while in use. */
 int ssdrag_model_set_policy(ssdrag_model *model, int policy);
