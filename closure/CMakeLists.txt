@@ -38,7 +38,24 @@ target_include_directories(ssdrag_closure PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(ssdrag_closure PUBLIC cxx_std_20)
-target_link_libraries(ssdrag_closure PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+# The C++ runtime a C or Fortran link line lacks (GCC: stdc++ m): what the C++ compiler links beyond the C one.
+set(SSDRAG_CXX_RUNTIME_LIBS ${CMAKE_CXX_IMPLICIT_LINK_LIBRARIES})
+list(REMOVE_ITEM SSDRAG_CXX_RUNTIME_LIBS ${CMAKE_C_IMPLICIT_LINK_LIBRARIES})
+list(REMOVE_DUPLICATES SSDRAG_CXX_RUNTIME_LIBS)
+get_target_property(_ssdrag_closure_type ssdrag_closure TYPE)
+if(_ssdrag_closure_type STREQUAL "STATIC_LIBRARY")
+  # A static libssdrag.a leaves its dependencies to the consumer's link: toml++ (a compiled library;
+  # ssdragConfig.cmake finds it again, ssdrag.pc requires it privately) and the C++ runtime (a C-only or
+  # Fortran-only program is not linked by the C++ compiler). Exported as $<LINK_ONLY:...>: no usage requirements.
+  set(SSDRAG_CLOSURE_STATIC ON)
+  target_link_libraries(ssdrag_closure PRIVATE tomlplusplus::tomlplusplus ${SSDRAG_CXX_RUNTIME_LIBS})
+else()
+  # libssdrag.so links toml++ itself: nothing for its consumers.
+  set(SSDRAG_CLOSURE_STATIC OFF)
+  target_link_libraries(ssdrag_closure PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+endif()
+set(SSDRAG_CLOSURE_STATIC ${SSDRAG_CLOSURE_STATIC} PARENT_SCOPE)
+set(SSDRAG_CXX_RUNTIME_LIBS ${SSDRAG_CXX_RUNTIME_LIBS} PARENT_SCOPE)
 ssdrag_set_warnings(ssdrag_closure)
 # No code here relies on floating-point exception flags; without this GCC will not if-convert (and so not
 # vectorise) the masked selects of the batched kernels. Results are unchanged: no reassociation is allowed.

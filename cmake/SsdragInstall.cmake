@@ -30,6 +30,14 @@ file(RELATIVE_PATH SSDRAG_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 string(REGEX REPLACE "/$" "" SSDRAG_PC_TO_PREFIX "${SSDRAG_PC_TO_PREFIX}")
 # ssdrag.pc: C and C++ (the C++ headers need -std=c++20, which a .pc shared with C cannot add);
 # ssdrag-fortran.pc: the Fortran library and the module directory (gfortran finds .mod files through -I).
+# A static libssdrag.a needs toml++ and the C++ runtime after it (pkg-config --static); a shared one neither.
+list(TRANSFORM SSDRAG_CXX_RUNTIME_LIBS PREPEND "-l" REGEX "^[^-/]" OUTPUT_VARIABLE _ssdrag_pc_runtime)
+list(JOIN _ssdrag_pc_runtime " " SSDRAG_PC_LIBS_PRIVATE)
+if(SSDRAG_CLOSURE_STATIC)
+  set(SSDRAG_PC_REQUIRES_PRIVATE "Requires.private: tomlplusplus")
+else()
+  set(SSDRAG_PC_REQUIRES_PRIVATE "# Requires.private: none (libssdrag.so links toml++ itself)")
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag.pc.in ${PROJECT_BINARY_DIR}/ssdrag.pc @ONLY)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag-fortran.pc.in ${PROJECT_BINARY_DIR}/ssdrag-fortran.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc ${PROJECT_BINARY_DIR}/ssdrag-fortran.pc

@@ -14,3 +14,13 @@ foreach(mode IN ITEMS find_package pkgconfig)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
                                                   RESOURCE_LOCK ssdrag_install)  # one cmake --install at a time
 endforeach()
+
+# consumer.static: the closure alone built again as static libraries (BUILD_SHARED_LIBS=OFF) in a scratch tree,
+# installed and consumed the same ways (pkg-config --static): libssdrag.a leaves toml++ and the C++ runtime to
+# the consumer's link. About 30 s on two idle cores (2 min beside another build).
+add_test(NAME consumer.static
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_static.sh
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/project ${CMAKE_CURRENT_BINARY_DIR}/work_static
+          ${CMAKE_COMMAND} "${CMAKE_GENERATOR}" ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${CMAKE_Fortran_COMPILER}
+          "${SSDRAG_PKG_CONFIG}")
+set_tests_properties(consumer.static PROPERTIES TIMEOUT 600 PROCESSORS 2 RESOURCE_LOCK ssdrag_install)

@@ -5,10 +5,12 @@
 #   MODE find_package  with find_package(ssdrag CONFIG) (C++, C, Fortran), and the installed ssdrag-closure
 #   MODE pkgconfig     with pkg-config: ssdrag (C, and C++ with -std=c++20) and ssdrag-fortran (Fortran);
 #                      exits 77 (CTest: skipped) when there is no pkg-config
+#   MODE pkgconfig_static  the same with `pkg-config --static` (for a static build: libssdrag.a)
+# find_package also builds the project as a C-only and as a Fortran-only code (linked without the C++ compiler).
 set -euo pipefail
 mode=$1 build=$2 project=$3 work=$4 cmake=$5 cc=$6 cxx=$7 fc=$8 pkg_config=${9:-}
 
-if [[ $mode == pkgconfig ]]; then
+if [[ $mode == pkgconfig* ]]; then
   if [[ -z $pkg_config || ! -x $pkg_config ]]; then
     pkg_config=$(command -v pkg-config || command -v pkgconf || true)
   fi
@@ -31,35 +33,45 @@ case $mode in
     "$work/build/consumer_cpp"
     "$work/build/consumer_c"
     "$work/build/consumer_fortran"
+    for lang in C Fortran; do
+      [[ $lang == C ]] && compiler=$cc || compiler=$fc
+      "$cmake" -S "$project" -B "$work/build_$lang" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+        -DSSDRAG_CONSUMER_LANGUAGES=$lang -DCMAKE_${lang}_COMPILER="$compiler" > "$work/configure_$lang.log"
+      "$cmake" --build "$work/build_$lang" > "$work/build_$lang.log"
+    done
+    "$work/build_C/consumer_c"
+    "$work/build_Fortran/consumer_fortran"
     # installed programs find the library through their runtime path, without LD_LIBRARY_PATH
     env -u LD_LIBRARY_PATH "$prefix/bin/ssdrag-closure" eval --alpha-s 0.16 --alpha-b 0.05 --slip 0.5 --delta 3e-3 \
       > "$work/eval.txt"
     grep -q "K_cg" "$work/eval.txt"
-    echo "consumer: find_package builds (C++, C, Fortran) ran; installed ssdrag-closure runs"
+    echo "consumer: find_package builds (C++, C, Fortran; C alone, Fortran alone) ran; installed ssdrag-closure runs"
     ;;
-  pkgconfig)
+  pkgconfig | pkgconfig_static)
     # The way a Makefile-built solver would: cc/c++/gfortran ... $(pkg-config --cflags --libs ...)
     export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/x86_64-linux-gnu/pkgconfig"
+    pc_args=(--cflags --libs)
+    [[ $mode == pkgconfig_static ]] && pc_args+=(--static)  # libssdrag.a: its dependencies follow it
     libdir=$("$pkg_config" --variable=libdir ssdrag)
     rpath=-Wl,-rpath,$libdir  # the scratch prefix is not on the loader's path
     # shellcheck disable=SC2046  # the flags are meant to split
-    "$cc" -std=c99 -Wall -Wextra -pedantic -Werror "$project/consumer.c" $("$pkg_config" --cflags --libs ssdrag) \
+    "$cc" -std=c99 -Wall -Wextra -pedantic -Werror "$project/consumer.c" $("$pkg_config" "${pc_args[@]}" ssdrag) \
       "$rpath" -lm -o "$work/consumer_c"
     "$work/consumer_c"
     # the C++ headers need C++20 (std::span); ssdrag.pc serves C too, so the standard is the caller's flag
     # shellcheck disable=SC2046
     "$cxx" -std=c++20 -Wall -Wextra -pedantic -Werror "$project/consumer.cpp" \
-      $("$pkg_config" --cflags --libs ssdrag) "$rpath" -o "$work/consumer_cpp"
+      $("$pkg_config" "${pc_args[@]}" ssdrag) "$rpath" -o "$work/consumer_cpp"
     "$work/consumer_cpp"
     # ssdrag-fortran: -I to the directory of ssdrag.mod, -lssdrag_fortran and (Requires: ssdrag) -lssdrag
     # shellcheck disable=SC2046
     "$fc" -std=f2008 -Wall -Werror "$project/consumer.f90" \
-      $("$pkg_config" --cflags --libs ssdrag-fortran) "$rpath" -o "$work/consumer_fortran"
+      $("$pkg_config" "${pc_args[@]}" ssdrag-fortran) "$rpath" -o "$work/consumer_fortran"
     "$work/consumer_fortran"
-    echo "consumer: pkg-config builds ran: C and C++ with ssdrag, Fortran with ssdrag-fortran ($pkg_config)"
+    echo "consumer: pkg-config builds ran: C and C++ with ssdrag, Fortran with ssdrag-fortran ($pkg_config ${pc_args[*]})"
     ;;
   *)
-    echo "run_consumer.sh: unknown mode '$mode' (find_package or pkgconfig)" >&2
+    echo "run_consumer.sh: unknown mode '$mode' (find_package, pkgconfig or pkgconfig_static)" >&2
     exit 2
     ;;
 esac
