@@ -6,6 +6,11 @@
 !> calling thread's last failure (the module's own checks included: arrays of different sizes); a successful
 !> call leaves it unchanged. SI units throughout: diameters and delta [m], densities [kg/m^3],
 !> slip = |u_b - u_s| [m/s], K [kg m^-3 s^-1].
+!>
+!> Integer arguments (ierr, policy, status, n_clamped, n_uncovered) are integer(c_int), whatever the compiler
+!> flags of this module or of its caller: a plain `integer` where the default integer is c_int (gfortran's
+!> default), `integer(c_int)` in code compiled with -fdefault-integer-8 and the like. Logical arguments
+!> (clamped, has, covered) are default logical.
 module ssdrag
   use, intrinsic :: iso_c_binding, only: c_double, c_int, c_size_t, c_ptr, c_char, c_null_ptr, c_null_char, &
                                          c_associated, c_f_pointer, c_loc
@@ -196,12 +201,19 @@ contains
     end do
   end function
 
+  !> A count for an integer(c_int) argument (the largest c_int if more: > 2^31 - 1 cells in one call).
+  elemental function to_c_int(count) result(i)
+    integer(c_size_t), intent(in) :: count
+    integer(c_int) :: i
+    i = int(min(count, int(huge(0_c_int), c_size_t)), c_int)
+  end function
+
   !> Hands a status to the caller (ierr present) or stops with the library's message.
   subroutine finish(status, ierr)
     integer(c_int), intent(in) :: status
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     if (present(ierr)) then
-      ierr = int(status)
+      ierr = status
     else if (status /= SSDRAG_OK) then
       write (error_unit, '(a)') "ssdrag: " // from_c_string(c_last_error())
       error stop 1
@@ -212,8 +224,8 @@ contains
   !> last error, as for the library's own checks, and SSDRAG_ERR_INVALID_ARGUMENT goes to finish.
   subroutine size_mismatch(routine, names, sizes, ierr)
     character(len=*), intent(in) :: routine, names(:)
-    integer, intent(in) :: sizes(:)
-    integer, intent(out), optional :: ierr
+    integer(c_size_t), intent(in) :: sizes(:)
+    integer(c_int), intent(out), optional :: ierr
     character(len=:), allocatable :: msg
     character(len=24) :: digits
     integer :: i
@@ -233,9 +245,9 @@ contains
   end function
 
   function ssdrag_strerror(status) result(msg)
-    integer, intent(in) :: status
+    integer(c_int), intent(in) :: status
     character(len=:), allocatable :: msg
-    msg = from_c_string(c_strerror(int(status, c_int)))
+    msg = from_c_string(c_strerror(status))
   end function
 
   function ssdrag_version() result(v)
@@ -245,14 +257,14 @@ contains
 
   subroutine ssdrag_model_default(model, ierr)
     type(ssdrag_model_t), intent(out) :: model
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     call finish(c_model_default(model%ptr), ierr)
   end subroutine
 
   subroutine ssdrag_model_load(path, model, ierr)
     character(len=*), intent(in) :: path
     type(ssdrag_model_t), intent(out) :: model
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     call finish(c_model_load(trim(path) // c_null_char, model%ptr), ierr)
   end subroutine
 
@@ -264,16 +276,16 @@ contains
 
   subroutine ssdrag_model_set_policy(model, policy, ierr)
     type(ssdrag_model_t), intent(in) :: model
-    integer, intent(in) :: policy
-    integer, intent(out), optional :: ierr
-    call finish(c_model_set_policy(model%ptr, int(policy, c_int)), ierr)
+    integer(c_int), intent(in) :: policy
+    integer(c_int), intent(out), optional :: ierr
+    call finish(c_model_set_policy(model%ptr, policy), ierr)
   end subroutine
 
   !> The model's correction form, e.g. "exp_blend_coupled" ("" on failure).
   subroutine ssdrag_model_form(model, name, ierr)
     type(ssdrag_model_t), intent(in) :: model
     character(len=:), allocatable, intent(out) :: name
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     type(c_ptr) :: p
     integer(c_int) :: status
     p = c_null_ptr
@@ -287,7 +299,7 @@ contains
   subroutine ssdrag_model_validity(model, delta_star, ratio, alpha_s, ierr)
     type(ssdrag_model_t), intent(in) :: model
     real(c_double), intent(out) :: delta_star(2), ratio(2), alpha_s(2)
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     real(c_double) :: box(6)
     integer(c_int) :: status
     box = 0.0_c_double  ! the C side writes it only on success
@@ -303,7 +315,7 @@ contains
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in) :: alpha_s, alpha_b
     real(c_double), intent(out) :: g0
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     call finish(c_g0(mix, alpha_s, alpha_b, g0), ierr)
   end subroutine
 
@@ -312,7 +324,7 @@ contains
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in) :: alpha_s, alpha_b, slip
     real(c_double), intent(out) :: K
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     call finish(c_syamlal(mix, alpha_s, alpha_b, slip, K), ierr)
   end subroutine
 
@@ -323,7 +335,7 @@ contains
     real(c_double), intent(in) :: delta_star, ratio, alpha_s
     real(c_double), intent(out) :: omega
     logical, intent(out), optional :: clamped
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     integer(c_int) :: c
     c = 0  ! on failure clamped reads .false., not an unset value
     call finish(c_omega_ex(model%ptr, delta_star, ratio, alpha_s, omega, c), ierr)
@@ -336,7 +348,7 @@ contains
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in) :: alpha_s, alpha_b, slip, delta
     real(c_double), intent(out) :: K
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     call finish(c_corrected(model%ptr, mix, alpha_s, alpha_b, slip, delta, K), ierr)
   end subroutine
 
@@ -345,15 +357,16 @@ contains
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:)
     real(c_double), intent(out), contiguous :: K(:)
-    integer, intent(out), optional :: ierr
-    integer :: n
-    n = size(alpha_s)
-    if (size(alpha_b) /= n .or. size(slip) /= n .or. size(K) /= n) then
-      call size_mismatch("ssdrag_syamlal_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "K"], &
-                         [n, size(alpha_b), size(slip), size(K)], ierr)
+    integer(c_int), intent(out), optional :: ierr
+    integer(c_size_t) :: n, sizes(4)
+    sizes = [size(alpha_s, kind=c_size_t), size(alpha_b, kind=c_size_t), size(slip, kind=c_size_t), &
+             size(K, kind=c_size_t)]
+    if (any(sizes /= sizes(1))) then
+      call size_mismatch("ssdrag_syamlal_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "K"], sizes, ierr)
       return
     end if
-    call finish(c_syamlal_n(mix, int(n, c_size_t), alpha_s, alpha_b, slip, K), ierr)
+    n = sizes(1)
+    call finish(c_syamlal_n(mix, n, alpha_s, alpha_b, slip, K), ierr)
   end subroutine
 
   !> Batched K_cg over cells; all arrays of the same size. `n_clamped` receives the number of cells whose
@@ -363,26 +376,27 @@ contains
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:), delta(:)
     real(c_double), intent(out), contiguous :: K(:)
-    integer, intent(out), optional :: n_clamped
-    integer, intent(out), optional :: ierr
-    integer :: n
-    integer(c_size_t) :: c
-    n = size(alpha_s)
-    if (size(alpha_b) /= n .or. size(slip) /= n .or. size(delta) /= n .or. size(K) /= n) then
+    integer(c_int), intent(out), optional :: n_clamped
+    integer(c_int), intent(out), optional :: ierr
+    integer(c_size_t) :: n, c, sizes(5)
+    sizes = [size(alpha_s, kind=c_size_t), size(alpha_b, kind=c_size_t), size(slip, kind=c_size_t), &
+             size(delta, kind=c_size_t), size(K, kind=c_size_t)]
+    if (any(sizes /= sizes(1))) then
       call size_mismatch("ssdrag_corrected_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "delta", "K"], &
-                         [n, size(alpha_b), size(slip), size(delta), size(K)], ierr)
+                         sizes, ierr)
       return
     end if
+    n = sizes(1)
     c = 0
-    call finish(c_corrected_n_ex(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, K, c), ierr)
-    if (present(n_clamped)) n_clamped = int(c)
+    call finish(c_corrected_n_ex(model%ptr, mix, n, alpha_s, alpha_b, slip, delta, K, c), ierr)
+    if (present(n_clamped)) n_clamped = to_c_int(c)
   end subroutine
 
   !> `has` is .true. when the model carries a coverage (where in its validity box the fit had data).
   subroutine ssdrag_model_has_coverage(model, has, ierr)
     type(ssdrag_model_t), intent(in) :: model
     logical, intent(out) :: has
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     integer(c_int) :: h
     h = 0
     call finish(c_model_has_coverage(model%ptr, h), ierr)
@@ -395,7 +409,7 @@ contains
     type(ssdrag_model_t), intent(in) :: model
     real(c_double), allocatable, target, intent(out) :: delta_star(:), alpha_s_min(:), alpha_s_max(:), &
                                                         ratio_min(:), ratio_max(:)
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     integer(c_size_t) :: n, capacity
     integer(c_int) :: status
     n = 0
@@ -416,7 +430,7 @@ contains
     type(ssdrag_model_t), intent(in) :: model
     real(c_double), intent(in) :: delta_star, ratio, alpha_s
     logical, intent(out) :: covered
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: ierr
     integer(c_int) :: c
     c = 0
     call finish(c_omega_covered(model%ptr, delta_star, ratio, alpha_s, c), ierr)
@@ -432,34 +446,35 @@ contains
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:), delta(:)
     logical, intent(out), optional :: covered(:)
-    integer, intent(out), optional :: n_uncovered
-    integer, intent(out), optional :: ierr
+    integer(c_int), intent(out), optional :: n_uncovered
+    integer(c_int), intent(out), optional :: ierr
     integer(c_int), allocatable, target :: flags(:)
     integer(c_int) :: status
-    integer :: n
-    integer(c_size_t) :: c
-    n = size(alpha_s)
-    if (size(alpha_b) /= n .or. size(slip) /= n .or. size(delta) /= n) then
-      call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "delta"], &
-                         [n, size(alpha_b), size(slip), size(delta)], ierr)
+    integer(c_size_t) :: n, c, sizes(4)
+    sizes = [size(alpha_s, kind=c_size_t), size(alpha_b, kind=c_size_t), size(slip, kind=c_size_t), &
+             size(delta, kind=c_size_t)]
+    if (any(sizes /= sizes(1))) then
+      call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "alpha_b", "slip", "delta"], sizes, ierr)
       return
     end if
+    n = sizes(1)
     if (present(covered)) then
-      if (size(covered) /= n) then
-        call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "covered"], [n, size(covered)], ierr)
+      if (size(covered, kind=c_size_t) /= n) then
+        call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "covered"], &
+                           [n, size(covered, kind=c_size_t)], ierr)
         return
       end if
     end if
     c = 0
     if (present(covered)) then
-      allocate (flags(max(n, 1)))
-      status = c_covered_n(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, c_loc(flags), c)
+      allocate (flags(max(n, 1_c_size_t)))
+      status = c_covered_n(model%ptr, mix, n, alpha_s, alpha_b, slip, delta, c_loc(flags), c)
       if (status == SSDRAG_OK) covered = flags(1:n) /= 0
     else
-      status = c_covered_n(model%ptr, mix, int(n, c_size_t), alpha_s, alpha_b, slip, delta, c_null_ptr, c)
+      status = c_covered_n(model%ptr, mix, n, alpha_s, alpha_b, slip, delta, c_null_ptr, c)
     end if
     call finish(status, ierr)
-    if (present(n_uncovered)) n_uncovered = int(c)
+    if (present(n_uncovered)) n_uncovered = to_c_int(c)
   end subroutine
 
 end module ssdrag
