@@ -41,6 +41,21 @@ case $mode in
     done
     "$work/build_C/consumer_c"
     "$work/build_Fortran/consumer_fortran"
+    # a component ssdrag does not have is refused, naming the ones it has
+    mkdir -p "$work/bad_component"
+    printf '%s\n' 'cmake_minimum_required(VERSION 3.25)' 'project(bad_component LANGUAGES NONE)' \
+      'find_package(ssdrag 0.2 CONFIG REQUIRED COMPONENTS closure solver)' > "$work/bad_component/CMakeLists.txt"
+    if "$cmake" -S "$work/bad_component" -B "$work/bad_component/build" -DCMAKE_PREFIX_PATH="$prefix" \
+        > "$work/bad_component.log" 2>&1; then
+      echo "consumer: find_package(ssdrag COMPONENTS closure solver) succeeded" >&2
+      exit 1
+    fi
+    if ! tr -s ' \n' ' ' < "$work/bad_component.log" \
+        | grep -q "ssdrag has no component 'solver' (its components: closure, fortran)"; then
+      echo "consumer: find_package(ssdrag COMPONENTS closure solver) failed without naming the components:" >&2
+      cat "$work/bad_component.log" >&2
+      exit 1
+    fi
     # installed programs find the library through their runtime path, without LD_LIBRARY_PATH
     env -u LD_LIBRARY_PATH "$prefix/bin/ssdrag-closure" eval --alpha-s 0.16 --alpha-b 0.05 --slip 0.5 --delta 3e-3 \
       > "$work/eval.txt"
@@ -49,10 +64,24 @@ case $mode in
     ;;
   pkgconfig | pkgconfig_static)
     # The way a Makefile-built solver would: cc/c++/gfortran ... $(pkg-config --cflags --libs ...)
+    # the .pc files find the prefix from their own location: a prefix moved after the install still works
+    mv "$prefix" "$work/moved_prefix"
+    prefix=$work/moved_prefix
     export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/x86_64-linux-gnu/pkgconfig"
     pc_args=(--cflags --libs)
     [[ $mode == pkgconfig_static ]] && pc_args+=(--static)  # libssdrag.a: its dependencies follow it
     libdir=$("$pkg_config" --variable=libdir ssdrag)
+    pcdir=$("$pkg_config" --variable=pcfiledir ssdrag)
+    if [[ $(realpath "$libdir") != $(realpath "$pcdir/..") ]]; then
+      echo "consumer: ssdrag.pc: libdir $libdir is not the directory of pkgconfig/ ($pcdir)" >&2
+      exit 1
+    fi
+    # libdir is ${pcfiledir}/../../lib, as written; pkgconf --define-prefix gives the normalised path
+    if defined=$("$pkg_config" --define-prefix --variable=libdir ssdrag 2> /dev/null) \
+        && [[ $defined == *"/../"* || $(realpath "$defined") != $(realpath "$pcdir/..") ]]; then
+      echo "consumer: ssdrag.pc: pkg-config --define-prefix gives libdir $defined, not $pcdir/.. normalised" >&2
+      exit 1
+    fi
     rpath=-Wl,-rpath,$libdir  # the scratch prefix is not on the loader's path
     # shellcheck disable=SC2046  # the flags are meant to split
     "$cc" -std=c99 -Wall -Wextra -pedantic -Werror "$project/consumer.c" $("$pkg_config" "${pc_args[@]}" ssdrag) \
