@@ -19,7 +19,7 @@ module ssdrag
   private
 
   public :: ssdrag_mixture, ssdrag_model_t
-  public :: ssdrag_model_default, ssdrag_model_load, ssdrag_model_free, ssdrag_model_set_policy
+  public :: ssdrag_model_default, ssdrag_model_load, ssdrag_model_builtin, ssdrag_model_free, ssdrag_model_set_policy
   public :: ssdrag_model_form, ssdrag_model_validity
   public :: ssdrag_g0, ssdrag_syamlal, ssdrag_omega, ssdrag_corrected
   public :: ssdrag_syamlal_n, ssdrag_corrected_n
@@ -63,6 +63,11 @@ module ssdrag
     integer(c_int) function c_model_load(path, out) bind(c, name="ssdrag_model_load")
       import :: c_int, c_ptr, c_char
       character(kind=c_char), intent(in) :: path(*)
+      type(c_ptr), intent(inout) :: out
+    end function
+    integer(c_int) function c_model_builtin(name, out) bind(c, name="ssdrag_model_builtin")
+      import :: c_int, c_ptr, c_char
+      character(kind=c_char), intent(in) :: name(*)
       type(c_ptr), intent(inout) :: out
     end function
     subroutine c_model_free(model) bind(c, name="ssdrag_model_free")
@@ -266,6 +271,15 @@ contains
     type(ssdrag_model_t), intent(out) :: model
     integer(c_int), intent(out), optional :: ierr
     call finish(c_model_load(trim(path) // c_null_char, model%ptr), ierr)
+  end subroutine
+
+  ! A model built into the library by name: 'default' or 'dense' (cells up to alpha_s = 0.47); another name is
+  ! SSDRAG_ERR_UNKNOWN_NAME, its message naming the valid ones.
+  subroutine ssdrag_model_builtin(name, model, ierr)
+    character(len=*), intent(in) :: name
+    type(ssdrag_model_t), intent(out) :: model
+    integer(c_int), intent(out), optional :: ierr
+    call finish(c_model_builtin(trim(name) // c_null_char, model%ptr), ierr)
   end subroutine
 
   subroutine ssdrag_model_free(model)

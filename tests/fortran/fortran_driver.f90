@@ -7,7 +7,7 @@ program fortran_driver
   use ssdrag
   implicit none
   type(ssdrag_mixture) :: mix
-  type(ssdrag_model_t) :: model, default_model, cov_model, no_model
+  type(ssdrag_model_t) :: model, default_model, cov_model, no_model, cov_model_dense
   real(c_double) :: g0, K, omega
   real(c_double) :: as(5), ab(5), slip(5), delta(5), Kn(5)
   character(len=512) :: path, cov_path
@@ -115,6 +115,17 @@ program fortran_driver
   call check(ierr == SSDRAG_OK .and. .not. covered, 'nocov_out_of_box')
   call ssdrag_model_load('/no/such/file.toml', default_model, ierr)
   write (*, '(a,1x,i0)') 'missing_file_status', ierr
+
+  ! built-in models by name: 'dense' is in its box at alpha_s = 0.4; an unknown name is refused
+  call ssdrag_model_builtin('dense', cov_model_dense, ierr)
+  call check(ierr == SSDRAG_OK, 'builtin dense')
+  call ssdrag_omega(cov_model_dense, 2.0_c_double, 10.0_c_double, 0.4_c_double, omega, clamped)
+  write (*, '(a,1x,es26.17e3)') 'dense_omega', omega
+  call check(.not. clamped, 'dense not clamped at alpha_s 0.4')
+  call ssdrag_model_free(cov_model_dense)
+  call ssdrag_model_builtin('sand', cov_model_dense, ierr)
+  write (*, '(a,1x,i0,1x,a)') 'builtin_unknown', ierr, ssdrag_last_error()
+  call check(ierr == SSDRAG_ERR_UNKNOWN_NAME, 'builtin unknown name')
 
   call ssdrag_model_default(default_model)
   call ssdrag_omega(default_model, 2.0_c_double, 10.0_c_double, 0.1_c_double, omega)

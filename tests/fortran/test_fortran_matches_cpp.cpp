@@ -114,6 +114,8 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_EQ(num(out, "strict_status"), 2);  // SSDRAG_ERR_OUT_OF_VALIDITY
   EXPECT_EQ(num(out, "missing_file_status"), 3);
   EXPECT_EQ(num(out, "default_omega"), ssdrag::default_model().omega({2.0, 10.0, 0.1}));
+  EXPECT_EQ(num(out, "dense_omega"), ssdrag::built_in_model("dense").omega({2.0, 10.0, 0.4}));
+  EXPECT_EQ(out.at("builtin_unknown"), "4 no built-in model 'sand' (built in: default, dense)");
   EXPECT_EQ(out.at("version"), ssdrag::version_string);
 
   // coverage: a model without one covers its box, whatever the policy
