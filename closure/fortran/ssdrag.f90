@@ -129,13 +129,14 @@ module ssdrag
       real(c_double), intent(out) :: omega
       integer(c_int), intent(out) :: clamped
     end function
-    integer(c_int) function c_corrected(model, mix, alpha_s, alpha_b, slip, delta, K) &
-        bind(c, name="ssdrag_corrected")
+    integer(c_int) function c_corrected_ex(model, mix, alpha_s, alpha_b, slip, delta, K, clamped) &
+        bind(c, name="ssdrag_corrected_ex")
       import :: c_int, c_double, c_ptr, ssdrag_mixture
       type(c_ptr), value :: model
       type(ssdrag_mixture), intent(in) :: mix
       real(c_double), value :: alpha_s, alpha_b, slip, delta
       real(c_double), intent(out) :: K
+      integer(c_int), intent(out) :: clamped
     end function
     integer(c_int) function c_syamlal_n(mix, n, alpha_s, alpha_b, slip, K) bind(c, name="ssdrag_syamlal_n")
       import :: c_int, c_double, c_size_t, ssdrag_mixture
@@ -356,14 +357,20 @@ contains
     if (present(clamped)) clamped = c /= 0
   end subroutine
 
-  !> Corrected coefficient K_cg = omega K_sb [kg m^-3 s^-1] for a cell of size delta [m].
-  subroutine ssdrag_corrected(model, mix, alpha_s, alpha_b, slip, delta, K, ierr)
+  !> Corrected coefficient K_cg = omega K_sb [kg m^-3 s^-1] for a cell of size delta [m]. `clamped` (after ierr,
+  !> so that calls with a positional ierr stay as they were: pass it as clamped=) tells when omega's point was
+  !> moved into the validity box.
+  subroutine ssdrag_corrected(model, mix, alpha_s, alpha_b, slip, delta, K, ierr, clamped)
     type(ssdrag_model_t), intent(in) :: model
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in) :: alpha_s, alpha_b, slip, delta
     real(c_double), intent(out) :: K
     integer(c_int), intent(out), optional :: ierr
-    call finish(c_corrected(model%ptr, mix, alpha_s, alpha_b, slip, delta, K), ierr)
+    logical, intent(out), optional :: clamped
+    integer(c_int) :: c
+    c = 0  ! on failure clamped reads .false., not an unset value
+    call finish(c_corrected_ex(model%ptr, mix, alpha_s, alpha_b, slip, delta, K, c), ierr)
+    if (present(clamped)) clamped = c /= 0
   end subroutine
 
   !> Batched K_sb over cells; all arrays of the same size.

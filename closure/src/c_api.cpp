@@ -217,9 +217,16 @@ int ssdrag_omega_ex(const ssdrag_model* model, double delta_star, double ratio, 
 
 int ssdrag_corrected(const ssdrag_model* model, const ssdrag_mixture* mix, double alpha_s, double alpha_b,
                      double slip, double delta, double* K) {
+  return ssdrag_corrected_ex(model, mix, alpha_s, alpha_b, slip, delta, K, nullptr);
+}
+
+int ssdrag_corrected_ex(const ssdrag_model* model, const ssdrag_mixture* mix, double alpha_s, double alpha_b,
+                        double slip, double delta, double* K, int* clamped) {
   return guarded([&] {
     require(K, "K");
-    *K = ssdrag::corrected_coefficient(to_model(model), to_mixture(mix), alpha_s, alpha_b, slip, delta);
+    bool moved = false;
+    *K = ssdrag::corrected_coefficient(to_model(model), to_mixture(mix), alpha_s, alpha_b, slip, delta, &moved);
+    if (clamped != nullptr) *clamped = moved ? 1 : 0;
   });
 }
 

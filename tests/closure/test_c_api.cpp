@@ -93,6 +93,20 @@ TEST(CApi, IdenticalToCpp) {
   EXPECT_EQ(clamped, 1);
   ASSERT_EQ(ssdrag_omega(model, 2.0, 10.0, 0.1, &w), SSDRAG_OK);
   EXPECT_EQ(w, cpp_model.omega({2.0, 10.0, 0.1}));
+  {  // the scalar corrected coefficient tells a clamp too
+    const ssdrag_mixture cm = c_mixture();
+    const ssdrag::Mixture m = cpp_mixture(SSDRAG_RDF_LEBOWITZ);
+    for (double delta : {0.011, 0.5}) {
+      double Kc = 0;
+      bool want = true;
+      ASSERT_EQ(ssdrag_corrected_ex(model, &cm, 0.1, 0.05, 0.4, delta, &Kc, &clamped), SSDRAG_OK);
+      EXPECT_EQ(Kc, ssdrag::corrected_coefficient(cpp_model, m, 0.1, 0.05, 0.4, delta, &want));
+      EXPECT_EQ(clamped, want ? 1 : 0) << delta;
+      EXPECT_EQ(ssdrag_corrected_ex(model, &cm, 0.1, 0.05, 0.4, delta, &Kc, nullptr), SSDRAG_OK);
+    }
+    ASSERT_EQ(ssdrag_corrected_ex(model, &cm, 0.1, 0.05, 0.4, 0.5, &w, &clamped), SSDRAG_OK);
+    EXPECT_EQ(clamped, 1);  // Delta* = 0.5 / 0.0055 = 91: above the box
+  }
 
   const std::size_t n = 1000;
   std::vector<double> as(n), ab(n), slip(n), delta(n), K(n), Kref(n);

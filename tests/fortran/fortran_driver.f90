@@ -76,6 +76,12 @@ program fortran_driver
   write (*, '(a,1x,l1)') 'omega_clamped', clamped
   call ssdrag_corrected(model, mix, 0.16_c_double, 0.05_c_double, 0.5_c_double, 0.011_c_double, K)
   write (*, '(a,1x,es26.17e3)') 'corrected', K
+  ! the scalar call tells a clamp too (Delta* = 0.011/0.0055 = 2: inside; 0.1/0.0055 = 18.2: above the box)
+  call ssdrag_corrected(model, mix, 0.16_c_double, 0.05_c_double, 0.5_c_double, 0.011_c_double, K, clamped=clamped)
+  call check(.not. clamped, 'corrected inside the box')
+  call ssdrag_corrected(model, mix, 0.16_c_double, 0.05_c_double, 0.5_c_double, 0.1_c_double, K, ierr, clamped)
+  write (*, '(a,1x,es26.17e3)') 'corrected_clamped', K
+  call check(ierr == SSDRAG_OK .and. clamped, 'corrected above the box')
 
   as = [0.0_c_double, 0.05_c_double, 0.1_c_double, 0.2_c_double, 0.01_c_double]
   ab = [0.1_c_double, 0.1_c_double, 0.05_c_double, 0.2_c_double, 0.3_c_double]

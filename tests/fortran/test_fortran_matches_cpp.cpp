@@ -92,6 +92,10 @@ TEST(Fortran, ResultsIdenticalToCpp) {
   EXPECT_EQ(num(out, "omega"), model.omega({2.0, 10.0, 0.5}));
   EXPECT_EQ(out.at("omega_clamped"), "T");
   EXPECT_EQ(num(out, "corrected"), ssdrag::corrected_coefficient(model, mix, 0.16, 0.05, 0.5, 0.011));
+  bool scalar_clamped = false;
+  EXPECT_EQ(num(out, "corrected_clamped"),
+            ssdrag::corrected_coefficient(model, mix, 0.16, 0.05, 0.5, 0.1, &scalar_clamped));
+  EXPECT_TRUE(scalar_clamped);
   const double as[5] = {0.0, 0.05, 0.1, 0.2, 0.01}, ab[5] = {0.1, 0.1, 0.05, 0.2, 0.3};
   const double slip[5] = {0.5, 0.5, 0.2, 0.0, 1.0}, delta[5] = {5.5e-3, 1.1e-2, 2.0e-2, 5.5e-3, 2.0e-3};
   double K[5], Ks[5];

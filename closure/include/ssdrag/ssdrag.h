@@ -85,6 +85,10 @@ int ssdrag_omega_ex(const ssdrag_model *model, double delta_star, double ratio, 
                     int *clamped);
 int ssdrag_corrected(const ssdrag_model *model, const ssdrag_mixture *mix, double alpha_s, double alpha_b,
                      double slip, double delta, double *K);
+/* As ssdrag_corrected; *clamped (may be NULL) is set to 1 when omega's point was moved into the validity box,
+   else 0 (0 also for a cell with K = 0, where omega is not evaluated). */
+int ssdrag_corrected_ex(const ssdrag_model *model, const ssdrag_mixture *mix, double alpha_s, double alpha_b,
+                        double slip, double delta, double *K, int *clamped);
 int ssdrag_syamlal_n(const ssdrag_mixture *mix, size_t n, const double *alpha_s, const double *alpha_b,
                      const double *slip, double *K);
 int ssdrag_corrected_n(const ssdrag_model *model, const ssdrag_mixture *mix, size_t n, const double *alpha_s,
