@@ -10,7 +10,8 @@
 !> Integer arguments (ierr, policy, status, n_clamped, n_uncovered) are integer(c_int), whatever the compiler
 !> flags of this module or of its caller: a plain `integer` where the default integer is c_int (gfortran's
 !> default), `integer(c_int)` in code compiled with -fdefault-integer-8 and the like. Logical arguments
-!> (clamped, has, covered) are default logical.
+!> (clamped, has, covered) are logical(ssdrag_lk), 4-byte logicals likewise: a plain `logical` under gfortran's
+!> default flags, `logical(ssdrag_lk)` in code compiled with -fdefault-integer-8.
 module ssdrag
   use, intrinsic :: iso_c_binding, only: c_double, c_int, c_size_t, c_ptr, c_char, c_null_ptr, c_null_char, &
                                          c_associated, c_f_pointer, c_loc
@@ -26,6 +27,8 @@ module ssdrag
   public :: ssdrag_model_has_coverage, ssdrag_model_coverage, ssdrag_omega_covered, ssdrag_covered_n
   public :: ssdrag_last_error, ssdrag_strerror, ssdrag_version
 
+  !> The kind of the module's logical arguments (4 bytes: gfortran's default logical), whatever the flags.
+  integer, parameter, public :: ssdrag_lk = 4
   integer(c_int), parameter, public :: SSDRAG_OK = 0
   integer(c_int), parameter, public :: SSDRAG_ERR_INVALID_ARGUMENT = 1
   integer(c_int), parameter, public :: SSDRAG_ERR_OUT_OF_VALIDITY = 2
@@ -349,7 +352,7 @@ contains
     type(ssdrag_model_t), intent(in) :: model
     real(c_double), intent(in) :: delta_star, ratio, alpha_s
     real(c_double), intent(out) :: omega
-    logical, intent(out), optional :: clamped
+    logical(ssdrag_lk), intent(out), optional :: clamped
     integer(c_int), intent(out), optional :: ierr
     integer(c_int) :: c
     c = 0  ! on failure clamped reads .false., not an unset value
@@ -366,7 +369,7 @@ contains
     real(c_double), intent(in) :: alpha_s, alpha_b, slip, delta
     real(c_double), intent(out) :: K
     integer(c_int), intent(out), optional :: ierr
-    logical, intent(out), optional :: clamped
+    logical(ssdrag_lk), intent(out), optional :: clamped
     integer(c_int) :: c
     c = 0  ! on failure clamped reads .false., not an unset value
     call finish(c_corrected_ex(model%ptr, mix, alpha_s, alpha_b, slip, delta, K, c), ierr)
@@ -416,7 +419,7 @@ contains
   !> `has` is .true. when the model carries a coverage (where in its validity box the fit had data).
   subroutine ssdrag_model_has_coverage(model, has, ierr)
     type(ssdrag_model_t), intent(in) :: model
-    logical, intent(out) :: has
+    logical(ssdrag_lk), intent(out) :: has
     integer(c_int), intent(out), optional :: ierr
     integer(c_int) :: h
     h = 0
@@ -450,7 +453,7 @@ contains
   subroutine ssdrag_omega_covered(model, delta_star, ratio, alpha_s, covered, ierr)
     type(ssdrag_model_t), intent(in) :: model
     real(c_double), intent(in) :: delta_star, ratio, alpha_s
-    logical, intent(out) :: covered
+    logical(ssdrag_lk), intent(out) :: covered
     integer(c_int), intent(out), optional :: ierr
     integer(c_int) :: c
     c = 0
@@ -466,7 +469,7 @@ contains
     type(ssdrag_model_t), intent(in) :: model
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:), delta(:)
-    logical, intent(out), optional :: covered(:)
+    logical(ssdrag_lk), intent(out), optional :: covered(:)
     integer(c_int), intent(out), optional :: n_uncovered
     integer(c_int), intent(out), optional :: ierr
     integer(c_int), allocatable, target :: flags(:)

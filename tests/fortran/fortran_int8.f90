@@ -1,6 +1,7 @@
-!> Module `ssdrag` and this program built with -fdefault-integer-8 (default integer and logical of 8 bytes),
-!> as a code whose build sets it for everything would: the module's integer arguments stay integer(c_int),
-!> so status variables and counts declared integer(c_int) fit them. Checks its results itself (error stop).
+!> This program built with -fdefault-integer-8 (default integer and logical of 8 bytes) against module `ssdrag`
+!> as installed (built with default flags), as a code whose build sets it for everything would: the module's
+!> arguments are integer(c_int) and logical(ssdrag_lk), so status variables, counts and flags declared so fit
+!> them. Checks its results itself (error stop).
 program fortran_int8
   use, intrinsic :: iso_c_binding, only: c_double, c_int
   use ssdrag
@@ -10,7 +11,7 @@ program fortran_int8
   real(c_double) :: K, Kn(3), as(3), ab(3), slip(3), delta(3)
   integer(c_int) :: ierr, n_clamped, n_uncovered
   integer :: wide  ! the default integer of this build
-  logical :: covered
+  logical(ssdrag_lk) :: covered
   character(len=:), allocatable :: message
 
   call check(bit_size(wide) == 64, 'not built with -fdefault-integer-8')
