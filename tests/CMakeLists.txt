@@ -27,10 +27,16 @@ if(SSDRAG_PYTHON3)
   add_test(NAME tools.make_campaign COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_make_campaign.py)
   add_test(NAME tools.default_model COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_default_model.py)
   add_test(NAME tools.order_runs COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_order_runs.py)
-  # README.md's C example, compiled and run against the closure as built
-  add_test(NAME docs.readme_c_example
-    COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_readme_c_snippet.py ${CMAKE_C_COMPILER}
-            ${PROJECT_SOURCE_DIR}/closure/include ${PROJECT_BINARY_DIR}/closure/include -- $<TARGET_FILE_DIR:ssdrag_closure>)
+  # README.md's C example, compiled and run against the closure as built (linked as a shared library: a
+  # static one needs toml++ and the C++ runtime too, which consumer.static checks), and closure/README.md's
+  # model-file example, loaded
+  get_target_property(_ssdrag_closure_type ssdrag_closure TYPE)
+  if(_ssdrag_closure_type STREQUAL "SHARED_LIBRARY")
+    add_test(NAME docs.readme_examples
+      COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_readme_examples.py ${CMAKE_C_COMPILER}
+              $<TARGET_FILE:ssdrag-closure> ${PROJECT_SOURCE_DIR}/closure/include ${PROJECT_BINARY_DIR}/closure/include
+              -- $<TARGET_FILE_DIR:ssdrag_closure>)
+  endif()
   # Needs h5py and matplotlib (Debian's python3-h5py, python3-matplotlib): skipped without them. Debian's own
   # interpreter first, as tools/main_job.sh draws its figures with it (a python3 earlier on PATH may lack them).
   find_program(SSDRAG_PLOT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -14,6 +14,7 @@ report's points.csv, full precision): the closure's tests check the model agains
 Standard library only (tomllib: Python >= 3.11).
 """
 import csv
+import re
 import os
 import sys
 import tomllib
@@ -31,10 +32,10 @@ HEADER = """\
 # What the campaign is and how good the fit is: data/models/README.md.
 """
 
-# A shipped model that is not built in: fitted to the runs of several campaigns together.
+# A model shipped beside the default: fitted to the runs of several campaigns together.
 HEADER_SHIPPED = """\
 # ssdrag correction model '{name}', shipped beside the default (installed as share/ssdrag/models/{name}.toml;
-# how to use it -- 'dense' is also built into the closure library by name -- in data/models/README.md).
+# how to use it in data/models/README.md).
 #
 # Fitted to the runs of the campaigns {campaigns} together by
 # `bash tools/combined_fit.sh build {campaign_dirs}` (every registered form fitted and ranked, report in
@@ -44,7 +45,7 @@ HEADER_SHIPPED = """\
 
 
 def model_paths(name):
-    if not name.replace("_", "").isalnum():
+    if not re.fullmatch(r"[A-Za-z0-9_]+", name):
         fail(f"--model {name!r}: a model name is letters, digits and '_' (data/models/NAME.toml)")
     return ROOT / f"data/models/{name}.toml", ROOT / f"data/models/{name}_points.csv"
 
@@ -80,7 +81,8 @@ def compare(out_dir, name):
     fitted, default = load(out_dir / "model.toml"), load(model)
     fm, dm = fitted["model"], default["model"]
     if fm["form"] != dm["form"]:
-        print(f"fitted form {fm['form']} differs from the built-in default's {dm['form']}")
+        which = "the built-in default's" if name == "default" else f"data/models/{name}.toml's"
+        print(f"fitted form {fm['form']} differs from {which} {dm['form']}")
         return 1
     worst = max(abs(a - b) / max(abs(b), 1e-300) for a, b in zip(fm["parameters"], dm["parameters"]))
     # File names and case hashes, not directories: the main job may have written the runs to an OUT_DIR of
@@ -138,7 +140,9 @@ def install(out_dir, name):
             w.writerow([r[c] for c in COLUMNS])
     tmp_model.replace(model)
     tmp_points.replace(points)
-    then = "rebuild to build it in" if name == "default" else "rebuild: its tests read it from data/models/"
+    then = ("rebuild to build it in" if name == "default" else
+            "a model the closure builds in by name (closure/CMakeLists.txt) takes it at the next build" if name == "dense"
+            else "new: install it and test it as dense.toml is (cmake/SsdragInstall.cmake, tests/closure)")
     print(f"installed {out_dir}/model.toml as {model.relative_to(ROOT)} ({len(rows)} points); {then}")
     return 0
 

@@ -152,6 +152,9 @@ for run in "${runs[@]}"; do
   "$build/dem/ssdrag-dem" average "$run" | sed 's/^/   /'
 done
 
+# The run files of this campaign's fit, one per line (relative paths from the repository root), for
+# tools/combined_fit.sh: not every *.h5 in OUT_DIR is one (a case since removed leaves its run there).
+printf '%s\n' "${runs[@]}" > "$out/runs.txt.tmp" && mv "$out/runs.txt.tmp" "$out/runs.txt"
 echo "== calibration: ${#runs[@]} run files -> $out/model.toml"
 "$build/calibrate/ssdrag-calibrate" fit "${runs[@]}" -o "$out/model.toml" --report "$out/report" \
   --models-dir "$out/models" "${fit_options[@]}" --campaign "$name"

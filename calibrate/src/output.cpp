@@ -100,7 +100,10 @@ void write_model_file(const CorrectionModel& model, const fs::path& path) {
 bool remove_earlier_model_file(const fs::path& path) {
   std::ifstream in(path);
   std::string first;
-  if (!in || !std::getline(in, first) || first.rfind(ssdrag::model_file_header, 0) != 0) return false;
+  // format_model's first line exactly as it starts: "# ssdrag correction model (written by ssdrag 0.2.0)" (the
+  // shipped models' own headers, e.g. "# ssdrag correction model 'dense', shipped ...", are not a fit's output)
+  const std::string written_by = std::string(ssdrag::model_file_header) + " (written by ssdrag ";
+  if (!in || !std::getline(in, first) || first.rfind(written_by, 0) != 0) return false;
   in.close();
   std::error_code ec;
   if (!fs::remove(path, ec) && ec) {

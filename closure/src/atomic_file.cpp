@@ -24,7 +24,9 @@ std::string quoted(const std::filesystem::path& p) {
 
 /// Removes what a writer of `path` that died mid-write left beside it: PATH.tmp.PID of a process that no longer
 /// exists on this machine (kill(PID, 0) fails with ESRCH). Best effort, after a successful write only; a live
-/// writer's temporary (another process writing the same path) is left alone.
+/// writer's temporary (another process writing the same path) is left alone -- on this machine: a writer of the
+/// same path on another host of a shared file system would lose its temporary (and its rename would fail), but
+/// two writers of one output file are a conflict anyway.
 void remove_dead_writers_temporaries(const std::filesystem::path& path) {
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
@@ -34,7 +36,8 @@ void remove_dead_writers_temporaries(const std::filesystem::path& path) {
     const std::string name = it->path().filename().string();
     if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string digits = name.substr(prefix.size());
-    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    // as written above: decimal digits without a leading zero
+    if (digits.size() > 9 || digits[0] == '0' || digits.find_first_not_of("0123456789") != std::string::npos) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to ask (EPERM): keep it

@@ -181,11 +181,15 @@ TEST(CommandLine, ModelsDirKeepsNoEarlierFitsForm) {
                           "exp_blend_coupled)"),
             std::string::npos) << r.output;
   EXPECT_EQ(ssdrag::load_model(dir / "models/exp_blend.toml").provenance().points, 10u);
-  std::ofstream(dir / "models/exp_blend_coupled.toml") << "# my notes on the coupled form\n";
-  r = run(dir, "fit " + two + every + " -o m.toml --models-dir models");
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(slurp(dir / "models/exp_blend_coupled.toml"), "# my notes on the coupled form\n");
-  EXPECT_EQ(r.output.find("removed"), std::string::npos) << r.output;
+  // a shipped model's header is not a fit's: kept, as is a file of the user's
+  for (const std::string text : {"# my notes on the coupled form\n",
+                                 "# ssdrag correction model 'dense', shipped beside the default\n[model]\n"}) {
+    std::ofstream(dir / "models/exp_blend_coupled.toml") << text;
+    r = run(dir, "fit " + two + every + " -o m.toml --models-dir models");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(slurp(dir / "models/exp_blend_coupled.toml"), text);
+    EXPECT_EQ(r.output.find("removed"), std::string::npos) << r.output;
+  }
 }
 
 // R7: -o's missing directories are created, as --report's and --models-dir's are; an output that cannot be

@@ -3,6 +3,7 @@
 // data/models/default_points.csv; rerunning the DEM itself is the main job, too long for a test).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -80,20 +81,25 @@ TEST(DefaultModelProvenance, NamesThePapersGlassAsItsMaterial) {
   EXPECT_EQ(cases, default_model().provenance().runs.size());
 }
 
-TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
-  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
-  const CorrectionModel& m = default_model();
+/// Fits `m`'s form to the points in `points_csv` as the main job does (default algorithms and starts, seed 1)
+/// and expects `m`'s parameters within 1e-6 and its residual; returns the fit.
+FitResult expect_refit_gives(const CorrectionModel& m, const std::string& points_csv) {
   std::vector<Observation> data;
-  for (const auto& p : ssdrag::test::read_reference_points(SSDRAG_DEFAULT_POINTS_PATH)) data.push_back({p.x, p.omega, p.sem});
-  FitOptions options;  // the main job's fit: default algorithms and starts, seed 1
+  for (const auto& p : ssdrag::test::read_reference_points(points_csv)) data.push_back({p.x, p.omega, p.sem});
+  FitOptions options;
   options.seed = 1;
   const FitResult fit = fit_form(m.form(), data, options);
-  ASSERT_EQ(fit.theta.size(), m.parameters().size());
-  for (std::size_t k = 0; k < fit.theta.size(); ++k) {
+  EXPECT_EQ(fit.theta.size(), m.parameters().size());
+  for (std::size_t k = 0; k < std::min(fit.theta.size(), m.parameters().size()); ++k) {
     EXPECT_NEAR(fit.theta[k], m.parameters()[k], 1e-6 * std::abs(m.parameters()[k])) << m.form().parameter_names()[k];
   }
   EXPECT_NEAR(fit.weighted_rms, m.provenance().residual, 1e-9);
-  EXPECT_LT(fit.reduced_chi2, 1.5);
+  return fit;
+}
+
+TEST(DefaultModelProvenance, RefitOfItsPointsGivesItsParameters) {
+  SSDRAG_SKIP_UNLESS_SHIPPED_DEFAULT();
+  EXPECT_LT(expect_refit_gives(default_model(), SSDRAG_DEFAULT_POINTS_PATH).reduced_chi2, 1.5);
 }
 
 // The shipped dense model (data/models/dense.toml) likewise: a fit of every case of the campaigns its
@@ -123,19 +129,9 @@ TEST(DenseModelProvenance, CaseHashesAreThoseOfItsCampaignsCaseFiles) {
 }
 
 TEST(DenseModelProvenance, RefitOfItsPointsGivesItsParameters) {
-  const CorrectionModel m = load_model(source_dir() / "data/models/dense.toml");
-  std::vector<Observation> data;
-  for (const auto& p : ssdrag::test::read_reference_points((source_dir() / "data/models/dense_points.csv").string())) {
-    data.push_back({p.x, p.omega, p.sem});
-  }
-  FitOptions options;  // tools/combined_fit.sh's fit: the reference fit spec (default algorithms and starts), seed 1
-  options.seed = 1;
-  const FitResult fit = fit_form(m.form(), data, options);
-  ASSERT_EQ(fit.theta.size(), m.parameters().size());
-  for (std::size_t k = 0; k < fit.theta.size(); ++k) {
-    EXPECT_NEAR(fit.theta[k], m.parameters()[k], 1e-6 * std::abs(m.parameters()[k])) << m.form().parameter_names()[k];
-  }
-  EXPECT_NEAR(fit.weighted_rms, m.provenance().residual, 1e-9);
+  // tools/combined_fit.sh's fit: the reference campaign's fit spec (default algorithms and starts, seed 1)
+  (void)expect_refit_gives(load_model(source_dir() / "data/models/dense.toml"),
+                           (source_dir() / "data/models/dense_points.csv").string());
 }
 
 }  // namespace

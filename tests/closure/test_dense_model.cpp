@@ -81,7 +81,7 @@ TEST(DenseModel, ReproducesItsPointsWithinTheirErrors) {
   }
   const double n = static_cast<double>(points().size());
   const double dof = n - static_cast<double>(m.parameters().size());
-  // Measured at the fit: chi2/dof = 1.04, worst |z| = 3.17 (the smallest CV of a 0.45 stream, r = 10), in the
+  // Measured at the fit: chi2/dof = 1.04, worst |z| = 3.17 (the smallest CV of a 0.45 stream, r = 15), in the
   // sems as fitted (raised to 5 % of omega; with the DEM's own sems 9.0: data/models/README.md).
   EXPECT_LT(chi2 / dof, 1.2);
   EXPECT_LT(worst, 3.5);

@@ -36,7 +36,8 @@ void check_outputs(const std::vector<NamedPath>& outputs, const std::vector<Name
 /// Throws OutputError naming `path` and the system's reason; no temporary file is left behind.
 void write_model_file(const CorrectionModel& model, const std::filesystem::path& path);
 
-/// Removes `path` if it is a model file that ssdrag wrote (its first line is format_model's header) and
+/// Removes `path` if it is a model file that ssdrag-calibrate wrote (its first line is format_model's header,
+/// "# ssdrag correction model (written by ssdrag VERSION)") and
 /// returns true; leaves anything else alone (no file, another file) and returns false. Throws OutputError
 /// naming `path` when such a file cannot be removed.
 bool remove_earlier_model_file(const std::filesystem::path& path);
