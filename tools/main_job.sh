@@ -163,22 +163,25 @@ if [ "$campaign_path" = "$repo/data/campaigns/reference" ]; then
   echo "== the fit against the model built into the closure (data/models/default.toml)"
   python3 tools/default_model.py compare "$out" | sed 's/^/   /' || echo "   (to build this fit in: python3 tools/default_model.py install $out, then rebuild)"
 else
-  # The model built into this build's closure library (data/models/default.toml unless the build was
-  # configured with another -DSSDRAG_DEFAULT_MODEL_FILE), as the library itself gives it.
-  "$build/closure/ssdrag-closure" model > "$out/built_in_model.toml" ||
-    { echo "main job: $build/closure/ssdrag-closure model failed: the build's default model cannot be reported" >&2; exit 1; }
-  echo "== the closure's built-in default model ($out/built_in_model.toml) on these runs -> $out/default_model/summary.md"
-  # with the campaign's own exclusions and sem floor, as its fit
-  "$build/calibrate/ssdrag-calibrate" report "$out/built_in_model.toml" "${runs[@]}" --out "$out/default_model" \
-    "${selection[@]}" > "$out/default_model.log" 2>&1 ||
-    { echo "main job: the default model's report failed, see $out/default_model.log" >&2; exit 1; }
-  awk -F'|' -v summary="$out/default_model/summary.md" \
-    '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s: chi2/n = %s on these runs (%s)\n", $3, $6, summary; exit}' \
-    "$out/default_model.log"
-  grep -m1 '^the model covers' "$out/default_model.log" | sed 's/^the model/   it/' || true
-  # ... and whether it was fitted to these runs' materials (the lines that say otherwise, if any)
-  sed -n '/^the model was fitted to other materials/,/^report written/{/^report written/d;s/^/   /;p}' \
-    "$out/default_model.log"
+  # The models built into this build's closure library, as the library itself gives them: the default
+  # (data/models/default.toml unless the build was configured with another -DSSDRAG_DEFAULT_MODEL_FILE) and
+  # the one for dense cells (data/models/dense.toml), each reported on these runs with the campaign's own
+  # exclusions and sem floor, as its fit.
+  for built_in in default dense; do
+    file=$out/built_in_model.toml report=$out/default_model  # the names of before dense was built in
+    [ "$built_in" = default ] || file=$out/built_in_$built_in.toml report=$out/${built_in}_model
+    "$build/closure/ssdrag-closure" model --built-in "$built_in" > "$file" ||
+      { echo "main job: $build/closure/ssdrag-closure model --built-in $built_in failed: the build's $built_in model cannot be reported" >&2; exit 1; }
+    echo "== the closure's built-in $built_in model ($file) on these runs -> $report/summary.md"
+    "$build/calibrate/ssdrag-calibrate" report "$file" "${runs[@]}" --out "$report" "${selection[@]}" > "$report.log" 2>&1 ||
+      { echo "main job: the $built_in model's report failed, see $report.log" >&2; exit 1; }
+    awk -F'|' -v summary="$report/summary.md" -v model="$built_in" \
+      '$2 ~ /^ *1 *$/ {gsub(/ /, "", $3); gsub(/ /, "", $6); printf "   %s (%s): chi2/n = %s on these runs (%s)\n", model, $3, $6, summary; exit}' \
+      "$report.log"
+    grep -m1 '^the model covers' "$report.log" | sed 's/^the model/   it/' || true
+    # ... and whether it was fitted to these runs' materials (the lines that say otherwise, if any)
+    sed -n '/^the model was fitted to other materials/,/^report written/{/^report written/d;s/^/   /;p}' "$report.log"
+  done
 fi
 
 echo "== the closure with the fitted model ($out/model.toml), for the paper's glass mixtures (ssdrag-closure table)"
