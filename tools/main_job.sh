@@ -168,7 +168,7 @@ else
   # the one for dense cells (data/models/dense.toml), each reported on these runs with the campaign's own
   # exclusions and sem floor, as its fit.
   for built_in in default dense; do
-    file=$out/built_in_model.toml report=$out/default_model  # the names of before dense was built in
+    file=$out/built_in_model.toml report=$out/default_model  # as before there were two
     [ "$built_in" = default ] || file=$out/built_in_$built_in.toml report=$out/${built_in}_model
     "$build/closure/ssdrag-closure" model --built-in "$built_in" > "$file" ||
       { echo "main job: $build/closure/ssdrag-closure model --built-in $built_in failed: the build's $built_in model cannot be reported" >&2; exit 1; }
