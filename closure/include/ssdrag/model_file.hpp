@@ -29,8 +29,8 @@
 /// \endcode
 /// Errors throw ModelFileError naming the file (or "<built-in default>") and the key.
 #include <filesystem>
-#include <string>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "ssdrag/correction.hpp"
