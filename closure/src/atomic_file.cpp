@@ -46,7 +46,46 @@ void remove_dead_writers_temporaries(const std::filesystem::path& path) {
   }
 }
 
+const char* kind_of(std::filesystem::file_type t) {
+  switch (t) {
+    case std::filesystem::file_type::directory: return "a directory";
+    case std::filesystem::file_type::character: return "a character device";
+    case std::filesystem::file_type::block: return "a block device";
+    case std::filesystem::file_type::fifo: return "a FIFO";
+    case std::filesystem::file_type::socket: return "a socket";
+    default: return "not a regular file";
+  }
+}
+
 }  // namespace
+
+OutputTarget output_target(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  OutputTarget t{path, {}};
+  // Follow links to their end (at most 40, as the kernel does): the file takes the target's place.
+  for (int hops = 0;; ++hops) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(t.path, ec);
+    if (st.type() != fs::file_type::symlink) break;
+    if (hops == 40) {
+      t.refusal = "is a chain of more than 40 symbolic links (a loop?)";
+      return t;
+    }
+    fs::path target = fs::read_symlink(t.path, ec);
+    if (ec) {
+      t.refusal = "is a symbolic link that cannot be read: " + ec.message();
+      return t;
+    }
+    t.path = target.is_absolute() ? target : t.path.parent_path() / target;
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::status(t.path, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    t.refusal = std::string(t.path == path ? "is " : "leads to " + quoted(t.path) + ", ") + kind_of(st.type()) +
+                ", not a file: give the path of a file to write";
+  }
+  return t;
+}
 
 void sync_directory_of(const std::filesystem::path& path) {
   std::filesystem::path dir = path.parent_path();
@@ -57,9 +96,12 @@ void sync_directory_of(const std::filesystem::path& path) {
   ::close(fd);
 }
 
-std::string write_file_atomically_or_say_why(const std::filesystem::path& path, std::span<const std::byte> bytes,
-                                             std::string_view what) {
-  const std::string failed = "cannot write " + std::string(what) + " " + quoted(path) + ": ";
+std::string write_file_atomically_or_say_why(const std::filesystem::path& requested,
+                                             std::span<const std::byte> bytes, std::string_view what) {
+  const std::string failed = "cannot write " + std::string(what) + " " + quoted(requested) + ": ";
+  const OutputTarget target = output_target(requested);
+  if (!target.refusal.empty()) return failed + "it " + target.refusal;
+  const std::filesystem::path& path = target.path;
   // Same directory as the target, so the rename cannot cross file systems.
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);

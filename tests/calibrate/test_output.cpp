@@ -116,7 +116,7 @@ TEST(OutputFiles, WriteModelFileCreatesDirectoriesAndSaysWhyItFails) {
   fs::create_directories(dir / "adir");
   const std::string e2 = output_error([&] { write_model_file(m, dir / "adir"); });
   EXPECT_NE(e2.find("cannot write model file '" + (dir / "adir").string() + "'"), std::string::npos) << e2;
-  EXPECT_NE(e2.find(std::strerror(EISDIR)), std::string::npos) << e2;  // rename onto a directory
+  EXPECT_NE(e2.find("it is a directory, not a file"), std::string::npos) << e2;  // refused before writing
   EXPECT_TRUE(fs::is_directory(dir / "adir"));
   std::vector<std::string> entries;
   for (const auto& e : fs::directory_iterator(dir)) entries.push_back(e.path().filename().string());

@@ -1,6 +1,7 @@
 // The one atomic whole-file writer (ssdrag/detail/atomic_file.hpp): content, replacement, and failures that
 // name the file and the system's reason, throw the caller's error type and leave no temporary behind.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,6 +88,41 @@ TEST(AtomicFile, ADeadWritersTemporaryIsRemovedByTheNextWrite) {
   EXPECT_EQ(entries_of(dir.path), expect);
 }
 
+// A link is written through (it keeps pointing at the new file; a dangling one's target is made); a FIFO, a
+// device, a directory or a loop of links is refused, and left as it was (a rename replaced /dev/null).
+TEST(AtomicFile, WritesThroughLinksAndRefusesWhatIsNotAFile) {
+  const ScratchDir dir("targets");
+  write_file_atomically(dir.path / "real.txt", std::string_view("old"));
+  fs::create_symlink("real.txt", dir.path / "link.txt");
+  write_file_atomically(dir.path / "link.txt", std::string_view("new"));
+  EXPECT_TRUE(fs::is_symlink(dir.path / "link.txt"));
+  EXPECT_EQ(slurp(dir.path / "real.txt"), "new");
+  fs::create_directory(dir.path / "sub");
+  fs::create_symlink("sub/made.txt", dir.path / "dangling.txt");
+  write_file_atomically(dir.path / "dangling.txt", std::string_view("made"));
+  EXPECT_EQ(slurp(dir.path / "sub" / "made.txt"), "made");
+  EXPECT_TRUE(fs::is_symlink(dir.path / "dangling.txt"));
+
+  ASSERT_EQ(::mkfifo((dir.path / "fifo").c_str(), 0600), 0);
+  fs::create_symlink("fifo", dir.path / "to_fifo");
+  fs::create_symlink("loop_b", dir.path / "loop_a");
+  fs::create_symlink("loop_a", dir.path / "loop_b");
+  const auto refusal = [&](const fs::path& p) {
+    return write_file_atomically_or_say_why(p, std::as_bytes(std::span(std::string_view("x"))), "model file");
+  };
+  EXPECT_EQ(refusal(dir.path / "fifo"), "cannot write model file '" + (dir.path / "fifo").string() +
+                                            "': it is a FIFO, not a file: give the path of a file to write");
+  EXPECT_TRUE(fs::is_fifo(dir.path / "fifo"));
+  EXPECT_NE(refusal(dir.path / "to_fifo").find("it leads to '" + (dir.path / "fifo").string() + "', a FIFO"),
+            std::string::npos) << refusal(dir.path / "to_fifo");
+  EXPECT_NE(refusal(dir.path / "sub").find("it is a directory, not a file"), std::string::npos);
+  EXPECT_NE(refusal(dir.path / "loop_a").find("more than 40 symbolic links"), std::string::npos);
+  EXPECT_NE(refusal("/dev/null").find("it is a character device, not a file"), std::string::npos);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_EQ(output_target(dir.path / "none.txt").path, dir.path / "none.txt");  // nothing there: fine
+  EXPECT_TRUE(output_target(dir.path / "none.txt").refusal.empty());
+}
+
 TEST(AtomicFile, FailuresNameTheFileAndTheSystemsReasonInTheCallersType) {
   const ScratchDir dir("fails");
   std::ofstream(dir.path / "file") << "x";
@@ -107,10 +143,10 @@ TEST(AtomicFile, FailuresNameTheFileAndTheSystemsReasonInTheCallersType) {
   // Parent does not exist.
   const std::string missing = message(dir.path / "missing" / "t");
   EXPECT_NE(missing.find(std::strerror(ENOENT)), std::string::npos) << missing;
-  // The target is a directory: the temporary is written, the rename fails, the temporary goes.
+  // The target is a directory: refused before anything is written (the rename would fail with EISDIR).
   const std::string onto_dir = message(dir.path / "adir");
   EXPECT_NE(onto_dir.find("cannot write thing '" + (dir.path / "adir").string() + "'"), std::string::npos) << onto_dir;
-  EXPECT_NE(onto_dir.find(std::strerror(EISDIR)), std::string::npos) << onto_dir;
+  EXPECT_NE(onto_dir.find("it is a directory, not a file"), std::string::npos) << onto_dir;
   EXPECT_EQ(entries_of(dir.path), (std::vector<std::string>{"adir", "file"})) << "no temporary is left";
   EXPECT_TRUE(fs::is_empty(dir.path / "adir"));
 }

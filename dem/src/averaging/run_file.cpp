@@ -18,6 +18,8 @@
 #include "dem/case/case_file.hpp"
 #include "dem/case/case_spec.hpp"
 #include "../io/h5.hpp"
+#include "ssdrag/detail/atomic_file.hpp"
+#include "ssdrag/error.hpp"
 
 namespace ssdrag::dem::averaging {
 namespace {
@@ -383,6 +385,13 @@ RawSeries read_raw_series(const std::string& path, const Config& cfg, const std:
 }
 
 RecomputeReport recompute_from_run_file(const std::string& path, const RecomputeOptions& o) {
+  // Where the result goes, checked before any work: a directory was found only at the final rename, and a
+  // device (-o /dev/null) or a link (the run file itself through a link) was replaced by the file.
+  const std::string requested = o.output.empty() ? path : o.output;
+  const ssdrag::detail::OutputTarget target = ssdrag::detail::output_target(requested);
+  if (!target.refusal.empty()) {
+    throw ssdrag::InvalidArgument((o.output.empty() ? "" : "-o/--output: ") + requested + " " + target.refusal);
+  }
   RecomputeReport rep;
   Config cfg = config_from_run_file(path);
   if (o.window_s) cfg.options.window_s = *o.window_s;
@@ -440,7 +449,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
     rep.notes.push_back(std::to_string(incomplete) + " window(s) do not hold exactly N_t force steps (window not a "
                         "multiple of the force interval?)");
   }
-  const std::string out = o.output.empty() ? path : o.output;
+  const std::string out = target.path.string();
   const std::string tmp = out + ".averaging-tmp";
   std::error_code ec;
   // Missing directories of -o are made, as ssdrag-dem run makes those of its run file.
@@ -468,3 +477,4 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
 }
 
 }  // namespace ssdrag::dem::averaging
+

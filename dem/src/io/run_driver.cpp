@@ -18,6 +18,7 @@
 #include "dem/io/run_writer.hpp"
 #include "dem/simulation.hpp"
 
+#include "ssdrag/detail/atomic_file.hpp"
 #include "ssdrag/error.hpp"
 
 #if __has_include("ssdrag/version.hpp")
@@ -117,11 +118,17 @@ ParticleState near_subset(const ParticleState& all, const Vec3& centre, double h
 
 /// What -o names must be writable as a file and must not be an input: refused before the run (a directory
 /// was found only at the final rename, after the whole run; the case file itself was overwritten silently).
-void check_output_paths(const RunPaths& paths, const std::string& case_path) {
+void check_output_paths(const std::string& requested, const RunPaths& paths, const std::string& case_path) {
   namespace fs = std::filesystem;
   for (const std::string& out : {paths.output, paths.xdmf, paths.partial}) {
     std::error_code ec;
     const fs::file_status st = fs::status(out, ec);
+    // a device, FIFO or socket: the final rename would replace it by the run file (-o /dev/null did)
+    if (const ssdrag::detail::OutputTarget t = ssdrag::detail::output_target(out);
+        !t.refusal.empty() && !fs::is_directory(st)) {
+      throw ssdrag::InvalidArgument("-o/--output: " + out + " " + t.refusal +
+                                    (out == paths.output ? "" : " (a file the run writes beside " + requested + ")"));
+    }
     if (fs::is_directory(st)) {
       throw ssdrag::InvalidArgument("-o/--output: " + out + " is a directory" +
                                     (out == paths.output ? "; give the run file's path, e.g. " +
@@ -169,7 +176,7 @@ class View final : public EngineView {
 template <class Sim>
 RunReport run_with(const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
-  check_output_paths(RunPaths::for_output(o.output_path), o.case_path);
+  check_output_paths(o.output_path, RunPaths::for_output(o.output_path), o.case_path);
   const CaseSpec c = load_case(o.case_path);
   const BuiltCase b = build_case(c, o.threads);
   print_case_summary(o.log, c, b);

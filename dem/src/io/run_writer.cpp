@@ -88,7 +88,10 @@ std::string RunPaths::snapshot(std::uint64_t k) const {
   return spool_dir + "/" + buf;
 }
 
-RunPaths RunPaths::for_output(const std::string& output) {
+RunPaths RunPaths::for_output(const std::string& requested) {
+  // A link at -o is written through (the run file takes its target's place; the files beside it go beside
+  // the target); what may not be written there at all, check_output_paths refuses before the run.
+  const std::string output = ssdrag::detail::output_target(requested).path.string();
   RunPaths p;
   p.output = output;
   p.partial = output + ".partial";

@@ -108,7 +108,7 @@ TEST(Checkpoint, AtomicWriteReplacesWholeFile) {
   const auto back = read_whole_file(p);
   EXPECT_EQ(back, std::vector<std::byte>(10, std::byte{2}));
   EXPECT_THROW(write_file_atomically("/nonexistent-dir/f.bin", {}), RunFileError);
-  // A failed write (the target is a directory, so the rename fails) names the file and the system's reason and
+  // A failed write (the target is a directory: refused before anything is written) names the file and why, and
   // leaves no temporary behind.
   std::filesystem::create_directories(dir.file("adir"));
   try {
@@ -116,7 +116,7 @@ TEST(Checkpoint, AtomicWriteReplacesWholeFile) {
     ADD_FAILURE() << "no RunFileError";
   } catch (const RunFileError& e) {
     EXPECT_NE(std::string(e.what()).find("'" + dir.file("adir") + "'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(std::strerror(EISDIR)), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("it is a directory, not a file"), std::string::npos) << e.what();
   }
   EXPECT_EQ(entries_of(dir.path()), (std::vector<std::string>{"adir", "f.bin"})) << "no temporary is left";
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -132,6 +133,43 @@ TEST(Cli, AnOutputThatIsADirectoryOrTheCaseFileIsRefusedBeforeTheRun) {
   EXPECT_NE(onto_case.output.find("is the case file"), std::string::npos) << onto_case.output;
   EXPECT_EQ(read_text(file), case_text) << "the case file must be left as it was";
   EXPECT_FALSE(fs::exists(file + ".spool"));
+}
+
+// -o naming a device or FIFO is refused before any work (a rename put a regular file in /dev/null's place); a
+// link is written through, so it keeps pointing at the new file; a directory given to `average -o` is refused
+// before the averaging (it was found at the final rename).
+TEST(Cli, OutputsThatAreNotFilesAreRefusedAndLinksWrittenThrough) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  ASSERT_EQ(::mkfifo(dir.file("fifo").c_str(), 0600), 0);
+  const Result to_fifo = run(dir, "run '" + file + "' -o '" + dir.file("fifo") + "' --threads 1 -q");
+  EXPECT_EQ(to_fifo.code, 2) << to_fifo.output;
+  EXPECT_NE(to_fifo.output.find("-o/--output: " + dir.file("fifo") + " is a FIFO, not a file"), std::string::npos)
+      << to_fifo.output;
+  EXPECT_TRUE(fs::is_fifo(dir.file("fifo")));
+  EXPECT_FALSE(fs::exists(dir.file("fifo.spool")));
+
+  ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("real.h5") + "' --threads 1 -q").code, 0);
+  fs::create_symlink("real.h5", dir.file("link.h5"));
+  const Result in_place = run(dir, "average '" + dir.file("link.h5") + "' --window 5e-4");
+  EXPECT_EQ(in_place.code, 0) << in_place.output;
+  EXPECT_TRUE(fs::is_symlink(dir.file("link.h5"))) << "the link was replaced by a file";
+  EXPECT_EQ(fs::read_symlink(dir.file("link.h5")), fs::path("real.h5"));
+  EXPECT_NE(in_place.output.find("2 windows of 2000 steps"), std::string::npos) << in_place.output;
+  EXPECT_EQ(ssdrag::dem::io::RunReader(dir.file("real.h5")).raw("/averaging/omega"),
+            ssdrag::dem::io::RunReader(dir.file("link.h5")).raw("/averaging/omega"));
+  EXPECT_FALSE(fs::exists(dir.file("link.h5.averaging-tmp")));
+
+  const Result to_fifo_avg = run(dir, "average '" + dir.file("real.h5") + "' -o '" + dir.file("fifo") + "'");
+  EXPECT_EQ(to_fifo_avg.code, 2) << to_fifo_avg.output;
+  EXPECT_TRUE(fs::is_fifo(dir.file("fifo")));
+  fs::create_directory(dir.file("adir"));
+  const Result to_dir = run(dir, "average '" + dir.file("real.h5") + "' -o '" + dir.file("adir") + "'");
+  EXPECT_EQ(to_dir.code, 2) << to_dir.output;
+  EXPECT_NE(to_dir.output.find("-o/--output: " + dir.file("adir") + " is a directory, not a file"), std::string::npos)
+      << to_dir.output;
+  EXPECT_EQ(to_dir.output.find("windows of"), std::string::npos) << "refused before the averaging: " << to_dir.output;
+  EXPECT_TRUE(fs::is_empty(dir.file("adir")));
 }
 
 TEST(Cli, ResumingAfterTheCaseChangedIsAUsageError) {

@@ -15,12 +15,24 @@
 
 namespace ssdrag::detail {
 
+/// Where a file written to `path` goes, and whether it may: a write replaces what is there by a rename, which
+/// would replace a symbolic link by a file and a device (/dev/null) or FIFO by a regular file. So an existing
+/// link is followed to its end (the new file takes the target's place and the link keeps pointing at it; a
+/// dangling link's target is created); a path that is, or leads to, anything but a regular file or nothing is
+/// refused: `refusal` then says why ("is a character device, not a file"), else it is empty.
+struct OutputTarget {
+  std::filesystem::path path;  ///< where to write (`path` itself unless it is a link)
+  std::string refusal;         ///< why not, or empty
+};
+[[nodiscard]] OutputTarget output_target(const std::filesystem::path& path);
+
 /// \brief Writes `bytes` to `path` so that `path` holds either its old or its new content after a crash.
 ///
 /// A temporary file in the same directory (PATH.tmp.PID, so two processes do not share one) is written,
 /// fsync'ed and renamed over `path`; the directory is then fsync'ed (best effort) to make the rename durable.
 /// After a successful write, temporaries of `path` left by writers that died mid-write (PATH.tmp.PID of a
-/// process that no longer exists on this machine) are removed; a live one's is kept.
+/// process that no longer exists on this machine) are removed; a live one's is kept. A link at `path` is
+/// written through, and a device, FIFO, socket or directory there is refused (output_target).
 /// \param what  what the file is, for the message ("model file", "file")
 /// \return empty on success; otherwise why it failed, naming `path`, the step, the temporary and the OS reason
 ///         (strerror), e.g. "cannot write model file 'm.toml': cannot create the temporary file
