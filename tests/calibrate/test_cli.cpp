@@ -4,6 +4,7 @@
 /// created or refused early, and a figures failure decoded.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -218,6 +219,12 @@ TEST(CommandLine, OutputDirectoriesAreCreatedOrRefusedEarly) {
       << r.output;
   expect_no_work(r);
   EXPECT_FALSE(fs::exists(dir / "m.toml"));
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);  // a FIFO (or /dev/null): a rename would replace it
+  r = run(dir, "fit " + runs + quick + " -o fifo");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'fifo': is a FIFO, not a file"), std::string::npos) << r.output;
+  expect_no_work(r);
+  EXPECT_TRUE(fs::is_fifo(dir / "fifo"));
   r = run(dir, "fit " + runs + quick + " -o nodir");  // an existing directory
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("-o 'nodir': is a directory, not a file"), std::string::npos) << r.output;
