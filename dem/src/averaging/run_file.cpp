@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -392,6 +393,11 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   if (!target.refusal.empty()) {
     throw ssdrag::InvalidArgument((o.output.empty() ? "" : "-o/--output: ") + requested + " " + target.refusal);
   }
+  // In place, a run file the user may not write is not replaced behind their back (the rename could).
+  if (o.output.empty() && ::access(target.path.c_str(), W_OK) != 0 && errno == EACCES) {
+    throw ssdrag::InvalidArgument(path + ": " + std::strerror(EACCES) +
+                                  ": averaging in place would replace it; give -o OUT.h5, or make it writable");
+  }
   RecomputeReport rep;
   Config cfg = config_from_run_file(path);
   if (o.window_s) cfg.options.window_s = *o.window_s;
@@ -460,6 +466,8 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   }
   std::filesystem::copy_file(path, tmp, std::filesystem::copy_options::overwrite_existing, ec);
   if (ec) throw RunFileError(out + ": cannot write it (copying " + path + " to " + tmp + "): " + ec.message());
+  // the copy has the run file's permissions: a read-only run file averaged into -o must still be writable here
+  std::filesystem::permissions(tmp, std::filesystem::perms::owner_write, std::filesystem::perm_options::add, ec);
   try {
     {
       Id f = open_file(tmp, true);

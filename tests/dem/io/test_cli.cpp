@@ -172,6 +172,38 @@ TEST(Cli, OutputsThatAreNotFilesAreRefusedAndLinksWrittenThrough) {
   EXPECT_TRUE(fs::is_empty(dir.file("adir")));
 }
 
+// A run file its user may not write is not replaced by averaging in place (the rename in a writable directory
+// could), and averaging it into -o works (the copy took its read-only permissions). Run as an unprivileged user
+// (root may write anything): skipped unless the test runs as root with setpriv to drop to nobody.
+TEST(Cli, AReadOnlyRunFileIsNotReplacedInPlaceAndAveragesIntoAnOutput) {
+  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
+    GTEST_SKIP() << "needs root and setpriv to run ssdrag-dem as an unprivileged user";
+  }
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("ro.h5") + "' --threads 1 -q").code, 0);
+  fs::permissions(dir.file("ro.h5"), fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(dir.path(), fs::perms::all);  // the directory writable for nobody
+  const std::string before = read_text(dir.file("ro.h5"));
+  const std::string window = "--window 5e-4";
+  const auto run_as_nobody = [&](const std::string& args) {
+    const std::string log = dir.file("nobody.txt");
+    const std::string cmd = "setpriv --reuid=65534 --regid=65534 --clear-groups '" + exe + "' " + args + " > '" +
+                            log + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
+  };
+  const Result in_place = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window);
+  EXPECT_EQ(in_place.code, 2) << in_place.output;
+  EXPECT_NE(in_place.output.find(dir.file("ro.h5") + ": Permission denied: averaging in place would replace it; "
+                                 "give -o OUT.h5, or make it writable"),
+            std::string::npos) << in_place.output;
+  EXPECT_EQ(read_text(dir.file("ro.h5")), before);
+  const Result into = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("w.h5") + "'");
+  EXPECT_EQ(into.code, 0) << into.output;
+  EXPECT_NE(into.output.find("2 windows of 2000 steps"), std::string::npos) << into.output;
+}
+
 TEST(Cli, ResumingAfterTheCaseChangedIsAUsageError) {
   const ScratchDir dir;
   const std::string file = dir.write("ok.toml", example_case());
