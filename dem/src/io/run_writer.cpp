@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -390,9 +391,17 @@ void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
   fs::remove_all(paths_.spool_dir, ec);
 }
 
+namespace {
+/// The shortest text that reads back as v (0.04, not 0.040000000000000001): what ParaView's time bar shows.
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
+
 void write_xdmf(const std::string& path, const std::string& h5_name, const std::vector<XdmfSnapshot>& snapshots) {
   std::ostringstream x;
-  x.precision(17);
   const std::string file = xml_escape(h5_name);
   x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
     << "  <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -406,7 +415,7 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const std::
       return d.str();
     };
     x << "   <Grid Name=\"snapshot " << s.index << "\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << s.time_s << "\"/>\n"
+      << "    <Time Value=\"" << shortest(s.time_s) << "\"/>\n"
       << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
       << "    <Geometry GeometryType=\"XYZ\">\n     " << item("position", "Float", 8, true) << "\n    </Geometry>\n";
     const struct { const char* name; const char* type; int prec; bool vec; } attrs[] = {

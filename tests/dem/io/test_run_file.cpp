@@ -138,6 +138,17 @@ TEST(RunFile, RoundTripWithIntervalMeans) {
   EXPECT_NE(x.find("NumberOfElements=\"10\""), std::string::npos);
 }
 
+// Snapshot times in the XDMF file are the shortest text that reads back as the time (ParaView shows them).
+TEST(RunFile, XdmfTimesAreTheirShortestExactText) {
+  const test::ScratchDir dir;
+  const std::string path = dir.file("t.xmf");
+  write_xdmf(path, "t.h5", {{0, 0.04, 1}, {1, 0.1 + 0.2, 1}, {2, 2.5e-7, 1}});
+  const std::string x = test::read_text(path);
+  EXPECT_NE(x.find("<Time Value=\"0.04\"/>"), std::string::npos) << x;
+  EXPECT_NE(x.find("<Time Value=\"0.30000000000000004\"/>"), std::string::npos) << x;  // 0.1 + 0.2 is not 0.3
+  EXPECT_NE(x.find("<Time Value=\"2.5e-07\"/>"), std::string::npos) << x;
+}
+
 TEST(RunFile, ExtraWriterLandsInTheSameFile) {
   const test::ScratchDir dir;
   RunWriter w(RunPaths::for_output(dir.file("x.h5")), 1, 1);
