@@ -218,7 +218,12 @@ def main(argv=None):
         dts = [float(x) for x in a.dt.split(",") if x]
     except ValueError:
         p.error(f"--dt = {a.dt!r}: comma-separated window lengths in seconds, e.g. 1e-3,5e-3")
-    os.makedirs(a.output, exist_ok=True)
+    try:
+        os.makedirs(a.output, exist_ok=True)
+        if not os.access(a.output, os.W_OK | os.X_OK):
+            raise PermissionError(13, "Permission denied")
+    except OSError as e:  # a message, not a traceback
+        p.error(f"-o {a.output}: cannot write figures there: {e.strerror}")
     made = []
     with h5py.File(a.run, "r") as f:
         av = f["averaging"] if "averaging" in f else None

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """tools/plot_run.py: a missing or non-HDF5 run file and a bad --dt are refused with a message (exit 2, no
-traceback) before the figure directory is made. Run by CTest; skipped (77) without h5py and matplotlib."""
+traceback) before the figure directory is made, and so is an -o that cannot be a directory. Run by CTest;
+skipped (77) without h5py and matplotlib."""
 import pathlib
 import subprocess
 import sys
@@ -33,5 +34,11 @@ with tempfile.TemporaryDirectory() as tmp:
         check(r.returncode == 2, f"{args}: exit {r.returncode} (expected 2): {r.stderr}")
         check(needle in r.stderr and "Traceback" not in r.stderr, f"{args}: message: {r.stderr}")
         check(not figures.exists(), f"{args}: made the figure directory")
+    # an -o that cannot be a directory (under a regular file): a message, exit 2, no traceback
+    some_hdf5 = pathlib.Path(tmp) / "empty.h5"
+    h5py.File(some_hdf5, "w").close()
+    r = run(some_hdf5, "-o", not_hdf5 / "figures")
+    check(r.returncode == 2 and "cannot write figures there" in r.stderr and "Traceback" not in r.stderr,
+          f"-o under a file: exit {r.returncode}: {r.stderr}")
 
 finish("plot_run")
