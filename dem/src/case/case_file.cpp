@@ -71,17 +71,20 @@ std::string type_name(const toml::node& n) {
   }
 }
 
+/// The shortest form of `v` that reads back as `v`, e.g. 0.7, not 0.69999999999999996.
+std::string shortest(double v) {
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
 std::string show(const toml::node& n) {
   std::ostringstream s;
   if (n.is_table()) return "{...}";
-  if (auto f = n.as_floating_point()) {  // shortest form that reads back as written, e.g. 0.7, not 0.69999999999999996
-    char buf[40];
-    for (int digits = 6; digits <= 17; ++digits) {
-      std::snprintf(buf, sizeof buf, "%.*g", digits, f->get());
-      if (std::strtod(buf, nullptr) == f->get()) break;
-    }
-    return buf;
-  }
+  if (auto f = n.as_floating_point()) return shortest(f->get());
   n.visit([&s](auto&& v) { s << v; });
   std::string out = s.str();
   if (out.size() > 60) out = out.substr(0, 57) + "...";
@@ -189,8 +192,11 @@ class Section {
     if (!i) ctx_.fail(n, name(key) + ": expected an integer, got " + type_name(*n) + " (" + show(*n) + ")");
     const std::int64_t v = i->get();
     if (v < lo || v > hi) {
-      ctx_.fail(n, name(key) + " = " + std::to_string(v) + " is outside the allowed range [" + std::to_string(lo) +
-                       ", " + std::to_string(hi) + "]");
+      // No upper bound (the largest integer) is not worth printing: "an integer >= 1", not "[1, 9223372036854775807]".
+      const std::string allowed = hi == std::numeric_limits<std::int64_t>::max()
+                                      ? "(an integer >= " + std::to_string(lo) + ")"
+                                      : "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      ctx_.fail(n, name(key) + " = " + std::to_string(v) + " is outside the allowed range " + allowed);
     }
     return static_cast<std::uint64_t>(v);
   }
@@ -392,6 +398,10 @@ void parse_stream(const Section& top, CaseSpec& c) {
   const toml::node& fn = s.require("solid_fraction");
   const double phi = s.number_of(fn, "stream.solid_fraction", finite, "");
   const Range& fraction_range = relaxed ? relaxed_fraction_range : stream_fraction_range;
+  if (!(phi > 0.0)) {  // a range error, not a placement limit: only the upper end is one
+    s.fail(&fn, "stream.solid_fraction = " + show(fn) + " is outside the allowed range " + fraction_range.text() +
+                    " (it must be > 0)");
+  }
   if (!fraction_range.contains(phi)) {
     s.fail(&fn, "stream.solid_fraction = " + show(fn) + " cannot be reached by the " +
                 (relaxed ? std::string("relaxed placement: allowed range ") + fraction_range.text() +
@@ -476,7 +486,20 @@ void parse_averaging(const Section& top, CaseSpec& c) {
             {"window", "edges", "sample_every", "normalization", "steady_tolerance", "steady_trim", "block_min"});
   AveragingSpec a;
   a.window_s = s.number_or("window", a.window_s, positive, "s");
-  if (const toml::node* w = s.find("window")) a.window_line = static_cast<int>(w->source().begin.line);
+  const auto line_of = [&s](std::string_view key) {
+    const toml::node* n = s.find(key);
+    return n != nullptr ? static_cast<int>(n->source().begin.line) : 0;
+  };
+  a.window_line = line_of("window");
+  a.edges_line = line_of("edges");
+  a.sample_every_line = line_of("sample_every");
+  // Windows are whole time steps (N_t = round(window / step)): one shorter than a step would be rounded up to
+  // one-step windows, each with at most one CV sample (time is parsed before [averaging]).
+  if (const toml::node* w = s.find("window"); w != nullptr && a.window_s < c.time.step_s * (1.0 - 1e-9)) {
+    s.fail(w, "averaging.window = " + show(*w) + " s is shorter than one time step (time.step = " +
+                  shortest(c.time.step_s) + " s): allowed range >= " + shortest(c.time.step_s) +
+                  " s (windows are whole time steps: round(window / time.step))");
+  }
   if (const toml::node* e = s.find("edges")) {
     a.edges = s.numbers_of(*e, "averaging.edges", positive, "d_s + d_b");
     if (a.edges.empty()) s.fail(e, "averaging.edges: give at least one CV edge");

@@ -204,6 +204,36 @@ TEST(CaseFileErrors, UnreachableSolidFraction) {
   EXPECT_NE(m2.find("stream.max_attempts"), std::string::npos) << m2;
 }
 
+TEST(CaseFileErrors, ZeroSolidFractionIsOutOfRangeNotUnreachable) {
+  // 0 is no placement limit: a range error (> 0), worded like the others.
+  for (const char* zero : {"0", "0.0"}) {
+    const std::string m = error_of(replace(example_case(), "solid_fraction = 0.16", std::string("solid_fraction = ") + zero));
+    EXPECT_NE(m.find("bad_case.toml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("stream.solid_fraction = 0 is outside the allowed range (0, 0.35]"), std::string::npos) << m;
+    EXPECT_EQ(m.find("cannot be reached"), std::string::npos) << m;
+  }
+  const std::string m2 = error_of(replace(example_case(), "solid_fraction = 0.16", "solid_fraction = -0.1\nplacement = \"relaxed\""));
+  EXPECT_NE(m2.find("stream.solid_fraction = -0.1 is outside the allowed range (0, 0.5]"), std::string::npos) << m2;
+}
+
+TEST(CaseFileErrors, UnboundedIntegersSayAtLeastNotTheLargestInteger) {
+  const std::string m = error_of(replace(example_case(), "force_every = 1", "force_every = 0"));
+  EXPECT_NE(m.find("output.force_every = 0 is outside the allowed range (an integer >= 1)"), std::string::npos) << m;
+  EXPECT_EQ(m.find("9223372036854775807"), std::string::npos) << m;
+}
+
+TEST(CaseFileErrors, WindowShorterThanOneTimeStep) {
+  const std::string text = replace(example_case(), "window = 2.5e-4", "window = 1e-7");
+  const std::string m = error_of(text, "short_window.toml");
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find("window = 1e-7")), '\n');
+  EXPECT_NE(m.find("short_window.toml:" + std::to_string(line) + ": averaging.window = 1e-07 s is shorter than one "
+                   "time step (time.step = 2.5e-07 s): allowed range >= 2.5e-07 s"),
+            std::string::npos)
+      << m;
+  // One step exactly is a window (of one step).
+  EXPECT_NO_THROW((void)parse_case(replace(example_case(), "window = 2.5e-4", "window = 2.5e-7"), "x.toml"));
+}
+
 TEST(CaseFileErrors, PlacementKeys) {
   const std::string dense = replace(example_case(), "solid_fraction = 0.16", "solid_fraction = 0.45");
   // Sequential addition cannot reach 0.45: the message points to the relaxed placement.

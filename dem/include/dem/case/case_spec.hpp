@@ -86,6 +86,8 @@ struct AveragingSpec {
   double window_s = 2.5e-3;
   std::vector<double> edges;  ///< CV edges in units of d_s + d_b, strictly increasing, > 0
   int window_line = 0;        ///< line of averaging.window in the case file (0: not given), for messages
+  int edges_line = 0;         ///< line of averaging.edges (0: not given), for messages
+  int sample_every_line = 0;  ///< line of averaging.sample_every (0: not given), for messages
 };
 
 /// `[output]`.
