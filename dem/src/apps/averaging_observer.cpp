@@ -21,6 +21,16 @@ std::optional<AveragingObserver> AveragingObserver::for_case(const CaseSpec& c, 
     throw CaseError(where.str() + ": " +
                     averaging::window_longer_than_run(*cfg, "averaging.window", "", "averaging.window"));
   }
+  // CV samples further apart than a window leave windows without one (omega NaN): refused here too, so that a
+  // run file of such a case can still be averaged with another window or sampling.
+  if (cfg->options.sample_every > cfg->window_steps()) {
+    const int every_line = c.averaging ? c.averaging->sample_every_line : 0;
+    const int line = every_line > 0 ? every_line : (c.averaging ? c.averaging->window_line : 0);
+    throw CaseError(c.file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                    averaging::sample_every_longer_than_window(
+                        *cfg, every_line > 0 ? "averaging.sample_every" : "averaging.sample_every (the default)",
+                        "averaging.window"));
+  }
   return std::optional<AveragingObserver>(std::in_place, std::move(*cfg), threads);
 }
 

@@ -26,6 +26,7 @@ class AveragingObserver final : public io::RunObserver {
   /// free particle). Throws (CaseError, InvalidArgument) for invalid averaging options: call before the run.
   [[nodiscard]] static std::optional<AveragingObserver> for_case(const CaseSpec& c, int threads);
 
+  [[nodiscard]] const averaging::Config& config() const { return averager_->config(); }
   [[nodiscard]] std::string name() const override { return averaging::checkpoint_section; }
   void start(const CaseSpec&, const BuiltCase&, const io::EngineView&) override {}
   void after_step(std::uint64_t step, const io::EngineView& sim) override;

@@ -3,6 +3,8 @@
 #include "dem/averaging/options.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -23,6 +25,33 @@ std::string num(double v) {
 }
 
 [[noreturn]] void bad(const std::string& what) { throw ssdrag::InvalidArgument("averaging: " + what); }
+
+/// A case value as typed: the shortest form of a number that reads back as it (0.7, not 0.69999999999999996),
+/// strings quoted, arrays element by element.
+std::string typed(const toml::node& n) {
+  if (auto f = n.as_floating_point()) {
+    char buf[40];
+    for (int digits = 6; digits <= 17; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, f->get());
+      if (std::strtod(buf, nullptr) == f->get()) break;
+    }
+    return buf;
+  }
+  if (auto a = n.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + typed(*a->get(i));
+    return out + "]";
+  }
+  if (n.is_table()) return "{...}";
+  std::ostringstream s;
+  n.visit([&s](auto&& v) { s << v; });
+  return s.str();
+}
+
+/// "FILE:LINE: " of a key of [averaging], or "FILE: " when it is not in the file.
+std::string at_line(const std::string& file, int line) {
+  return line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+}
 
 }  // namespace
 
@@ -72,6 +101,13 @@ std::string window_longer_than_run(const Config& c, const std::string& value, co
          " s): no window would be complete; choose " + change + " in (0, " + run_s + "] s";
 }
 
+std::string sample_every_longer_than_window(const Config& c, const std::string& every, const std::string& window) {
+  const std::string n = std::to_string(c.window_steps());
+  return every + " = " + std::to_string(c.options.sample_every) + " steps is larger than one window (" + window +
+         " = " + num(c.options.window_s) + " s = " + n + " steps): windows would hold no CV sample (omega NaN); "
+         "allowed range [1, " + n + "] steps";
+}
+
 void validate(const Config& c) {
   validate(c.options);
   ssdrag::validate(c.mixture);
@@ -93,15 +129,17 @@ Options options_from_case_text(const std::string& text, const std::string& file)
   }
   const toml::table* t = top["averaging"].as_table();
   if (t == nullptr) return o;
+  // Every refusal names FILE:LINE, the key, the value as typed and the allowed range, as the case parser does.
   const auto where = [&](const char* key, const toml::node& n) {
-    return file + ":" + std::to_string(n.source().begin.line) + ": averaging." + key;
+    return file + ":" + std::to_string(n.source().begin.line) + ": averaging." + key + " = " + typed(n);
   };
   const auto number = [&](const char* key, double& out, double lo_exclusive) {
     const toml::node* n = t->get(key);
     if (n == nullptr) return;
-    const std::optional<double> v = n->value<double>();
+    const std::optional<double> v = n->is_number() ? n->value<double>() : std::nullopt;
     if (!v || !std::isfinite(*v) || !(*v > lo_exclusive)) {
-      throw CaseError(where(key, *n) + ": must be a number > " + num(lo_exclusive));
+      throw CaseError(where(key, *n) + (v ? " is outside the allowed range (" : ": expected a number in (") +
+                      num(lo_exclusive) + ", inf)");
     }
     out = *v;
   };
@@ -109,17 +147,25 @@ Options options_from_case_text(const std::string& text, const std::string& file)
     const toml::node* n = t->get(key);
     if (n == nullptr) return;
     const std::optional<std::int64_t> v = n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
-    if (!v || *v < lo) throw CaseError(where(key, *n) + ": must be an integer >= " + std::to_string(lo));
+    if (!v || *v < lo) {
+      throw CaseError(where(key, *n) + (v ? " is outside the allowed range (an integer >= " : ": expected an integer >= ") +
+                      std::to_string(lo) + (v ? ")" : ""));
+    }
     out = static_cast<std::uint64_t>(*v);
   };
   number("window", o.window_s, 0.0);
   if (const toml::node* n = t->get("edges")) {
     const toml::array* a = n->as_array();
-    if (a == nullptr || a->empty()) throw CaseError(where("edges", *n) + ": must be a non-empty array of numbers");
+    if (a == nullptr || a->empty()) {
+      throw CaseError(where("edges", *n) + ": expected a non-empty array of numbers > 0 (units of d_s + d_b)");
+    }
     o.edges.clear();
     for (const toml::node& e : *a) {
-      const std::optional<double> v = e.value<double>();
-      if (!v || !(*v > 0.0)) throw CaseError(where("edges", *n) + ": every edge must be a number > 0 (d_s + d_b)");
+      const std::optional<double> v = e.is_number() ? e.value<double>() : std::nullopt;
+      if (!v || !(*v > 0.0) || !std::isfinite(*v)) {
+        throw CaseError(where("edges", *n) + ": the edge " + typed(e) +
+                        " is outside the allowed range (0, inf) (units of d_s + d_b)");
+      }
       if (!o.edges.empty() && !(*v > o.edges.back())) throw CaseError(where("edges", *n) + ": must be strictly increasing");
       o.edges.push_back(*v);
     }
@@ -128,7 +174,7 @@ Options options_from_case_text(const std::string& text, const std::string& file)
   if (const toml::node* n = t->get("normalization")) {
     const std::optional<std::string> v = n->value<std::string>();
     if (!v || (*v != "volume" && *v != "contacts")) {
-      throw CaseError(where("normalization", *n) + ": must be \"volume\" (the default) or \"contacts\"");
+      throw CaseError(where("normalization", *n) + ": allowed \"volume\" (the default) or \"contacts\"");
     }
     o.normalization = parse_normalization(*v);
   }
@@ -181,6 +227,19 @@ std::optional<Config> config_from_case(const CaseSpec& c, bool even_without_sect
   cfg.centre_m = c.big->position_m;
   cfg.time_step_s = c.time.step_s;
   cfg.total_steps = c.step_count();
+  // The smallest CV must contain the big particle: refused with the key's line and the value as typed (in
+  // units of d_s + d_b), before validate's generic wording in metres.
+  const double unit = cfg.mixture.d_s_m + cfg.mixture.d_b_m;
+  if (!cfg.options.edges.empty() && cfg.options.edges.front() * unit < cfg.mixture.d_b_m) {
+    std::string list;
+    for (const double e : cfg.options.edges) list += (list.empty() ? "" : ", ") + num(e);
+    throw CaseError(at_line(c.file, c.averaging ? c.averaging->edges_line : 0) + "averaging.edges = [" + list +
+                    "]: the smallest edge " + num(cfg.options.edges.front()) + " (x (d_s + d_b) = " +
+                    num(cfg.options.edges.front() * unit) + " m) is smaller than the big particle (d_b = " +
+                    num(cfg.mixture.d_b_m) + " m): allowed range for the smallest edge >= d_b / (d_s + d_b) = " +
+                    num(cfg.mixture.d_b_m / unit) + " (the smallest CV must contain the big particle; the paper "
+                    "starts at 1)");
+  }
   validate(cfg);
   return cfg;
 }

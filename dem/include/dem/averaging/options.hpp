@@ -33,9 +33,9 @@ enum class ForceNormalization {
 
 /// The `[averaging]` keys of a case file (defaults are the documented ones).
 struct Options {
-  double window_s = 2.5e-3;            ///< `window`: D_t [s], > 0 (paper: 2.5 ms)
+  double window_s = 2.5e-3;            ///< `window`: D_t [s], >= one time step, rounded to whole steps (paper: 2.5 ms)
   std::vector<double> edges{1.0};      ///< `edges`: CV edges in units of d_s + d_b, > 0, strictly increasing
-  std::uint64_t sample_every = 100;    ///< `sample_every`: steps between CV samples (the force is summed every step)
+  std::uint64_t sample_every = 100;    ///< `sample_every`: steps between CV samples, 1 .. window_steps() (the force is summed every step)
   ForceNormalization normalization = ForceNormalization::volume;  ///< `normalization`
   /// `steady_tolerance`: a window is a steady candidate when alpha_s of the largest CV is within this
   /// fraction of its plateau value (median of the windows above half its maximum).
@@ -78,6 +78,12 @@ void validate(const Config& c);
 /// \param change  what the user should change; the caller puts FILE:LINE or "averaging: " in front
 [[nodiscard]] std::string window_longer_than_run(const Config& c, const std::string& value, const std::string& run,
                                                  const std::string& change);
+
+/// \brief The refusal of CV samples further apart than one window (c.options.sample_every > c.window_steps()),
+/// in one wording for a case file and `ssdrag-dem average`: "<every> = K steps is larger than one window
+/// (<window> = W s = N steps): windows would hold no CV sample (omega NaN); allowed range [1, N]".
+[[nodiscard]] std::string sample_every_longer_than_window(const Config& c, const std::string& every,
+                                                          const std::string& window);
 
 /// Reads the `[averaging]` keys (window, edges, sample_every, normalization, steady_tolerance, steady_trim,
 /// block_min) from case-file text; absent keys keep their defaults. CaseError naming `file` and the key on a
