@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "dem/averaging/control_volumes.hpp"
@@ -287,6 +289,49 @@ Config config_from_run_file(const std::string& path) {
   return *cfg;
 }
 
+namespace {
+
+std::string text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// "1,1.25,1.5": `list` without its spaces, as --edges takes it.
+std::string as_option(std::string list) {
+  list.erase(std::remove(list.begin(), list.end(), ' '), list.end());
+  return list;
+}
+
+/// "1, 1.25, 1.5": CV edges [m] in units of d_s + d_b.
+std::string relative_edges(const std::vector<double>& edges_m, const Config& cfg) {
+  const double unit = cfg.mixture.d_s_m + cfg.mixture.d_b_m;
+  std::string out;
+  for (const double e : edges_m) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", e / unit);
+    out += (out.empty() ? "" : ", ") + std::string(buf);
+  }
+  return out;
+}
+
+/// The CV edges [m] of /cv_samples, or nullopt without them.
+std::optional<std::vector<double>> stored_cv_edges(hid_t file) {
+  if (!exists(file, "/cv_samples/edge")) return std::nullopt;
+  return read(file, "/cv_samples/edge").v;
+}
+
+/// `edges_m` are those of /cv_samples (to 1e-9 relative).
+bool same_edges(const std::vector<double>& stored, const std::vector<double>& edges_m) {
+  if (stored.size() != edges_m.size()) return false;
+  for (std::size_t j = 0; j < stored.size(); ++j) {
+    if (!(std::abs(stored[j] - edges_m[j]) <= 1e-9 * edges_m[j])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 RawSeries read_raw_series(const std::string& path, const Config& cfg, const std::vector<double>& edges_m,
                           SampleSource source, std::string& used) {
   Id f = open_file(path, false);
@@ -314,16 +359,15 @@ RawSeries read_raw_series(const std::string& path, const Config& cfg, const std:
     prev = step;
   }
   const std::size_t m = edges_m.size();
-  bool use_samples = false;
-  if (source != SampleSource::snapshots && exists(file, "/cv_samples/edge")) {
-    const Array e = read(file, "/cv_samples/edge");
-    use_samples = e.v.size() == m;
-    for (std::size_t j = 0; use_samples && j < m; ++j) {
-      use_samples = std::abs(e.v[j] - edges_m[j]) <= 1e-9 * edges_m[j];
-    }
-  }
+  const std::optional<std::vector<double>> stored = source != SampleSource::snapshots ? stored_cv_edges(file) : std::nullopt;
+  const bool use_samples = stored && same_edges(*stored, edges_m);
   if (source == SampleSource::samples && !use_samples) {
-    throw RunFileError(path + ": /cv_samples is missing or holds other CV edges than asked for; use the snapshots");
+    if (!stored) {
+      throw RunFileError(path + ": no /cv_samples (the run was not averaged on the fly): use --source snapshots");
+    }
+    throw RunFileError(path + ": /cv_samples holds the CV edges " + relative_edges(*stored, cfg) +
+                       " (x (d_s + d_b)), not the " + relative_edges(edges_m, cfg) + " asked for: give --edges " +
+                       as_option(relative_edges(*stored, cfg)) + " for the CV samples, or --source snapshots");
   }
   if (use_samples) {
     used = "cv_samples";
@@ -407,15 +451,24 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   if (o.steady_trim) cfg.options.steady_trim = *o.steady_trim;
   if (o.block_min) cfg.options.block_min = *o.block_min;
   std::uint64_t stored_every = cfg.options.sample_every;
+  std::optional<std::vector<double>> stored_edges;
   {
     Id f = open_file(path, false);
     if (exists(f.get(), "/cv_samples") ) {
       Id g = check(H5Gopen2(f.get(), "/cv_samples", H5P_DEFAULT), "open /cv_samples");
       if (H5Aexists(g.get(), "sample_every") > 0) stored_every = read_u64_attr(g.get(), "sample_every");
+      stored_edges = stored_cv_edges(f.get());
     }
   }
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
   validate(cfg);
+  const std::string window_name = o.window_s ? "--window" : "the run's averaging.window";
+  if (cfg.options.window_s < cfg.time_step_s * (1.0 - 1e-9)) {  // would be rounded up to one-step windows
+    throw ssdrag::InvalidArgument("averaging: " + window_name + " = " + text(cfg.options.window_s) +
+                                  " s is shorter than one time step of the run in " + path + " (" +
+                                  text(cfg.time_step_s) + " s): allowed range >= " + text(cfg.time_step_s) +
+                                  " s (windows are whole time steps)");
+  }
   if (cfg.window_count() == 0) {  // nothing to average: an error, not a file of NaN
     // Without --window the run file's own window (its case's averaging.window) is the one too long.
     const std::string value = o.window_s ? "--window" : "the run's averaging.window";
@@ -439,6 +492,19 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
     }
     raw = std::move(thin);
   }
+  if (rep.source == "cv_samples" && cfg.options.sample_every > cfg.window_steps()) {
+    throw ssdrag::InvalidArgument(
+        "averaging: " + sample_every_longer_than_window(
+                            cfg, o.sample_every ? "--sample-every" : "the run's averaging.sample_every", window_name));
+  }
+  // The automatic choice fell back to the snapshots because /cv_samples holds other edges.
+  const bool fell_back = rep.source == "snapshots" && o.source == SampleSource::automatic && stored_edges &&
+                         !same_edges(*stored_edges, edges);
+  if (fell_back) {
+    rep.notes.push_back("the CV edges asked for (" + relative_edges(edges, cfg) + ") differ from those of /cv_samples (" +
+                        relative_edges(*stored_edges, cfg) + "): the CV fields come from the " +
+                        std::to_string(raw.sample_step.size()) + " snapshots instead");
+  }
   if (rep.source == "snapshots") cfg.options.sample_every = 0;  // recorded as 0: the snapshots' instants
   rep.samples = raw.sample_step.size();
   Config compute_cfg = cfg;
@@ -448,6 +514,18 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
                         std::to_string(rep.results.windows) +
                         " windows: most windows have no CV sample (NaN); store more snapshots or run with the "
                         "on-the-fly averaging");
+  }
+  if (o.refuse_fallback_without_omega && fell_back &&
+      std::none_of(rep.results.omega_mean.begin(), rep.results.omega_mean.end(), [](double w) { return std::isfinite(w); })) {
+    std::size_t with_sample = 0;
+    for (const std::uint64_t n : rep.results.samples) with_sample += n > 0 ? 1 : 0;
+    throw ssdrag::InvalidArgument(
+        "averaging: the CV edges asked for (" + relative_edges(edges, cfg) + ") are not those of /cv_samples (" +
+        relative_edges(*stored_edges, cfg) + "), and the " + std::to_string(rep.samples) + " snapshots of " + path +
+        " give no CV a finite omega (steady mean) either: " + std::to_string(with_sample) + " of " +
+        std::to_string(rep.results.windows) + " windows hold a snapshot, the steady mean needs at least 2 steady "
+        "windows with a finite omega; give --edges " + as_option(relative_edges(*stored_edges, cfg)) +
+        " to use /cv_samples (--source snapshots gives the per-window values)");
   }
   std::uint64_t incomplete = 0;
   for (const std::uint64_t s : rep.results.force_steps) incomplete += s != rep.results.window_steps ? 1 : 0;

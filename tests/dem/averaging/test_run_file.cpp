@@ -2,6 +2,8 @@
 // /cv_samples and from snapshots, atomic replacement.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -104,6 +106,12 @@ TEST(RunFile, RecomputeFromSnapshotsWithOtherEdgesToAnotherFile) {
   EXPECT_EQ(rep.source, "snapshots");
   EXPECT_EQ(rep.samples, 2u);
   EXPECT_FALSE(rep.notes.empty());  // few snapshots for 10 windows
+  // The automatic choice says why it took the snapshots: the edges asked for are not those of /cv_samples.
+  const bool says_why = std::any_of(rep.notes.begin(), rep.notes.end(), [](const std::string& n) {
+    return n.find("the CV edges asked for (1, 1.5) differ from those of /cv_samples (") != std::string::npos &&
+           n.find("the CV fields come from the 2 snapshots instead") != std::string::npos;
+  });
+  EXPECT_TRUE(says_why) << (rep.notes.empty() ? std::string() : rep.notes.front());
   EXPECT_NEAR(rep.results.alpha_s[4 * 2 + 0], r.alpha_s[4 * 2 + 0], 1e-15);
   EXPECT_NEAR(rep.results.omega[5 * 2 + 0], r.omega[5 * 2 + 0], 1e-12 * r.omega[5 * 2 + 0]);
   EXPECT_TRUE(std::isnan(rep.results.alpha_s[3 * 2]));  // no snapshot in window 3
@@ -112,6 +120,13 @@ TEST(RunFile, RecomputeFromSnapshotsWithOtherEdgesToAnotherFile) {
   // Asking for samples of edges that were not sampled fails and leaves both files as they were.
   o.source = av::SampleSource::samples;
   EXPECT_THROW((void)av::recompute_from_run_file(path, o), ssdrag::dem::RunFileError);
+  try {
+    (void)av::recompute_from_run_file(path, o);
+  } catch (const ssdrag::dem::RunFileError& e) {  // names the stored edges and the ones asked for
+    const std::string m = e.what();
+    EXPECT_NE(m.find("/cv_samples holds the CV edges "), std::string::npos) << m;
+    EXPECT_NE(m.find("not the 1, 1.5 asked for: give --edges "), std::string::npos) << m;
+  }
   EXPECT_FALSE(fs::exists(out + ".averaging-tmp"));
   fs::remove(path);
   fs::remove(out);

@@ -37,6 +37,10 @@ struct RecomputeOptions {
   std::optional<std::uint64_t> steady_trim;
   std::optional<std::uint64_t> block_min;
   SampleSource source = SampleSource::automatic;
+  /// Refuse (InvalidArgument, before anything is written) a result for which the automatic source fell back
+  /// to the snapshots because /cv_samples holds other edges, and in which no CV has a finite steady-mean
+  /// omega: `ssdrag-dem average` sets it, so that such a run is not reported as all NaN with exit 0.
+  bool refuse_fallback_without_omega = false;
   /// Write the result to this file (a copy of the run file with the new averaging) instead of in place.
   std::string output;
 };
