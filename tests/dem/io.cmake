@@ -24,6 +24,7 @@ target_include_directories(test_dem_h5 PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/io)
 if(TARGET ssdrag-dem)
   ssdrag_add_gtest(test_dem_cli
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/test_cli.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/io/test_cli_messages.cpp
     LIBS ssdrag::dem)
   target_compile_definitions(test_dem_cli PRIVATE SSDRAG_DEM_EXE="$<TARGET_FILE:ssdrag-dem>"
                                                  SSDRAG_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,8 +5,10 @@
 /// 75 stopped by --stop-after-steps (tests of --resume); 130 interrupted by SIGINT/SIGTERM after writing a
 /// checkpoint.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <optional>
 #include <map>
@@ -41,6 +43,40 @@ int report_error(const std::exception& e, int code) {
   return code;
 }
 
+/// A check of a number > 0 (an integer >= 1 if `integer`), worded "-1 s must be > 0": CLI11's PositiveNumber
+/// says "Value -1 not in range 0.000000 to 1797693134862315..." with the largest double in full.
+CLI::Validator positive(const std::string& unit, bool integer = false) {
+  return CLI::Validator(
+      [unit, integer](std::string& in) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(in.c_str(), &end);
+        const bool number = end != in.c_str() && *end == '\0';
+        if (number && std::isfinite(v) && v > 0.0 && (!integer || v == std::floor(v))) return {};
+        return in + (unit.empty() ? "" : " " + unit) + (integer ? " must be an integer >= 1" : " must be > 0");
+      },
+      integer ? "INT>=1" : "NUMBER>0");
+}
+
+/// The CVs of a case wider than its stream, or "" (the stream does not fill them: ssdrag-calibrate's
+/// exclude.max_edge_over_stream_width leaves such CVs out of a fit).
+std::string cvs_wider_than_the_stream(const ssdrag::dem::CaseSpec& c, const ssdrag::dem::averaging::Config& cfg) {
+  if (!c.stream) return {};
+  const std::vector<double> edges = cfg.edges_m();
+  std::string wider;
+  for (std::size_t m = 0; m < edges.size(); ++m) {
+    if (!(edges[m] > c.stream->width_m)) continue;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%.6g (%.4g mm)", wider.empty() ? "" : ", ", cfg.options.edges[m], edges[m] * 1e3);
+    wider += buf;
+  }
+  if (wider.empty()) return {};
+  char width[48];
+  std::snprintf(width, sizeof width, "%.4g mm", c.stream->width_m * 1e3);
+  return "CV edges " + wider + " (x (d_s + d_b)) are wider than the stream (stream.width = " + width +
+         "): the stream does not fill those CVs, so their omega is not that of a uniform stream (ssdrag-calibrate "
+         "leaves them out with exclude.max_edge_over_stream_width = 1)";
+}
+
 int info(const std::string& path) {
   const ssdrag::dem::io::RunReader r(path);
   std::printf("%s\n  software: %s\n  created: %s\n  case file: %s\n", path.c_str(),
@@ -57,7 +93,8 @@ int info(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ssdrag-dem: the internal DEM of ssdrag (stream of small spheres past fixed big ones)"};
+  CLI::App app{"ssdrag-dem: the internal DEM of ssdrag (stream of small spheres past fixed big ones); case files "
+               "are TOML in SI units (m, s, kg, Pa; keys in dem/README.md)"};
   // At most one command: a missing one is reported after parsing with the list of commands, as the other two
   // programs do (CLI11's own "A subcommand is required" names none).
   app.require_subcommand(0, 1);
@@ -69,8 +106,9 @@ int main(int argc, char** argv) {
   std::string progress = "auto";
   bool quiet = false;
   std::uint64_t checkpoint_every = 0;
-  CLI::App* run = app.add_subcommand("run", "run a case file and write the run file (HDF5) and its XDMF file");
-  run->add_option("case", run_opts.case_path, "case file (TOML)")->required();
+  CLI::App* run = app.add_subcommand("run", "run a case file (TOML, SI units) and write the run file (HDF5) and its "
+                                            "XDMF file");
+  run->add_option("case", run_opts.case_path, "case file (TOML, SI units: m, s, kg, Pa)")->required();
   run->add_option("-o,--output", run_opts.output_path, "run file to write (HDF5), e.g. run.h5")->required();
   run->add_option("--threads", run_opts.threads, "threads (default: OMP_NUM_THREADS or all cores); 2 or more also "
                                                  "average the CV samples on a thread of their own while the DEM "
@@ -84,7 +122,7 @@ int main(int argc, char** argv) {
           {"fast", ssdrag::dem::io::Engine::fast}, {"reference", ssdrag::dem::io::Engine::reference}}))
       ->default_str("fast");
   run->add_option("--checkpoint-every", checkpoint_every, "steps between checkpoints (overrides output.checkpoint_every)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive("steps", true));
   run->add_option("--progress", progress, "progress display: auto (a redrawn line on a terminal, periodic lines "
                                           "otherwise), tty, plain, none")
       ->check(CLI::IsMember({"auto", "tty", "plain", "none"}));
@@ -97,10 +135,11 @@ int main(int argc, char** argv) {
 
   std::string check_case;
   int check_threads = 1;
-  CLI::App* check = app.add_subcommand("check", "validate a case file and print particle count, contact time, "
-                                                "time-step check and memory estimate");
-  check->add_option("case", check_case, "case file (TOML)")->required();
-  check->add_option("--threads", check_threads, "threads (only recorded)")->check(CLI::Range(1, 1024));
+  CLI::App* check = app.add_subcommand("check", "validate a case file (TOML, SI units) and print particle count, "
+                                                "contact time, time-step check and memory estimate");
+  check->add_option("case", check_case, "case file (TOML, SI units: m, s, kg, Pa)")->required();
+  check->add_option("--threads", check_threads, "threads to build the case with (stream placement; default 1)")
+      ->check(CLI::Range(1, 1024));
 
   // ssdrag-dem average: the averaging of issue 4 recomputed from a finished run file (docs/averaging.md).
   std::string avg_path, avg_out, avg_norm, avg_source = "auto";
@@ -110,14 +149,17 @@ int main(int argc, char** argv) {
   CLI::App* average = app.add_subcommand("average", "recompute the averaging (control volumes, windows, omega) from "
                                                     "a run file without rerunning the DEM");
   average->add_option("run", avg_path, "run file (HDF5)")->required();
-  CLI::Option* o_window = average->add_option("--window", avg_window, "time window D_t [s]")->check(CLI::PositiveNumber);
+  CLI::Option* o_window = average->add_option("--window", avg_window, "time window D_t [s]")->check(positive("s"));
   CLI::Option* o_edges = average->add_option("--edges", avg_edges, "CV edges in units of d_s + d_b, e.g. 1,1.5,2")
                              ->delimiter(',');
   CLI::Option* o_every = average->add_option("--sample-every", avg_sample_every, "steps between CV samples")
-                             ->check(CLI::PositiveNumber);
+                             ->check(positive("steps", true));
   CLI::Option* o_norm = average->add_option("--normalization", avg_norm, "force normalisation: volume or contacts")
                             ->check(CLI::IsMember({"volume", "contacts"}));
-  CLI::Option* o_tol = average->add_option("--steady-tolerance", avg_tol, "steady-period tolerance")->check(CLI::PositiveNumber);
+  CLI::Option* o_tol = average->add_option("--steady-tolerance", avg_tol,
+                                           "relative steady-period tolerance: a window is steady when alpha_s of the "
+                                           "largest CV is within this fraction of its plateau (0.1 = 10 %)")
+                           ->check(positive(""));
   CLI::Option* o_trim = average->add_option("--steady-trim", avg_trim, "windows dropped at each end of the steady run");
   CLI::Option* o_block = average->add_option("--block-min", avg_block_min, "fewest blocks in block averaging (>= 2)");
   average->add_option("--source", avg_source, "CV fields from: auto, samples (/cv_samples), snapshots")
@@ -150,7 +192,16 @@ int main(int argc, char** argv) {
       ssdrag::dem::io::print_case_summary(stdout, c, b);
       const ssdrag::dem::Simulation sim(b.setup);  // the engine's own checks of the setup
       const auto averaging = ssdrag::dem::apps::AveragingObserver::for_case(c, 1);  // and the averaging's options
-      if (averaging) std::printf("  averaging: on the fly during the run (see [averaging])\n");
+      if (averaging) {
+        const ssdrag::dem::averaging::Config& cfg = averaging->config();
+        std::printf("  averaging: on the fly during the run (see [averaging]): %llu windows of %g s = %llu steps "
+                    "(rounded to whole time steps), CV samples every %llu steps\n",
+                    static_cast<unsigned long long>(cfg.window_count()), cfg.options.window_s,
+                    static_cast<unsigned long long>(cfg.window_steps()),
+                    static_cast<unsigned long long>(cfg.options.sample_every));
+        const std::string wider = cvs_wider_than_the_stream(c, cfg);
+        if (!wider.empty()) std::printf("  note: %s\n", wider.c_str());
+      }
       std::printf("ok: the engine accepts the setup (%zu particles)\n", sim.particle_count());
       return 0;
     }
@@ -169,6 +220,7 @@ int main(int argc, char** argv) {
                   : avg_source == "snapshots" ? av::SampleSource::snapshots
                                               : av::SampleSource::automatic;
       ro.output = avg_out;
+      ro.refuse_fallback_without_omega = true;  // an error, not a table of NaN with exit 0
       const av::RecomputeReport rep = av::recompute_from_run_file(avg_path, ro);
       const av::Results& r = rep.results;
       std::printf("%s: %zu windows of %llu steps, %llu CV samples from %s\n", avg_out.empty() ? avg_path.c_str() : avg_out.c_str(),

@@ -94,6 +94,8 @@ void print_case_summary(std::FILE* out, const CaseSpec& c, const BuiltCase& b) {
   const double force_bytes = static_cast<double>(samples) * 8.0 * static_cast<double>(1 + 4 * b.fixed_ids.size());
   std::fprintf(out, "  memory estimate: ~%.0f MiB; run file ~%.0f MiB before compression\n",
                estimate_memory_bytes(n) / (1024.0 * 1024.0), (snapshot_bytes + force_bytes) / (1024.0 * 1024.0));
+  // stdout to a file is block-buffered: without this a killed run's log would not even hold its summary.
+  std::fflush(out);
 }
 
 namespace {
@@ -201,8 +203,9 @@ RunReport run_with(const RunOptions& o) {
                                     "to start over");
     }
     if (ck.threads != o.threads && o.log != nullptr) {
-      std::fprintf(o.log, "note: the run was started with %d threads and resumes with %d: the results are not guaranteed to be "
-                          "bit-identical to an uninterrupted run\n", ck.threads, o.threads);
+      std::fprintf(o.log, "note: the run was started with %d thread%s and resumes with %d: the results are not "
+                          "guaranteed to be bit-identical to an uninterrupted run\n",
+                   ck.threads, ck.threads == 1 ? "" : "s", o.threads);
     }
     sim.emplace(b.setup, ck.engine);
     writer.resume(ck.writer);
@@ -231,6 +234,8 @@ RunReport run_with(const RunOptions& o) {
     sim.emplace(b.setup);  // the engine's own checks come before any file is created
     writer.start_fresh();
   }
+
+  if (o.log != nullptr) std::fflush(o.log);  // the notes above, as the summary: in the log even if killed
 
   const View<Sim> view(*sim);
   RunReport report;
