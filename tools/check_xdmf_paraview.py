@@ -8,7 +8,7 @@ import sys
 
 from paraview.simple import XDMFReader, servermanager
 
-EXPECTED = ["velocity", "angular_velocity", "diameter", "density", "fixed", "id"]
+EXPECTED = ["velocity", "angular_velocity", "diameter", "density", "fixed", "id", "material"]
 
 
 def main(path):

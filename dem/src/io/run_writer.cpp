@@ -420,7 +420,8 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const std::
       << "    <Geometry GeometryType=\"XYZ\">\n     " << item("position", "Float", 8, true) << "\n    </Geometry>\n";
     const struct { const char* name; const char* type; int prec; bool vec; } attrs[] = {
         {"velocity", "Float", 8, true}, {"angular_velocity", "Float", 8, true}, {"diameter", "Float", 8, false},
-        {"density", "Float", 8, false}, {"fixed", "UChar", 1, false},         {"id", "UInt", 8, false}};
+        {"density", "Float", 8, false}, {"fixed", "UChar", 1, false},         {"id", "UInt", 8, false},
+        {"material", "UInt", 8, false}};  // the case's material index: colour a sand / biomass mix by it
     for (const auto& a : attrs) {
       x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << (a.vec ? "Vector" : "Scalar")
         << "\" Center=\"Node\">\n     " << item(a.name, a.type, a.prec, a.vec) << "\n    </Attribute>\n";

@@ -135,6 +135,12 @@ TEST(RunFile, RoundTripWithIntervalMeans) {
   EXPECT_NE(x.find("CollectionType=\"Temporal\""), std::string::npos);
   EXPECT_NE(x.find("run.h5:/snapshots/1/position"), std::string::npos);
   EXPECT_NE(x.find("<Time Value=\"10\"/>"), std::string::npos);
+  // every per-particle dataset of a snapshot is an attribute ParaView can colour by, the material too
+  for (const char* ds : {"velocity", "angular_velocity", "diameter", "density", "fixed", "id", "material"}) {
+    EXPECT_NE(x.find("<Attribute Name=\"" + std::string(ds) + "\""), std::string::npos) << ds;
+    EXPECT_NE(x.find("run.h5:/snapshots/1/" + std::string(ds) + "<"), std::string::npos) << ds;
+    EXPECT_TRUE(r.has(std::string("/snapshots/1/") + ds)) << ds;
+  }
   EXPECT_NE(x.find("NumberOfElements=\"10\""), std::string::npos);
 }
 
