@@ -92,8 +92,18 @@ void print_case_summary(std::FILE* out, const CaseSpec& c, const BuiltCase& b) {
   }
   const double snapshot_bytes = static_cast<double>(n) * 81.0 * static_cast<double>(b.snapshot_steps.size());
   const double force_bytes = static_cast<double>(samples) * 8.0 * static_cast<double>(1 + 4 * b.fixed_ids.size());
-  std::fprintf(out, "  memory estimate: ~%.0f MiB; run file ~%.0f MiB before compression\n",
-               estimate_memory_bytes(n) / (1024.0 * 1024.0), (snapshot_bytes + force_bytes) / (1024.0 * 1024.0));
+  // "~0 MiB" read as nothing: below 1 MiB in KiB
+  const auto size = [](double bytes) {
+    char buf[32];
+    if (bytes < 1024.0 * 1024.0) {
+      std::snprintf(buf, sizeof buf, "~%.0f KiB", std::max(1.0, bytes / 1024.0));
+    } else {
+      std::snprintf(buf, sizeof buf, "~%.0f MiB", bytes / (1024.0 * 1024.0));
+    }
+    return std::string(buf);
+  };
+  std::fprintf(out, "  memory estimate: %s; run file %s before compression\n",
+               size(estimate_memory_bytes(n)).c_str(), size(snapshot_bytes + force_bytes).c_str());
   // stdout to a file is block-buffered: without this a killed run's log would not even hold its summary.
   std::fflush(out);
 }

@@ -276,6 +276,9 @@ TEST(Cli, CheckPrintsCountsContactTimeAndMemory) {
   for (const char* s : {"particles:", "achieved", "contact time:", "time step:", "memory estimate:", "ok"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
+  // a small run file in KiB, not "~0 MiB"
+  EXPECT_EQ(r.output.find("~0 MiB"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" KiB before compression"), std::string::npos) << r.output;
   // A dense stream: checked (placed without its Monte Carlo sweeps), the sweeps the run will do reported.
   const std::string dense = dir.write("dense.toml", replace(example_case(), "solid_fraction = 0.16",
                                                             "solid_fraction = 0.45\nplacement = \"relaxed\""));
