@@ -27,6 +27,11 @@ if(SSDRAG_PYTHON3)
   add_test(NAME tools.make_campaign COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_make_campaign.py)
   add_test(NAME tools.default_model COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_default_model.py)
   add_test(NAME tools.order_runs COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_order_runs.py)
+  if(TARGET ssdrag-dem AND TARGET ssdrag-calibrate)
+    add_test(NAME tools.combined_fit
+      COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_combined_fit.py ${PROJECT_BINARY_DIR})
+    set_tests_properties(tools.combined_fit PROPERTIES TIMEOUT 300 PROCESSORS 2)
+  endif()
   # README.md's C example, compiled and run against the closure as built (linked as a shared library: a
   # static one needs toml++ and the C++ runtime too, which consumer.static checks), and closure/README.md's
   # model-file example, loaded

@@ -32,17 +32,20 @@ done
 name=$(IFS=+; echo "${names[*]}")
 
 repo=$(pwd -P)
+said=$(mktemp)  # what a main job printed (not `tee /dev/stderr`: opening it truncates a log file on fd 2)
+trap 'rm -f "$said"' EXIT
 runs=()
 for c in "${campaigns[@]}"; do
   echo "== main job: $c"
   # from the caller's directory, so that its OUT_DIR is the one a main job of the campaign alone would use
-  out=$( (cd "$caller" && bash "$repo/tools/main_job.sh" "$build" "$c") | tee /dev/stderr |
-        sed -n 's/^== calibration: [0-9]* run files -> \(.*\)\/model.toml$/\1/p')
+  (cd "$caller" && bash "$repo/tools/main_job.sh" "$build" "$c") | tee "$said"
+  ((PIPESTATUS[0] == 0)) || { echo "combined fit: the main job of $c failed" >&2; exit 1; }
+  out=$(sed -n 's/^== calibration: [0-9]* run files -> \(.*\)\/model.toml$/\1/p' "$said")
   [ -n "$out" ] && [ -f "$out/runs.txt" ] ||
     { echo "combined fit: the main job of $c did not say which runs it fitted ($out/runs.txt)" >&2; exit 1; }
   mapfile -t produced < "$out/runs.txt"
   runs+=("${produced[@]}")
-done 2>&1
+done
 
 spec=(--spec "${campaigns[0]}/fit.toml")
 [ -f "${campaigns[0]}/fit.toml" ] || spec=(--spec data/campaigns/reference/fit.toml)  # the main job's defaults
