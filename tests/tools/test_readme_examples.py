@@ -2,21 +2,32 @@
 """The documentation's examples work as written: README.md's C example ("Using the closure from a solver")
 compiles without warnings against the closure as built, runs without a message, and gives positive
 coefficients for its two cells with both phases, 0 for the cell without the small phase, and a count of
-uncovered cells; closure/README.md's model-file example loads (ssdrag-closure model --model).
-Run by CTest: test_readme_examples.py CC CLOSURE_CLI INCLUDE_DIR... -- LIBRARY_DIR."""
+uncovered cells; closure/README.md's Fortran example compiles and runs likewise (its dense cell not clamped by
+the dense model); closure/README.md's model-file example loads (ssdrag-closure model --model).
+Run by CTest with --cc, --fc, --closure-cli, --include (repeated), --fortran-modules, --libdir, --fortran-libdir."""
+import argparse
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 from tool_checks import ROOT, check, finish
 
-args = sys.argv[1:]
-split = args.index("--")
-cc, closure_cli, includes, libdir = args[0], args[1], args[2:split], args[split + 1]
-text = (ROOT / "README.md").read_text()
-start = text.index("```c\n", text.index("## Using the closure from a solver")) + len("```c\n")
-snippet = text[start:text.index("```", start)].splitlines()
+ap = argparse.ArgumentParser()
+for name in ("--cc", "--fc", "--closure-cli", "--fortran-modules", "--libdir", "--fortran-libdir"):
+    ap.add_argument(name, required=True)
+ap.add_argument("--include", action="append", required=True)
+a = ap.parse_args()
+cc, closure_cli, includes, libdir = a.cc, a.closure_cli, a.include, a.libdir
+
+
+def block(path, heading, language):
+    """The first ```language block after `heading` in `path`."""
+    text = (ROOT / path).read_text()
+    start = text.index(f"```{language}\n", text.index(heading)) + len(f"```{language}\n")
+    return text[start:text.index("```", start)]
+
+
+snippet = block("README.md", "## Using the closure from a solver", "c").splitlines()
 head = [line for line in snippet if line.startswith("#include")]
 body = [line for line in snippet if not line.startswith("#include")]
 program = "\n".join(head + ["int main(void) {"] + body + [
@@ -36,11 +47,23 @@ with tempfile.TemporaryDirectory() as tmp:
             k = [float(v) for v in values[:3]]
             check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"README's C example gives K = {k}")
             check(len(values) == 4 and 0 <= int(values[3]) <= 3, f"README's C example: n_out {values[3:]}")
-    # closure/README.md's model file, placeholders ("...") filled in where TOML needs a value
-    closure_readme = (ROOT / "closure/README.md").read_text()
-    start = closure_readme.index("```toml\n", closure_readme.index("## Model files")) + len("```toml\n")
-    model = closure_readme[start:closure_readme.index("```", start)]
-    (Path(tmp) / "readme_model.toml").write_text(model)
+    # closure/README.md's Fortran example, as a solver would build it against the module and libraries
+    f_source, f_exe = Path(tmp) / "cells.f90", Path(tmp) / "cells"
+    f_source.write_text(block("closure/README.md", "## C and Fortran", "fortran"))
+    cmd = [a.fc, "-Wall", "-Werror", f"-I{a.fortran_modules}", "-J", tmp, str(f_source), f"-L{a.fortran_libdir}",
+           "-lssdrag_fortran", f"-L{libdir}", "-lssdrag", f"-Wl,-rpath,{a.fortran_libdir}:{libdir}", "-o", str(f_exe)]
+    built = subprocess.run(cmd, capture_output=True, text=True)
+    check(built.returncode == 0, f"closure/README.md's Fortran example does not compile: {' '.join(cmd)}\n{built.stderr}")
+    if built.returncode == 0:
+        ran = subprocess.run([str(f_exe)], capture_output=True, text=True)
+        check(ran.returncode == 0 and ran.stderr == "", f"the Fortran example exits {ran.returncode}: {ran.stderr}")
+        if ran.returncode == 0:
+            values = ran.stdout.split()
+            k = [float(v) for v in values[:3]]
+            check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"the Fortran example gives K = {k}")
+            check(values[-1] == "0", f"the Fortran example: clamped cells {values[-1:]} (alpha_s 0.4 is in dense's box)")
+    # closure/README.md's model file
+    (Path(tmp) / "readme_model.toml").write_text(block("closure/README.md", "## Model files", "toml"))
     loaded = subprocess.run([closure_cli, "model", "--model", str(Path(tmp) / "readme_model.toml")],
                             capture_output=True, text=True)
     check(loaded.returncode == 0 and "form = 'exp_plateau'" in loaded.stdout,
