@@ -85,7 +85,9 @@ void check_parameters(const CorrectionForm& form, std::span<const double> theta)
     if (theta[i] >= lo && theta[i] <= hi) continue;  // false for NaN
     std::ostringstream msg;
     msg.precision(15);
-    msg << "parameter '" << form.parameter_names()[i] << "' (entry " << i << ") of form '" << form.name()
+    // counted from 1, as a reader of the file counts: "entry 3 of 5" is the third number in the list
+    msg << "parameter '" << form.parameter_names()[i] << "' (entry " << i + 1 << " of " << k << ") of form '"
+        << form.name()
         << "' = " << theta[i] << " is out of range; allowed: [" << lo << ", " << hi
         << "] (the form's bounds, inside which omega is positive and finite for delta_star >= 1)";
     throw InvalidArgument(msg.str());

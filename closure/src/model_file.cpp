@@ -81,7 +81,7 @@ class Reader {
     for (std::size_t i = 0; i < a->size(); ++i) {
       bool ok = false;
       out.push_back(number(*a->get(i), &ok));
-      if (!ok) fail(full, "entry " + std::to_string(i) + " is not a number");
+      if (!ok) fail(full, "entry " + std::to_string(i + 1) + " of " + std::to_string(a->size()) + " is not a number");
     }
     return out;
   }
@@ -150,7 +150,8 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
     for (std::size_t i = 0; i < a->size(); ++i) {
       const auto s = a->get(i)->value<std::string>();
       if (!s || *s != form->parameter_names()[i])
-        r.fail("model.parameter_names", "entry " + std::to_string(i) + " must be '" +
+        r.fail("model.parameter_names", "entry " + std::to_string(i + 1) + " of " + std::to_string(a->size()) +
+                                            " must be '" +
                                             std::string(form->parameter_names()[i]) + "'");
     }
   }
@@ -230,7 +231,7 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
     if (a == nullptr) r.fail(full, "must be an array of strings");
     for (std::size_t i = 0; i < a->size(); ++i) {
       const auto s = a->get(i)->value<std::string>();
-      if (!s) r.fail(full, "entry " + std::to_string(i) + " is not a string");
+      if (!s) r.fail(full, "entry " + std::to_string(i + 1) + " of " + std::to_string(a->size()) + " is not a string");
       out.push_back(*s);
     }
   };

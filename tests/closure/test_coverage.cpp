@@ -342,7 +342,7 @@ TEST(ModelFileCoverage, MalformedCoverageNamesFileAndKey) {
   const std::string t = kModelText;
   expect_file_error(with(t, "ratio_max = [15.0, 10.0]\n", ""), "key 'coverage.ratio_max': missing");
   expect_file_error(with(t, "ratio_min = [5.0, 5.0]", "ratio_min = [5.0, \"five\"]"),
-                    "key 'coverage.ratio_min': entry 1 is not a number");
+                    "key 'coverage.ratio_min': entry 2 of 2 is not a number");
   expect_file_error(with(t, "ratio_min = [5.0, 5.0]", "ratio_min = 5.0"),
                     "key 'coverage.ratio_min': must be an array of numbers");
   expect_file_error(with(t, "ratio_min = [5.0, 5.0]", "ratio_min = [5.0, 5.0]\nalpha_b_max = [0.1, 0.1]"),

@@ -71,7 +71,7 @@ TEST(ModelFile, MaterialsAreAnOptionalListOfStrings) {
   EXPECT_EQ(m.provenance().materials, (std::vector<std::string>{"big=sand{density=2650.0}", "big=glass"}));
   expect_error(replace(base, "materials = [\"big=sand{density=2650.0}\", \"big=glass\"]", "materials = \"big=sand\""),
                "provenance.materials': must be an array of strings");
-  expect_error(replace(base, "\"big=glass\"", "2650.0"), "provenance.materials': entry 1 is not a string");
+  expect_error(replace(base, "\"big=glass\"", "2650.0"), "provenance.materials': entry 2 of 2 is not a string");
 }
 
 TEST(ModelFile, FitQualityKeysAreCheckedByName) {
@@ -208,17 +208,17 @@ TEST(ModelFile, UnknownKeysAndBadStructure) {
 TEST(ModelFile, ParametersOutsideTheFormsBoundsAreRefused) {
   const std::string params = "[1.2, 0.7, 0.8, 0.3, 0.2]";
   expect_error(replace(kValid, params, "[1.2, 0.7, 0.0, 0.3, 0.2]"),
-               "key 'model.parameters': parameter 'lambda' (entry 2) of form 'exp_plateau' = 0 is out of range; "
+               "key 'model.parameters': parameter 'lambda' (entry 3 of 5) of form 'exp_plateau' = 0 is out of range; "
                "allowed: [0.05, 20]");
-  expect_error(replace(kValid, params, "[1.2, 0.7, -0.8, 0.3, 0.2]"), "parameter 'lambda' (entry 2)");
+  expect_error(replace(kValid, params, "[1.2, 0.7, -0.8, 0.3, 0.2]"), "parameter 'lambda' (entry 3 of 5)");
   expect_error(replace(kValid, params, "[-1.2, -0.7, 0.8, 0.3, 0.2]"),
-               "parameter 'omega_1' (entry 0) of form 'exp_plateau' = -1.2 is out of range; allowed: [0.01, 10]");
-  expect_error(replace(kValid, params, "[1.2, -0.7, 0.8, 0.3, 0.2]"), "parameter 'omega_inf' (entry 1)");
-  expect_error(replace(kValid, params, "[1.2, 0.7, 0.8, 3.5, 0.2]"), "'a_ratio' (entry 3) of form 'exp_plateau' = 3.5");
-  expect_error(replace(kValid, params, "[1.2, 0.7, nan, 0.3, 0.2]"), "'lambda' (entry 2) of form 'exp_plateau' = nan");
-  expect_error(replace(kValid, params, "[1.2, 0.7, inf, 0.3, 0.2]"), "'lambda' (entry 2) of form 'exp_plateau' = inf");
+               "parameter 'omega_1' (entry 1 of 5) of form 'exp_plateau' = -1.2 is out of range; allowed: [0.01, 10]");
+  expect_error(replace(kValid, params, "[1.2, -0.7, 0.8, 0.3, 0.2]"), "parameter 'omega_inf' (entry 2 of 5)");
+  expect_error(replace(kValid, params, "[1.2, 0.7, 0.8, 3.5, 0.2]"), "'a_ratio' (entry 4 of 5) of form 'exp_plateau' = 3.5");
+  expect_error(replace(kValid, params, "[1.2, 0.7, nan, 0.3, 0.2]"), "'lambda' (entry 3 of 5) of form 'exp_plateau' = nan");
+  expect_error(replace(kValid, params, "[1.2, 0.7, inf, 0.3, 0.2]"), "'lambda' (entry 3 of 5) of form 'exp_plateau' = inf");
   expect_error(replace(replace(kValid, "exp_plateau", "constant"), params, "[0.0]"),
-               "parameter 'omega' (entry 0) of form 'constant' = 0 is out of range; allowed: [0.001, 1000]");
+               "parameter 'omega' (entry 1 of 1) of form 'constant' = 0 is out of range; allowed: [0.001, 1000]");
   // The bounds are included: a fit that ends on one (ssdrag-calibrate fits inside them) still loads.
   const CorrectionModel edge = parse_model(replace(kValid, params, "[0.01, 10, 0.05, -3, 3]"), "edge.toml");
   EXPECT_EQ(edge.parameters()[2], 0.05);
