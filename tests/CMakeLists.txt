@@ -36,13 +36,18 @@ if(SSDRAG_PYTHON3)
   # static one needs toml++ and the C++ runtime too, which consumer.static checks), and closure/README.md's
   # model-file example, loaded
   get_target_property(_ssdrag_closure_type ssdrag_closure TYPE)
-  if(_ssdrag_closure_type STREQUAL "SHARED_LIBRARY" AND TARGET ssdrag_fortran)
+  if(_ssdrag_closure_type STREQUAL "SHARED_LIBRARY")
+    set(_ssdrag_fortran_example_args "")
+    if(TARGET ssdrag_fortran)
+      set(_ssdrag_fortran_example_args --fc ${CMAKE_Fortran_COMPILER}
+          --fortran-modules ${PROJECT_BINARY_DIR}/closure/fortran_modules
+          --fortran-libdir $<TARGET_FILE_DIR:ssdrag_fortran>)
+    endif()
     add_test(NAME docs.readme_examples
       COMMAND ${SSDRAG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_readme_examples.py
-              --cc ${CMAKE_C_COMPILER} --fc ${CMAKE_Fortran_COMPILER} --closure-cli $<TARGET_FILE:ssdrag-closure>
+              --cc ${CMAKE_C_COMPILER} --closure-cli $<TARGET_FILE:ssdrag-closure>
               --include ${PROJECT_SOURCE_DIR}/closure/include --include ${PROJECT_BINARY_DIR}/closure/include
-              --fortran-modules ${PROJECT_BINARY_DIR}/closure/fortran_modules
-              --libdir $<TARGET_FILE_DIR:ssdrag_closure> --fortran-libdir $<TARGET_FILE_DIR:ssdrag_fortran>)
+              --libdir $<TARGET_FILE_DIR:ssdrag_closure> ${_ssdrag_fortran_example_args})
   endif()
   # Needs h5py and matplotlib (Debian's python3-h5py, python3-matplotlib): skipped without them. Debian's own
   # interpreter first, as tools/main_job.sh draws its figures with it (a python3 earlier on PATH may lack them).

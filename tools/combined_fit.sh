@@ -38,8 +38,10 @@ runs=()
 for c in "${campaigns[@]}"; do
   echo "== main job: $c"
   # from the caller's directory, so that its OUT_DIR is the one a main job of the campaign alone would use
-  (cd "$caller" && bash "$repo/tools/main_job.sh" "$build" "$c") | tee "$said"
-  ((PIPESTATUS[0] == 0)) || { echo "combined fit: the main job of $c failed" >&2; exit 1; }
+  if ! (cd "$caller" && bash "$repo/tools/main_job.sh" "$build" "$c") | tee "$said"; then
+    echo "combined fit: the main job of $c failed (its message above); nothing was fitted together" >&2
+    exit 1
+  fi
   out=$(sed -n 's/^== calibration: [0-9]* run files -> \(.*\)\/model.toml$/\1/p' "$said")
   [ -n "$out" ] && [ -f "$out/runs.txt" ] ||
     { echo "combined fit: the main job of $c did not say which runs it fitted ($out/runs.txt)" >&2; exit 1; }

@@ -43,7 +43,9 @@ void check_writable(const NamedPath& o) {
       throw OutputError(name + ": " + t.refusal);
     }
   }
-  fs::path dir = o.directory ? o.path : o.path.parent_path();
+  // where a file output really goes: a link's target (created there, so checked there)
+  const fs::path where = o.directory ? o.path : ssdrag::detail::output_target(o.path).path;
+  fs::path dir = o.directory ? where : where.parent_path();
   if (dir.empty()) dir = ".";
   fs::path existing = fs::absolute(dir, ec).lexically_normal();
   while (!fs::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
@@ -92,7 +94,8 @@ void check_outputs(const std::vector<NamedPath>& outputs, const std::vector<Name
 }
 
 void write_model_file(const CorrectionModel& model, const fs::path& path) {
-  if (const fs::path parent = path.parent_path(); !parent.empty()) {
+  // the directory of a link's target, which the atomic writer writes through
+  if (const fs::path parent = ssdrag::detail::output_target(path).path.parent_path(); !parent.empty()) {
     std::error_code ec;
     fs::create_directories(parent, ec);
     if (ec) {

@@ -168,7 +168,10 @@ CorrectionModel parse_model(std::string_view toml_text, std::string_view origin)
     if (rows == nullptr || rows->size() != k) r.fail("model.covariance", "must be " + std::to_string(k) + " rows");
     for (std::size_t i = 0; i < k; ++i) {
       const std::vector<double> row = r.numbers(*rows->get(i), "model.covariance");
-      if (row.size() != k) r.fail("model.covariance", "row " + std::to_string(i) + " must have " + std::to_string(k) + " numbers");
+      if (row.size() != k) {
+        r.fail("model.covariance", "row " + std::to_string(i + 1) + " of " + std::to_string(k) + " must have " +
+                                       std::to_string(k) + " numbers");
+      }
       covariance.insert(covariance.end(), row.begin(), row.end());
     }
   }

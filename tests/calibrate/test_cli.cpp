@@ -225,6 +225,12 @@ TEST(CommandLine, OutputDirectoriesAreCreatedOrRefusedEarly) {
   EXPECT_NE(r.output.find("-o 'fifo': is a FIFO, not a file"), std::string::npos) << r.output;
   expect_no_work(r);
   EXPECT_TRUE(fs::is_fifo(dir / "fifo"));
+  // -o a link into directories not made yet: made where the link points, the link kept
+  fs::create_symlink("later/sub/m.toml", dir / "linked.toml");
+  r = run(dir, "fit " + runs + quick + " -o linked.toml");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::is_symlink(dir / "linked.toml"));
+  EXPECT_EQ(ssdrag::load_model(dir / "later/sub/m.toml").form().name(), "constant");
   r = run(dir, "fit " + runs + quick + " -o nodir");  // an existing directory
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("-o 'nodir': is a directory, not a file"), std::string::npos) << r.output;

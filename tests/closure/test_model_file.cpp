@@ -201,6 +201,12 @@ TEST(ModelFile, UnknownKeysAndBadStructure) {
   expect_error(replace(kValid, "delta_star = [1.0, 3.0]", "delta_star = [1.0, 2.0, 3.0]"), "validity.delta_star");
   expect_error(replace(kValid, "[model]", "[model"), "not valid TOML");
   expect_error(std::string(kValid) + "\n[extra]\nx = 1\n", "extra");
+  // rows and entries counted from 1, as the file's reader counts them
+  const std::string row = "[0.0, 0.0, 0.0, 0.0, 0.0]";
+  expect_error(replace(kValid, "parameters = [1.2, 0.7, 0.8, 0.3, 0.2]",
+                       "parameters = [1.2, 0.7, 0.8, 0.3, 0.2]\ncovariance = [" + row + ", [0.0, 0.0], " + row + ", " +
+                           row + ", " + row + "]"),
+               "key 'model.covariance': row 2 of 5 must have 5 numbers");
 }
 
 // A parameter outside its form's bounds would give omega = NaN (lambda = 0: 0/0 at D = 1) or K < 0 (omega_1,

@@ -13,8 +13,10 @@ from pathlib import Path
 from tool_checks import ROOT, check, finish
 
 ap = argparse.ArgumentParser()
-for name in ("--cc", "--fc", "--closure-cli", "--fortran-modules", "--libdir", "--fortran-libdir"):
+for name in ("--cc", "--closure-cli", "--libdir"):
     ap.add_argument(name, required=True)
+for name in ("--fc", "--fortran-modules", "--fortran-libdir"):  # without them the Fortran example is not built
+    ap.add_argument(name)
 ap.add_argument("--include", action="append", required=True)
 a = ap.parse_args()
 cc, closure_cli, includes, libdir = a.cc, a.closure_cli, a.include, a.libdir
@@ -48,20 +50,25 @@ with tempfile.TemporaryDirectory() as tmp:
             check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"README's C example gives K = {k}")
             check(len(values) == 4 and 0 <= int(values[3]) <= 3, f"README's C example: n_out {values[3:]}")
     # closure/README.md's Fortran example, as a solver would build it against the module and libraries
-    f_source, f_exe = Path(tmp) / "cells.f90", Path(tmp) / "cells"
-    f_source.write_text(block("closure/README.md", "## C and Fortran", "fortran"))
-    cmd = [a.fc, "-Wall", "-Werror", f"-I{a.fortran_modules}", "-J", tmp, str(f_source), f"-L{a.fortran_libdir}",
-           "-lssdrag_fortran", f"-L{libdir}", "-lssdrag", f"-Wl,-rpath,{a.fortran_libdir}:{libdir}", "-o", str(f_exe)]
-    built = subprocess.run(cmd, capture_output=True, text=True)
-    check(built.returncode == 0, f"closure/README.md's Fortran example does not compile: {' '.join(cmd)}\n{built.stderr}")
-    if built.returncode == 0:
-        ran = subprocess.run([str(f_exe)], capture_output=True, text=True)
-        check(ran.returncode == 0 and ran.stderr == "", f"the Fortran example exits {ran.returncode}: {ran.stderr}")
-        if ran.returncode == 0:
-            values = ran.stdout.split()
-            k = [float(v) for v in values[:3]]
-            check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"the Fortran example gives K = {k}")
-            check(values[-1] == "0", f"the Fortran example: clamped cells {values[-1:]} (alpha_s 0.4 is in dense's box)")
+    if not a.fc:
+        print("the Fortran example is not built: no Fortran compiler in this build")
+    else:
+        f_source, f_exe = Path(tmp) / "cells.f90", Path(tmp) / "cells"
+        f_source.write_text(block("closure/README.md", "## C and Fortran", "fortran"))
+        cmd = [a.fc, "-Wall", "-Werror", f"-I{a.fortran_modules}", "-J", tmp, str(f_source),
+               f"-L{a.fortran_libdir}", "-lssdrag_fortran", f"-L{libdir}", "-lssdrag",
+               f"-Wl,-rpath,{a.fortran_libdir}:{libdir}", "-o", str(f_exe)]
+        built = subprocess.run(cmd, capture_output=True, text=True)
+        check(built.returncode == 0,
+              f"closure/README.md's Fortran example does not compile: {' '.join(cmd)}\n{built.stderr}")
+        if built.returncode == 0:
+            ran = subprocess.run([str(f_exe)], capture_output=True, text=True)
+            check(ran.returncode == 0 and ran.stderr == "", f"the Fortran example exits {ran.returncode}: {ran.stderr}")
+            if ran.returncode == 0:
+                values = ran.stdout.split()
+                k = [float(v) for v in values[:3]]
+                check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"the Fortran example gives K = {k}")
+                check(values[-1] == "0", f"the Fortran example: clamped cells {values[-1:]} (alpha_s 0.4 is in dense's box)")
     # closure/README.md's model file
     (Path(tmp) / "readme_model.toml").write_text(block("closure/README.md", "## Model files", "toml"))
     loaded = subprocess.run([closure_cli, "model", "--model", str(Path(tmp) / "readme_model.toml")],

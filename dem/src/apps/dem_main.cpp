@@ -43,28 +43,42 @@ int report_error(const std::exception& e, int code) {
   return code;
 }
 
+/// A check of an integer >= `least` written as digits (an unsigned option took -1 as 2^64 - 1, and "5.0"
+/// passed a check to fail in CLI11's conversion), worded "-1 windows must be an integer >= 0".
+CLI::Validator at_least(const std::string& unit, std::uint64_t least) {
+  return CLI::Validator(
+      [unit, least](std::string& in) -> std::string {
+        const bool digits = !in.empty() && in.size() <= 18 && in.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && std::stoull(in) >= least) return {};
+        return in + (unit.empty() ? "" : " " + unit) + " must be an integer >= " + std::to_string(least);
+      },
+      "INT>=" + std::to_string(least));
+}
+
 /// A check of a number > 0 (an integer >= 1 if `integer`), worded "-1 s must be > 0": CLI11's PositiveNumber
 /// says "Value -1 not in range 0.000000 to 1797693134862315..." with the largest double in full.
 CLI::Validator positive(const std::string& unit, bool integer = false) {
+  if (integer) return at_least(unit, 1);
   return CLI::Validator(
-      [unit, integer](std::string& in) -> std::string {
+      [unit](std::string& in) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(in.c_str(), &end);
         const bool number = end != in.c_str() && *end == '\0';
-        if (number && std::isfinite(v) && v > 0.0 && (!integer || v == std::floor(v))) return {};
-        return in + (unit.empty() ? "" : " " + unit) + (integer ? " must be an integer >= 1" : " must be > 0");
+        if (number && std::isfinite(v) && v > 0.0) return {};
+        return in + (unit.empty() ? "" : " " + unit) + " must be > 0";
       },
-      integer ? "INT>=1" : "NUMBER>0");
+      "NUMBER>0");
 }
 
-/// The CVs of a case wider than its stream, or "" (the stream does not fill them: ssdrag-calibrate's
-/// exclude.max_edge_over_stream_width leaves such CVs out of a fit).
+/// The CVs of a case 0.9 times its stream's width or wider, or "" (the stream does not fill them; the shipped fit
+/// specs' exclude.max_edge_over_stream_width = 0.9 leaves such CVs out of a fit, as ssdrag-calibrate's rule does).
 std::string cvs_wider_than_the_stream(const ssdrag::dem::CaseSpec& c, const ssdrag::dem::averaging::Config& cfg) {
   if (!c.stream) return {};
+  constexpr double shipped_limit = 0.9;  // data/campaigns/*/fit.toml
   const std::vector<double> edges = cfg.edges_m();
   std::string wider;
   for (std::size_t m = 0; m < edges.size(); ++m) {
-    if (!(edges[m] > c.stream->width_m)) continue;
+    if (!(edges[m] > shipped_limit * c.stream->width_m)) continue;
     char buf[96];
     std::snprintf(buf, sizeof buf, "%s%.6g (%.4g mm)", wider.empty() ? "" : ", ", cfg.options.edges[m], edges[m] * 1e3);
     wider += buf;
@@ -72,9 +86,9 @@ std::string cvs_wider_than_the_stream(const ssdrag::dem::CaseSpec& c, const ssdr
   if (wider.empty()) return {};
   char width[48];
   std::snprintf(width, sizeof width, "%.4g mm", c.stream->width_m * 1e3);
-  return "CV edges " + wider + " (x (d_s + d_b)) are wider than the stream (stream.width = " + width +
-         "): the stream does not fill those CVs, so their omega is not that of a uniform stream (ssdrag-calibrate "
-         "leaves them out with exclude.max_edge_over_stream_width = 1)";
+  return "CV edges " + wider + " (x (d_s + d_b)) are wider than 0.9 x the stream (stream.width = " + width +
+         "): the stream does not fill those CVs, so their omega is not that of a uniform stream (the shipped fit "
+         "specs leave them out: exclude.max_edge_over_stream_width = 0.9)";
 }
 
 int info(const std::string& path) {
@@ -160,8 +174,10 @@ int main(int argc, char** argv) {
                                            "relative steady-period tolerance: a window is steady when alpha_s of the "
                                            "largest CV is within this fraction of its plateau (0.1 = 10 %)")
                            ->check(positive(""));
-  CLI::Option* o_trim = average->add_option("--steady-trim", avg_trim, "windows dropped at each end of the steady run");
-  CLI::Option* o_block = average->add_option("--block-min", avg_block_min, "fewest blocks in block averaging (>= 2)");
+  CLI::Option* o_trim = average->add_option("--steady-trim", avg_trim, "windows dropped at each end of the steady run")
+                            ->check(at_least("windows", 0));
+  CLI::Option* o_block = average->add_option("--block-min", avg_block_min, "fewest blocks in block averaging (>= 2)")
+                             ->check(at_least("blocks", 2));
   average->add_option("--source", avg_source, "CV fields from: auto, samples (/cv_samples), snapshots")
       ->check(CLI::IsMember({"auto", "samples", "snapshots"}));
   average->add_option("-o,--output", avg_out, "write a copy with the new averaging here instead of in place");

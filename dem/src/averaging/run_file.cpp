@@ -437,8 +437,11 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   if (!target.refusal.empty()) {
     throw ssdrag::InvalidArgument((o.output.empty() ? "" : "-o/--output: ") + requested + " " + target.refusal);
   }
-  // In place, a run file the user may not write is not replaced behind their back (the rename could).
-  if (o.output.empty() && ::access(target.path.c_str(), W_OK) != 0 && errno == EACCES) {
+  // In place (no -o, or -o naming the run file itself), a run file the user may not write is not replaced
+  // behind their back (the rename in a writable directory could).
+  std::error_code same_ec;
+  const bool in_place = o.output.empty() || std::filesystem::equivalent(target.path, path, same_ec);
+  if (in_place && ::access(target.path.c_str(), W_OK) != 0 && errno == EACCES) {
     throw ssdrag::InvalidArgument(path + ": " + std::strerror(EACCES) +
                                   ": averaging in place would replace it; give -o OUT.h5, or make it writable");
   }

@@ -138,8 +138,10 @@ void check_output_paths(const std::string& requested, const RunPaths& paths, con
     // a device, FIFO or socket: the final rename would replace it by the run file (-o /dev/null did)
     if (const ssdrag::detail::OutputTarget t = ssdrag::detail::output_target(out);
         !t.refusal.empty() && !fs::is_directory(st)) {
-      throw ssdrag::InvalidArgument("-o/--output: " + out + " " + t.refusal +
-                                    (out == paths.output ? "" : " (a file the run writes beside " + requested + ")"));
+      const bool the_output = out == paths.output;  // named as given: "-o n.h5 leads to '/dev/null', ..."
+      const ssdrag::detail::OutputTarget named = the_output ? ssdrag::detail::output_target(requested) : t;
+      throw ssdrag::InvalidArgument("-o/--output: " + (the_output ? requested : out) + " " + named.refusal +
+                                    (the_output ? "" : " (a file the run writes beside " + requested + ")"));
     }
     if (fs::is_directory(st)) {
       throw ssdrag::InvalidArgument("-o/--output: " + out + " is a directory" +

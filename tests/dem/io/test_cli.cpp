@@ -163,6 +163,12 @@ TEST(Cli, OutputsThatAreNotFilesAreRefusedAndLinksWrittenThrough) {
   const Result to_fifo_avg = run(dir, "average '" + dir.file("real.h5") + "' -o '" + dir.file("fifo") + "'");
   EXPECT_EQ(to_fifo_avg.code, 2) << to_fifo_avg.output;
   EXPECT_TRUE(fs::is_fifo(dir.file("fifo")));
+  // -o a link to /dev/null is named as given, and where it leads
+  fs::create_symlink("/dev/null", dir.file("null.h5"));
+  const Result to_null = run(dir, "run '" + file + "' -o '" + dir.file("null.h5") + "' --threads 1 -q");
+  EXPECT_EQ(to_null.code, 2) << to_null.output;
+  EXPECT_NE(to_null.output.find("-o/--output: " + dir.file("null.h5") + " leads to '/dev/null', a character device"),
+            std::string::npos) << to_null.output;
   fs::create_directory(dir.file("adir"));
   const Result to_dir = run(dir, "average '" + dir.file("real.h5") + "' -o '" + dir.file("adir") + "'");
   EXPECT_EQ(to_dir.code, 2) << to_dir.output;
@@ -198,6 +204,11 @@ TEST(Cli, AReadOnlyRunFileIsNotReplacedInPlaceAndAveragesIntoAnOutput) {
   EXPECT_NE(in_place.output.find(dir.file("ro.h5") + ": Permission denied: averaging in place would replace it; "
                                  "give -o OUT.h5, or make it writable"),
             std::string::npos) << in_place.output;
+  EXPECT_EQ(read_text(dir.file("ro.h5")), before);
+  // -o naming the run file itself is in place too (it replaced the file)
+  const Result onto_itself = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("ro.h5") + "'");
+  EXPECT_EQ(onto_itself.code, 2) << onto_itself.output;
+  EXPECT_NE(onto_itself.output.find("Permission denied: averaging in place"), std::string::npos) << onto_itself.output;
   EXPECT_EQ(read_text(dir.file("ro.h5")), before);
   const Result into = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("w.h5") + "'");
   EXPECT_EQ(into.code, 0) << into.output;

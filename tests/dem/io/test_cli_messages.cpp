@@ -186,6 +186,14 @@ TEST(CliMessages, ReadableOptionRefusalsAndHelpTexts) {
   EXPECT_NE(t.err.find("--steady-tolerance: 0 must be > 0"), std::string::npos) << t.err;
   const Result e = run(dir, "average x.h5 --sample-every 0");
   EXPECT_NE(e.err.find("--sample-every: 0 steps must be an integer >= 1"), std::string::npos) << e.err;
+  // unsigned options took -1 as 2^64 - 1 (--steady-trim -1 gave every CV NaN with exit 0); "5.0" is no integer
+  for (const auto& [args, message] : {std::pair<std::string, std::string>{"--steady-trim -1", "--steady-trim: -1 windows must be an integer >= 0"},
+                                      {"--block-min 1", "--block-min: 1 blocks must be an integer >= 2"},
+                                      {"--sample-every 5.0", "--sample-every: 5.0 steps must be an integer >= 1"}}) {
+    const Result bad = run(dir, "average x.h5 " + args);
+    EXPECT_EQ(bad.code, 2) << args;
+    EXPECT_NE(bad.err.find(message), std::string::npos) << bad.err;
+  }
 
   const Result top = run(dir, "--help"), r = run(dir, "run --help"), c = run(dir, "check --help"),
                a = run(dir, "average --help");
@@ -238,14 +246,15 @@ TEST(CliMessages, AverageNamesTheStoredAndTheAskedEdgesAndRefusesAllNaN) {
 
 TEST(CliMessages, CheckNotesTheCvsWiderThanTheStream) {
   const ScratchDir dir;
-  // d_s + d_b = 3 mm; the stream is 3 mm wide: the edges above 1 are wider.
+  // d_s + d_b = 3 mm; the stream is 3 mm wide: every edge is above 0.9 x 3 mm, the limit of the shipped fit specs.
   const Result r = run(dir, "check '" + dir.write("ok.toml", example_case()) + "'");
   EXPECT_EQ(r.code, 0) << r.both();
-  EXPECT_NE(r.out.find("note: CV edges 1.25 (3.75 mm), 1.5 (4.5 mm), 2 (6 mm), 2.5 (7.5 mm), 3 (9 mm) (x (d_s + d_b)) "
-                       "are wider than the stream (stream.width = 3 mm): the stream does not fill those CVs"),
+  EXPECT_NE(r.out.find("note: CV edges 1 (3 mm), 1.25 (3.75 mm), 1.5 (4.5 mm), 2 (6 mm), 2.5 (7.5 mm), 3 (9 mm) "
+                       "(x (d_s + d_b)) are wider than 0.9 x the stream (stream.width = 3 mm): the stream does not "
+                       "fill those CVs"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("max_edge_over_stream_width"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max_edge_over_stream_width = 0.9"), std::string::npos) << r.out;
   const Result wide = run(dir, "check '" + dir.write("wide.toml", replace(example_case(), "width = 3.0e-3", "width = 1.0e-2")) + "'");
   EXPECT_EQ(wide.code, 0) << wide.both();
   EXPECT_EQ(wide.out.find("wider than the stream"), std::string::npos) << wide.out;
