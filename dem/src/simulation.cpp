@@ -1,7 +1,6 @@
 #include "dem/simulation.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -17,6 +16,7 @@
 #include "dem/integrate/velocity_verlet.hpp"
 #include "dem/neighbor/verlet_list.hpp"
 #include "dem/particles.hpp"
+#include "ssdrag/detail/number_text.hpp"
 #include "ssdrag/error.hpp"
 
 namespace ssdrag::dem {
@@ -24,11 +24,7 @@ namespace ssdrag::dem {
 namespace detail {
 namespace {  // validation helpers
 
-std::string fmt(double v) {  // shortest representation that reads back to v
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string fmt(double v) { return ssdrag::detail::shortest_round_trip(v); }  // reads back as v
 
 [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& rule) {
   throw InvalidArgument("simulation setup: " + field + " = " + value + " " + rule);

@@ -3,8 +3,6 @@
 #include "dem/averaging/options.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -12,6 +10,7 @@
 
 #include "dem/case/case_error.hpp"
 #include "dem/case/case_spec.hpp"
+#include "ssdrag/detail/number_text.hpp"
 #include "ssdrag/error.hpp"
 
 namespace ssdrag::dem::averaging {
@@ -29,14 +28,7 @@ std::string num(double v) {
 /// A case value as typed: the shortest form of a number that reads back as it (0.7, not 0.69999999999999996),
 /// strings quoted, arrays element by element.
 std::string typed(const toml::node& n) {
-  if (auto f = n.as_floating_point()) {
-    char buf[40];
-    for (int digits = 6; digits <= 17; ++digits) {
-      std::snprintf(buf, sizeof buf, "%.*g", digits, f->get());
-      if (std::strtod(buf, nullptr) == f->get()) break;
-    }
-    return buf;
-  }
+  if (auto f = n.as_floating_point()) return ssdrag::detail::shortest_g(f->get());
   if (auto a = n.as_array()) {
     std::string out = "[";
     for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + typed(*a->get(i));

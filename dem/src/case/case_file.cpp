@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -17,6 +15,7 @@
 
 #include "dem/case/case_error.hpp"
 #include "dem/case/relaxed_stream.hpp"
+#include "ssdrag/detail/number_text.hpp"
 
 namespace ssdrag::dem {
 
@@ -72,19 +71,12 @@ std::string type_name(const toml::node& n) {
 }
 
 /// The shortest form of `v` that reads back as `v`, e.g. 0.7, not 0.69999999999999996.
-std::string shortest(double v) {
-  char buf[40];
-  for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+using ssdrag::detail::shortest_g;
 
 std::string show(const toml::node& n) {
   std::ostringstream s;
   if (n.is_table()) return "{...}";
-  if (auto f = n.as_floating_point()) return shortest(f->get());
+  if (auto f = n.as_floating_point()) return shortest_g(f->get());
   n.visit([&s](auto&& v) { s << v; });
   std::string out = s.str();
   if (out.size() > 60) out = out.substr(0, 57) + "...";
@@ -497,7 +489,7 @@ void parse_averaging(const Section& top, CaseSpec& c) {
   // one-step windows, each with at most one CV sample (time is parsed before [averaging]).
   if (const toml::node* w = s.find("window"); w != nullptr && a.window_s < c.time.step_s * (1.0 - 1e-9)) {
     s.fail(w, "averaging.window = " + show(*w) + " s is shorter than one time step (time.step = " +
-                  shortest(c.time.step_s) + " s): allowed range >= " + shortest(c.time.step_s) +
+                  shortest_g(c.time.step_s) + " s): allowed range >= " + shortest_g(c.time.step_s) +
                   " s (windows are whole time steps: round(window / time.step))");
   }
   if (const toml::node* e = s.find("edges")) {

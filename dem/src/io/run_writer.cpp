@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -19,6 +18,7 @@
 #include "dem/io/bytes.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "ssdrag/detail/atomic_file.hpp"
+#include "ssdrag/detail/number_text.hpp"
 #include "h5.hpp"
 
 namespace ssdrag::dem::io {
@@ -391,15 +391,6 @@ void RunWriter::finalize(const RunMetadata& meta, const RunTotals& totals,
   fs::remove_all(paths_.spool_dir, ec);
 }
 
-namespace {
-/// The shortest text that reads back as v (0.04, not 0.040000000000000001): what ParaView's time bar shows.
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-}  // namespace
-
 void write_xdmf(const std::string& path, const std::string& h5_name, const std::vector<XdmfSnapshot>& snapshots) {
   std::ostringstream x;
   const std::string file = xml_escape(h5_name);
@@ -415,7 +406,7 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const std::
       return d.str();
     };
     x << "   <Grid Name=\"snapshot " << s.index << "\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << shortest(s.time_s) << "\"/>\n"
+      << "    <Time Value=\"" << ssdrag::detail::shortest_round_trip(s.time_s) << "\"/>\n"  // 0.04, as ParaView shows it
       << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
       << "    <Geometry GeometryType=\"XYZ\">\n     " << item("position", "Float", 8, true) << "\n    </Geometry>\n";
     const struct { const char* name; const char* type; int prec; bool vec; } attrs[] = {
