@@ -29,6 +29,24 @@ def block(path, heading, language):
     return text[start:text.index("```", start)]
 
 
+def build_and_run(what, cmd, exe):
+    """Compiles with `cmd`, runs `exe`; its printed words, or None (and a failure) if either step fails or the
+    program writes to stderr. The first three words are K for the example's three cells: the two with both
+    phases positive, the one without the small phase 0."""
+    built = subprocess.run(cmd, capture_output=True, text=True)
+    check(built.returncode == 0, f"{what} does not compile: {' '.join(cmd)}\n{built.stderr}")
+    if built.returncode != 0:
+        return None
+    ran = subprocess.run([str(exe)], capture_output=True, text=True)
+    check(ran.returncode == 0 and ran.stderr == "", f"{what} exits {ran.returncode}: {ran.stderr}")
+    if ran.returncode != 0:
+        return None
+    values = ran.stdout.split()
+    k = [float(v) for v in values[:3]]
+    check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"{what} gives K = {k}")
+    return values
+
+
 snippet = block("README.md", "## Using the closure from a solver", "c").splitlines()
 head = [line for line in snippet if line.startswith("#include")]
 body = [line for line in snippet if not line.startswith("#include")]
@@ -37,38 +55,23 @@ program = "\n".join(head + ["int main(void) {"] + body + [
 with tempfile.TemporaryDirectory() as tmp:
     source, exe = Path(tmp) / "readme.c", Path(tmp) / "readme"
     source.write_text(program)
-    cmd = [cc, "-std=c11", "-Wall", "-Wextra", "-Werror", *[f"-I{d}" for d in includes], str(source),
-           f"-L{libdir}", "-lssdrag", f"-Wl,-rpath,{libdir}", "-o", str(exe)]
-    built = subprocess.run(cmd, capture_output=True, text=True)
-    check(built.returncode == 0, f"README's C example does not compile: {' '.join(cmd)}\n{built.stderr}\n{program}")
-    if built.returncode == 0:
-        ran = subprocess.run([str(exe)], capture_output=True, text=True)
-        check(ran.returncode == 0 and ran.stderr == "", f"README's C example exits {ran.returncode}: {ran.stderr}")
-        if ran.returncode == 0:
-            values = ran.stdout.split()
-            k = [float(v) for v in values[:3]]
-            check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"README's C example gives K = {k}")
-            check(len(values) == 4 and 0 <= int(values[3]) <= 3, f"README's C example: n_out {values[3:]}")
+    values = build_and_run("README's C example", [
+        cc, "-std=c11", "-Wall", "-Wextra", "-Werror", *[f"-I{d}" for d in includes], str(source),
+        f"-L{libdir}", "-lssdrag", f"-Wl,-rpath,{libdir}", "-o", str(exe)], exe)
+    if values is not None:
+        check(len(values) == 4 and 0 <= int(values[3]) <= 3, f"README's C example: n_out {values[3:]}")
     # closure/README.md's Fortran example, as a solver would build it against the module and libraries
     if not a.fc:
         print("the Fortran example is not built: no Fortran compiler in this build")
     else:
         f_source, f_exe = Path(tmp) / "cells.f90", Path(tmp) / "cells"
         f_source.write_text(block("closure/README.md", "## C and Fortran", "fortran"))
-        cmd = [a.fc, "-Wall", "-Werror", f"-I{a.fortran_modules}", "-J", tmp, str(f_source),
-               f"-L{a.fortran_libdir}", "-lssdrag_fortran", f"-L{libdir}", "-lssdrag",
-               f"-Wl,-rpath,{a.fortran_libdir}:{libdir}", "-o", str(f_exe)]
-        built = subprocess.run(cmd, capture_output=True, text=True)
-        check(built.returncode == 0,
-              f"closure/README.md's Fortran example does not compile: {' '.join(cmd)}\n{built.stderr}")
-        if built.returncode == 0:
-            ran = subprocess.run([str(f_exe)], capture_output=True, text=True)
-            check(ran.returncode == 0 and ran.stderr == "", f"the Fortran example exits {ran.returncode}: {ran.stderr}")
-            if ran.returncode == 0:
-                values = ran.stdout.split()
-                k = [float(v) for v in values[:3]]
-                check(k[0] > 0 and k[1] > 0 and k[2] == 0.0, f"the Fortran example gives K = {k}")
-                check(values[-1] == "0", f"the Fortran example: clamped cells {values[-1:]} (alpha_s 0.4 is in dense's box)")
+        values = build_and_run("closure/README.md's Fortran example", [
+            a.fc, "-Wall", "-Werror", f"-I{a.fortran_modules}", "-J", tmp, str(f_source), f"-L{a.fortran_libdir}",
+            "-lssdrag_fortran", f"-L{libdir}", "-lssdrag", f"-Wl,-rpath,{a.fortran_libdir}:{libdir}",
+            "-o", str(f_exe)], f_exe)
+        if values is not None:
+            check(values[-1] == "0", f"the Fortran example: clamped cells {values[-1:]} (alpha_s 0.4 is in dense's box)")
     # closure/README.md's model file
     (Path(tmp) / "readme_model.toml").write_text(block("closure/README.md", "## Model files", "toml"))
     loaded = subprocess.run([closure_cli, "model", "--model", str(Path(tmp) / "readme_model.toml")],
