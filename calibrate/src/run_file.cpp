@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -23,6 +22,7 @@
 
 #include "calibrate/error.hpp"
 #include "calibrate/hash.hpp"
+#include "ssdrag/detail/number_text.hpp"
 
 namespace ssdrag::calibrate {
 namespace {
@@ -170,9 +170,7 @@ std::optional<double> first_number(hid_t object, const std::array<const char*, N
 /// 1.0e9 read the same), -0 as 0.
 void append_number(double v, std::string& out) {
   if (v == 0.0) v = 0.0;  // -0 -> 0
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  out.append(buf, end);
+  out += ssdrag::detail::shortest_round_trip(v);
 }
 
 /// A quoted string with ", \ and control characters escaped, so that the text stays one line and unambiguous.
