@@ -37,7 +37,8 @@ void check_writable(const NamedPath& o) {
     if (o.directory && !fs::is_directory(st)) throw OutputError(name + ": exists and is not a directory");
     if (!o.directory && fs::is_directory(st)) throw OutputError(name + ": is a directory, not a file");
   }
-  // a device or FIFO (or a link to one), which the final rename would replace: refused before the fit too
+  // a device or FIFO (or a link to one), or a file its user may not write, which the final rename would
+  // replace: refused before the fit too
   if (!o.directory) {
     if (const auto t = ssdrag::detail::output_target(o.path); !t.refusal.empty()) {
       throw OutputError(name + ": " + t.refusal);

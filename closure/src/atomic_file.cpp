@@ -83,6 +83,14 @@ OutputTarget output_target(const std::filesystem::path& path) {
   if (fs::exists(st) && !fs::is_regular_file(st)) {
     t.refusal = std::string(t.path == path ? "is " : "leads to " + quoted(t.path) + ", ") + kind_of(st.type()) +
                 ", not a file: give the path of a file to write";
+    return t;
+  }
+  // A file its user may not write: the rename would replace it anyway (the directory decides). Root passes.
+  if (fs::exists(st) && ::access(t.path.c_str(), W_OK) != 0 && errno == EACCES) {
+    t.not_writable = true;
+    t.refusal = std::string(t.path == path ? "is" : "leads to " + quoted(t.path) + ", which is") +
+                " not writable: " + std::strerror(EACCES) + ": it would be replaced; make it writable or choose "
+                "another output";
   }
   return t;
 }

@@ -241,6 +241,46 @@ TEST(CommandLine, OutputDirectoriesAreCreatedOrRefusedEarly) {
       << r.output;
 }
 
+// An output its user may not write is refused before the fit (the final rename in a writable directory replaced
+// it): -o, a form's file in --models-dir and a file of --report alike. Run as nobody (root may write anything):
+// skipped unless the test runs as root with setpriv.
+TEST(CommandLine, OutputsItsUserMayNotWriteAreRefusedBeforeTheFit) {
+  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
+    GTEST_SKIP() << "needs root and setpriv to run ssdrag-calibrate as an unprivileged user";
+  }
+  const fs::path dir = test::scratch("cli_read_only");
+  write_runs(dir);
+  fs::create_directories(dir / "models");
+  fs::create_directories(dir / "rep");
+  for (const fs::path& d : {dir, dir / "models", dir / "rep"}) fs::permissions(d, fs::perms::all);  // for nobody
+  const auto read_only = [&](const fs::path& p) {
+    std::ofstream(dir / p) << "the user's " << p.string();
+    fs::permissions(dir / p, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  };
+  for (const char* p : {"ro.toml", "models/constant.toml", "rep/summary.md"}) read_only(p);
+  const std::string nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups";
+  const std::string why = ": is not writable: Permission denied: it would be replaced; make it writable or choose "
+                          "another output";
+  for (const auto& [args, message] :
+       {std::pair<std::string, std::string>{" -o ro.toml", "-o 'ro.toml'" + why},
+        {" -o m.toml --models-dir models", "--models-dir 'models/constant.toml'" + why},
+        {" -o m.toml --report rep", "--report 'rep/summary.md'" + why}}) {
+    const Result r = run(dir, "fit " + runs + quick + args, nobody);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+    expect_no_work(r);
+  }
+  for (const char* p : {"ro.toml", "models/constant.toml", "rep/summary.md"}) {
+    EXPECT_EQ(slurp(dir / p), std::string("the user's ") + p);
+  }
+  EXPECT_FALSE(fs::exists(dir / "m.toml"));
+  // The same outputs made writable are replaced (nobody may write them now).
+  for (const char* p : {"ro.toml", "models/constant.toml", "rep/summary.md"}) fs::permissions(dir / p, fs::perms::all);
+  const Result ok = run(dir, "fit " + runs + quick + " -o ro.toml --models-dir models --report rep", nobody);
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_EQ(ssdrag::load_model(dir / "models/constant.toml").form().name(), "constant");
+}
+
 // R11: a plotting interpreter that cannot be run is reported as exit 127 and said so (std::system's raw status
 // is 32512), with exit code 3; the model and tables are written.
 TEST(CommandLine, FiguresFailureIsDecoded) {

@@ -1,6 +1,7 @@
 // The one atomic whole-file writer (ssdrag/detail/atomic_file.hpp): content, replacement, and failures that
 // name the file and the system's reason, throw the caller's error type and leave no temporary behind.
 #include <gtest/gtest.h>
+#include <grp.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -49,6 +51,42 @@ std::vector<std::string> entries_of(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+/// The lines `f` returns, computed as an unprivileged user: root may write any file, so a file its user may not
+/// write is one only for another user. As root, a child process drops to nobody (65534, as the CLI tests' setpriv
+/// does) and hands the text back through a pipe; as anyone else, `f` runs here.
+std::vector<std::string> lines_as_unprivileged(const std::function<std::string()>& f) {
+  std::string text;
+  if (::geteuid() != 0) {
+    text = f();
+  } else {
+    int fds[2];
+    if (::pipe(fds) != 0) return {"(no pipe)"};
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::close(fds[0]);
+      if (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(3);
+      const std::string out = f();
+      for (std::size_t done = 0; done < out.size();) {
+        const ssize_t w = ::write(fds[1], out.data() + done, out.size() - done);
+        if (w <= 0) ::_exit(4);
+        done += static_cast<std::size_t>(w);
+      }
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    char buf[4096];
+    for (ssize_t r; (r = ::read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(r));
+    ::close(fds[0]);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return {"(the unprivileged child failed: " + std::to_string(status) + ")"};
+  }
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 /// An error type of another library, as dem and calibrate have.
@@ -121,6 +159,45 @@ TEST(AtomicFile, WritesThroughLinksAndRefusesWhatIsNotAFile) {
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
   EXPECT_EQ(output_target(dir.path / "none.txt").path, dir.path / "none.txt");  // nothing there: fine
   EXPECT_TRUE(output_target(dir.path / "none.txt").refusal.empty());
+}
+
+// A file its user may not write is refused and left as it was: the rename in a writable directory replaced it
+// (the directory's permission decides, not the file's). A link to one is refused naming where it leads; a
+// writable file beside it is replaced as before.
+TEST(AtomicFile, AFileItsUserMayNotWriteIsRefusedAndLeftAsItWas) {
+  const ScratchDir dir("read_only");
+  fs::permissions(dir.path, fs::perms::all);  // the directory writable for everyone: only the file's mode protects it
+  const fs::path ro = dir.path / "ro.txt", rw = dir.path / "rw.txt";
+  write_file_atomically(ro, std::string_view("old"));
+  write_file_atomically(rw, std::string_view("old"));
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(rw, fs::perms::all);
+  fs::create_symlink("ro.txt", dir.path / "to_ro.txt");
+  const std::vector<std::string> got = lines_as_unprivileged([&] {
+    const OutputTarget t = output_target(ro), l = output_target(dir.path / "to_ro.txt"), w = output_target(rw);
+    const auto bytes = std::as_bytes(std::span(std::string_view("new")));
+    return t.refusal + "\n" + std::to_string(t.not_writable) + "\n" + l.refusal + "\n" + l.path.string() + "\n" +
+           "[" + w.refusal + "]" + std::to_string(w.not_writable) + "\n" +
+           write_file_atomically_or_say_why(ro, bytes, "model file") + "\n" + "[" +
+           write_file_atomically_or_say_why(rw, bytes) + "]\n";
+  });
+  const std::string why = "not writable: Permission denied: it would be replaced; make it writable or choose another "
+                          "output";
+  ASSERT_EQ(got.size(), 7u) << (got.empty() ? std::string() : got.front());
+  EXPECT_EQ(got[0], "is " + why);
+  EXPECT_EQ(got[1], "1");
+  EXPECT_EQ(got[2], "leads to '" + ro.string() + "', which is " + why);
+  EXPECT_EQ(got[3], ro.string());
+  EXPECT_EQ(got[4], "[]0") << "a writable file is no refusal";
+  EXPECT_EQ(got[5], "cannot write model file '" + ro.string() + "': it is " + why);
+  EXPECT_EQ(got[6], "[]") << "a writable file is replaced";
+  EXPECT_EQ(slurp(ro), "old");
+  EXPECT_EQ(slurp(rw), "new");
+  EXPECT_EQ(entries_of(dir.path), (std::vector<std::string>{"ro.txt", "rw.txt", "to_ro.txt"})) << "no temporary is left";
+  // Root passes access() for any file (and may write it): no refusal.
+  if (::geteuid() == 0) {
+    EXPECT_TRUE(output_target(ro).refusal.empty());
+  }
 }
 
 TEST(AtomicFile, FailuresNameTheFileAndTheSystemsReasonInTheCallersType) {

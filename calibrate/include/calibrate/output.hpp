@@ -28,7 +28,8 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
 /// Throws OutputError, naming both paths, when an output is the same file as an input or as an output of
 /// another option; and when an output cannot be written: it is a directory (a file output) or a file (a
-/// directory output), or the nearest existing ancestor of its directory is not a directory or not writable.
+/// directory output), a device, FIFO or an existing file its user may not write (output_target), or the nearest
+/// existing ancestor of its directory is not a directory or not writable.
 void check_outputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
 
 /// Writes `model` (ssdrag::format_model) to `path`, creating missing parent directories: into a temporary file

@@ -8,7 +8,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -432,18 +431,15 @@ RawSeries read_raw_series(const std::string& path, const Config& cfg, const std:
 RecomputeReport recompute_from_run_file(const std::string& path, const RecomputeOptions& o) {
   // Where the result goes, checked before any work: a directory was found only at the final rename, and a
   // device (-o /dev/null) or a link (the run file itself through a link) was replaced by the file.
+  // A file its user may not write is refused too (output_target); in place (no -o, or -o naming the run file
+  // itself) the refusal says how to keep the run file and still average it.
   const std::string requested = o.output.empty() ? path : o.output;
   const ssdrag::detail::OutputTarget target = ssdrag::detail::output_target(requested);
   if (!target.refusal.empty()) {
-    throw ssdrag::InvalidArgument((o.output.empty() ? "" : "-o/--output: ") + requested + " " + target.refusal);
-  }
-  // In place (no -o, or -o naming the run file itself), a run file the user may not write is not replaced
-  // behind their back (the rename in a writable directory could).
-  std::error_code same_ec;
-  const bool in_place = o.output.empty() || std::filesystem::equivalent(target.path, path, same_ec);
-  if (in_place && ::access(target.path.c_str(), W_OK) != 0 && errno == EACCES) {
-    throw ssdrag::InvalidArgument(path + ": " + std::strerror(EACCES) +
-                                  ": averaging in place would replace it; give -o OUT.h5, or make it writable");
+    std::error_code same_ec;
+    const bool in_place = o.output.empty() || std::filesystem::equivalent(target.path, path, same_ec);
+    throw ssdrag::InvalidArgument((o.output.empty() ? "" : "-o/--output: ") + requested + " " + target.refusal +
+                                  (in_place && target.not_writable ? " (averaging in place: give -o OUT.h5)" : ""));
   }
   RecomputeReport rep;
   Config cfg = config_from_run_file(path);

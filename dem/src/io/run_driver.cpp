@@ -135,7 +135,8 @@ void check_output_paths(const std::string& requested, const RunPaths& paths, con
   for (const std::string& out : {paths.output, paths.xdmf, paths.partial}) {
     std::error_code ec;
     const fs::file_status st = fs::status(out, ec);
-    // a device, FIFO or socket: the final rename would replace it by the run file (-o /dev/null did)
+    // a device, FIFO or socket, or a file its user may not write: the final rename would replace it by the run
+    // file (-o /dev/null did)
     if (const ssdrag::detail::OutputTarget t = ssdrag::detail::output_target(out);
         !t.refusal.empty() && !fs::is_directory(st)) {
       const bool the_output = out == paths.output;  // named as given: "-o n.h5 leads to '/dev/null', ..."

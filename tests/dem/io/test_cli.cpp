@@ -44,6 +44,18 @@ Result run(const ScratchDir& dir, const std::string& args) {
   return r;
 }
 
+/// No root or no setpriv: the tests of files their user may not write are skipped (root may write anything).
+bool cannot_run_as_nobody() { return ::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0; }
+
+/// `run` as the unprivileged user nobody (setpriv; the log is written by the shell, as root).
+Result run_as_nobody(const ScratchDir& dir, const std::string& args) {
+  const std::string log = dir.file("nobody.txt");
+  const std::string cmd =
+      "setpriv --reuid=65534 --regid=65534 --clear-groups '" + exe + "' " + args + " > '" + log + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
+}
+
 /// The source tree (data/cases): SSDRAG_SOURCE_DIR if set, else the one this test was built from.
 std::string source_dir() {
   const char* env = std::getenv("SSDRAG_SOURCE_DIR");
@@ -178,13 +190,15 @@ TEST(Cli, OutputsThatAreNotFilesAreRefusedAndLinksWrittenThrough) {
   EXPECT_TRUE(fs::is_empty(dir.file("adir")));
 }
 
+const std::string not_writable = " is not writable: Permission denied: it would be replaced; make it writable or "
+                                 "choose another output";
+
 // A run file its user may not write is not replaced by averaging in place (the rename in a writable directory
-// could), and averaging it into -o works (the copy took its read-only permissions). Run as an unprivileged user
-// (root may write anything): skipped unless the test runs as root with setpriv to drop to nobody.
+// could): the general refusal (output_target) with average's hint; averaging it into -o works (the copy took
+// its read-only permissions), and -o naming another read-only file is refused without the hint. Run as an
+// unprivileged user (root may write anything): skipped unless the test runs as root with setpriv.
 TEST(Cli, AReadOnlyRunFileIsNotReplacedInPlaceAndAveragesIntoAnOutput) {
-  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
-    GTEST_SKIP() << "needs root and setpriv to run ssdrag-dem as an unprivileged user";
-  }
+  if (cannot_run_as_nobody()) GTEST_SKIP() << "needs root and setpriv to run ssdrag-dem as an unprivileged user";
   const ScratchDir dir;
   const std::string file = dir.write("ok.toml", example_case());
   ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("ro.h5") + "' --threads 1 -q").code, 0);
@@ -192,27 +206,66 @@ TEST(Cli, AReadOnlyRunFileIsNotReplacedInPlaceAndAveragesIntoAnOutput) {
   fs::permissions(dir.path(), fs::perms::all);  // the directory writable for nobody
   const std::string before = read_text(dir.file("ro.h5"));
   const std::string window = "--window 5e-4";
-  const auto run_as_nobody = [&](const std::string& args) {
-    const std::string log = dir.file("nobody.txt");
-    const std::string cmd = "setpriv --reuid=65534 --regid=65534 --clear-groups '" + exe + "' " + args + " > '" +
-                            log + "' 2>&1";
-    const int status = std::system(cmd.c_str());
-    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
-  };
-  const Result in_place = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window);
+  const Result in_place = run_as_nobody(dir, "average '" + dir.file("ro.h5") + "' " + window);
   EXPECT_EQ(in_place.code, 2) << in_place.output;
-  EXPECT_NE(in_place.output.find(dir.file("ro.h5") + ": Permission denied: averaging in place would replace it; "
-                                 "give -o OUT.h5, or make it writable"),
+  EXPECT_NE(in_place.output.find("ssdrag-dem: error: " + dir.file("ro.h5") + not_writable +
+                                 " (averaging in place: give -o OUT.h5)"),
             std::string::npos) << in_place.output;
   EXPECT_EQ(read_text(dir.file("ro.h5")), before);
   // -o naming the run file itself is in place too (it replaced the file)
-  const Result onto_itself = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("ro.h5") + "'");
+  const Result onto_itself =
+      run_as_nobody(dir, "average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("ro.h5") + "'");
   EXPECT_EQ(onto_itself.code, 2) << onto_itself.output;
-  EXPECT_NE(onto_itself.output.find("Permission denied: averaging in place"), std::string::npos) << onto_itself.output;
+  EXPECT_NE(onto_itself.output.find("-o/--output: " + dir.file("ro.h5") + not_writable +
+                                    " (averaging in place: give -o OUT.h5)"),
+            std::string::npos) << onto_itself.output;
   EXPECT_EQ(read_text(dir.file("ro.h5")), before);
-  const Result into = run_as_nobody("average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("w.h5") + "'");
+  const Result into = run_as_nobody(dir, "average '" + dir.file("ro.h5") + "' " + window + " -o '" + dir.file("w.h5") + "'");
   EXPECT_EQ(into.code, 0) << into.output;
   EXPECT_NE(into.output.find("2 windows of 2000 steps"), std::string::npos) << into.output;
+  // Another read-only file as -o: refused before the averaging, without the in-place hint.
+  fs::copy_file(dir.file("ro.h5"), dir.file("ro2.h5"));
+  const std::string other = read_text(dir.file("ro2.h5"));
+  const Result onto_other =
+      run_as_nobody(dir, "average '" + dir.file("w.h5") + "' " + window + " -o '" + dir.file("ro2.h5") + "'");
+  EXPECT_EQ(onto_other.code, 2) << onto_other.output;
+  EXPECT_NE(onto_other.output.find("ssdrag-dem: error: -o/--output: " + dir.file("ro2.h5") + not_writable + "\n"),
+            std::string::npos) << onto_other.output;
+  EXPECT_EQ(onto_other.output.find("windows of"), std::string::npos) << onto_other.output;
+  EXPECT_TRUE(read_text(dir.file("ro2.h5")) == other) << "it was replaced";
+}
+
+// `run -o` naming a file its user may not write is refused before the run (the final rename in a writable
+// directory replaced it), and so is a read-only file the run writes beside it (the XDMF file). As nobody, as
+// above.
+TEST(Cli, RunRefusesAnOutputItsUserMayNotWriteBeforeTheRun) {
+  if (cannot_run_as_nobody()) GTEST_SKIP() << "needs root and setpriv to run ssdrag-dem as an unprivileged user";
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  fs::permissions(dir.path(), fs::perms::all);  // the directory writable for nobody
+  const auto read_only = [&](const std::string& name) {
+    (void)dir.write(name, "the user's " + name);
+    fs::permissions(dir.file(name), fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  };
+  read_only("ro.h5");
+  const Result r = run_as_nobody(dir, "run '" + file + "' -o '" + dir.file("ro.h5") + "' --threads 1 -q");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("ssdrag-dem: error: -o/--output: " + dir.file("ro.h5") + not_writable), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(read_text(dir.file("ro.h5")) == "the user's ro.h5") << "it was replaced";
+  EXPECT_FALSE(fs::exists(dir.file("ro.h5.spool"))) << "refused before the run: no spool";
+  read_only("b.xmf");
+  const Result beside = run_as_nobody(dir, "run '" + file + "' -o '" + dir.file("b.h5") + "' --threads 1 -q");
+  EXPECT_EQ(beside.code, 2) << beside.output;
+  EXPECT_NE(beside.output.find("-o/--output: " + dir.file("b.xmf") + not_writable + " (a file the run writes beside " +
+                               dir.file("b.h5") + ")"),
+            std::string::npos) << beside.output;
+  EXPECT_TRUE(read_text(dir.file("b.xmf")) == "the user's b.xmf") << "it was replaced";
+  EXPECT_FALSE(fs::exists(dir.file("b.h5")));
+  EXPECT_FALSE(fs::exists(dir.file("b.h5.spool")));
+  // A new run file there is written as before.
+  const Result ok = run_as_nobody(dir, "run '" + file + "' -o '" + dir.file("c.h5") + "' --threads 1 -q");
+  EXPECT_EQ(ok.code, 0) << ok.output;
 }
 
 TEST(Cli, ResumingAfterTheCaseChangedIsAUsageError) {

@@ -19,10 +19,13 @@ namespace ssdrag::detail {
 /// would replace a symbolic link by a file and a device (/dev/null) or FIFO by a regular file. So an existing
 /// link is followed to its end (the new file takes the target's place and the link keeps pointing at it; a
 /// dangling link's target is created); a path that is, or leads to, anything but a regular file or nothing is
-/// refused: `refusal` then says why ("is a character device, not a file"), else it is empty.
+/// refused: `refusal` then says why ("is a character device, not a file"), else it is empty. So is an existing
+/// file its user may not write (access(W_OK) fails with EACCES): the rename in a writable directory would
+/// replace it all the same ("is not writable: Permission denied: it would be replaced; ...").
 struct OutputTarget {
   std::filesystem::path path;  ///< where to write (`path` itself unless it is a link)
   std::string refusal;         ///< why not, or empty
+  bool not_writable = false;   ///< the refusal is the one of a file its user may not write (callers add hints)
 };
 [[nodiscard]] OutputTarget output_target(const std::filesystem::path& path);
 
@@ -32,7 +35,8 @@ struct OutputTarget {
 /// fsync'ed and renamed over `path`; the directory is then fsync'ed (best effort) to make the rename durable.
 /// After a successful write, temporaries of `path` left by writers that died mid-write (PATH.tmp.PID of a
 /// process that no longer exists on this machine) are removed; a live one's is kept. A link at `path` is
-/// written through, and a device, FIFO, socket or directory there is refused (output_target).
+/// written through, and a device, FIFO, socket or directory there, or a file its user may not write, is refused
+/// (output_target).
 /// \param what  what the file is, for the message ("model file", "file")
 /// \return empty on success; otherwise why it failed, naming `path`, the step, the temporary and the OS reason
 ///         (strerror), e.g. "cannot write model file 'm.toml': cannot create the temporary file
