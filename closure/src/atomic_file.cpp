@@ -22,6 +22,11 @@ std::string quoted(const std::filesystem::path& p) {
   return s;
 }
 
+/// "cannot write WHAT 'PATH': ", the start of every failure's message.
+std::string cannot_write(std::string_view what, const std::filesystem::path& requested) {
+  return "cannot write " + std::string(what) + " " + quoted(requested) + ": ";
+}
+
 /// Removes what a writer of `path` that died mid-write left beside it: PATH.tmp.PID of a process that no longer
 /// exists on this machine (kill(PID, 0) fails with ESRCH). Best effort, after a successful write only; a live
 /// writer's temporary (another process writing the same path) is left alone -- on this machine: a writer of the
@@ -104,9 +109,19 @@ void sync_directory_of(const std::filesystem::path& path) {
   ::close(fd);
 }
 
+std::string rename_into_place_or_say_why(const std::filesystem::path& tmp, const std::filesystem::path& path,
+                                        const std::filesystem::path& requested, std::string_view what) {
+  if (std::rename(tmp.c_str(), path.c_str()) == 0) return {};
+  const int err = errno;  // before the removal and the message can change it
+  std::error_code ignored;
+  std::filesystem::remove(tmp, ignored);
+  return cannot_write(what, requested) + "renaming the temporary file " + quoted(tmp) + " onto " + quoted(path) +
+         ": " + std::strerror(err);
+}
+
 std::string write_file_atomically_or_say_why(const std::filesystem::path& requested,
                                              std::span<const std::byte> bytes, std::string_view what) {
-  const std::string failed = "cannot write " + std::string(what) + " " + quoted(requested) + ": ";
+  const std::string failed = cannot_write(what, requested);
   const OutputTarget target = output_target(requested);
   if (!target.refusal.empty()) return failed + "it " + target.refusal;
   const std::filesystem::path& path = target.path;
@@ -142,10 +157,7 @@ std::string write_file_atomically_or_say_why(const std::filesystem::path& reques
     const int err = errno;
     return give_up("closing the temporary file", err, false);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    return give_up("renaming into place the temporary file", err, false);
-  }
+  if (std::string why = rename_into_place_or_say_why(tmp, path, requested, what); !why.empty()) return why;
   sync_directory_of(path);
   remove_dead_writers_temporaries(path);
   return {};

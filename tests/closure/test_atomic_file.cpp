@@ -200,6 +200,28 @@ TEST(AtomicFile, AFileItsUserMayNotWriteIsRefusedAndLeftAsItWas) {
   }
 }
 
+// The final rename failing - here onto a non-empty directory that took the file's place after output_target's
+// check, as another process may make one - removes the temporary and names the file as given, the temporary,
+// where it was to go and the system's reason; what is there is left as it was.
+TEST(AtomicFile, AFailedRenameRemovesTheTemporaryAndNamesTheTarget) {
+  const ScratchDir dir("rename");
+  const fs::path target = dir.path / "f.txt", tmp = dir.path / "f.txt.tmp.12345";
+  fs::create_directories(target / "inside");
+  std::ofstream(tmp) << "whole";
+  EXPECT_EQ(rename_into_place_or_say_why(tmp, target, dir.path / "link.txt", "model file"),
+            "cannot write model file '" + (dir.path / "link.txt").string() + "': renaming the temporary file '" +
+                tmp.string() + "' onto '" + target.string() + "': " + std::strerror(EISDIR));
+  EXPECT_EQ(entries_of(dir.path), std::vector<std::string>{"f.txt"}) << "no temporary is left";
+  EXPECT_TRUE(fs::is_directory(target / "inside"));
+  // The same step onto a file: the temporary takes its place.
+  const fs::path file = dir.path / "g.txt";
+  std::ofstream(file) << "old";
+  std::ofstream(dir.path / "g.txt.tmp.12345") << "new";
+  EXPECT_EQ(rename_into_place_or_say_why(dir.path / "g.txt.tmp.12345", file, file), "");
+  EXPECT_EQ(slurp(file), "new");
+  EXPECT_EQ(entries_of(dir.path), (std::vector<std::string>{"f.txt", "g.txt"}));
+}
+
 TEST(AtomicFile, FailuresNameTheFileAndTheSystemsReasonInTheCallersType) {
   const ScratchDir dir("fails");
   std::ofstream(dir.path / "file") << "x";

@@ -45,6 +45,15 @@ struct OutputTarget {
                                                            std::span<const std::byte> bytes,
                                                            std::string_view what = "file");
 
+/// The last step of write_file_atomically_or_say_why, on its own so that its failure can be tested: renames the
+/// written temporary `tmp` over `path` (output_target(requested).path). On failure the temporary is removed and
+/// the reason returned, naming `requested`, the temporary, `path` and the OS reason, e.g. "cannot write file
+/// 'f.txt': renaming the temporary file 'f.txt.tmp.42' onto 'f.txt': Is a directory"; empty on success.
+[[nodiscard]] std::string rename_into_place_or_say_why(const std::filesystem::path& tmp,
+                                                       const std::filesystem::path& path,
+                                                       const std::filesystem::path& requested,
+                                                       std::string_view what = "file");
+
 /// fsync of the directory holding `path`, which makes a rename into it durable (best effort: silent where a
 /// file system does not allow opening directories).
 void sync_directory_of(const std::filesystem::path& path);
