@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
                                               : av::SampleSource::automatic;
       ro.output = avg_out;
       ro.refuse_fallback_without_omega = true;  // an error, not a table of NaN with exit 0
+      ro.named_as_flags = true;
       const av::RecomputeReport rep = av::recompute_from_run_file(avg_path, ro);
       const av::Results& r = rep.results;
       std::printf("%s: %zu windows of %llu steps, %llu CV samples from %s\n", avg_out.empty() ? avg_path.c_str() : avg_out.c_str(),

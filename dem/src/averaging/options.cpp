@@ -93,11 +93,12 @@ std::string window_longer_than_run(const Config& c, const std::string& value, co
          " s): no window would be complete; choose " + change + " in (0, " + run_s + "] s";
 }
 
-std::string sample_every_longer_than_window(const Config& c, const std::string& every, const std::string& window) {
+std::string sample_every_longer_than_window(const Config& c, const std::string& every, const std::string& window,
+                                            const std::string& allowed) {
   const std::string n = std::to_string(c.window_steps());
   return every + " = " + std::to_string(c.options.sample_every) + " steps is larger than one window (" + window +
-         " = " + num(c.options.window_s) + " s = " + n + " steps): windows would hold no CV sample (omega NaN); "
-         "allowed range [1, " + n + "] steps";
+         " = " + num(c.options.window_s) + " s = " + n + " steps): windows would hold no CV sample (omega NaN); " +
+         (allowed.empty() ? "allowed range [1, " + n + "] steps" : allowed);
 }
 
 void validate(const Config& c) {

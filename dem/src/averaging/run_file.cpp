@@ -296,6 +296,18 @@ std::string text(double v) {
   return s.str();
 }
 
+/// How a recomputation's messages name its options: as `ssdrag-dem average`'s flags, or as RecomputeOptions'
+/// members for a caller in code (who has no --window to give).
+struct OptionNames {
+  std::string window, sample_every, snapshots;
+};
+
+OptionNames option_names(bool flags) {
+  if (flags) return {"--window", "--sample-every", "--source snapshots"};
+  return {"RecomputeOptions::window_s", "RecomputeOptions::sample_every",
+          "RecomputeOptions::source = SampleSource::snapshots"};
+}
+
 /// "1,1.25,1.5": `list` without its spaces, as --edges takes it.
 std::string as_option(std::string list) {
   list.erase(std::remove(list.begin(), list.end(), ' '), list.end());
@@ -460,8 +472,10 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
     }
   }
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
+  const OptionNames names = option_names(o.named_as_flags);
   validate(cfg);
-  const std::string window_name = o.window_s ? "--window" : "the run's averaging.window";
+  // Without a window asked for, the run file's own window (its case's averaging.window) is the one refused.
+  const std::string window_name = o.window_s ? names.window : "the run's averaging.window";
   if (cfg.options.window_s < cfg.time_step_s * (1.0 - 1e-9)) {  // would be rounded up to one-step windows
     throw ssdrag::InvalidArgument("averaging: " + window_name + " = " + text(cfg.options.window_s) +
                                   " s is shorter than one time step of the run in " + path + " (" +
@@ -469,16 +483,25 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
                                   " s (windows are whole time steps)");
   }
   if (cfg.window_count() == 0) {  // nothing to average: an error, not a file of NaN
-    // Without --window the run file's own window (its case's averaging.window) is the one too long.
-    const std::string value = o.window_s ? "--window" : "the run's averaging.window";
-    throw ssdrag::InvalidArgument("averaging: " + window_longer_than_run(cfg, value, " in " + path, "--window"));
+    throw ssdrag::InvalidArgument("averaging: " + window_longer_than_run(cfg, window_name, " in " + path, names.window));
   }
   const std::vector<double> edges = cfg.edges_m();
   RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source);
+  // Stored CV samples can be thinned, not made: a multiple of their interval, at most one window apart.
+  const auto allowed_every = [&] {
+    const std::string k = std::to_string(stored_every), n = std::to_string(cfg.window_steps());
+    if (stored_every <= cfg.window_steps()) {
+      return "allowed range [1, " + n + "] steps, a multiple of the stored interval " + k;
+    }
+    return "no multiple of the stored interval " + k + " steps fits in one window (" + n + " steps): choose " +
+           names.window + " >= " + k + " steps (" + text(static_cast<double>(stored_every) * cfg.time_step_s) +
+           " s), or " + names.snapshots;
+  };
   if (rep.source == "cv_samples" && o.sample_every && *o.sample_every != stored_every) {
     if (*o.sample_every % stored_every != 0) {
-      throw ssdrag::InvalidArgument("averaging: sample_every = " + std::to_string(*o.sample_every) +
-                                    " must be a multiple of the stored sample interval " + std::to_string(stored_every));
+      throw ssdrag::InvalidArgument("averaging: " + names.sample_every + " = " + std::to_string(*o.sample_every) +
+                                    " steps is not a multiple of the stored interval " + std::to_string(stored_every) +
+                                    " steps of /cv_samples: " + allowed_every());
     }
     RawSeries thin;
     thin.force = raw.force;
@@ -494,7 +517,8 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   if (rep.source == "cv_samples" && cfg.options.sample_every > cfg.window_steps()) {
     throw ssdrag::InvalidArgument(
         "averaging: " + sample_every_longer_than_window(
-                            cfg, o.sample_every ? "--sample-every" : "the run's averaging.sample_every", window_name));
+                            cfg, o.sample_every ? names.sample_every : "the run's averaging.sample_every", window_name,
+                            allowed_every()));
   }
   // The automatic choice fell back to the snapshots because /cv_samples holds other edges.
   const bool fell_back = rep.source == "snapshots" && o.source == SampleSource::automatic && stored_edges &&

@@ -11,6 +11,7 @@
 
 #include "dem/averaging/run_file.hpp"
 #include "dem/case/case_error.hpp"
+#include "ssdrag/error.hpp"
 #include "synthetic_file.hpp"
 
 namespace av = ssdrag::dem::averaging;
@@ -92,6 +93,54 @@ TEST(RunFile, RecomputeFromSamplesReproducesTheOnTheFlyResult) {
   EXPECT_EQ(rep3.results.samples[3], 5u);
   o.sample_every = 150;
   EXPECT_THROW((void)av::recompute_from_run_file(path, o), ssdrag::InvalidArgument);
+  fs::remove(path);
+}
+
+namespace {
+
+/// The message of the InvalidArgument recompute_from_run_file throws, or "(none)".
+std::string refusal(const std::string& path, const av::RecomputeOptions& o) {
+  try {
+    (void)av::recompute_from_run_file(path, o);
+  } catch (const ssdrag::InvalidArgument& e) {
+    return e.what();
+  }
+  return "(none)";
+}
+
+}  // namespace
+
+// Called from code, the refusals name the options as RecomputeOptions' members, not as ssdrag-dem average's flags
+// (a caller in code has no --window to give); with named_as_flags, as the flags. Samples can only be thinned:
+// sample_every is said to be a multiple of the stored interval in the allowed range.
+TEST(RunFile, RecomputeRefusalsNameTheOptionsAsTheCallerGaveThem) {
+  const std::string path = temp_path("names.h5");
+  (void)sy::write_run_file(path);
+  av::RecomputeOptions o;
+  o.window_s = 1.0;
+  const std::string too_long = refusal(path, o);
+  EXPECT_EQ(too_long, "averaging: RecomputeOptions::window_s = 1 s (1000000 steps) is longer than the run in " + path +
+                          " (10000 steps = 0.01 s): no window would be complete; choose RecomputeOptions::window_s in "
+                          "(0, 0.01] s");
+  o.named_as_flags = true;
+  EXPECT_EQ(refusal(path, o), "averaging: --window = 1 s (1000000 steps) is longer than the run in " + path +
+                                  " (10000 steps = 0.01 s): no window would be complete; choose --window in (0, 0.01] s");
+  o = {};
+  o.sample_every = 150;
+  EXPECT_EQ(refusal(path, o), "averaging: RecomputeOptions::sample_every = 150 steps is not a multiple of the stored "
+                              "interval 100 steps of /cv_samples: allowed range [1, 1000] steps, a multiple of the "
+                              "stored interval 100");
+  o.sample_every = 2000;
+  EXPECT_EQ(refusal(path, o), "averaging: RecomputeOptions::sample_every = 2000 steps is larger than one window (the "
+                              "run's averaging.window = 0.001 s = 1000 steps): windows would hold no CV sample (omega "
+                              "NaN); allowed range [1, 1000] steps, a multiple of the stored interval 100");
+  o = {};
+  o.window_s = 5e-5;  // 50 steps: shorter than the stored interval
+  EXPECT_EQ(refusal(path, o), "averaging: the run's averaging.sample_every = 100 steps is larger than one window "
+                              "(RecomputeOptions::window_s = 5e-05 s = 50 steps): windows would hold no CV sample "
+                              "(omega NaN); no multiple of the stored interval 100 steps fits in one window (50 "
+                              "steps): choose RecomputeOptions::window_s >= 100 steps (0.0001 s), or "
+                              "RecomputeOptions::source = SampleSource::snapshots");
   fs::remove(path);
 }
 

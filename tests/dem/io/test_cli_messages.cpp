@@ -244,6 +244,37 @@ TEST(CliMessages, AverageNamesTheStoredAndTheAskedEdgesAndRefusesAllNaN) {
       << e.err;
 }
 
+// average's --sample-every is refused with its range and that it must be a multiple of the stored interval (the
+// stored samples can be thinned, not made).
+TEST(CliMessages, AverageRefusesSampleEveryWithItsRangeAndTheStoredInterval) {
+  const ScratchDir dir;
+  const std::string file = dir.write("ok.toml", example_case());
+  ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("a.h5") + "' --threads 1 -q").code, 0);
+  const auto refusal = [&](const std::string& args) {
+    const Result r = run(dir, "average '" + dir.file("a.h5") + "' " + args + " -o '" + dir.file("o.h5") + "'");
+    EXPECT_EQ(r.code, 2) << args << ": " << r.both();
+    EXPECT_FALSE(fs::exists(dir.file("o.h5"))) << args;
+    return r.err;
+  };
+  // stored every 100 steps; windows of 1000 steps
+  EXPECT_EQ(refusal("--sample-every 150"),
+            "ssdrag-dem: error: averaging: --sample-every = 150 steps is not a multiple of the stored interval 100 "
+            "steps of /cv_samples: allowed range [1, 1000] steps, a multiple of the stored interval 100\n");
+  EXPECT_NE(refusal("--window 2.5e-5 --sample-every 200")
+                .find("--sample-every = 200 steps is larger than one window (--window = 2.5e-05 s = 100 steps): "
+                      "windows would hold no CV sample (omega NaN); allowed range [1, 100] steps, a multiple of the "
+                      "stored interval 100\n"),
+            std::string::npos);
+  // a window shorter than the stored interval: no --sample-every would do
+  EXPECT_NE(refusal("--window 1.25e-5")
+                .find("the run's averaging.sample_every = 100 steps is larger than one window (--window = 1.25e-05 s "
+                      "= 50 steps): windows would hold no CV sample (omega NaN); no multiple of the stored interval "
+                      "100 steps fits in one window (50 steps): choose --window >= 100 steps (2.5e-05 s), or "
+                      "--source snapshots\n"),
+            std::string::npos);
+  EXPECT_EQ(run(dir, "average '" + dir.file("a.h5") + "' --sample-every 200 -o '" + dir.file("o.h5") + "'").code, 0);
+}
+
 TEST(CliMessages, CheckNotesTheCvsWiderThanTheStream) {
   const ScratchDir dir;
   // d_s + d_b = 3 mm; the stream is 3 mm wide: every edge is above 0.9 x 3 mm, the limit of the shipped fit specs.

@@ -81,9 +81,12 @@ void validate(const Config& c);
 
 /// \brief The refusal of CV samples further apart than one window (c.options.sample_every > c.window_steps()),
 /// in one wording for a case file and `ssdrag-dem average`: "<every> = K steps is larger than one window
-/// (<window> = W s = N steps): windows would hold no CV sample (omega NaN); allowed range [1, N]".
+/// (<window> = W s = N steps): windows would hold no CV sample (omega NaN); <allowed>".
+/// \param allowed  what may be given instead; empty: "allowed range [1, N] steps" (a recomputation from stored
+///                 samples adds that they can only be thinned)
 [[nodiscard]] std::string sample_every_longer_than_window(const Config& c, const std::string& every,
-                                                          const std::string& window);
+                                                          const std::string& window, const std::string& allowed = "");
+
 
 /// Reads the `[averaging]` keys (window, edges, sample_every, normalization, steady_tolerance, steady_trim,
 /// block_min) from case-file text; absent keys keep their defaults. CaseError naming `file` and the key on a

@@ -41,6 +41,9 @@ struct RecomputeOptions {
   /// to the snapshots because /cv_samples holds other edges, and in which no CV has a finite steady-mean
   /// omega: `ssdrag-dem average` sets it, so that such a run is not reported as all NaN with exit 0.
   bool refuse_fallback_without_omega = false;
+  /// Name the options in messages as `ssdrag-dem average`'s flags (--window, --edges, --sample-every, --source),
+  /// which it sets; else as these members (RecomputeOptions::window_s, ...), for a caller in code.
+  bool named_as_flags = false;
   /// Write the result to this file (a copy of the run file with the new averaging) instead of in place.
   std::string output;
 };
