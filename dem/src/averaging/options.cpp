@@ -101,6 +101,14 @@ std::string sample_every_longer_than_window(const Config& c, const std::string& 
          (allowed.empty() ? "allowed range [1, " + n + "] steps" : allowed);
 }
 
+std::string smallest_edge_smaller_than_big(const Config& c, const std::string& edges) {
+  const double unit = c.mixture.d_s_m + c.mixture.d_b_m, first = c.options.edges.front();
+  return edges + ": the smallest edge " + num(first) + " (x (d_s + d_b) = " + num(first * unit) +
+         " m) is smaller than the big particle (d_b = " + num(c.mixture.d_b_m) + " m): allowed range for the "
+         "smallest edge >= d_b / (d_s + d_b) = " + num(c.mixture.d_b_m / unit) + " (x (d_s + d_b) = " +
+         num(c.mixture.d_b_m) + " m = d_b; the smallest CV must contain the big particle; the paper starts at 1)";
+}
+
 void validate(const Config& c) {
   validate(c.options);
   ssdrag::validate(c.mixture);
@@ -226,12 +234,8 @@ std::optional<Config> config_from_case(const CaseSpec& c, bool even_without_sect
   if (!cfg.options.edges.empty() && cfg.options.edges.front() * unit < cfg.mixture.d_b_m) {
     std::string list;
     for (const double e : cfg.options.edges) list += (list.empty() ? "" : ", ") + num(e);
-    throw CaseError(at_line(c.file, c.averaging ? c.averaging->edges_line : 0) + "averaging.edges = [" + list +
-                    "]: the smallest edge " + num(cfg.options.edges.front()) + " (x (d_s + d_b) = " +
-                    num(cfg.options.edges.front() * unit) + " m) is smaller than the big particle (d_b = " +
-                    num(cfg.mixture.d_b_m) + " m): allowed range for the smallest edge >= d_b / (d_s + d_b) = " +
-                    num(cfg.mixture.d_b_m / unit) + " (the smallest CV must contain the big particle; the paper "
-                    "starts at 1)");
+    throw CaseError(at_line(c.file, c.averaging ? c.averaging->edges_line : 0) +
+                    smallest_edge_smaller_than_big(cfg, "averaging.edges = [" + list + "]"));
   }
   validate(cfg);
   return cfg;

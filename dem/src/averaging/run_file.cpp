@@ -21,6 +21,7 @@
 #include "dem/case/case_spec.hpp"
 #include "../io/h5.hpp"
 #include "ssdrag/detail/atomic_file.hpp"
+#include "ssdrag/detail/number_text.hpp"
 #include "ssdrag/error.hpp"
 
 namespace ssdrag::dem::averaging {
@@ -299,13 +300,35 @@ std::string text(double v) {
 /// How a recomputation's messages name its options: as `ssdrag-dem average`'s flags, or as RecomputeOptions'
 /// members for a caller in code (who has no --window to give).
 struct OptionNames {
-  std::string window, sample_every, snapshots;
+  std::string window, edges, sample_every, snapshots;
 };
 
 OptionNames option_names(bool flags) {
-  if (flags) return {"--window", "--sample-every", "--source snapshots"};
-  return {"RecomputeOptions::window_s", "RecomputeOptions::sample_every",
+  if (flags) return {"--window", "--edges", "--sample-every", "--source snapshots"};
+  return {"RecomputeOptions::window_s", "RecomputeOptions::edges", "RecomputeOptions::sample_every",
           "RecomputeOptions::source = SampleSource::snapshots"};
+}
+
+/// The CV edges given to a recomputation (units of d_s + d_b) refused in the case file's wording
+/// (options_from_case_text, config_from_case), named and shown as the caller typed them: "--edges = 0.5,1" or
+/// "RecomputeOptions::edges = [0.5, 1]" (validate() would say it in metres, or with a 0-based index).
+void check_edges_asked_for(const Config& cfg, const std::string& name, bool flags) {
+  const std::vector<double>& edges = cfg.options.edges;
+  std::string typed;
+  for (const double e : edges) typed += (typed.empty() ? "" : flags ? "," : ", ") + ssdrag::detail::shortest_g(e);
+  const std::string where = name + " = " + (flags ? typed : "[" + typed + "]");
+  const auto refuse = [](const std::string& why) { throw ssdrag::InvalidArgument("averaging: " + why); };
+  if (edges.empty()) refuse(where + ": expected at least one edge > 0 (units of d_s + d_b)");
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (!(edges[i] > 0.0) || !std::isfinite(edges[i])) {
+      refuse(where + ": the edge " + ssdrag::detail::shortest_g(edges[i]) +
+             " is outside the allowed range (0, inf) (units of d_s + d_b)");
+    }
+    if (i > 0 && !(edges[i] > edges[i - 1])) refuse(where + ": must be strictly increasing");
+  }
+  if (edges.front() * (cfg.mixture.d_s_m + cfg.mixture.d_b_m) < cfg.mixture.d_b_m) {
+    refuse(smallest_edge_smaller_than_big(cfg, where));
+  }
 }
 
 /// "1,1.25,1.5": `list` without its spaces, as --edges takes it.
@@ -473,6 +496,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
   }
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
   const OptionNames names = option_names(o.named_as_flags);
+  if (o.edges) check_edges_asked_for(cfg, names.edges, o.named_as_flags);
   validate(cfg);
   // Without a window asked for, the run file's own window (its case's averaging.window) is the one refused.
   const std::string window_name = o.window_s ? names.window : "the run's averaging.window";

@@ -141,6 +141,13 @@ TEST(RunFile, RecomputeRefusalsNameTheOptionsAsTheCallerGaveThem) {
                               "(omega NaN); no multiple of the stored interval 100 steps fits in one window (50 "
                               "steps): choose RecomputeOptions::window_s >= 100 steps (0.0001 s), or "
                               "RecomputeOptions::source = SampleSource::snapshots");
+  o = {};
+  o.edges = std::vector<double>{0.5, 1.0};
+  EXPECT_NE(refusal(path, o).find("averaging: RecomputeOptions::edges = [0.5, 1]: the smallest edge 0.5"),
+            std::string::npos) << refusal(path, o);
+  o.edges = std::vector<double>{1.0, -2.0};
+  EXPECT_EQ(refusal(path, o), "averaging: RecomputeOptions::edges = [1, -2]: the edge -2 is outside the allowed range "
+                              "(0, inf) (units of d_s + d_b)");
   fs::remove(path);
 }
 

@@ -117,7 +117,8 @@ TEST(CliMessages, AveragingKeyErrorsNameFileLineKeyValueAndRange) {
        "averaging.steady_tolerance = 'x': expected a number in (0, inf)"},
       {"edges.toml", replace(ok, "edges = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0]", "edges = [0.5, 1.0]"), "edges = [0.5",
        "averaging.edges = [0.5, 1]: the smallest edge 0.5 (x (d_s + d_b) = 0.0015 m) is smaller than the big "
-       "particle (d_b = 0.0025 m): allowed range for the smallest edge >= d_b / (d_s + d_b) = 0.8333333333"},
+       "particle (d_b = 0.0025 m): allowed range for the smallest edge >= d_b / (d_s + d_b) = 0.8333333333 "
+       "(x (d_s + d_b) = 0.0025 m = d_b;"},
   };
   for (const Bad& b : bad) {
     SCOPED_TRACE(b.name);
@@ -244,9 +245,10 @@ TEST(CliMessages, AverageNamesTheStoredAndTheAskedEdgesAndRefusesAllNaN) {
       << e.err;
 }
 
-// average's --sample-every is refused with its range and that it must be a multiple of the stored interval (the
-// stored samples can be thinned, not made).
-TEST(CliMessages, AverageRefusesSampleEveryWithItsRangeAndTheStoredInterval) {
+// average's --edges are typed in units of d_s + d_b (its help, dem/README.md): refused in that unit and the
+// case file's wording, the range in both units; --sample-every is refused with its range and that it must be a
+// multiple of the stored interval (the stored samples can be thinned, not made).
+TEST(CliMessages, AverageRefusesEdgesInTheirUnitAndSampleEveryWithItsInterval) {
   const ScratchDir dir;
   const std::string file = dir.write("ok.toml", example_case());
   ASSERT_EQ(run(dir, "run '" + file + "' -o '" + dir.file("a.h5") + "' --threads 1 -q").code, 0);
@@ -256,6 +258,15 @@ TEST(CliMessages, AverageRefusesSampleEveryWithItsRangeAndTheStoredInterval) {
     EXPECT_FALSE(fs::exists(dir.file("o.h5"))) << args;
     return r.err;
   };
+  // d_s + d_b = 3 mm, d_b = 2.5 mm
+  EXPECT_EQ(refusal("--edges 0.5,1"),
+            "ssdrag-dem: error: averaging: --edges = 0.5,1: the smallest edge 0.5 (x (d_s + d_b) = 0.0015 m) is "
+            "smaller than the big particle (d_b = 0.0025 m): allowed range for the smallest edge >= d_b / (d_s + d_b) "
+            "= 0.8333333333 (x (d_s + d_b) = 0.0025 m = d_b; the smallest CV must contain the big particle; the paper "
+            "starts at 1)\n");
+  EXPECT_EQ(refusal("--edges=-1,1"), "ssdrag-dem: error: averaging: --edges = -1,1: the edge -1 is outside the allowed "
+                                     "range (0, inf) (units of d_s + d_b)\n");
+  EXPECT_EQ(refusal("--edges 1,1"), "ssdrag-dem: error: averaging: --edges = 1,1: must be strictly increasing\n");
   // stored every 100 steps; windows of 1000 steps
   EXPECT_EQ(refusal("--sample-every 150"),
             "ssdrag-dem: error: averaging: --sample-every = 150 steps is not a multiple of the stored interval 100 "

@@ -87,6 +87,13 @@ void validate(const Config& c);
 [[nodiscard]] std::string sample_every_longer_than_window(const Config& c, const std::string& every,
                                                           const std::string& window, const std::string& allowed = "");
 
+/// \brief The refusal of a smallest CV edge that does not contain the big particle (c.edges_m().front() < d_b),
+/// in one wording for a case file's `averaging.edges` and `ssdrag-dem average --edges`, in the unit they are
+/// typed in (d_s + d_b) and in metres: "<edges> = <as typed>: the smallest edge 0.5 (x (d_s + d_b) = 0.0015 m)
+/// is smaller than the big particle (d_b = 0.0025 m): allowed range for the smallest edge >= d_b / (d_s + d_b) =
+/// 0.8333333333 (x (d_s + d_b) = 0.0025 m = d_b; ...)".
+/// \param edges  the key or option and its value as typed ("averaging.edges = [0.5, 1]", "--edges = 0.5,1")
+[[nodiscard]] std::string smallest_edge_smaller_than_big(const Config& c, const std::string& edges);
 
 /// Reads the `[averaging]` keys (window, edges, sample_every, normalization, steady_tolerance, steady_trim,
 /// block_min) from case-file text; absent keys keep their defaults. CaseError naming `file` and the key on a
