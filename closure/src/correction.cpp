@@ -149,8 +149,9 @@ CorrectionModel::CorrectionModel(const CorrectionForm& form, std::vector<double>
         if (v >= iv[0] && v <= iv[1]) return;
         std::ostringstream msg;
         msg.precision(15);
-        msg << "coverage: " << name << "[" << j << "] = " << v << " lies outside the validity box's " << box_name
-            << " = [" << iv[0] << ", " << iv[1] << "]";
+        // counted from 1, as Coverage::validate and the model-file messages count entries
+        msg << "coverage: " << name << " entry " << j + 1 << " of " << c.delta_star.size() << " = " << v
+            << " lies outside the validity box's " << box_name << " = [" << iv[0] << ", " << iv[1] << "]";
         throw InvalidArgument(msg.str());
       };
       outside("delta_star", c.delta_star[j], box_.delta_star, "delta_star");

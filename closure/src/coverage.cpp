@@ -17,10 +17,12 @@ constexpr double kSameDeltaStar = 1e-9;  ///< relative: CV edges that differ onl
 
 [[noreturn]] void reject(const std::string& what) { throw InvalidArgument("coverage: " + what); }
 
-std::string entry(const char* array, std::size_t k, double v) {
+/// "alpha_s_min entry 2 of 3 = 0.2" for index k (from 0) of n: counted from 1 with the list's length, as the
+/// model-file messages count entries ("entry 3 of 5").
+std::string entry(const char* array, std::size_t k, std::size_t n, double v) {
   std::ostringstream s;
   s.precision(15);
-  s << array << "[" << k << "] = " << v;
+  s << array << " entry " << k + 1 << " of " << n << " = " << v;
   return s.str();
 }
 
@@ -32,8 +34,8 @@ Coverage Coverage::of_points(std::span<const CorrectionPoint> points) {
     const CorrectionPoint& p = points[i];
     if (!std::isfinite(p.delta_star) || !std::isfinite(p.ratio) || !std::isfinite(p.alpha_s)) {
       std::ostringstream msg;
-      msg << "point " << i << " is not finite (delta_star = " << p.delta_star << ", ratio = " << p.ratio
-          << ", alpha_s = " << p.alpha_s << ")";
+      msg << "point " << i + 1 << " of " << points.size() << " is not finite (delta_star = " << p.delta_star
+          << ", ratio = " << p.ratio << ", alpha_s = " << p.alpha_s << ")";
       reject(msg.str());
     }
   }
@@ -82,16 +84,16 @@ void Coverage::validate() const {
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (!(delta_star[k] > 0.0 && std::isfinite(delta_star[k])))
-      reject(entry("delta_star", k, delta_star[k]) + " must be finite and > 0");
+      reject(entry("delta_star", k, n, delta_star[k]) + " must be finite and > 0");
     if (k > 0 && !(delta_star[k] > delta_star[k - 1]))
-      reject(entry("delta_star", k, delta_star[k]) + " must be greater than the node before it (strictly ascending)");
+      reject(entry("delta_star", k, n, delta_star[k]) + " must be greater than the node before it (strictly ascending)");
     for (const auto& [name, v] : ranges) {
-      if (!std::isfinite((*v)[k])) reject(entry(name, k, (*v)[k]) + " is not finite");
+      if (!std::isfinite((*v)[k])) reject(entry(name, k, n, (*v)[k]) + " is not finite");
     }
     if (!(alpha_s_min[k] <= alpha_s_max[k]))
-      reject(entry("alpha_s_min", k, alpha_s_min[k]) + " exceeds " + entry("alpha_s_max", k, alpha_s_max[k]));
+      reject(entry("alpha_s_min", k, n, alpha_s_min[k]) + " exceeds " + entry("alpha_s_max", k, n, alpha_s_max[k]));
     if (!(ratio_min[k] <= ratio_max[k]))
-      reject(entry("ratio_min", k, ratio_min[k]) + " exceeds " + entry("ratio_max", k, ratio_max[k]));
+      reject(entry("ratio_min", k, n, ratio_min[k]) + " exceeds " + entry("ratio_max", k, n, ratio_max[k]));
   }
 }
 

@@ -74,6 +74,9 @@ TEST(Coverage, OfPointsRejectsNoPointsAndNonFinitePoints) {
   EXPECT_THROW((void)Coverage::of_points({}), InvalidArgument);
   const std::vector<CorrectionPoint> bad = {{1.0, 5.0, 0.1}, {NAN, 5.0, 0.1}};
   EXPECT_THROW((void)Coverage::of_points(bad), InvalidArgument);
+  // counted from 1, as the model-file messages count entries
+  expect_error<InvalidArgument>([&] { (void)Coverage::of_points(bad); },
+                                {"coverage: point 2 of 2 is not finite (delta_star = nan, ratio = 5, alpha_s = 0.1)"});
 }
 
 TEST(Coverage, CoversNodesInclusivelyAndNothingBeyondThem) {
@@ -144,19 +147,19 @@ TEST(Coverage, ValidateNamesTheBadArrayAndEntry) {
   expect_invalid(c, "ratio_max has 1 entries, delta_star 2");
   c = two_nodes();
   c.delta_star = {2.0, 2.0};
-  expect_invalid(c, "delta_star[1] = 2 must be greater than the node before it");
+  expect_invalid(c, "coverage: delta_star entry 2 of 2 = 2 must be greater than the node before it (strictly ascending)");
   c = two_nodes();
   c.delta_star[0] = 0.0;
-  expect_invalid(c, "delta_star[0] = 0 must be finite and > 0");
+  expect_invalid(c, "coverage: delta_star entry 1 of 2 = 0 must be finite and > 0");
   c = two_nodes();
   c.alpha_s_min[1] = 0.2;
-  expect_invalid(c, "alpha_s_min[1] = 0.2 exceeds alpha_s_max[1] = 0.17");
+  expect_invalid(c, "coverage: alpha_s_min entry 2 of 2 = 0.2 exceeds alpha_s_max entry 2 of 2 = 0.17");
   c = two_nodes();
   c.ratio_min[0] = 16.0;
-  expect_invalid(c, "ratio_min[0] = 16 exceeds ratio_max[0] = 15");
+  expect_invalid(c, "coverage: ratio_min entry 1 of 2 = 16 exceeds ratio_max entry 1 of 2 = 15");
   c = two_nodes();
   c.alpha_s_max[0] = NAN;
-  expect_invalid(c, "alpha_s_max[0] = nan is not finite");
+  expect_invalid(c, "coverage: alpha_s_max entry 1 of 2 = nan is not finite");
   expect_invalid(Coverage{}, "delta_star is empty");
 }
 
@@ -165,7 +168,7 @@ TEST(CorrectionModelCoverage, MustLieInsideTheValidityBox) {
   box.ratio = {5.0, 12.0};
   // a coverage reaching r = 15 in a box up to r = 12
   expect_error<InvalidArgument>([&] { (void)constant_model(two_nodes(), box); },
-                                {"ratio_max[0] = 15 lies outside the validity box's ratio = [5, 12]"});
+                                {"coverage: ratio_max entry 1 of 2 = 15 lies outside the validity box's ratio = [5, 12]"});
   Coverage bad = two_nodes();
   bad.alpha_s_min[1] = 0.2;  // invalid coverage: the model refuses it too
   EXPECT_THROW((void)constant_model(bad), InvalidArgument);
@@ -350,9 +353,9 @@ TEST(ModelFileCoverage, MalformedCoverageNamesFileAndKey) {
   expect_file_error(with(t, "alpha_s_max = [0.09, 0.17]", "alpha_s_max = [0.09]"),
                     "alpha_s_max has 1 entries, delta_star 2");
   expect_file_error(with(t, "delta_star = [1.0, 2.0]", "delta_star = [2.0, 1.0]"),
-                    "delta_star[1] = 1 must be greater than the node before it");
+                    "delta_star entry 2 of 2 = 1 must be greater than the node before it");
   expect_file_error(with(t, "alpha_s_max = [0.09, 0.17]", "alpha_s_max = [0.09, 0.25]"),
-                    "alpha_s_max[1] = 0.25 lies outside the validity box's alpha_s = [0.03, 0.2]");
+                    "alpha_s_max entry 2 of 2 = 0.25 lies outside the validity box's alpha_s = [0.03, 0.2]");
   const std::string no_table = t.substr(0, t.find("[coverage]")) + t.substr(t.find("[provenance]"));
   expect_file_error("coverage = 1\n" + no_table, "key 'coverage': must be a table");
 }
