@@ -88,6 +88,23 @@ void BM_Corrected(benchmark::State& state, const std::string& form) {
   set_counters(state, n);
 }
 
+/// The built-in default with the per-cell fields (omega applied, clamp flags): 9 more bytes written per cell.
+void BM_CorrectedFields(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Cells c(n);
+  std::vector<double> omega(n);
+  std::vector<std::uint8_t> clamped(n);
+  const ssdrag::CorrectionModel& model = ssdrag::default_model();
+  const ssdrag::Mixture mix = paper_mixture();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ssdrag::corrected_coefficient_n(model, mix, n, c.alpha_s.data(), c.alpha_b.data(),
+                                                             c.slip.data(), c.delta.data(), c.K.data(),
+                                                             ssdrag::CellFields{omega.data(), clamped.data()}));
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, n);
+}
+
 /// The coverage check of the same cells (uncovered_cells_n), for the built-in default: a diagnostic pass.
 void BM_Covered(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
@@ -155,6 +172,7 @@ BENCHMARK_CAPTURE(BM_Corrected, power_plateau, std::string("power_plateau"))->Ar
 BENCHMARK_CAPTURE(BM_Corrected, filtered, std::string("filtered"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, exp_blend, std::string("exp_blend"))->Arg(kSmall)->Arg(kLarge);
 BENCHMARK_CAPTURE(BM_Corrected, default, std::string("default"))->Arg(kSmall)->Arg(kLarge);
+BENCHMARK(BM_CorrectedFields)->Arg(kSmall)->Arg(kLarge);
 BENCHMARK(BM_Covered)->Arg(kSmall)->Arg(kLarge);
 BENCHMARK(BM_ScalarSyamlal)->Arg(kSmall);
 BENCHMARK(BM_ScalarCorrected)->Arg(kSmall);

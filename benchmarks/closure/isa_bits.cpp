@@ -1,5 +1,6 @@
-// Hash of K over 100003 cells for every built-in form and g0 form (and K_sb): run against libraries built for
+// Hash of K over 100003 cells for every built-in form and g0 form (and K_sb, and the per-cell fields): run against libraries built for
 // different ISA levels (isa_bits.sh) to check they give the same bits.
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <random>
@@ -31,6 +32,16 @@ int main() {
       for (double k : K) { unsigned long long b; std::memcpy(&b, &k, 8); h = (h ^ b) * 1099511628211ULL; }
       printf("%s rdf%d %016llx\n", f, rdf, h);
     }
+    // The per-cell fields (omega applied, clamp flags) of the same cells.
+    std::vector<double> omega(n);
+    std::vector<std::uint8_t> clamped(n);
+    ssdrag::corrected_coefficient_n(model, m, n, as.data(), ab.data(), sl.data(), dl.data(), K.data(),
+                                    ssdrag::CellFields{omega.data(), clamped.data()});
+    unsigned long long h = 1469598103934665603ULL;
+    for (std::size_t i = 0; i < n; ++i) {
+      unsigned long long b; std::memcpy(&b, &omega[i], 8); h = (h ^ b ^ clamped[i]) * 1099511628211ULL;
+    }
+    printf("%s fields %016llx\n", f, h);
   }
   ssdrag::syamlal_coefficient_n(m, n, as.data(), ab.data(), sl.data(), K.data());
   unsigned long long h = 1469598103934665603ULL;

@@ -158,6 +158,17 @@ module ssdrag
       real(c_double), intent(out) :: K(*)
       integer(c_size_t), intent(out) :: n_clamped
     end function
+    integer(c_int) function c_corrected_n_fields(model, mix, n, alpha_s, alpha_b, slip, delta, K, omega, clamped, &
+                                                 n_clamped) bind(c, name="ssdrag_corrected_n_fields")
+      import :: c_int, c_double, c_size_t, c_ptr, ssdrag_mixture
+      type(c_ptr), value :: model
+      type(ssdrag_mixture), intent(in) :: mix
+      integer(c_size_t), value :: n
+      real(c_double), intent(in) :: alpha_s(*), alpha_b(*), slip(*), delta(*)
+      real(c_double), intent(out) :: K(*)
+      type(c_ptr), value :: omega, clamped  ! double[n] / int[n] or NULL
+      integer(c_size_t), intent(out) :: n_clamped
+    end function
     integer(c_int) function c_model_has_coverage(model, has) bind(c, name="ssdrag_model_has_coverage")
       import :: c_int, c_ptr
       type(c_ptr), value :: model
@@ -394,14 +405,23 @@ contains
   end subroutine
 
   !> Batched K_cg over cells; all arrays of the same size. `n_clamped` receives the number of cells whose
-  !> point was clamped into the validity box.
-  subroutine ssdrag_corrected_n(model, mix, alpha_s, alpha_b, slip, delta, K, n_clamped, ierr)
+  !> point was clamped into the validity box. Per-cell fields for a solver's diagnostics, each optional and of
+  !> the cells' size: `omega` the factor applied, K_cg / K_sb (omega at the cell's point clamped into the
+  !> validity box; 1 where K = 0), undefined on failure as K; `clamped` .true. where that point was moved into
+  !> the box, set only on success (it takes a temporary integer array of the cells' size). K is the same with
+  !> or without them.
+  subroutine ssdrag_corrected_n(model, mix, alpha_s, alpha_b, slip, delta, K, n_clamped, ierr, omega, clamped)
     type(ssdrag_model_t), intent(in) :: model
     type(ssdrag_mixture), intent(in) :: mix
     real(c_double), intent(in), contiguous :: alpha_s(:), alpha_b(:), slip(:), delta(:)
     real(c_double), intent(out), contiguous :: K(:)
     integer(c_int), intent(out), optional :: n_clamped
     integer(c_int), intent(out), optional :: ierr
+    real(c_double), intent(out), contiguous, target, optional :: omega(:)
+    logical(ssdrag_lk), intent(out), optional :: clamped(:)
+    integer(c_int), allocatable, target :: flags(:)
+    type(c_ptr) :: omega_ptr, flags_ptr
+    integer(c_int) :: status
     integer(c_size_t) :: n, c, sizes(5)
     sizes = [size(alpha_s, kind=c_size_t), size(alpha_b, kind=c_size_t), size(slip, kind=c_size_t), &
              size(delta, kind=c_size_t), size(K, kind=c_size_t)]
@@ -411,8 +431,35 @@ contains
       return
     end if
     n = sizes(1)
+    if (present(omega)) then
+      if (size(omega, kind=c_size_t) /= n) then
+        call size_mismatch("ssdrag_corrected_n", [character(len=7) :: "alpha_s", "omega"], &
+                           [n, size(omega, kind=c_size_t)], ierr)
+        return
+      end if
+    end if
+    if (present(clamped)) then
+      if (size(clamped, kind=c_size_t) /= n) then
+        call size_mismatch("ssdrag_corrected_n", [character(len=7) :: "alpha_s", "clamped"], &
+                           [n, size(clamped, kind=c_size_t)], ierr)
+        return
+      end if
+    end if
     c = 0
-    call finish(c_corrected_n_ex(model%ptr, mix, n, alpha_s, alpha_b, slip, delta, K, c), ierr)
+    if (.not. (present(omega) .or. present(clamped))) then
+      status = c_corrected_n_ex(model%ptr, mix, n, alpha_s, alpha_b, slip, delta, K, c)
+    else
+      omega_ptr = c_null_ptr
+      flags_ptr = c_null_ptr
+      if (present(omega) .and. n > 0) omega_ptr = c_loc(omega)  ! written in place, as K
+      if (present(clamped)) then
+        allocate (flags(max(n, 1_c_size_t)))
+        flags_ptr = c_loc(flags)
+      end if
+      status = c_corrected_n_fields(model%ptr, mix, n, alpha_s, alpha_b, slip, delta, K, omega_ptr, flags_ptr, c)
+      if (status == SSDRAG_OK .and. present(clamped)) clamped = flags(1:n) /= 0
+    end if
+    call finish(status, ierr)
     if (present(n_clamped)) n_clamped = to_c_int(c)
   end subroutine
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "detail/corrected_fields_int.hpp"
 #include "detail/uncovered_cells.hpp"
 #include "ssdrag/corrected.hpp"
 #include "ssdrag/error.hpp"
@@ -246,6 +247,16 @@ int ssdrag_corrected_n_ex(const ssdrag_model* model, const ssdrag_mixture* mix, 
   return guarded([&] {
     const std::size_t c =
         ssdrag::corrected_coefficient_n(to_model(model), to_mixture(mix), n, alpha_s, alpha_b, slip, delta, K);
+    if (n_clamped != nullptr) *n_clamped = c;
+  });
+}
+
+int ssdrag_corrected_n_fields(const ssdrag_model* model, const ssdrag_mixture* mix, size_t n, const double* alpha_s,
+                              const double* alpha_b, const double* slip, const double* delta, double* K,
+                              double* omega, int* clamped, size_t* n_clamped) {
+  return guarded([&] {
+    const std::size_t c = ssdrag::detail::corrected_coefficient_n(to_model(model), to_mixture(mix), n, alpha_s,
+                                                                  alpha_b, slip, delta, K, omega, clamped);
     if (n_clamped != nullptr) *n_clamped = c;
   });
 }

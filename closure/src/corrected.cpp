@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "detail/cell_checks.hpp"
+#include "detail/corrected_fields_int.hpp"
 #include "detail/correction_kernels.hpp"
 #include "detail/syamlal_kernel.hpp"
 #include "ssdrag/error.hpp"
@@ -89,22 +90,26 @@ struct ArrayOmega {
 };
 
 template <class Omega>
-inline double omega_at(const Omega& w, std::size_t, double delta_star, double alpha_s) {
+[[gnu::always_inline]] inline double omega_at(const Omega& w, std::size_t, double delta_star, double alpha_s) {
   return w(delta_star, alpha_s);
 }
-inline double omega_at(const ArrayOmega& w, std::size_t i, double, double) { return w.omega[i]; }
+[[gnu::always_inline]] inline double omega_at(const ArrayOmega& w, std::size_t i, double, double) { return w.omega[i]; }
 
 /// One pass over a block of cells, straight from the caller's arrays: validate (count the bad cells), form
 /// Delta* = Delta / (d_s + d_b), clamp into the box (count the clamped active cells), omega, g0 and
 /// K_cg = omega K_sb into `out`. A cell with K = 0 (alpha_s, alpha_b or slip 0) never counts as clamped.
 /// `out` is the caller's scratch: the block reaches K only once it is known to be valid. One loop, so the
-/// loads of the input stream overlap the arithmetic of the cells before them.
-template <class Omega, RadialDistribution R>
+/// loads of the input stream overlap the arithmetic of the cells before them. With kFields the factor applied
+/// (1 where K = 0) and the clamp flag (0 / 1) of each cell go to the scratch `om` and `fl` too; without, the
+/// loop is the one it always was (with them the default model is ~3 % slower in cache and ~16 % out of it:
+/// 9 more bytes written per cell, bench_closure's BM_CorrectedFields).
+template <bool kFields, class Omega, RadialDistribution R>
 [[gnu::always_inline]] inline BlockCounts fused_block(const Omega& omega_of, const detail::MixtureConstants& m,
                                                       const BoxConstants& c, std::size_t len,
                                                       const double* __restrict as, const double* __restrict ab,
                                                       const double* __restrict sl, const double* __restrict dl,
-                                                      double* __restrict out) {
+                                                      double* __restrict out, double* __restrict om,
+                                                      double* __restrict fl) {
   double n_bad = 0.0, n_clamped = 0.0;
   const bool ratio_moved = c.ratio_moved;
 #pragma omp simd reduction(+ : n_bad, n_clamped)
@@ -125,30 +130,87 @@ template <class Omega, RadialDistribution R>
     const double g0 = detail::g0_kernel<R>(a, b, m.inv_d_s, m.inv_d_b, m.d_sb, m.max_packing);
     const double k = w * (m.prefactor * a * b * g0 * u);  // K_cg = omega K_sb, eq. (10)
     out[i] = active ? k : 0.0;
+    if constexpr (kFields) {
+      om[i] = active ? w : 1.0;
+      fl[i] = (active & moved) ? 1.0 : 0.0;
+    }
   }
   return {n_bad, n_clamped};
 }
 
-template <class Omega>
-[[gnu::always_inline]] inline BlockCounts fused_block(RadialDistribution rdf, const Omega& w, const detail::MixtureConstants& m,
-                        const BoxConstants& c, std::size_t len, const double* as, const double* ab, const double* sl,
-                        const double* dl, double* out) {
+template <bool kFields, class Omega>
+[[gnu::always_inline]] inline BlockCounts fused_block(RadialDistribution rdf, const Omega& w,
+                                                      const detail::MixtureConstants& m, const BoxConstants& c,
+                                                      std::size_t len, const double* as, const double* ab,
+                                                      const double* sl, const double* dl, double* out, double* om,
+                                                      double* fl) {
   switch (rdf) {
     case RadialDistribution::mansoori:
-      return fused_block<Omega, RadialDistribution::mansoori>(w, m, c, len, as, ab, sl, dl, out);
+      return fused_block<kFields, Omega, RadialDistribution::mansoori>(w, m, c, len, as, ab, sl, dl, out, om, fl);
     case RadialDistribution::carnahan_starling:
-      return fused_block<Omega, RadialDistribution::carnahan_starling>(w, m, c, len, as, ab, sl, dl, out);
+      return fused_block<kFields, Omega, RadialDistribution::carnahan_starling>(w, m, c, len, as, ab, sl, dl, out,
+                                                                                om, fl);
     case RadialDistribution::lebowitz:
     default:
-      return fused_block<Omega, RadialDistribution::lebowitz>(w, m, c, len, as, ab, sl, dl, out);
+      return fused_block<kFields, Omega, RadialDistribution::lebowitz>(w, m, c, len, as, ab, sl, dl, out, om, fl);
   }
 }
 
-}  // namespace
+/// The block scratch of corrected_n (on the caller's stack: no allocation, thread-safe).
+struct BlockScratch {
+  alignas(64) double k[detail::kBlock];
+  alignas(64) double dstar[detail::kBlock];  // generic forms only
+  alignas(64) double as_c[detail::kBlock];   // generic forms only
+  alignas(64) double omega[detail::kBlock];  // generic forms only
+  alignas(64) double field_omega[detail::kBlock];
+  alignas(64) double field_clamped[detail::kBlock];
+};
 
-SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
-                                    const double* alpha_s, const double* alpha_b, const double* slip_m_s,
-                                    const double* delta_m, double* K) {
+/// One block through the model's kernel (the form dispatch): K and, with kFields, the fields into the scratch.
+template <bool kFields>
+[[gnu::always_inline]] inline BlockCounts evaluate_block(const CorrectionModel& model, const detail::FormKernel& kernel,
+                                                         RadialDistribution rdf, const detail::MixtureConstants& m,
+                                                         const BoxConstants& c, double ratio_c, std::size_t len,
+                                                         const double* as, const double* ab, const double* sl,
+                                                         const double* dl, BlockScratch& s) {
+  double* om = s.field_omega;
+  double* fl = s.field_clamped;
+  switch (kernel.kind) {
+    case detail::FormKernel::Kind::constant:
+      return fused_block<kFields>(rdf, kernel.constant, m, c, len, as, ab, sl, dl, s.k, om, fl);
+    case detail::FormKernel::Kind::exp_plateau:
+      return fused_block<kFields>(rdf, kernel.exp_plateau, m, c, len, as, ab, sl, dl, s.k, om, fl);
+    case detail::FormKernel::Kind::power_plateau:
+      return fused_block<kFields>(rdf, kernel.power_plateau, m, c, len, as, ab, sl, dl, s.k, om, fl);
+    case detail::FormKernel::Kind::filtered:
+      return fused_block<kFields>(rdf, kernel.filtered, m, c, len, as, ab, sl, dl, s.k, om, fl);
+    case detail::FormKernel::Kind::exp_blend:
+      return fused_block<kFields>(rdf, kernel.exp_blend, m, c, len, as, ab, sl, dl, s.k, om, fl);
+    case detail::FormKernel::Kind::generic:
+    default: {
+      // A form without a built-in kernel: clamp, the form's own value_n, then the same fused loop with
+      // omega from the array (its clamp is a no-op on these points, its counts are the same).
+      for (std::size_t i = 0; i < len; ++i) {
+        const double d = dl[i] * c.inv_d_sum;
+        const double d1 = d > c.ds_lo ? d : c.ds_lo;
+        s.dstar[i] = d1 < c.ds_hi ? d1 : c.ds_hi;
+        const double a1 = as[i] > c.as_lo ? as[i] : c.as_lo;
+        s.as_c[i] = a1 < c.as_hi ? a1 : c.as_hi;
+      }
+      model.form().value_n(model.parameters(), ratio_c, len, s.dstar, s.as_c, s.omega);
+      return fused_block<kFields>(rdf, ArrayOmega{s.omega}, m, c, len, as, ab, sl, dl, s.k, om, fl);
+    }
+  }
+}
+
+/// corrected_coefficient_n with its optional per-cell fields (kFields; the clamp flags as bytes for C++, ints
+/// for C), inlined into one multiversioned function per kFields: the plain call's code stays what it was.
+template <bool kFields>
+[[gnu::always_inline]] inline std::size_t corrected_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                                      const double* alpha_s, const double* alpha_b,
+                                                      const double* slip_m_s, const double* delta_m, double* K,
+                                                      double* field_omega, std::uint8_t* clamped_u8,
+                                                      int* clamped_int) {
   const detail::MixtureConstants m = detail::mixture_constants(mix);  // validates the mixture
   if (n > 0 && (alpha_s == nullptr || alpha_b == nullptr || slip_m_s == nullptr || delta_m == nullptr || K == nullptr)) {
     throw InvalidArgument("corrected_coefficient_n: null array pointer with n > 0");
@@ -162,11 +224,7 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
                        ratio_c != ratio};
   const detail::FormKernel kernel = detail::form_kernel(model.form(), model.parameters(), ratio_c);
 
-  // Per-block scratch on the stack: no allocation, thread-safe.
-  alignas(64) double k_block[detail::kBlock];
-  alignas(64) double dstar[detail::kBlock];  // generic forms only
-  alignas(64) double as_c[detail::kBlock];
-  alignas(64) double omega[detail::kBlock];
+  BlockScratch s;
   std::size_t clamped_total = 0;
   for (std::size_t start = 0; start < n; start += detail::kBlock) {
     const std::size_t len = std::min(detail::kBlock, n - start);
@@ -175,39 +233,7 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
     const double* sl = slip_m_s + start;
     const double* dl = delta_m + start;
 
-    BlockCounts counts;
-    switch (kernel.kind) {
-      case detail::FormKernel::Kind::constant:
-        counts = fused_block(mix.rdf, kernel.constant, m, c, len, as, ab, sl, dl, k_block);
-        break;
-      case detail::FormKernel::Kind::exp_plateau:
-        counts = fused_block(mix.rdf, kernel.exp_plateau, m, c, len, as, ab, sl, dl, k_block);
-        break;
-      case detail::FormKernel::Kind::power_plateau:
-        counts = fused_block(mix.rdf, kernel.power_plateau, m, c, len, as, ab, sl, dl, k_block);
-        break;
-      case detail::FormKernel::Kind::filtered:
-        counts = fused_block(mix.rdf, kernel.filtered, m, c, len, as, ab, sl, dl, k_block);
-        break;
-      case detail::FormKernel::Kind::exp_blend:
-        counts = fused_block(mix.rdf, kernel.exp_blend, m, c, len, as, ab, sl, dl, k_block);
-        break;
-      case detail::FormKernel::Kind::generic:
-      default: {
-        // A form without a built-in kernel: clamp, the form's own value_n, then the same fused loop with
-        // omega from the array (its clamp is a no-op on these points, its counts are the same).
-        for (std::size_t i = 0; i < len; ++i) {
-          const double d = dl[i] * inv_d_sum;
-          const double d1 = d > c.ds_lo ? d : c.ds_lo;
-          dstar[i] = d1 < c.ds_hi ? d1 : c.ds_hi;
-          const double a1 = as[i] > c.as_lo ? as[i] : c.as_lo;
-          as_c[i] = a1 < c.as_hi ? a1 : c.as_hi;
-        }
-        model.form().value_n(model.parameters(), ratio_c, len, dstar, as_c, omega);
-        counts = fused_block(mix.rdf, ArrayOmega{omega}, m, c, len, as, ab, sl, dl, k_block);
-        break;
-      }
-    }
+    const BlockCounts counts = evaluate_block<kFields>(model, kernel, mix.rdf, m, c, ratio_c, len, as, ab, sl, dl, s);
     if (counts.bad != 0.0) {
       for (std::size_t i = 0; i < len; ++i) {
         validate_cell(as[i], ab[i], sl[i], start + i);
@@ -225,9 +251,52 @@ SSDRAG_MULTIVERSION std::size_t corrected_coefficient_n(const CorrectionModel& m
     }
     clamped_total += clamped;
     double* __restrict k_out = K + start;
-    for (std::size_t i = 0; i < len; ++i) k_out[i] = k_block[i];
+    for (std::size_t i = 0; i < len; ++i) k_out[i] = s.k[i];
+    if constexpr (kFields) {
+      if (field_omega != nullptr) std::copy_n(s.field_omega, len, field_omega + start);
+      if (clamped_u8 != nullptr)
+        for (std::size_t i = 0; i < len; ++i) clamped_u8[start + i] = s.field_clamped[i] != 0.0 ? 1 : 0;
+      if (clamped_int != nullptr)
+        for (std::size_t i = 0; i < len; ++i) clamped_int[start + i] = s.field_clamped[i] != 0.0 ? 1 : 0;
+    }
   }
   return clamped_total;
+}
+
+SSDRAG_MULTIVERSION std::size_t corrected_plain(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                                const double* alpha_s, const double* alpha_b, const double* slip_m_s,
+                                                const double* delta_m, double* K) {
+  return corrected_n<false>(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, K, nullptr, nullptr, nullptr);
+}
+
+SSDRAG_MULTIVERSION std::size_t corrected_with_fields(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                                      const double* alpha_s, const double* alpha_b,
+                                                      const double* slip_m_s, const double* delta_m, double* K,
+                                                      double* field_omega, std::uint8_t* clamped_u8,
+                                                      int* clamped_int) {
+  return corrected_n<true>(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, K, field_omega, clamped_u8,
+                           clamped_int);
+}
+
+}  // namespace
+
+std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                    const double* alpha_s, const double* alpha_b, const double* slip_m_s,
+                                    const double* delta_m, double* K) {
+  return corrected_plain(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, K);
+}
+
+std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                    const double* alpha_s, const double* alpha_b, const double* slip_m_s,
+                                    const double* delta_m, double* K, const CellFields& fields) {
+  return corrected_with_fields(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, K, fields.omega, fields.clamped,
+                               nullptr);
+}
+
+std::size_t detail::corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                            const double* alpha_s, const double* alpha_b, const double* slip_m_s,
+                                            const double* delta_m, double* K, double* omega, int* clamped) {
+  return corrected_with_fields(model, mix, n, alpha_s, alpha_b, slip_m_s, delta_m, K, omega, nullptr, clamped);
 }
 
 }  // namespace ssdrag

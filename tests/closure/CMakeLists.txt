@@ -38,3 +38,6 @@ ssdrag_add_gtest(test_closure_cli SOURCES test_cli.cpp LIBS ssdrag::closure)
 target_compile_definitions(test_closure_cli PRIVATE SSDRAG_CLOSURE_CLI="$<TARGET_FILE:ssdrag-closure>"
                                                     SSDRAG_DEFAULT_MODEL_PATH="${SSDRAG_DEFAULT_MODEL_FILE}")
 add_dependencies(test_closure_cli ssdrag-closure)
+
+# The batched kernels' helpers are inlined (a call in their loops is a silent 10x slow-down).
+add_test(NAME closure.kernels_inlined COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:ssdrag_closure>)

@@ -1,6 +1,7 @@
 // The C API gives bit-identical results to the C++ API and maps every failure to a status and a message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -123,6 +124,32 @@ TEST(CApi, IdenticalToCpp) {
   EXPECT_EQ(c_clamped, ssdrag::corrected_coefficient_n(cpp_model, cpp_mixture(), n, as.data(), ab.data(), slip.data(),
                                                        delta.data(), Kref.data()));
   EXPECT_EQ(K, Kref);
+  // The per-cell fields: the C++ call's, the flags as int; K the same; NULL fields allowed.
+  std::vector<double> omega(n, -1.0), omega_ref(n);
+  std::vector<int> flags(n, 7);
+  std::vector<std::uint8_t> clamped_ref(n);
+  std::size_t n_fields = 0;
+  ASSERT_EQ(ssdrag_corrected_n_fields(model, &cm, n, as.data(), ab.data(), slip.data(), delta.data(), K.data(),
+                                      omega.data(), flags.data(), &n_fields),
+            SSDRAG_OK);
+  EXPECT_EQ(n_fields, c_clamped);
+  EXPECT_EQ(K, Kref);
+  (void)ssdrag::corrected_coefficient_n(cpp_model, cpp_mixture(), n, as.data(), ab.data(), slip.data(), delta.data(),
+                                        Kref.data(), ssdrag::CellFields{omega_ref.data(), clamped_ref.data()});
+  EXPECT_EQ(omega, omega_ref);
+  EXPECT_EQ(std::vector<int>(clamped_ref.begin(), clamped_ref.end()), flags);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(flags.begin(), flags.end(), 1)), c_clamped);
+  EXPECT_GT(c_clamped, 0u);
+  ASSERT_EQ(ssdrag_corrected_n_fields(model, &cm, n, as.data(), ab.data(), slip.data(), delta.data(), K.data(),
+                                      nullptr, nullptr, nullptr),
+            SSDRAG_OK);
+  EXPECT_EQ(K, Kref);
+  as[321] = -1.0;
+  EXPECT_EQ(ssdrag_corrected_n_fields(model, &cm, n, as.data(), ab.data(), slip.data(), delta.data(), K.data(),
+                                      omega.data(), flags.data(), &n_fields),
+            SSDRAG_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ssdrag_last_error()).find("cell 321"), std::string::npos) << ssdrag_last_error();
+  as[321] = 0.1;
   ASSERT_EQ(ssdrag_syamlal_n(&cm, n, as.data(), ab.data(), slip.data(), K.data()), SSDRAG_OK);
   ssdrag::syamlal_coefficient_n(cpp_mixture(), n, as.data(), ab.data(), slip.data(), Kref.data());
   EXPECT_EQ(K, Kref);

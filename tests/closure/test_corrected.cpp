@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <limits>
@@ -223,6 +224,113 @@ TEST(Corrected, FusedKernelsAreValueNTimesSyamlalBitForBit) {
   }
 }
 
+// The per-cell fields of the batched call: omega is the factor K was multiplied by (value_n at the clamped
+// point, bit for bit; 1 where K = 0), the flags are the clamped active cells the return value counts, and K
+// does not change when they are asked for. Every built-in kernel (the built-in models' exp_blend_coupled too).
+TEST(Corrected, CellFieldsAreTheFactorAppliedAndTheClampedCells) {
+  const std::size_t n = 1300;  // three blocks, the last one partial
+  std::vector<double> as(n), ab(n), slip(n), delta(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    as[i] = 0.3 * static_cast<double>((i * 37) % 101) / 100.0;  // includes 0 and values outside the boxes
+    ab[i] = i % 19 == 0 ? 0.0 : 0.25 * static_cast<double>((i * 11) % 97) / 96.0;
+    slip[i] = i % 13 == 0 ? 0.0 : 0.05 * static_cast<double>(i % 17);
+    delta[i] = 2e-3 + 4e-5 * static_cast<double>((i * 29) % 1009);  // Delta* 0.36..7.6 at r = 10
+  }
+  ValidityBox box;
+  box.delta_star = {1.0, 6.0};
+  box.ratio = {5.0, 15.0};
+  box.alpha_s = {0.01, 0.2};
+  std::vector<CorrectionModel> models{
+      CorrectionModel(correction_form("constant"), {1.3}, box),
+      CorrectionModel(correction_form("exp_plateau"), {1.2, 0.7, 0.8, 0.3, 0.2}, box),
+      CorrectionModel(correction_form("power_plateau"), {1.2, 0.7, 1.5, 0.3, 0.2}, box),
+      CorrectionModel(correction_form("filtered"), {-0.8, 1.1, 0.4, 0.5}, box),
+      default_model(), built_in_model("dense")};
+  for (const double ratio : {10.0, 18.0}) {  // 18: outside every box in r, so every active cell is clamped
+    const Mixture m = paper(ratio);
+    const double inv_d_sum = 1.0 / (m.d_s_m + m.d_b_m);
+    for (const CorrectionModel& model : models) {
+      const ValidityBox& b = model.validity();
+      const double r_c = std::clamp(ratio, b.ratio[0], b.ratio[1]);
+      std::vector<double> K_plain(n), K(n), omega(n, -1.0), D(n), A(n), w(n);
+      std::vector<std::uint8_t> clamped(n, 7);
+      const std::size_t plain =
+          corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K_plain.data());
+      const std::size_t with = corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(),
+                                                       K.data(), CellFields{omega.data(), clamped.data()});
+      const std::string what = std::string(model.form().name()) + " r " + std::to_string(ratio);
+      EXPECT_EQ(with, plain) << what;
+      ASSERT_EQ(std::memcmp(K.data(), K_plain.data(), n * sizeof(double)), 0) << what;
+      for (std::size_t i = 0; i < n; ++i) {
+        D[i] = std::clamp(delta[i] * inv_d_sum, b.delta_star[0], b.delta_star[1]);
+        A[i] = std::clamp(as[i], b.alpha_s[0], b.alpha_s[1]);
+      }
+      model.form().value_n(model.parameters(), r_c, n, D.data(), A.data(), w.data());
+      std::size_t flagged = 0, expect_flagged = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool active = as[i] > 0.0 && ab[i] > 0.0 && slip[i] > 0.0;
+        const bool moved = D[i] != delta[i] * inv_d_sum || A[i] != as[i] || r_c != ratio;
+        const double want = active ? w[i] : 1.0;
+        ASSERT_EQ(std::memcmp(&omega[i], &want, sizeof want), 0) << what << " cell " << i << ": " << omega[i]
+                                                                 << " vs " << want;
+        ASSERT_EQ(clamped[i], active && moved ? 1 : 0) << what << " cell " << i;
+        flagged += clamped[i];
+        expect_flagged += active && moved ? 1 : 0;
+      }
+      EXPECT_EQ(flagged, with) << what;
+      EXPECT_EQ(flagged, expect_flagged) << what;
+      EXPECT_GT(flagged, 0u) << what;
+      const auto n_active = static_cast<std::size_t>(std::count_if(K.begin(), K.end(), [](double k) { return k != 0.0; }));
+      if (ratio == 18.0) {
+        EXPECT_EQ(flagged, n_active) << what;
+      } else {
+        EXPECT_LT(flagged, n_active) << what;  // some points inside the box: a flag per cell, not a constant
+      }
+      // Either field alone gives the same values.
+      std::vector<double> omega_only(n), K_only(n);
+      std::vector<std::uint8_t> clamped_only(n);
+      (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K_only.data(),
+                                    CellFields{omega_only.data(), nullptr});
+      EXPECT_EQ(omega_only, omega) << what;
+      (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K_only.data(),
+                                    CellFields{nullptr, clamped_only.data()});
+      EXPECT_EQ(clamped_only, clamped) << what;
+    }
+  }
+}
+
+TEST(Corrected, CellFieldsInStrictModeAndOnBadCells) {
+  CorrectionModel model = plateau_model();
+  const Mixture m = paper(10.0);
+  const double d_sum = m.d_s_m + m.d_b_m;
+  const std::size_t n = 600;
+  std::vector<double> as(n, 0.1), ab(n, 0.1), slip(n, 0.3), delta(n, 2.0 * d_sum), K(n), omega(n);
+  std::vector<std::uint8_t> clamped(n);
+  const CellFields fields{omega.data(), clamped.data()};
+  EXPECT_EQ(corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data(), fields),
+            0u);
+  EXPECT_EQ(omega, std::vector<double>(n, model.omega({2.0, 10.0, 0.1})));
+  EXPECT_EQ(clamped, std::vector<std::uint8_t>(n, 0));
+  as[555] = 0.3;  // above the box's 0.2
+  model.set_policy(ValidityPolicy::strict);
+  try {
+    (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data(), fields);
+    FAIL() << "strict mode let a point outside the box through";
+  } catch (const OutOfValidity& e) {
+    EXPECT_NE(std::string(e.what()).find("cell 555"), std::string::npos) << e.what();
+  }
+  model.set_policy(ValidityPolicy::clamp);
+  as[555] = -0.3;
+  try {
+    (void)corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K.data(), fields);
+    FAIL() << "a negative alpha_s went through";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("cell 555"), std::string::npos) << e.what();
+  }
+  // n = 0: nothing read or written, null arrays fine.
+  EXPECT_EQ(corrected_coefficient_n(model, m, 0, nullptr, nullptr, nullptr, nullptr, nullptr, CellFields{}), 0u);
+}
+
 // A form without a built-in kernel goes through its own value_n (here the default, a loop over value()).
 class LinearForm final : public CorrectionForm {
  public:
@@ -271,6 +379,18 @@ TEST(Corrected, FormWithoutBuiltInKernel) {
   for (std::size_t i = 0; i < n; ++i) {
     const double w = model.omega({delta[i] / d_sum, 10.0, as[i]});
     EXPECT_NEAR(K[i], as[i] > 0.0 ? w * Ksb[i] : 0.0, 1e-15 * Ksb[i]) << i;
+  }
+  // Its per-cell fields: the same K, omega the form's value at the clamped point, the clamped cells flagged.
+  std::vector<double> K2(n), omega(n);
+  std::vector<std::uint8_t> clamped(n);
+  EXPECT_EQ(corrected_coefficient_n(model, m, n, as.data(), ab.data(), slip.data(), delta.data(), K2.data(),
+                                    CellFields{omega.data(), clamped.data()}),
+            expect_clamped);
+  EXPECT_EQ(K2, K);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double D = delta[i] / d_sum;
+    EXPECT_DOUBLE_EQ(omega[i], as[i] > 0.0 ? model.omega({D, 10.0, as[i]}) : 1.0) << i;  // D: delta / d_sum here
+    EXPECT_EQ(clamped[i], as[i] > 0.0 && (D < 1.0 || D > 3.0 || as[i] < 0.05 || as[i] > 0.2) ? 1 : 0) << i;
   }
 }
 

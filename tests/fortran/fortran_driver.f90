@@ -9,7 +9,8 @@ program fortran_driver
   type(ssdrag_mixture) :: mix
   type(ssdrag_model_t) :: model, default_model, cov_model, no_model, cov_model_dense
   real(c_double) :: g0, K, omega
-  real(c_double) :: as(5), ab(5), slip(5), delta(5), Kn(5)
+  real(c_double) :: as(5), ab(5), slip(5), delta(5), Kn(5), omega_n(5)
+  logical :: clamped_n(5)
   character(len=512) :: path, cov_path
   integer :: ierr, rdf, i, n_clamped, n_uncovered
   logical :: clamped, has, covered
@@ -92,6 +93,18 @@ program fortran_driver
     write (*, '(a,i0,1x,es26.17e3)') 'corrected_n_', i - 1, Kn(i)
   end do
   write (*, '(a,1x,i0)') 'n_clamped', n_clamped
+  ! the per-cell fields (omega applied, clamp flags) beside the same K, by keyword after the positional ones
+  call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, omega=omega_n, clamped=clamped_n)
+  do i = 1, 5
+    write (*, '(a,i0,1x,es26.17e3)') 'fields_K_', i - 1, Kn(i)
+    write (*, '(a,i0,1x,es26.17e3)') 'fields_omega_', i - 1, omega_n(i)
+    write (*, '(a,i0,1x,l1)') 'fields_clamped_', i - 1, clamped_n(i)
+  end do
+  call check(count(clamped_n) == n_clamped, 'corrected_n clamped flags count n_clamped')
+  call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, ierr=ierr, clamped=clamped_n(1:4))
+  write (*, '(a,1x,i0,1x,a)') 'size_mismatch_clamped', ierr, ssdrag_last_error()
+  call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, ierr=ierr, omega=omega_n(1:3))
+  write (*, '(a,1x,i0,1x,a)') 'size_mismatch_omega', ierr, ssdrag_last_error()
   call ssdrag_syamlal_n(mix, as, ab, slip, Kn)
   do i = 1, 5
     write (*, '(a,i0,1x,es26.17e3)') 'syamlal_n_', i - 1, Kn(i)

@@ -11,7 +11,8 @@ program fortran_int8
   real(c_double) :: K, Kn(3), as(3), ab(3), slip(3), delta(3)
   integer(c_int) :: ierr, n_clamped, n_uncovered
   integer :: wide  ! the default integer of this build
-  logical(ssdrag_lk) :: covered
+  logical(ssdrag_lk) :: covered, clamped_n(3)
+  real(c_double) :: omega_n(3)
   character(len=:), allocatable :: message
 
   call check(bit_size(wide) == 64, 'not built with -fdefault-integer-8')
@@ -36,6 +37,9 @@ program fortran_int8
   delta = [3.0e-3_c_double, 3.0e-3_c_double, 1.0_c_double]
   call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, n_clamped, ierr)
   call check(ierr == SSDRAG_OK .and. n_clamped == 1_c_int .and. Kn(1) == K, 'corrected_n')
+  call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, n_clamped, ierr, omega_n, clamped_n)
+  call check(ierr == SSDRAG_OK .and. all(clamped_n .eqv. [.false., .false., .true.]) .and. Kn(1) == K .and. &
+             omega_n(1) == omega_n(2) .and. omega_n(1) /= omega_n(3), 'corrected_n fields')
   call ssdrag_omega_covered(model, 1.0_c_double, 5.0_c_double, 0.16_c_double, covered, ierr)
   call check(ierr == SSDRAG_OK, 'omega_covered')
   call ssdrag_covered_n(model, mix, as, ab, slip, delta, n_uncovered=n_uncovered, ierr=ierr)

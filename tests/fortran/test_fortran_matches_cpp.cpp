@@ -106,6 +106,23 @@ TEST(Fortran, ResultsIdenticalToCpp) {
     EXPECT_EQ(num(out, "syamlal_n_" + std::to_string(i)), Ks[i]) << i;
   }
   EXPECT_EQ(num(out, "n_clamped"), static_cast<double>(clamped));
+  // the per-cell fields: the same K, the C++ call's omega and clamp flags
+  double K_fields[5], omega[5];
+  std::uint8_t flags[5];
+  EXPECT_EQ(ssdrag::corrected_coefficient_n(model, mix, 5, as, ab, slip, delta, K_fields,
+                                            ssdrag::CellFields{omega, flags}),
+            clamped);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(num(out, "fields_K_" + std::to_string(i)), K[i]) << i;
+    EXPECT_EQ(num(out, "fields_omega_" + std::to_string(i)), omega[i]) << i;
+    EXPECT_EQ(out.at("fields_clamped_" + std::to_string(i)), flags[i] ? "T" : "F") << i;
+  }
+  EXPECT_EQ(out.at("size_mismatch_clamped"),
+            "1 ssdrag_corrected_n: arrays of different sizes: size(alpha_s) = 5, size(clamped) = 4; all must have the "
+            "size of alpha_s");
+  EXPECT_EQ(out.at("size_mismatch_omega"),
+            "1 ssdrag_corrected_n: arrays of different sizes: size(alpha_s) = 5, size(omega) = 3; all must have the "
+            "size of alpha_s");
   EXPECT_EQ(num(out, "error_status"), 1);  // SSDRAG_ERR_INVALID_ARGUMENT
   EXPECT_NE(out.at("error_message").find("alpha_s + alpha_b"), std::string::npos);
   // the module's size checks: status 1 and a message naming the arrays and their sizes

@@ -3,7 +3,8 @@
 compiles without warnings against the closure as built, runs without a message, and gives positive
 coefficients for its two cells with both phases, 0 for the cell without the small phase, and a count of
 uncovered cells; closure/README.md's Fortran example compiles and runs likewise (its dense cell not clamped by
-the dense model); closure/README.md's model-file example loads (ssdrag-closure model --model).
+the dense model; its per-cell omega 1 in the cell without the small phase); closure/README.md's model-file
+example loads (ssdrag-closure model --model).
 Run by CTest with --cc, --fc, --closure-cli, --include (repeated), --fortran-modules, --libdir, --fortran-libdir."""
 import argparse
 import subprocess
@@ -71,7 +72,13 @@ with tempfile.TemporaryDirectory() as tmp:
             "-lssdrag_fortran", f"-L{libdir}", "-lssdrag", f"-Wl,-rpath,{a.fortran_libdir}:{libdir}",
             "-o", str(f_exe)], f_exe)
         if values is not None:
-            check(values[-1] == "0", f"the Fortran example: clamped cells {values[-1:]} (alpha_s 0.4 is in dense's box)")
+            check(values[5] == "0", f"the Fortran example: clamped cells {values[5:6]} (alpha_s 0.4 is in dense's box)")
+            # its per-cell fields: omega of the two cells with both phases (not 1), 1 in the one without the
+            # small phase, no cell clamped
+            w = values[6:]
+            check(len(w) == 8 and w[0] == "omega:" and float(w[3]) == 1.0 and
+                  all(0.1 < float(x) < 3.0 and float(x) != 1.0 for x in w[1:3]) and w[5:8] == ["F"] * 3,
+                  f"the Fortran example's fields: {w}")
     # closure/README.md's model file
     (Path(tmp) / "readme_model.toml").write_text(block("closure/README.md", "## Model files", "toml"))
     loaded = subprocess.run([closure_cli, "model", "--model", str(Path(tmp) / "readme_model.toml")],

@@ -25,6 +25,22 @@ std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture&
                                     const double* alpha_s, const double* alpha_b, const double* slip_m_s,
                                     const double* delta_m, double* K);
 
+/// \brief Per-cell outputs of the batched call besides K, for a solver's diagnostic fields (written with its
+/// results, looked at in ParaView: where the correction acts, and where it was clamped). Each pointer may be
+/// null (not written); when not null, n entries, undefined on error (as K).
+struct CellFields {
+  /// The factor applied, K_cg / K_sb: omega at the cell's point clamped into the validity box; 1 where K = 0
+  /// (alpha_s, alpha_b or slip 0: nothing is corrected, omega is not used).
+  double* omega = nullptr;
+  /// 1 where the cell's point was moved into the validity box (the cells the call's return value counts), else 0.
+  std::uint8_t* clamped = nullptr;
+};
+
+/// \brief corrected_coefficient_n with the per-cell fields asked for: K bit for bit the same as without them.
+std::size_t corrected_coefficient_n(const CorrectionModel& model, const Mixture& mix, std::size_t n,
+                                    const double* alpha_s, const double* alpha_b, const double* slip_m_s,
+                                    const double* delta_m, double* K, const CellFields& fields);
+
 /// \brief Per cell: 1 when K_cg's omega at that cell is covered by the model's data, else 0.
 ///
 /// The cell's point is the one corrected_coefficient_n evaluates, before any clamp: Delta* =

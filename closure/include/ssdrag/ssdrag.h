@@ -98,6 +98,13 @@ int ssdrag_corrected_n_ex(const ssdrag_model *model, const ssdrag_mixture *mix, 
                           const double *alpha_s, const double *alpha_b, const double *slip,
                           const double *delta, double *K, size_t *n_clamped);
 
+/* As ssdrag_corrected_n_ex, with per-cell fields for a solver's diagnostics (each array may be NULL, else n
+ * entries; undefined on failure, as K): omega[i] = the factor applied, K_cg / K_sb (omega at the cell's point
+ * clamped into the validity box; 1 where K = 0, alpha_s, alpha_b or slip 0), clamped[i] = 1 where that point
+ * was moved into the box, else 0 (the cells *n_clamped counts). K is bit for bit ssdrag_corrected_n's. */
+int ssdrag_corrected_n_fields(const ssdrag_model *model, const ssdrag_mixture *mix, size_t n,
+                              const double *alpha_s, const double *alpha_b, const double *slip,
+                              const double *delta, double *K, double *omega, int *clamped, size_t *n_clamped);
 /* Coverage: a point is covered when omega there rests on the model's data (an interpolation, not an
  * extrapolation): inside the validity box and, for a model with a coverage, inside it; a model without a
  * coverage covers its whole box. The validity policy does not apply (strict mode does not fail here).

@@ -18,7 +18,7 @@ namespace ssdrag::detail {
 /// omega = theta_0.
 struct ConstantOmega {
   double w;
-  double operator()(double, double) const { return w; }
+  [[gnu::always_inline]] double operator()(double, double) const { return w; }
 };
 
 /// omega = [w_inf + dw P(D)] R (max(a, floor)/alpha_ref)^(-b), P = exp(-(D - 1)/shape) when `Exponential`,
@@ -26,7 +26,7 @@ struct ConstantOmega {
 template <bool Exponential>
 struct PlateauOmega {
   double w_inf, dw, shape, inv_shape, R, b_alpha;
-  double operator()(double D, double alpha_s) const {
+  [[gnu::always_inline]] double operator()(double D, double alpha_s) const {
     constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
     const double a = alpha_s > floor ? alpha_s : floor;
     const double P = Exponential ? fast_exp((1.0 - D) * inv_shape) : fast_exp(-shape * fast_log(D));
@@ -38,7 +38,7 @@ struct PlateauOmega {
 /// t = exp(-(z0 + b ln(max(a, floor)/alpha_ref))): two positive terms, no cancellation where omega -> 0.
 struct FilteredOmega {
   double z0, inv_lambda, b_alpha;
-  double operator()(double D, double alpha_s) const {
+  [[gnu::always_inline]] double operator()(double D, double alpha_s) const {
     constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
     const double a = alpha_s > floor ? alpha_s : floor;
     const double E = fast_exp((1.0 - D) * inv_lambda);
@@ -52,7 +52,7 @@ struct FilteredOmega {
 /// (exp_blend: b_k as fitted, c_1 = c_inf = c_alpha; exp_blend_coupled: b_k + e ln(r / r_ref)).
 struct BlendOmega {
   double W1, Winf, inv_lambda, b1, binf, c1, cinf;
-  double operator()(double D, double alpha_s) const {
+  [[gnu::always_inline]] double operator()(double D, double alpha_s) const {
     constexpr double floor = forms::alpha_floor, inv_ref = 1.0 / forms::alpha_ref;
     const double a = alpha_s > floor ? alpha_s : floor;
     const double l = fast_log(a * inv_ref);

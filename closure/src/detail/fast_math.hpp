@@ -10,13 +10,15 @@
 // q and P are Chebyshev fits on those intervals (max error of the fit 2e-17 resp. 5e-18 relative to the
 // result; benchmarks/closure/fit_fast_math.py) evaluated by Estrin's scheme: the batched kernels are bound by
 // the latency of these chains, and Estrin's is about half as deep as Horner's for the same operation count.
-// No FMA (contraction is off in the library), so every ISA level gives the same bits.
+// No FMA (contraction is off in the library), so every ISA level gives the same bits. Always inlined: a
+// call in a kernel's loop stops its vectorisation (10x slower), and GCC's inlining budget for a translation
+// unit is not a thing to rely on (the batched call with its per-cell fields went past it).
 #include <bit>
 #include <cstdint>
 
 namespace ssdrag::detail {
 
-inline double fast_exp(double x) {
+[[gnu::always_inline]] inline double fast_exp(double x) {
   constexpr double log2e = 1.4426950408889634074;
   constexpr double ln2_hi = 6.93147180369123816490e-01;  // ln2 with 32 trailing zero bits: k ln2_hi is exact
   constexpr double ln2_lo = 1.90821492927058770002e-10;
@@ -40,7 +42,7 @@ inline double fast_exp(double x) {
   return p * scale;
 }
 
-inline double fast_log(double x) {
+[[gnu::always_inline]] inline double fast_log(double x) {
   constexpr double ln2_hi = 6.93147180369123816490e-01;
   constexpr double ln2_lo = 1.90821492927058770002e-10;
   constexpr double sqrt2 = 1.41421356237309504880;

@@ -12,7 +12,7 @@ namespace ssdrag::detail {
 /// come from one division t = 1/(S alpha_g) (divisions dominate this kernel's cost); S is floored at 1e-200
 /// so an empty cell gives g0 = 1 (xi = 0 there, so the floor changes nothing else).
 template <RadialDistribution R>
-inline double g0_kernel(double alpha_s, double alpha_b, double inv_d_s, double inv_d_b, double d_sb,
+[[gnu::always_inline]] inline double g0_kernel(double alpha_s, double alpha_b, double inv_d_s, double inv_d_b, double d_sb,
                         double max_packing) {
   const double solids = alpha_s + alpha_b;
   const double solids_c = solids < max_packing ? solids : max_packing;
