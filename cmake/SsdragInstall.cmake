@@ -41,3 +41,34 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag.pc.in ${PROJECT_BINARY_DIR}/ss
 configure_file(${PROJECT_SOURCE_DIR}/cmake/ssdrag-fortran.pc.in ${PROJECT_BINARY_DIR}/ssdrag-fortran.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc ${PROJECT_BINARY_DIR}/ssdrag-fortran.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The Python module (closure/python/ssdrag.py: the C API through ctypes, for post-processing and ParaView)
+# where this prefix's interpreter looks (Debian: <prefix>/lib/python3.X/dist-packages, on sys.path for /usr
+# and /usr/local), told the shared library's path relative to itself; the ParaView filter example in
+# share/ssdrag/python. A static build has no library for it to load: not installed.
+if(NOT SSDRAG_CLOSURE_STATIC)
+  find_program(SSDRAG_INSTALL_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(_ssdrag_python_dir lib/python3/dist-packages)
+  if(SSDRAG_INSTALL_PYTHON3)
+    execute_process(COMMAND ${SSDRAG_INSTALL_PYTHON3} -c "import sys; print(f'{sys.version_info[0]}.{sys.version_info[1]}')"
+                    OUTPUT_VARIABLE _ssdrag_python_version OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+    if(_rc EQUAL 0 AND _ssdrag_python_version MATCHES "^3\\.[0-9]+$")
+      set(_ssdrag_python_dir lib/python${_ssdrag_python_version}/dist-packages)
+    endif()
+  endif()
+  set(SSDRAG_PYTHON_INSTALL_DIR ${_ssdrag_python_dir} CACHE STRING
+      "Where ssdrag.py is installed, relative to the prefix (put it on PYTHONPATH if the interpreter does not look there)")
+  file(RELATIVE_PATH _ssdrag_python_to_libdir "/${SSDRAG_PYTHON_INSTALL_DIR}" "/${CMAKE_INSTALL_LIBDIR}")
+  string(REGEX REPLACE "/$" "" _ssdrag_python_to_libdir "${_ssdrag_python_to_libdir}")
+  # string(REPLACE), not configure_file: the module's decorators are @-words too; the file name (the soname,
+  # libssdrag.so.MAJOR.MINOR: the ABI the module was installed with) when the file is generated
+  file(READ ${PROJECT_SOURCE_DIR}/closure/python/ssdrag.py _ssdrag_py)
+  string(REPLACE "@SSDRAG_PYTHON_TO_LIBRARY@" "${_ssdrag_python_to_libdir}/$<TARGET_SONAME_FILE_NAME:ssdrag_closure>"
+         _ssdrag_py "${_ssdrag_py}")
+  file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/python/ssdrag.py CONTENT "${_ssdrag_py}")
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${PROJECT_SOURCE_DIR}/closure/python/ssdrag.py)
+  install(FILES ${PROJECT_BINARY_DIR}/python/ssdrag.py DESTINATION ${SSDRAG_PYTHON_INSTALL_DIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/closure/python/examples/paraview_correction_filter.py
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/python)
+endif()

@@ -41,3 +41,25 @@ add_dependencies(test_closure_cli ssdrag-closure)
 
 # The batched kernels' helpers are inlined (a call in their loops is a silent 10x slow-down).
 add_test(NAME closure.kernels_inlined COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:ssdrag_closure>)
+
+# The Python interface (closure/python/ssdrag.py) against ssdrag-closure's values, and the ParaView filter
+# example under pvbatch (Debian's paraview; skipped without it). Debian's interpreter: numpy.
+get_target_property(_ssdrag_closure_type ssdrag_closure TYPE)
+if(_ssdrag_closure_type STREQUAL "SHARED_LIBRARY" AND SSDRAG_PLOT_PYTHON3)
+  set(_ssdrag_python_env "SSDRAG_LIBRARY=$<TARGET_FILE:ssdrag_closure>;PYTHONPATH=${PROJECT_SOURCE_DIR}/closure/python")
+  add_test(NAME closure.python
+    COMMAND ${SSDRAG_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py $<TARGET_FILE:ssdrag-closure>
+            ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+  set_tests_properties(closure.python PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${_ssdrag_python_env}")
+  find_program(SSDRAG_PVBATCH pvbatch)
+  if(SSDRAG_PVBATCH)
+    add_test(NAME closure.paraview_filter
+      COMMAND ${SSDRAG_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_filter.py
+              ${PROJECT_SOURCE_DIR}/closure/python/examples/paraview_correction_filter.py)
+    set_tests_properties(closure.paraview_filter PROPERTIES ENVIRONMENT "${_ssdrag_python_env}" TIMEOUT 120)
+  else()
+    add_test(NAME closure.paraview_filter COMMAND ${SSDRAG_PLOT_PYTHON3} -c
+             "print('SKIPPED: no pvbatch (Debian package paraview): the ParaView filter example was not run'); raise SystemExit(77)")
+    set_tests_properties(closure.paraview_filter PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+endif()

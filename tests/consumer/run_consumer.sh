@@ -60,7 +60,30 @@ case $mode in
     env -u LD_LIBRARY_PATH "$prefix/bin/ssdrag-closure" eval --alpha-s 0.16 --alpha-b 0.05 --slip 0.5 --delta 3e-3 \
       > "$work/eval.txt"
     grep -q "K_cg" "$work/eval.txt"
-    echo "consumer: find_package builds (C++, C, Fortran; C alone, Fortran alone) ran; installed ssdrag-closure runs"
+    # the installed Python module finds the installed library by itself (no SSDRAG_LIBRARY, no LD_LIBRARY_PATH)
+    # and gives ssdrag-closure's K_cg (eval's default mixture); a static install has no library for it
+    module=$(find "$prefix" -name ssdrag.py -path "*-packages/*" | head -n 1)
+    python_note="no Python module (a static install)"
+    if compgen -G "$prefix/lib*/libssdrag.so*" > /dev/null || compgen -G "$prefix/lib/*/libssdrag.so*" > /dev/null; then
+      if [[ -z $module ]]; then
+        echo "consumer: ssdrag.py was not installed" >&2
+        exit 1
+      fi
+      python=$(command -v /usr/bin/python3 || command -v python3)
+      k_cli=$(awk '/^K_cg/ {print $3}' "$work/eval.txt")
+      env -u LD_LIBRARY_PATH -u SSDRAG_LIBRARY PYTHONPATH="$(dirname "$module")" "$python" -c "
+import ssdrag
+m = ssdrag.Mixture(5e-4, 2.5e-3, 2500.0, 2500.0, 0.95, 0.15)
+K = ssdrag.corrected(ssdrag.default_model(), m, 0.16, 0.05, 0.5, 3e-3)[0]
+assert K == float('$k_cli'), f'installed ssdrag.py: K_cg {K!r}, ssdrag-closure eval $k_cli'
+"
+      python_note="installed ssdrag.py loads the installed library"
+    elif [[ -n $module ]]; then
+      echo "consumer: ssdrag.py installed without a shared library to load" >&2
+      exit 1
+    fi
+    echo "consumer: find_package builds (C++, C, Fortran; C alone, Fortran alone) ran; installed ssdrag-closure runs;" \
+      "$python_note"
     ;;
   pkgconfig | pkgconfig_static)
     # The way a Makefile-built solver would: cc/c++/gfortran ... $(pkg-config --cflags --libs ...)
