@@ -44,8 +44,8 @@ install(FILES ${PROJECT_BINARY_DIR}/ssdrag.pc ${PROJECT_BINARY_DIR}/ssdrag-fortr
 
 # The Python module (closure/python/ssdrag.py: the C API through ctypes, for post-processing and ParaView)
 # where this prefix's interpreter looks (Debian: <prefix>/lib/python3.X/dist-packages, on sys.path for /usr
-# and /usr/local), told the shared library's path relative to itself; the ParaView filter example in
-# share/ssdrag/python. A static build has no library for it to load: not installed.
+# and /usr/local), told the shared library's path relative to itself; the ParaView filter example and
+# plot_model.py in share/ssdrag/python. A static build has no library for it to load: not installed.
 if(NOT SSDRAG_CLOSURE_STATIC)
   find_program(SSDRAG_INSTALL_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
   set(_ssdrag_python_dir lib/python3/dist-packages)
@@ -71,4 +71,5 @@ if(NOT SSDRAG_CLOSURE_STATIC)
   install(FILES ${PROJECT_BINARY_DIR}/python/ssdrag.py DESTINATION ${SSDRAG_PYTHON_INSTALL_DIR})
   install(FILES ${PROJECT_SOURCE_DIR}/closure/python/examples/paraview_correction_filter.py
           DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/python)
+  install(PROGRAMS ${PROJECT_SOURCE_DIR}/closure/python/plot_model.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/python)
 endif()

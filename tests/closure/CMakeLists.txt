@@ -51,6 +51,10 @@ if(_ssdrag_closure_type STREQUAL "SHARED_LIBRARY" AND SSDRAG_PLOT_PYTHON3)
     COMMAND ${SSDRAG_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py $<TARGET_FILE:ssdrag-closure>
             ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
   set_tests_properties(closure.python PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${_ssdrag_python_env}")
+  add_test(NAME closure.plot_model
+    COMMAND ${SSDRAG_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_model.py $<TARGET_FILE:ssdrag-closure>
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closure.plot_model PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${_ssdrag_python_env}")
   find_program(SSDRAG_PVBATCH pvbatch)
   if(SSDRAG_PVBATCH)
     add_test(NAME closure.paraview_filter
