@@ -349,6 +349,12 @@ std::string relative_edges(const std::vector<double>& edges_m, const Config& cfg
   return out;
 }
 
+/// "--edges 1,1.25" or "RecomputeOptions::edges = [1, 1.25]": how to ask for the CV edges `edges_m` [m].
+std::string asking_for_edges(const std::vector<double>& edges_m, const Config& cfg, bool flags) {
+  const std::string relative = relative_edges(edges_m, cfg);
+  return flags ? "--edges " + as_option(relative) : "RecomputeOptions::edges = [" + relative + "]";
+}
+
 /// The CV edges [m] of /cv_samples, or nullopt without them.
 std::optional<std::vector<double>> stored_cv_edges(hid_t file) {
   if (!exists(file, "/cv_samples/edge")) return std::nullopt;
@@ -367,7 +373,7 @@ bool same_edges(const std::vector<double>& stored, const std::vector<double>& ed
 }  // namespace
 
 RawSeries read_raw_series(const std::string& path, const Config& cfg, const std::vector<double>& edges_m,
-                          SampleSource source, std::string& used) {
+                          SampleSource source, std::string& used, bool named_as_flags) {
   Id f = open_file(path, false);
   const hid_t file = f.get();
   RawSeries raw;
@@ -396,12 +402,13 @@ RawSeries read_raw_series(const std::string& path, const Config& cfg, const std:
   const std::optional<std::vector<double>> stored = source != SampleSource::snapshots ? stored_cv_edges(file) : std::nullopt;
   const bool use_samples = stored && same_edges(*stored, edges_m);
   if (source == SampleSource::samples && !use_samples) {
+    const OptionNames names = option_names(named_as_flags);
     if (!stored) {
-      throw RunFileError(path + ": no /cv_samples (the run was not averaged on the fly): use --source snapshots");
+      throw RunFileError(path + ": no /cv_samples (the run was not averaged on the fly): use " + names.snapshots);
     }
     throw RunFileError(path + ": /cv_samples holds the CV edges " + relative_edges(*stored, cfg) +
-                       " (x (d_s + d_b)), not the " + relative_edges(edges_m, cfg) + " asked for: give --edges " +
-                       as_option(relative_edges(*stored, cfg)) + " for the CV samples, or --source snapshots");
+                       " (x (d_s + d_b)), not the " + relative_edges(edges_m, cfg) + " asked for: give " +
+                       asking_for_edges(*stored, cfg, named_as_flags) + " for the CV samples, or " + names.snapshots);
   }
   if (use_samples) {
     used = "cv_samples";
@@ -510,7 +517,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
     throw ssdrag::InvalidArgument("averaging: " + window_longer_than_run(cfg, window_name, " in " + path, names.window));
   }
   const std::vector<double> edges = cfg.edges_m();
-  RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source);
+  RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source, o.named_as_flags);
   // Stored CV samples can be thinned, not made: a multiple of their interval, at most one window apart.
   const auto allowed_every = [&] {
     const std::string k = std::to_string(stored_every), n = std::to_string(cfg.window_steps());
@@ -571,8 +578,8 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
         relative_edges(*stored_edges, cfg) + "), and the " + std::to_string(rep.samples) + " snapshots of " + path +
         " give no CV a finite omega (steady mean) either: " + std::to_string(with_sample) + " of " +
         std::to_string(rep.results.windows) + " windows hold a snapshot, the steady mean needs at least 2 steady "
-        "windows with a finite omega; give --edges " + as_option(relative_edges(*stored_edges, cfg)) +
-        " to use /cv_samples (--source snapshots gives the per-window values)");
+        "windows with a finite omega; give " + asking_for_edges(*stored_edges, cfg, o.named_as_flags) +
+        " to use /cv_samples (" + names.snapshots + " gives the per-window values)");
   }
   std::uint64_t incomplete = 0;
   for (const std::uint64_t s : rep.results.force_steps) incomplete += s != rep.results.window_steps ? 1 : 0;

@@ -181,11 +181,58 @@ TEST(RunFile, RecomputeFromSnapshotsWithOtherEdgesToAnotherFile) {
   } catch (const ssdrag::dem::RunFileError& e) {  // names the stored edges and the ones asked for
     const std::string m = e.what();
     EXPECT_NE(m.find("/cv_samples holds the CV edges "), std::string::npos) << m;
-    EXPECT_NE(m.find("not the 1, 1.5 asked for: give --edges "), std::string::npos) << m;
+    EXPECT_NE(m.find("not the 1, 1.5 asked for: give RecomputeOptions::edges = ["), std::string::npos) << m;
   }
   EXPECT_FALSE(fs::exists(out + ".averaging-tmp"));
   fs::remove(path);
   fs::remove(out);
+}
+
+// The refusals of read_raw_series (samples asked for, not stored for these edges or at all) and the fallback
+// to snapshots that give no omega name the options as the caller gave them too: RecomputeOptions' members by
+// default, ssdrag-dem average's flags with named_as_flags.
+TEST(RunFile, SampleSourceRefusalsNameTheOptionsAsTheCallerGaveThem) {
+  const std::string path = temp_path("source-names.h5");
+  (void)sy::write_run_file(path, {4500});  // one snapshot: no two windows with a sample, no steady omega
+  av::Config cfg = av::config_from_run_file(path);
+  cfg.options.edges = {1.0, 1.5};
+  const auto raw_refusal = [&](bool flags) {
+    std::string used;
+    try {
+      (void)av::read_raw_series(path, cfg, cfg.edges_m(), av::SampleSource::samples, used, flags);
+    } catch (const ssdrag::dem::RunFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(raw_refusal(false), path + ": /cv_samples holds the CV edges 1, 2 (x (d_s + d_b)), not the 1, 1.5 asked "
+                                       "for: give RecomputeOptions::edges = [1, 2] for the CV samples, or "
+                                       "RecomputeOptions::source = SampleSource::snapshots");
+  EXPECT_EQ(raw_refusal(true), path + ": /cv_samples holds the CV edges 1, 2 (x (d_s + d_b)), not the 1, 1.5 asked "
+                                      "for: give --edges 1,2 for the CV samples, or --source snapshots");
+  // The automatic source falls back to the one snapshot: refused (when asked to) with the edges that would do.
+  av::RecomputeOptions o;
+  o.edges = std::vector<double>{1.0, 1.5};
+  o.refuse_fallback_without_omega = true;
+  o.output = temp_path("source-names-out.h5");
+  const std::string head = "averaging: the CV edges asked for (1, 1.5) are not those of /cv_samples (1, 2), and the "
+                           "1 snapshots of " + path + " give no CV a finite omega (steady mean) either: 1 of 10 "
+                           "windows hold a snapshot, the steady mean needs at least 2 steady windows with a finite "
+                           "omega; give ";
+  EXPECT_EQ(refusal(path, o), head + "RecomputeOptions::edges = [1, 2] to use /cv_samples (RecomputeOptions::source = "
+                                     "SampleSource::snapshots gives the per-window values)");
+  o.named_as_flags = true;
+  EXPECT_EQ(refusal(path, o), head + "--edges 1,2 to use /cv_samples (--source snapshots gives the per-window values)");
+  EXPECT_FALSE(fs::exists(o.output));
+  // Without /cv_samples at all.
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_GE(H5Ldelete(f, "/cv_samples", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  EXPECT_EQ(raw_refusal(false), path + ": no /cv_samples (the run was not averaged on the fly): use "
+                                       "RecomputeOptions::source = SampleSource::snapshots");
+  EXPECT_EQ(raw_refusal(true), path + ": no /cv_samples (the run was not averaged on the fly): use --source snapshots");
+  fs::remove(path);
 }
 
 TEST(RunFile, MissingFileIsAnError) {

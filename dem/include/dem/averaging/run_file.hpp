@@ -57,10 +57,12 @@ struct RecomputeReport {
 };
 
 /// Reads the raw series of a run file: the force from /force/big and /force/contacts (interval means times
-/// their step counts), the CV samples from /cv_samples or the snapshots, for `edges_m`.
+/// their step counts), the CV samples from /cv_samples or the snapshots, for `edges_m`. Its refusals name the
+/// options as recompute_from_run_file's do: as RecomputeOptions' members (edges in units of d_s + d_b), or with
+/// `named_as_flags` as `ssdrag-dem average`'s flags (--edges, --source snapshots).
 [[nodiscard]] RawSeries read_raw_series(const std::string& path, const Config& config,
                                         const std::vector<double>& edges_m, SampleSource source,
-                                        std::string& used_source);
+                                        std::string& used_source, bool named_as_flags = false);
 
 /// The configuration stored in a run file: its case text (root attribute case_toml) parsed by the case parser,
 /// the time step and step count of the root attributes. CaseError / RunFileError on failure.
