@@ -65,7 +65,23 @@ std::string case_text(const SyntheticSpec& spec, double d_big, double fraction, 
   return os.str();
 }
 
+/// "synthetic_r5_0.h5": the run file of ratio `r`, replicate `rep`.
+std::string run_file_name(double r, std::size_t rep) {
+  std::ostringstream name;
+  name << "synthetic_r" << r << "_" << rep << ".h5";
+  return name.str();
+}
+
 }  // namespace
+
+std::vector<std::filesystem::path> synthetic_run_files(const SyntheticSpec& spec,
+                                                       const std::filesystem::path& directory) {
+  std::vector<std::filesystem::path> files;
+  for (const double r : spec.ratios) {
+    for (std::size_t rep = 0; rep < spec.replicates; ++rep) files.push_back(directory / run_file_name(r, rep));
+  }
+  return files;
+}
 
 std::vector<RunData> make_synthetic_runs(const SyntheticSpec& spec) {
   const CorrectionForm& form = correction_form(spec.form);
@@ -86,9 +102,7 @@ std::vector<RunData> make_synthetic_runs(const SyntheticSpec& spec) {
     const double fraction = spec.stream_fraction[std::min(ri, spec.stream_fraction.size() - 1)];
     for (std::size_t rep = 0; rep < spec.replicates; ++rep) {
       RunData run;
-      std::ostringstream name;
-      name << "synthetic_r" << r << "_" << rep << ".h5";
-      run.path = name.str();
+      run.path = run_file_name(r, rep);
       run.d_small_m = spec.d_small_m;
       run.d_big_m = r * spec.d_small_m;
       const std::uint64_t stream_seed = spec.seed * 1000 + ri * 10 + rep;

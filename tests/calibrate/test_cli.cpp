@@ -281,6 +281,55 @@ TEST(CommandLine, OutputsItsUserMayNotWriteAreRefusedBeforeTheFit) {
   EXPECT_EQ(ssdrag::load_model(dir / "models/constant.toml").form().name(), "constant");
 }
 
+// synthetic -o DIR checks the run files it will write in DIR, not only DIR: a directory or FIFO where one goes is
+// refused before any is written (the first, synthetic_r5_0.h5, is not there afterwards).
+TEST(CommandLine, SyntheticRefusesARunFileThatIsNoFileBeforeWritingAny) {
+  const fs::path dir = test::scratch("cli_synthetic_targets");
+  fs::create_directories(dir / "d/synthetic_r10_0.h5");
+  Result r = run(dir, "synthetic -o d");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'd/synthetic_r10_0.h5': is a directory, not a file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "d/synthetic_r5_0.h5"));
+  fs::create_directories(dir / "f");
+  ASSERT_EQ(::mkfifo((dir / "f/synthetic_r15_0.h5").c_str(), 0644), 0);
+  r = run(dir, "synthetic -o f");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'f/synthetic_r15_0.h5': is a FIFO, not a file: give the path of a file to write\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "f/synthetic_r5_0.h5"));
+  EXPECT_FALSE(fs::exists(dir / "f/synthetic_r10_0.h5"));
+}
+
+// A run file of synthetic -o its user may not write is refused before any is written, as the other outputs
+// are. Run as nobody (root may write anything): skipped unless the test runs as root with setpriv.
+TEST(CommandLine, SyntheticRefusesARunFileItsUserMayNotWriteBeforeWritingAny) {
+  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
+    GTEST_SKIP() << "needs root and setpriv to run ssdrag-calibrate as an unprivileged user";
+  }
+  const fs::path dir = test::scratch("cli_synthetic_read_only");
+  fs::create_directories(dir / "out");
+  for (const fs::path& d : {dir, dir / "out"}) fs::permissions(d, fs::perms::all);  // for nobody
+  std::ofstream(dir / "out/synthetic_r10_0.h5") << "the user's file";
+  fs::permissions(dir / "out/synthetic_r10_0.h5",
+                  fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const std::string nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups";
+  const Result r = run(dir, "synthetic -o out", nobody);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o 'out/synthetic_r10_0.h5': is not writable: Permission denied: it would be replaced; "
+                          "make it writable or choose another output"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out/synthetic_r5_0.h5"));
+  EXPECT_EQ(slurp(dir / "out/synthetic_r10_0.h5"), "the user's file");
+  // Made writable, it is replaced by the run file (nobody may write it now).
+  fs::permissions(dir / "out/synthetic_r10_0.h5", fs::perms::all);
+  const Result ok = run(dir, "synthetic -o out", nobody);
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(slurp(dir / "out/synthetic_r10_0.h5"), "the user's file");
+  EXPECT_TRUE(fs::exists(dir / "out/synthetic_r15_0.h5"));
+}
+
 // R11: a plotting interpreter that cannot be run is reported as exit 127 and said so (std::system's raw status
 // is 32512), with exit code 3; the model and tables are written.
 TEST(CommandLine, FiguresFailureIsDecoded) {

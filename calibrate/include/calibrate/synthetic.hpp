@@ -13,6 +13,7 @@
 /// block-averaging standard error (blocks of `sem_block` windows) or, with exact_sem, the exact standard
 /// error of the mean of the AR(1) series.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,11 @@ struct SyntheticSpec {
 
 /// The runs of `spec`, in memory (path set to "synthetic_r<r>_<k>.h5"). Throws SpecError for a bad spec.
 std::vector<RunData> make_synthetic_runs(const SyntheticSpec& spec);
+
+/// The files write_synthetic_runs() writes into `directory` (one per ratio and replicate, in its order), for
+/// checking them before any is written.
+std::vector<std::filesystem::path> synthetic_run_files(const SyntheticSpec& spec,
+                                                       const std::filesystem::path& directory);
 
 /// make_synthetic_runs() then write_run_file() into `directory`; returns the paths written.
 std::vector<std::string> write_synthetic_runs(const SyntheticSpec& spec, const std::string& directory);

@@ -210,7 +210,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (syn->parsed()) {
-      cal::check_outputs({{syn_dir, "-o", true}}, {});
+      // the run files too: one its user may not write, or a directory or device where one goes, is refused
+      // before any is written (write_run_file truncates what is there)
+      std::vector<cal::NamedPath> outputs{{syn_dir, "-o", true}};
+      for (const auto& f : cal::synthetic_run_files(ss, syn_dir)) outputs.push_back({f, "-o"});
+      cal::check_outputs(outputs, {});
       const auto paths = cal::write_synthetic_runs(ss, syn_dir);
       for (const auto& p : paths) std::cout << p << "\n";
       return 0;
