@@ -1,13 +1,32 @@
 # ssdrag::closure - corrected Syamlal solid-solid drag (C++ API, C API, Fortran module).
 find_package(tomlplusplus REQUIRED)
 
-# The model files compiled into the library: the default (replaceable) and the model for dense cells.
+# The model files compiled into the library (ssdrag::built_in_model(name)), a name and a file per model, in the
+# order the names are listed: the default (replaceable) and the model for dense cells. A model is built in by
+# its pair here; built_in_model_texts.cpp.in makes the one table the library reads from these.
 set(SSDRAG_DEFAULT_MODEL_FILE "${PROJECT_SOURCE_DIR}/data/models/default.toml" CACHE FILEPATH
     "Correction model built into the closure library")
-set(SSDRAG_DENSE_MODEL_FILE "${PROJECT_SOURCE_DIR}/data/models/dense.toml")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SSDRAG_DEFAULT_MODEL_FILE}" "${SSDRAG_DENSE_MODEL_FILE}")
-file(READ "${SSDRAG_DEFAULT_MODEL_FILE}" SSDRAG_DEFAULT_MODEL_TEXT)
-file(READ "${SSDRAG_DENSE_MODEL_FILE}" SSDRAG_DENSE_MODEL_TEXT)
+set(SSDRAG_BUILT_IN_MODELS
+    default "${SSDRAG_DEFAULT_MODEL_FILE}"
+    dense "${PROJECT_SOURCE_DIR}/data/models/dense.toml")
+set(SSDRAG_BUILT_IN_MODEL_TABLE "")
+set(SSDRAG_BUILT_IN_MODEL_FILES "")
+list(LENGTH SSDRAG_BUILT_IN_MODELS ssdrag_n)
+math(EXPR ssdrag_odd "${ssdrag_n} % 2")
+# default_model() and dense_model_text() name theirs
+if(ssdrag_odd OR NOT "default" IN_LIST SSDRAG_BUILT_IN_MODELS OR NOT "dense" IN_LIST SSDRAG_BUILT_IN_MODELS)
+  message(FATAL_ERROR "SSDRAG_BUILT_IN_MODELS: expected name and file pairs, default and dense among them")
+endif()
+math(EXPR ssdrag_last "${ssdrag_n} - 2")
+foreach(ssdrag_i RANGE 0 ${ssdrag_last} 2)
+  math(EXPR ssdrag_j "${ssdrag_i} + 1")
+  list(GET SSDRAG_BUILT_IN_MODELS ${ssdrag_i} ssdrag_name)
+  list(GET SSDRAG_BUILT_IN_MODELS ${ssdrag_j} ssdrag_file)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ssdrag_file}")
+  file(READ "${ssdrag_file}" ssdrag_text)
+  string(APPEND SSDRAG_BUILT_IN_MODEL_TABLE "    {\"${ssdrag_name}\", R\"ssdrag_model(${ssdrag_text})ssdrag_model\"},\n")
+  string(APPEND SSDRAG_BUILT_IN_MODEL_FILES " ${ssdrag_file}")
+endforeach()
 configure_file(src/built_in_model_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/built_in_model_texts.cpp @ONLY)
 configure_file(include/ssdrag/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/ssdrag/version.hpp @ONLY)
 

@@ -6,10 +6,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <vector>
 #include <toml++/toml.h>
 
+#include "detail/built_in_models.hpp"
 #include "ssdrag/correction_registry.hpp"
 #include "ssdrag/detail/atomic_file.hpp"
 #include "ssdrag/error.hpp"
@@ -340,25 +344,51 @@ void save_model(const CorrectionModel& model, const std::filesystem::path& path)
   detail::write_file_atomically<ModelFileError>(path, format_model(model), "model file");
 }
 
-const CorrectionModel& default_model() {
-  static const CorrectionModel model = parse_model(default_model_text(), "<built-in default model>");
-  return model;
+namespace {
+
+/// The index of the built-in model `name` in the table, or its size when there is none.
+std::size_t built_in_index(std::string_view name) {
+  const std::span<const detail::BuiltInModel> table = detail::built_in_models();
+  std::size_t i = 0;
+  while (i < table.size() && table[i].name != name) ++i;
+  return i;
 }
 
-namespace {
-constexpr std::array<std::string_view, 2> built_in_names{"default", "dense"};
+/// The built-in model at `index` of the table, parsed on first use (once, thread-safe).
+const CorrectionModel& parsed_built_in(std::size_t index) {
+  const std::span<const detail::BuiltInModel> table = detail::built_in_models();
+  static std::vector<std::once_flag> once(table.size());
+  static std::vector<std::optional<CorrectionModel>> models(table.size());
+  std::call_once(once[index], [&] {
+    models[index].emplace(parse_model(table[index].text, "<built-in " + std::string(table[index].name) + " model>"));
+  });
+  return *models[index];
+}
+
+/// The text of a model the build always has (default, dense).
+std::string_view built_in_text(std::string_view name) { return detail::built_in_models()[built_in_index(name)].text; }
+
 }  // namespace
 
-std::span<const std::string_view> built_in_model_names() { return built_in_names; }
+const CorrectionModel& default_model() { return parsed_built_in(built_in_index("default")); }
+
+std::string_view default_model_text() { return built_in_text("default"); }
+
+std::string_view dense_model_text() { return built_in_text("dense"); }
+
+std::span<const std::string_view> built_in_model_names() {
+  static const std::vector<std::string_view> names = [] {
+    std::vector<std::string_view> n;
+    for (const detail::BuiltInModel& m : detail::built_in_models()) n.push_back(m.name);
+    return n;
+  }();
+  return names;
+}
 
 const CorrectionModel& built_in_model(std::string_view name) {
-  if (name == "default") return default_model();
-  if (name == "dense") {
-    static const CorrectionModel model = parse_model(dense_model_text(), "<built-in dense model>");
-    return model;
-  }
+  if (const std::size_t i = built_in_index(name); i < detail::built_in_models().size()) return parsed_built_in(i);
   std::string valid;
-  for (std::string_view n : built_in_names) valid += (valid.empty() ? "" : ", ") + std::string(n);
+  for (std::string_view n : built_in_model_names()) valid += (valid.empty() ? "" : ", ") + std::string(n);
   throw UnknownName("no built-in model '" + std::string(name) + "' (built in: " + valid + ")");
 }
 
