@@ -57,19 +57,17 @@ if(NOT SSDRAG_CLOSURE_STATIC)
     endif()
   endif()
   set(SSDRAG_PYTHON_INSTALL_DIR ${_ssdrag_python_dir} CACHE STRING
-      "Where ssdrag.py is installed, relative to the prefix (put it on PYTHONPATH if the interpreter does not look there)")
-  file(RELATIVE_PATH _ssdrag_python_to_libdir "/${SSDRAG_PYTHON_INSTALL_DIR}" "/${CMAKE_INSTALL_LIBDIR}")
-  string(REGEX REPLACE "/$" "" _ssdrag_python_to_libdir "${_ssdrag_python_to_libdir}")
-  # string(REPLACE), not configure_file: the module's decorators are @-words too; the file name (the soname,
-  # libssdrag.so.MAJOR.MINOR: the ABI the module was installed with) when the file is generated
-  file(READ ${PROJECT_SOURCE_DIR}/closure/python/ssdrag.py _ssdrag_py)
-  string(REPLACE "@SSDRAG_PYTHON_TO_LIBRARY@" "${_ssdrag_python_to_libdir}/$<TARGET_SONAME_FILE_NAME:ssdrag_closure>"
-         _ssdrag_py "${_ssdrag_py}")
-  file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/python/ssdrag.py CONTENT "${_ssdrag_py}")
-  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-               ${PROJECT_SOURCE_DIR}/closure/python/ssdrag.py)
-  install(FILES ${PROJECT_BINARY_DIR}/python/ssdrag.py DESTINATION ${SSDRAG_PYTHON_INSTALL_DIR})
+      "Where ssdrag.py is installed: relative to the prefix, or absolute (a venv's site-packages); put it on PYTHONPATH if the interpreter does not look there")
+  # Written at install time (cmake/SsdragInstallPython.cmake), when the prefix is known (cmake --install
+  # --prefix): ssdrag.py told the shared library's path relative to itself (its soname: the ABI it was
+  # installed with), plot_model.py told the module's directory.
+  install(CODE "set(SSDRAG_PY_SOURCE_DIR \"${PROJECT_SOURCE_DIR}/closure/python\")
+set(SSDRAG_PY_STAGE_DIR \"${PROJECT_BINARY_DIR}/python_install\")
+set(SSDRAG_PY_MODULE_DIR \"${SSDRAG_PYTHON_INSTALL_DIR}\")
+set(SSDRAG_PY_LIBRARY_DIR \"${CMAKE_INSTALL_LIBDIR}\")
+set(SSDRAG_PY_SCRIPT_DIR \"${CMAKE_INSTALL_DATADIR}/ssdrag/python\")
+set(SSDRAG_PY_SONAME \"$<TARGET_SONAME_FILE_NAME:ssdrag_closure>\")")
+  install(SCRIPT ${PROJECT_SOURCE_DIR}/cmake/SsdragInstallPython.cmake)
   install(FILES ${PROJECT_SOURCE_DIR}/closure/python/examples/paraview_correction_filter.py
           DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/python)
-  install(PROGRAMS ${PROJECT_SOURCE_DIR}/closure/python/plot_model.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ssdrag/python)
 endif()

@@ -408,8 +408,8 @@ contains
   !> point was clamped into the validity box. Per-cell fields for a solver's diagnostics, each optional and of
   !> the cells' size: `omega` the factor applied, K_cg / K_sb (omega at the cell's point clamped into the
   !> validity box; 1 where K = 0), undefined on failure as K; `clamped` .true. where that point was moved into
-  !> the box, set only on success (it takes a temporary integer array of the cells' size). K is the same with
-  !> or without them.
+  !> the box, all .false. on a failure (as the scalar calls' `clamped`; it takes a temporary integer array of
+  !> the cells' size). K is the same with or without them.
   subroutine ssdrag_corrected_n(model, mix, alpha_s, alpha_b, slip, delta, K, n_clamped, ierr, omega, clamped)
     type(ssdrag_model_t), intent(in) :: model
     type(ssdrag_mixture), intent(in) :: mix
@@ -423,6 +423,7 @@ contains
     type(c_ptr) :: omega_ptr, flags_ptr
     integer(c_int) :: status
     integer(c_size_t) :: n, c, sizes(5)
+    if (present(clamped)) clamped = .false.  ! what any failure leaves, as in the scalar calls
     sizes = [size(alpha_s, kind=c_size_t), size(alpha_b, kind=c_size_t), size(slip, kind=c_size_t), &
              size(delta, kind=c_size_t), size(K, kind=c_size_t)]
     if (any(sizes /= sizes(1))) then

@@ -12,8 +12,13 @@ PYTHONPATH, and $SSDRAG_LIBRARY in a build tree). --csv writes the plotted value
 import argparse
 import csv
 import sys
+from pathlib import Path
 
-import ssdrag
+# Set when installed (cmake/SsdragInstallPython.cmake): the ssdrag module's directory, relative to this file.
+_INSTALLED_MODULE_DIR = "@SSDRAG_PLOT_TO_MODULE@"
+if not _INSTALLED_MODULE_DIR.startswith("@"):
+    sys.path.insert(0, str((Path(__file__).resolve().parent / _INSTALLED_MODULE_DIR).resolve()))
+import ssdrag  # noqa: E402 (after the path it may need)
 
 
 def main():

@@ -77,7 +77,16 @@ class _CMixture(ctypes.Structure):
                 ("rdf", ctypes.c_int), ("max_packing", ctypes.c_double)]
 
 
-_lib = ctypes.CDLL(_library_path())
+def _load():
+    path = _library_path()
+    try:
+        return ctypes.CDLL(path)
+    except OSError as e:
+        how = "$SSDRAG_LIBRARY" if os.environ.get("SSDRAG_LIBRARY") else "found"
+        raise ImportError(f"ssdrag: cannot load the library {path} ({how}): {e}") from e
+
+
+_lib = _load()
 _P = ctypes.c_void_p
 _D = ctypes.c_double
 _PD = ctypes.POINTER(ctypes.c_double)

@@ -41,6 +41,11 @@ add_dependencies(test_closure_cli ssdrag-closure)
 
 # The batched kernels' helpers are inlined (a call in their loops is a silent 10x slow-down).
 add_test(NAME closure.kernels_inlined COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:ssdrag_closure>)
+# ... and the check itself finds an out-of-line functor (must fail on this library)
+add_library(kernels_inlined_fixture SHARED kernels_inlined_fixture.cpp)
+add_test(NAME closure.kernels_inlined_fixture
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:kernels_inlined_fixture>)
+set_tests_properties(closure.kernels_inlined_fixture PROPERTIES WILL_FAIL TRUE)
 
 # The Python interface (closure/python/ssdrag.py) against ssdrag-closure's values, and the ParaView filter
 # example under pvbatch (Debian's paraview; skipped without it). Debian's interpreter: numpy.
@@ -51,6 +56,10 @@ if(_ssdrag_closure_type STREQUAL "SHARED_LIBRARY" AND SSDRAG_PLOT_PYTHON3)
     COMMAND ${SSDRAG_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py $<TARGET_FILE:ssdrag-closure>
             ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
   set_tests_properties(closure.python PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${_ssdrag_python_env}")
+  add_test(NAME closure.python_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python_install.sh ${CMAKE_COMMAND} ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:ssdrag_closure> $<TARGET_SONAME_FILE_NAME:ssdrag_closure> ${SSDRAG_PLOT_PYTHON3}
+            ${CMAKE_CURRENT_BINARY_DIR}/python_install_work)
   add_test(NAME closure.plot_model
     COMMAND ${SSDRAG_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_model.py $<TARGET_FILE:ssdrag-closure>
             ${PROJECT_SOURCE_DIR})

@@ -139,6 +139,13 @@ except ssdrag.InvalidArgument as e:
     check("lebowitz, mansoori, carnahan_starling" in str(e), f"rdf message: {e}")
 check(math.isfinite(ssdrag.g0(mix, 0.3, 0.3)), "g0 near packing finite")
 
+# A wrong $SSDRAG_LIBRARY: an ImportError naming the variable and the path.
+import os  # noqa: E402
+bad_env = dict(os.environ, SSDRAG_LIBRARY="/no/such/libssdrag.so")
+r = subprocess.run([sys.executable, "-c", "import ssdrag"], capture_output=True, text=True, env=bad_env)
+check(r.returncode != 0 and "ImportError: ssdrag: cannot load the library /no/such/libssdrag.so ($SSDRAG_LIBRARY)"
+      in r.stderr, f"a wrong SSDRAG_LIBRARY: {r.stderr[-300:]}")
+
 # closure/README.md's Python example runs as written (its print lines too).
 readme = (source / "closure/README.md").read_text()
 example = readme.split("## Python and ParaView", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]

@@ -103,6 +103,11 @@ program fortran_driver
   call check(count(clamped_n) == n_clamped, 'corrected_n clamped flags count n_clamped')
   call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, ierr=ierr, clamped=clamped_n(1:4))
   write (*, '(a,1x,i0,1x,a)') 'size_mismatch_clamped', ierr, ssdrag_last_error()
+  call check(.not. any(clamped_n(1:4)), 'clamped after a size mismatch: all .false.')
+  clamped_n = .true.
+  call ssdrag_corrected_n(model, mix, [0.1_c_double, -0.1_c_double], ab(1:2), slip(1:2), delta(1:2), Kn(1:2), &
+                          ierr=ierr, clamped=clamped_n(1:2))
+  call check(ierr == SSDRAG_ERR_INVALID_ARGUMENT .and. .not. any(clamped_n(1:2)), 'clamped after a bad cell: all .false.')
   call ssdrag_corrected_n(model, mix, as, ab, slip, delta, Kn, ierr=ierr, omega=omega_n(1:3))
   write (*, '(a,1x,i0,1x,a)') 'size_mismatch_omega', ierr, ssdrag_last_error()
   call ssdrag_syamlal_n(mix, as, ab, slip, Kn)

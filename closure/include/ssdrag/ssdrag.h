@@ -2,7 +2,8 @@
  *
  * Coarse-grid corrected Syamlal solid-solid drag for Euler-Euler solvers. Every function returns a status
  * (0 = success, see SSDRAG_* below); results go out through pointers and are written only on success,
- * except the arrays of the batched calls (K[], covered[]): on failure their contents are undefined (cells
+ * except the arrays of the batched calls (K[], omega[], clamped[], covered[]): on failure their contents are
+ * undefined (cells
  * are checked and written in blocks; the block with the bad cell is not written, earlier ones may be).
  * ssdrag_last_error() gives the message of the calling thread's last failure (a successful call leaves it
  * unchanged, like errno: read it after a status other than SSDRAG_OK). No C++ exception crosses

@@ -16,6 +16,10 @@ namespace ssdrag::detail {
 #define SSDRAG_MULTIVERSION
 #endif
 
+/// The block and cell helpers below are always_inline: inlined into each multiversioned entry point they are
+/// compiled for its ISA level; left as calls they would run the baseline version inside the AVX-512 one
+/// (tests/closure/kernels_inlined.sh checks the library has no out-of-line copy).
+
 /// Cells per block: four input arrays of a block stay in L1 between validation and evaluation.
 inline constexpr std::size_t kBlock = 512;
 
@@ -28,7 +32,7 @@ struct MixtureConstants {
 MixtureConstants mixture_constants(const Mixture& mix);
 
 template <RadialDistribution R>
-inline void syamlal_block(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
+[[gnu::always_inline]] inline void syamlal_block(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
                           const double* __restrict alpha_b, const double* __restrict slip,
                           double* __restrict K) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -41,7 +45,7 @@ inline void syamlal_block(const MixtureConstants& m, std::size_t n, const double
 /// as a 0/1 sum (exact in any order). `K` is the caller's scratch; its values are meaningless when the count
 /// is not 0.
 template <RadialDistribution R>
-inline double syamlal_block_checked(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
+[[gnu::always_inline]] inline double syamlal_block_checked(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
                                     const double* __restrict alpha_b, const double* __restrict slip,
                                     double* __restrict K) {
   double n_bad = 0.0;
@@ -56,7 +60,7 @@ inline double syamlal_block_checked(const MixtureConstants& m, std::size_t n, co
   return n_bad;
 }
 
-inline double syamlal_block_checked(RadialDistribution rdf, const MixtureConstants& m, std::size_t n,
+[[gnu::always_inline]] inline double syamlal_block_checked(RadialDistribution rdf, const MixtureConstants& m, std::size_t n,
                                     const double* alpha_s, const double* alpha_b, const double* slip, double* K) {
   switch (rdf) {
     case RadialDistribution::mansoori:
@@ -71,7 +75,7 @@ inline double syamlal_block_checked(RadialDistribution rdf, const MixtureConstan
 
 /// K_cg = omega K_sb over one block; exactly 0 where a fraction or the slip is 0 (omega may be anything there).
 template <RadialDistribution R>
-inline void corrected_block(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
+[[gnu::always_inline]] inline void corrected_block(const MixtureConstants& m, std::size_t n, const double* __restrict alpha_s,
                             const double* __restrict alpha_b, const double* __restrict slip,
                             const double* __restrict omega, double* __restrict K) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -82,7 +86,7 @@ inline void corrected_block(const MixtureConstants& m, std::size_t n, const doub
   }
 }
 
-inline void corrected_block(RadialDistribution rdf, const MixtureConstants& m, std::size_t n, const double* alpha_s,
+[[gnu::always_inline]] inline void corrected_block(RadialDistribution rdf, const MixtureConstants& m, std::size_t n, const double* alpha_s,
                             const double* alpha_b, const double* slip, const double* omega, double* K) {
   switch (rdf) {
     case RadialDistribution::mansoori:
@@ -96,7 +100,7 @@ inline void corrected_block(RadialDistribution rdf, const MixtureConstants& m, s
 }
 
 /// Dispatches on the g0 form.
-inline void syamlal_block(RadialDistribution rdf, const MixtureConstants& m, std::size_t n, const double* alpha_s,
+[[gnu::always_inline]] inline void syamlal_block(RadialDistribution rdf, const MixtureConstants& m, std::size_t n, const double* alpha_s,
                           const double* alpha_b, const double* slip, double* K) {
   switch (rdf) {
     case RadialDistribution::mansoori:
@@ -111,13 +115,13 @@ inline void syamlal_block(RadialDistribution rdf, const MixtureConstants& m, std
 
 /// 1.0 when a cell's inputs are valid (fractions >= 0 with a void left, finite slip >= 0), else 0.0. NaN fails
 /// every comparison, so it is rejected too. A 0/1 double rather than a bool: GCC vectorises loops over it.
-inline double cell_ok(double alpha_s, double alpha_b, double slip) {
+[[gnu::always_inline]] inline double cell_ok(double alpha_s, double alpha_b, double slip) {
   return (alpha_s >= 0.0 ? 1.0 : 0.0) * (alpha_b >= 0.0 ? 1.0 : 0.0) * (alpha_s + alpha_b < 1.0 ? 1.0 : 0.0) *
          (slip >= 0.0 ? 1.0 : 0.0) * (slip < 1.0e300 ? 1.0 : 0.0);
 }
 
 /// Index of the first bad cell in [0, n) or n when all are valid.
-inline std::size_t first_bad_cell(std::size_t n, const double* alpha_s, const double* alpha_b, const double* slip) {
+[[gnu::always_inline]] inline std::size_t first_bad_cell(std::size_t n, const double* alpha_s, const double* alpha_b, const double* slip) {
   double n_ok = 0.0;  // a count of 0/1 values: exact in any summation order
 #pragma omp simd reduction(+ : n_ok)
   for (std::size_t i = 0; i < n; ++i) n_ok += cell_ok(alpha_s[i], alpha_b[i], slip[i]);
