@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -297,16 +298,28 @@ std::string text(double v) {
   return s.str();
 }
 
-/// How a recomputation's messages name its options: as `ssdrag-dem average`'s flags, or as RecomputeOptions'
-/// members for a caller in code (who has no --window to give).
+/// How a recomputation's messages name its options: as `ssdrag-dem average`'s flags, as RecomputeOptions'
+/// members for a caller of recompute_from_run_file (who has no --window to give), or as read_raw_series'
+/// parameters for its direct caller (who has neither).
 struct OptionNames {
   std::string window, edges, sample_every, snapshots;
 };
 
-OptionNames option_names(bool flags) {
-  if (flags) return {"--window", "--edges", "--sample-every", "--source snapshots"};
-  return {"RecomputeOptions::window_s", "RecomputeOptions::edges", "RecomputeOptions::sample_every",
-          "RecomputeOptions::source = SampleSource::snapshots"};
+OptionNames option_names(OptionNaming naming) {
+  switch (naming) {
+    case OptionNaming::flags:
+      return {"--window", "--edges", "--sample-every", "--source snapshots"};
+    case OptionNaming::recompute_options:
+      return {"RecomputeOptions::window_s", "RecomputeOptions::edges", "RecomputeOptions::sample_every",
+              "RecomputeOptions::source = SampleSource::snapshots"};
+    case OptionNaming::read_raw_series_parameters:
+      break;
+  }
+  return {"", "edges_m", "", "source = SampleSource::snapshots"};
+}
+
+OptionNaming naming_of(const RecomputeOptions& o) {
+  return o.named_as_flags ? OptionNaming::flags : OptionNaming::recompute_options;
 }
 
 /// The CV edges given to a recomputation (units of d_s + d_b) refused in the case file's wording
@@ -337,22 +350,39 @@ std::string as_option(std::string list) {
   return list;
 }
 
-/// "1, 1.25, 1.5": CV edges [m] in units of d_s + d_b.
+/// The CV edge `edge_m` [m] in units of `unit` (d_s + d_b), as text that gives it back when followed: the
+/// fewest %g digits (6 to 17) whose value times `unit` is `edge_m` exactly, else the shortest text that reads
+/// back as the quotient. %.6g alone gave edges of more digits as a hint that failed again (same_edges wants
+/// 1e-9); the quotient's own shortest text would show 1.5 as 1.5000000000000002 when the division rounds.
+std::string relative_edge(double edge_m, double unit) {
+  const double relative = edge_m / unit;
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, relative);
+    if (std::strtod(buf, nullptr) * unit == edge_m) return buf;
+  }
+  return ssdrag::detail::shortest_round_trip(relative);
+}
+
+/// "1, 1.25, 1.5": CV edges [m] in units of d_s + d_b (relative_edge).
 std::string relative_edges(const std::vector<double>& edges_m, const Config& cfg) {
   const double unit = cfg.mixture.d_s_m + cfg.mixture.d_b_m;
   std::string out;
-  for (const double e : edges_m) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", e / unit);
-    out += (out.empty() ? "" : ", ") + std::string(buf);
-  }
+  for (const double e : edges_m) out += (out.empty() ? "" : ", ") + relative_edge(e, unit);
   return out;
 }
 
-/// "--edges 1,1.25" or "RecomputeOptions::edges = [1, 1.25]": how to ask for the CV edges `edges_m` [m].
-std::string asking_for_edges(const std::vector<double>& edges_m, const Config& cfg, bool flags) {
+/// "--edges 1,1.25", "RecomputeOptions::edges = [1, 1.25]" or "edges_m = [0.005, 0.00625] m": how to ask for
+/// the CV edges `edges_m` [m], in text that reads back as them.
+std::string asking_for_edges(const std::vector<double>& edges_m, const Config& cfg, OptionNaming naming) {
+  if (naming == OptionNaming::read_raw_series_parameters) {
+    std::string metres;
+    for (const double e : edges_m) metres += (metres.empty() ? "" : ", ") + ssdrag::detail::shortest_round_trip(e);
+    return "edges_m = [" + metres + "] m";
+  }
   const std::string relative = relative_edges(edges_m, cfg);
-  return flags ? "--edges " + as_option(relative) : "RecomputeOptions::edges = [" + relative + "]";
+  return naming == OptionNaming::flags ? "--edges " + as_option(relative)
+                                       : "RecomputeOptions::edges = [" + relative + "]";
 }
 
 /// The CV edges [m] of /cv_samples, or nullopt without them.
@@ -373,7 +403,7 @@ bool same_edges(const std::vector<double>& stored, const std::vector<double>& ed
 }  // namespace
 
 RawSeries read_raw_series(const std::string& path, const Config& cfg, const std::vector<double>& edges_m,
-                          SampleSource source, std::string& used, bool named_as_flags) {
+                          SampleSource source, std::string& used, OptionNaming naming) {
   Id f = open_file(path, false);
   const hid_t file = f.get();
   RawSeries raw;
@@ -402,13 +432,13 @@ RawSeries read_raw_series(const std::string& path, const Config& cfg, const std:
   const std::optional<std::vector<double>> stored = source != SampleSource::snapshots ? stored_cv_edges(file) : std::nullopt;
   const bool use_samples = stored && same_edges(*stored, edges_m);
   if (source == SampleSource::samples && !use_samples) {
-    const OptionNames names = option_names(named_as_flags);
+    const OptionNames names = option_names(naming);
     if (!stored) {
       throw RunFileError(path + ": no /cv_samples (the run was not averaged on the fly): use " + names.snapshots);
     }
     throw RunFileError(path + ": /cv_samples holds the CV edges " + relative_edges(*stored, cfg) +
                        " (x (d_s + d_b)), not the " + relative_edges(edges_m, cfg) + " asked for: give " +
-                       asking_for_edges(*stored, cfg, named_as_flags) + " for the CV samples, or " + names.snapshots);
+                       asking_for_edges(*stored, cfg, naming) + " for the CV samples, or " + names.snapshots);
   }
   if (use_samples) {
     used = "cv_samples";
@@ -502,7 +532,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
     }
   }
   cfg.options.sample_every = o.sample_every.value_or(stored_every);
-  const OptionNames names = option_names(o.named_as_flags);
+  const OptionNames names = option_names(naming_of(o));
   if (o.edges) check_edges_asked_for(cfg, names.edges, o.named_as_flags);
   validate(cfg);
   // Without a window asked for, the run file's own window (its case's averaging.window) is the one refused.
@@ -517,7 +547,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
     throw ssdrag::InvalidArgument("averaging: " + window_longer_than_run(cfg, window_name, " in " + path, names.window));
   }
   const std::vector<double> edges = cfg.edges_m();
-  RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source, o.named_as_flags);
+  RawSeries raw = read_raw_series(path, cfg, edges, o.source, rep.source, naming_of(o));
   // Stored CV samples can be thinned, not made: a multiple of their interval, at most one window apart.
   const auto allowed_every = [&] {
     const std::string k = std::to_string(stored_every), n = std::to_string(cfg.window_steps());
@@ -578,7 +608,7 @@ RecomputeReport recompute_from_run_file(const std::string& path, const Recompute
         relative_edges(*stored_edges, cfg) + "), and the " + std::to_string(rep.samples) + " snapshots of " + path +
         " give no CV a finite omega (steady mean) either: " + std::to_string(with_sample) + " of " +
         std::to_string(rep.results.windows) + " windows hold a snapshot, the steady mean needs at least 2 steady "
-        "windows with a finite omega; give " + asking_for_edges(*stored_edges, cfg, o.named_as_flags) +
+        "windows with a finite omega; give " + asking_for_edges(*stored_edges, cfg, naming_of(o)) +
         " to use /cv_samples (" + names.snapshots + " gives the per-window values)");
   }
   std::uint64_t incomplete = 0;

@@ -6,7 +6,9 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "dem/averaging/run_file.hpp"
@@ -189,27 +191,51 @@ TEST(RunFile, RecomputeFromSnapshotsWithOtherEdgesToAnotherFile) {
 }
 
 // The refusals of read_raw_series (samples asked for, not stored for these edges or at all) and the fallback
-// to snapshots that give no omega name the options as the caller gave them too: RecomputeOptions' members by
-// default, ssdrag-dem average's flags with named_as_flags.
+// to snapshots that give no omega name the options as the caller gave them: read_raw_series' own parameters
+// (edges_m in metres) by default, RecomputeOptions' members (units of d_s + d_b) as recompute_from_run_file
+// asks, ssdrag-dem average's flags with named_as_flags.
 TEST(RunFile, SampleSourceRefusalsNameTheOptionsAsTheCallerGaveThem) {
   const std::string path = temp_path("source-names.h5");
   (void)sy::write_run_file(path, {4500});  // one snapshot: no two windows with a sample, no steady omega
   av::Config cfg = av::config_from_run_file(path);
   cfg.options.edges = {1.0, 1.5};
-  const auto raw_refusal = [&](bool flags) {
+  const auto raw_refusal = [&](std::optional<av::OptionNaming> naming) {
     std::string used;
     try {
-      (void)av::read_raw_series(path, cfg, cfg.edges_m(), av::SampleSource::samples, used, flags);
+      if (naming) {
+        (void)av::read_raw_series(path, cfg, cfg.edges_m(), av::SampleSource::samples, used, *naming);
+      } else {
+        (void)av::read_raw_series(path, cfg, cfg.edges_m(), av::SampleSource::samples, used);
+      }
     } catch (const ssdrag::dem::RunFileError& e) {
       return std::string(e.what());
     }
     return std::string("(none)");
   };
-  EXPECT_EQ(raw_refusal(false), path + ": /cv_samples holds the CV edges 1, 2 (x (d_s + d_b)), not the 1, 1.5 asked "
-                                       "for: give RecomputeOptions::edges = [1, 2] for the CV samples, or "
-                                       "RecomputeOptions::source = SampleSource::snapshots");
-  EXPECT_EQ(raw_refusal(true), path + ": /cv_samples holds the CV edges 1, 2 (x (d_s + d_b)), not the 1, 1.5 asked "
-                                      "for: give --edges 1,2 for the CV samples, or --source snapshots");
+  const std::string holds = path + ": /cv_samples holds the CV edges 1, 2 (x (d_s + d_b)), not the 1, 1.5 asked for: ";
+  EXPECT_EQ(raw_refusal(std::nullopt), holds + "give edges_m = [0.003, 0.006] m for the CV samples, or "
+                                               "source = SampleSource::snapshots");
+  EXPECT_EQ(raw_refusal(av::OptionNaming::read_raw_series_parameters), raw_refusal(std::nullopt));
+  EXPECT_EQ(raw_refusal(av::OptionNaming::recompute_options),
+            holds + "give RecomputeOptions::edges = [1, 2] for the CV samples, or "
+                    "RecomputeOptions::source = SampleSource::snapshots");
+  EXPECT_EQ(raw_refusal(av::OptionNaming::flags),
+            holds + "give --edges 1,2 for the CV samples, or --source snapshots");
+  // Through recompute_from_run_file, as its options or its flags.
+  av::RecomputeOptions so;
+  so.edges = std::vector<double>{1.0, 1.5};
+  so.source = av::SampleSource::samples;
+  const auto recompute_refusal = [&] {
+    try {
+      (void)av::recompute_from_run_file(path, so);
+    } catch (const ssdrag::dem::RunFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(recompute_refusal(), raw_refusal(av::OptionNaming::recompute_options));
+  so.named_as_flags = true;
+  EXPECT_EQ(recompute_refusal(), raw_refusal(av::OptionNaming::flags));
   // The automatic source falls back to the one snapshot: refused (when asked to) with the edges that would do.
   av::RecomputeOptions o;
   o.edges = std::vector<double>{1.0, 1.5};
@@ -229,9 +255,84 @@ TEST(RunFile, SampleSourceRefusalsNameTheOptionsAsTheCallerGaveThem) {
   ASSERT_GE(f, 0);
   EXPECT_GE(H5Ldelete(f, "/cv_samples", H5P_DEFAULT), 0);
   H5Fclose(f);
-  EXPECT_EQ(raw_refusal(false), path + ": no /cv_samples (the run was not averaged on the fly): use "
-                                       "RecomputeOptions::source = SampleSource::snapshots");
-  EXPECT_EQ(raw_refusal(true), path + ": no /cv_samples (the run was not averaged on the fly): use --source snapshots");
+  const std::string none = path + ": no /cv_samples (the run was not averaged on the fly): use ";
+  EXPECT_EQ(raw_refusal(std::nullopt), none + "source = SampleSource::snapshots");
+  EXPECT_EQ(raw_refusal(av::OptionNaming::recompute_options), none + "RecomputeOptions::source = SampleSource::snapshots");
+  EXPECT_EQ(raw_refusal(av::OptionNaming::flags), none + "--source snapshots");
+  fs::remove(path);
+}
+
+namespace {
+
+/// The numbers of a hint's edge list: "... give edges_m = [a, b] m ...", "[a, b]" or "--edges a,b".
+std::vector<double> hinted_edges(const std::string& message, const std::string& after) {
+  std::size_t at = message.find(after);
+  if (at == std::string::npos) return {};
+  at += after.size();
+  const std::size_t end = message.find(after.back() == '[' ? ']' : ' ', at);
+  std::vector<double> v;
+  const std::string list = message.substr(at, end - at);
+  const char* p = list.c_str();
+  while (*p != '\0') {
+    char* next = nullptr;
+    v.push_back(std::strtod(p, &next));
+    if (next == p) return {};
+    p = next;
+    while (*p == ',' || *p == ' ') ++p;
+  }
+  return v;
+}
+
+}  // namespace
+
+// Stored edges of more than 6 significant digits: the hint of each naming gives them so that following it
+// works (it gave them as %.6g, "1, 2", which same_edges, to 1e-9, refused again).
+TEST(RunFile, FollowingTheEdgesHintOfARefusalWorksForEdgesOfManyDigits) {
+  const std::string path = temp_path("many-digits.h5");
+  (void)sy::write_run_file(path);
+  const double unit = sy::d_s + sy::d_b;
+  const std::vector<double> stored = {1.0000001234567 * unit, 2.0000002345678 * unit};
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t ds = H5Dopen2(f, "/cv_samples/edge", H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    EXPECT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data()), 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  const av::Config cfg = av::config_from_run_file(path);  // edges 1, 2: not the stored ones to 1e-9
+  const auto raw_message = [&](const std::vector<double>& edges_m, av::OptionNaming naming) {
+    std::string used;
+    try {
+      (void)av::read_raw_series(path, cfg, edges_m, av::SampleSource::samples, used, naming);
+    } catch (const ssdrag::dem::RunFileError& e) {
+      return std::string(e.what());
+    }
+    return "(none) " + used;
+  };
+  // read_raw_series' own parameters: the stored edges in metres.
+  const std::string m = raw_message(cfg.edges_m(), av::OptionNaming::read_raw_series_parameters);
+  const std::vector<double> metres = hinted_edges(m, "give edges_m = [");
+  ASSERT_EQ(metres.size(), 2u) << m;
+  EXPECT_EQ(raw_message(metres, av::OptionNaming::read_raw_series_parameters), "(none) cv_samples");
+  // RecomputeOptions::edges and --edges: units of d_s + d_b, followed through recompute_from_run_file.
+  for (const av::OptionNaming naming : {av::OptionNaming::recompute_options, av::OptionNaming::flags}) {
+    const bool flags = naming == av::OptionNaming::flags;
+    const std::string r = raw_message(cfg.edges_m(), naming);
+    const std::vector<double> relative = hinted_edges(r, flags ? "give --edges " : "give RecomputeOptions::edges = [");
+    ASSERT_EQ(relative.size(), 2u) << r;
+    EXPECT_NE(r.find(flags ? "--edges 1.0000001234567,2.0000002345678 " : "edges = [1.0000001234567, 2.0000002345678]"),
+              std::string::npos) << r;  // the fewest digits that give the stored edges back
+    av::RecomputeOptions o;
+    o.edges = relative;
+    o.source = av::SampleSource::samples;
+    o.named_as_flags = flags;
+    o.output = temp_path("many-digits-out.h5");
+    const av::RecomputeReport rep = av::recompute_from_run_file(path, o);  // no refusal
+    EXPECT_EQ(rep.source, "cv_samples");
+    fs::remove(o.output);
+  }
   fs::remove(path);
 }
 

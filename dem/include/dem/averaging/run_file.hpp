@@ -20,6 +20,13 @@ enum class SampleSource {
   snapshots,  ///< /snapshots/<k> (each snapshot is one sample)
 };
 
+/// How a refusal names the options that would avoid it, in the terms of the caller who gets it.
+enum class OptionNaming {
+  read_raw_series_parameters,  ///< read_raw_series' parameters (edges_m in metres, source), for its direct caller
+  recompute_options,           ///< RecomputeOptions' members (edges in units of d_s + d_b), for recompute_from_run_file's
+  flags,                       ///< `ssdrag-dem average`'s flags (--edges, --source snapshots)
+};
+
 /// Writes the results into an open HDF5 file (hid_t). Replaces /averaging and /summary if present (the new
 /// groups are built under temporary names and then moved in); with `store_samples`, also writes the raw CV
 /// samples as /cv_samples unless the file has them already; sets the root attributes d_s, d_b, ratio.
@@ -57,12 +64,15 @@ struct RecomputeReport {
 };
 
 /// Reads the raw series of a run file: the force from /force/big and /force/contacts (interval means times
-/// their step counts), the CV samples from /cv_samples or the snapshots, for `edges_m`. Its refusals name the
-/// options as recompute_from_run_file's do: as RecomputeOptions' members (edges in units of d_s + d_b), or with
-/// `named_as_flags` as `ssdrag-dem average`'s flags (--edges, --source snapshots).
+/// their step counts), the CV samples from /cv_samples or the snapshots, for `edges_m`. Its refusals (samples
+/// asked for, absent or of other edges) name what would do as its own parameters by default ("edges_m =
+/// [0.005, 0.01] m", the stored edges in metres, or "source = SampleSource::snapshots"); recompute_from_run_file
+/// passes `naming` to have them named as its RecomputeOptions or as `ssdrag-dem average`'s flags. Edges in a
+/// hint read back as the stored ones, so following it works.
 [[nodiscard]] RawSeries read_raw_series(const std::string& path, const Config& config,
                                         const std::vector<double>& edges_m, SampleSource source,
-                                        std::string& used_source, bool named_as_flags = false);
+                                        std::string& used_source,
+                                        OptionNaming naming = OptionNaming::read_raw_series_parameters);
 
 /// The configuration stored in a run file: its case text (root attribute case_toml) parsed by the case parser,
 /// the time step and step count of the root attributes. CaseError / RunFileError on failure.
