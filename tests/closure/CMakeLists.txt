@@ -45,7 +45,8 @@ add_test(NAME closure.kernels_inlined COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ker
 add_library(kernels_inlined_fixture SHARED kernels_inlined_fixture.cpp)
 add_test(NAME closure.kernels_inlined_fixture
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:kernels_inlined_fixture>)
-set_tests_properties(closure.kernels_inlined_fixture PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(closure.kernels_inlined_fixture PROPERTIES
+  PASS_REGULAR_EXPRESSION "compiled out of line in .*PlateauOmega<true>::operator\\(\\)")
 
 # The Python interface (closure/python/ssdrag.py) against ssdrag-closure's values, and the ParaView filter
 # example under pvbatch (Debian's paraview; skipped without it). Debian's interpreter: numpy.

@@ -8,7 +8,8 @@ set -e
 lib=$1
 helpers='ssdrag::detail::(fast_exp|fast_log|g0_kernel|cell_ok|first_bad_cell|syamlal_block|syamlal_block_checked|corrected_block)\b'
 functors='ssdrag::detail::[A-Za-z_]*Omega(<[^>]*>)?::operator\(\)'
-out_of_line=$(nm -C --defined-only "$lib" | grep -E "$helpers|$functors" || true)
+symbols=$(nm -C --defined-only "$lib") || { echo "kernels_inlined.sh: nm could not read $lib" >&2; exit 2; }
+out_of_line=$(printf '%s\n' "$symbols" | grep -E "$helpers|$functors" || true)
 if [ -n "$out_of_line" ]; then
   echo "kernel helpers compiled out of line in $lib (a call in a vectorised loop):"
   echo "$out_of_line"
