@@ -21,7 +21,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-# Set when the module is installed (cmake/SsdragInstall.cmake): the shared library, relative to this file.
+# Set when the module is installed (cmake/SsdragInstallPython.cmake): the shared library, relative to this file.
 _INSTALLED_LIBRARY = "@SSDRAG_PYTHON_TO_LIBRARY@"
 
 
