@@ -23,10 +23,12 @@ class SmallGrid {
              const double* radius_m, const double* half_skin_m, double r_max_m, double skin_m);
 
   /// Appends the key (contact::pair_key, i < j) of every pair of the grid with
-  /// |x_i - x_j| < r_i + r_j + h_i + h_j, each once: found by the partner with the larger h (ties: the lower
-  /// index). With `settled` (by particle index; may be null): a settled particle does not search, pairs of two
-  /// settled ones are left out (their owner has them), and a settled partner is taken by the unsettled one
-  /// whatever the two h; h_max_m must then be at least every particle's h.
+  /// |x_i - x_j| < r_i + r_j + h_i + h_j, each once. Without `settled`: found by the partner earlier in cell
+  /// order (a half stencil), with the cut summed as ((r_i + r_j) + max(h)) + min(h), the order in which the
+  /// partner with the larger h sums it below. With `settled` (by particle index): found by the partner with
+  /// the larger h (ties: the lower index); a settled particle does not search, pairs of two settled ones are
+  /// left out (their owner has them), and a settled partner is taken by the unsettled one whatever the two h;
+  /// h_max_m must then be at least every particle's h. Either way the same pairs.
   void pairs(std::vector<std::uint64_t>& keys, const std::uint8_t* settled, double h_max_m) const {
     pairs(keys, settled, h_max_m, 0, size());
   }
@@ -59,7 +61,13 @@ class SmallGrid {
     return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
   }
 
-  double cell_m_ = 1.0, inv_cell_m_ = 1.0, r_max_ = 0.0, lo_[3] = {0, 0, 0};
+  /// The cell a particle at coordinate q is binned in along axis a (build's expression; its queries use cell()).
+  [[nodiscard]] std::int64_t bin(double q, int a) const {
+    return std::min<std::int64_t>(dim_[a] - 1, static_cast<std::int64_t>(cell_coordinate(q, lo_[a], inv_cell_m_)));
+  }
+  void pairs_half_stencil(std::vector<std::uint64_t>& keys, std::size_t q_begin, std::size_t q_end) const;
+
+  double cell_m_ = 1.0, inv_cell_m_ = 1.0, r_max_ = 0.0, h_top_ = 0.0, lo_[3] = {0, 0, 0};
   std::int64_t dim_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, items_;   ///< CSR by cell; particle per entry
   std::vector<double> x_, y_, z_, r_, h_;      ///< per entry, in cell order
