@@ -64,6 +64,7 @@ void BuildAhead::start(const Plan& plan, std::vector<Lazy>& lazy, const CruiserG
   lazy_.swap(lazy);
   grid_ = grid;
   grid_.live = nullptr;  // the engine drops cruisers meanwhile: every entry, filtered at the build
+  grid_.live_cells = nullptr;
   have_ = false;
   exit_steps_.resize(lazy_.size());
   for (Part& part : parts_) part.clear();

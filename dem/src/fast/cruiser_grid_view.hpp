@@ -17,6 +17,8 @@ struct CruiserGridView {
   const std::uint32_t* items = nullptr;  ///< particle index per entry
   const double *x = nullptr, *y = nullptr, *z = nullptr, *r = nullptr;  ///< co-moving position, radius per entry
   const std::uint8_t* live = nullptr;  ///< per entry: still a cruiser; null: every entry is taken
+  /// Per cell, a bit: the cell holds a live entry (null: not known, every row is read). Only with `live`.
+  const std::uint64_t* live_cells = nullptr;
   double lo[3] = {0, 0, 0};
   double cell_m = 1.0;
   double inv_cell_m = 1.0;  ///< 1 / cell_m: the cell of a coordinate is floor((q - lo) inv_cell_m), as binned
@@ -38,9 +40,35 @@ struct CruiserGridView {
       c1[a] = std::min<std::int64_t>(dim[a] - 1, cell(q[a] + cut, a));
       if (c0[a] > c1[a]) return;
     }
-    for_entries_in_cells(start, dim, c0, c1, [&](std::uint32_t e) {
-      if (live == nullptr || live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
-    });
+    if (live_cells == nullptr) {
+      for_entries_in_cells(start, dim, c0, c1, [&](std::uint32_t e) {
+        if (live == nullptr || live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
+      });
+      return;
+    }
+    // The rows whose cells c0..c1 hold no live entry are skipped (their entries would all be skipped): a grid
+    // built once holds the stream's whole block, and what the builds query is mostly where the stream was
+    // deflected or left (session 18, d_b = 15 d_s: 4.8 entries per query, 0.9 of them live, in 8.9 rows).
+    for (std::int64_t zc = c0[2]; zc <= c1[2]; ++zc)
+      for (std::int64_t yc = c0[1]; yc <= c1[1]; ++yc) {
+        const auto row = static_cast<std::size_t>((zc * dim[1] + yc) * dim[0]);
+        if (!any_bit(live_cells, row + static_cast<std::size_t>(c0[0]), row + static_cast<std::size_t>(c1[0]))) continue;
+        const std::uint32_t end = start[row + static_cast<std::size_t>(c1[0]) + 1];
+        for (std::uint32_t e = start[row + static_cast<std::size_t>(c0[0])]; e < end; ++e) {
+          if (live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
+        }
+      }
+  }
+
+  /// Whether any bit a..b (inclusive, a <= b) of the bit set `w` is set.
+  [[nodiscard]] static bool any_bit(const std::uint64_t* w, std::size_t a, std::size_t b) {
+    const std::size_t wa = a >> 6, wb = b >> 6;
+    const std::uint64_t first = w[wa] & (~std::uint64_t{0} << (a & 63));
+    const std::uint64_t last_mask = ~std::uint64_t{0} >> (63 - (b & 63));
+    if (wa == wb) return (first & last_mask) != 0;
+    if (first != 0) return true;
+    for (std::size_t k = wa + 1; k < wb; ++k) if (w[k] != 0) return true;
+    return (w[wb] & last_mask) != 0;
   }
 };
 

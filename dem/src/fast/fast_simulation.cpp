@@ -125,6 +125,10 @@ struct FastSimulation::Impl {
   // live cruiser; cell_pos: a cruiser's entry.
   std::vector<double> cq_x, cq_y, cq_z, cq_r;
   std::vector<std::uint8_t> cq_live;
+  /// Per cell: live entries (cell_live_n) and a bit for "any" (cell_live_bits), which lets the queries skip
+  /// rows of dropped cruisers only (CruiserGridView::for_near); cq_cell: an entry's cell.
+  std::vector<std::uint32_t> cq_cell, cell_live_n;
+  std::vector<std::uint64_t> cell_live_bits;
   std::vector<std::uint32_t> cell_pos;
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
@@ -321,6 +325,7 @@ struct FastSimulation::Impl {
     g.items = cell_items.data();
     g.x = cq_x.data(); g.y = cq_y.data(); g.z = cq_z.data(); g.r = cq_r.data();
     g.live = cq_live.data();
+    g.live_cells = cell_live_bits.data();
     for (int a = 0; a < 3; ++a) { g.lo[a] = qlo[a]; g.dim[a] = gdim[a]; }
     g.cell_m = h;
     g.inv_cell_m = inv_h;
@@ -336,7 +341,12 @@ struct FastSimulation::Impl {
   /// Cruiser i stops being one (deflected, too close to another, or removed).
   void drop_cruiser(std::uint32_t i) {
     cruiser_bits[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
-    if (cruiser[i] != 0 && cell_pos[i] != kNone) cq_live[cell_pos[i]] = 0;
+    if (cruiser[i] != 0 && cell_pos[i] != kNone && cq_live[cell_pos[i]] != 0) {
+      const std::uint32_t e = cell_pos[i];
+      cq_live[e] = 0;
+      const std::uint32_t c = cq_cell[e];
+      if (--cell_live_n[c] == 0) cell_live_bits[c >> 6] &= ~(std::uint64_t{1} << (c & 63));
+    }
     cruiser[i] = 0;
   }
 
@@ -371,6 +381,8 @@ struct FastSimulation::Impl {
     gdim[0] = gdim[1] = gdim[2] = 1;
     exit_order.clear();
     exit_cursor = 0;
+    cell_live_n.assign(1, 0);
+    cell_live_bits.assign(1, 0);
     if (cr.empty()) return;
     h = 2.0 * r_cruiser_max + skin + 2.0 * margin;
     auto dims = [&]() {
@@ -401,6 +413,14 @@ struct FastSimulation::Impl {
     }
     cq_x.resize(cr.size()); cq_y.resize(cr.size()); cq_z.resize(cr.size()); cq_r.resize(cr.size());
     cq_live.assign(cr.size(), 1);
+    cq_cell.resize(cr.size());
+    cell_live_n.assign(ncell, 0);
+    cell_live_bits.assign((ncell + 63) / 64, 0);
+    for (std::size_t c = 0; c < ncell; ++c) {
+      for (std::uint32_t e = cell_start[c]; e < cell_start[c + 1]; ++e) cq_cell[e] = static_cast<std::uint32_t>(c);
+      cell_live_n[c] = cell_start[c + 1] - cell_start[c];
+      if (cell_live_n[c] != 0) cell_live_bits[c >> 6] |= std::uint64_t{1} << (c & 63);
+    }
     for (std::size_t e = 0; e < cr.size(); ++e) {
       const std::uint32_t i = cell_items[e];
       cell_pos[i] = static_cast<std::uint32_t>(e);
