@@ -26,7 +26,7 @@ struct CruiserGridView {
   bool empty = true;
 
   [[nodiscard]] std::int64_t cell(double q, int a) const {
-    return static_cast<std::int64_t>(cell_coordinate(q, lo[a], inv_cell_m));
+    return cell_clamped(q, lo[a], inv_cell_m, dim[a]);  // callers clamp to [0, dim - 1]: as unclamped
   }
 
   /// f(j, x_j, y_j, z_j, r_j) for every (live) entry in the cells that the box (x, y, z) +- cut touches.

@@ -3,17 +3,23 @@
 /// \brief The layout both build grids share (the cruisers' co-moving grid, cruiser_grid_view.hpp, and the
 /// small non-cruisers' grid, small_grid.hpp): cells numbered (z * ny + y) * nx + x, their entries contiguous
 /// in cell order (CSR offsets `start`, cells + 1), so that a row of cells x0..x1 is one range of entries.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
 namespace ssdrag::dem::fast {
 
-/// A coordinate's cell along one axis, floor((q - lo) inv_cell_m), as a double (callers clamp it before the
-/// conversion): the one expression both grids bin with and query with. A multiplication (the divisions were
-/// ~6 % of a d_b = 15 d_s run) and monotone in q, so a query's cell range holds every entry within its reach.
-[[nodiscard]] inline double cell_coordinate(double q, double lo, double inv_cell_m) {
-  return std::floor((q - lo) * inv_cell_m);
+/// A coordinate's cell along one axis, floor((q - lo) inv_cell_m) clamped to [-1, dim]: the one expression both
+/// grids bin with and query with. A multiplication (the divisions were ~6 % of a d_b = 15 d_s run) and monotone
+/// in q, so a query's cell range holds every entry within its reach. Without std::floor (session 18: its
+/// inlined SSE2 sequence, a conversion, a conversion back and a fix-up, was ~8 % of a one-thread d_b = 15 d_s
+/// run): at or above 0 the conversion's truncation is the floor, and every value below 0 clamps to -1 -- the
+/// same integers as the clamped floor, so the same cells.
+[[nodiscard]] inline std::int64_t cell_clamped(double q, double lo, double inv_cell_m, std::int64_t dim) {
+  const double c = (q - lo) * inv_cell_m;
+  if (!(c >= 0.0)) return -1;
+  return static_cast<std::int64_t>(std::min(c, static_cast<double>(dim)));
 }
 
 /// f(e) for every entry of the cells c0..c1 (inclusive, per axis; all within the grid), row by row.

@@ -315,7 +315,7 @@ struct FastSimulation::Impl {
 
   /// A co-moving coordinate's cell along axis a, as the queries find it (CruiserGridView::cell).
   std::int64_t cell_of(double q, int a) const {
-    return static_cast<std::int64_t>(cell_coordinate(q, qlo[a], inv_h));
+    return cell_clamped(q, qlo[a], inv_h, gdim[a]);
   }
 
   /// The co-moving grid as the builds read it (`live`: dropped cruisers skipped).

@@ -28,7 +28,7 @@ void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, co
   };
   while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
   cell_m_ = hc;
-  inv_cell_m_ = 1.0 / hc;  // binning and queries: cell_coordinate (dense_grid.hpp)
+  inv_cell_m_ = 1.0 / hc;  // binning and queries: cell_clamped (dense_grid.hpp)
   for (int a = 0; a < 3; ++a) {
     lo_[a] = lo[a];
     dim_[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / hc)) + 1;

@@ -57,13 +57,12 @@ class SmallGrid {
  private:
   /// The cell of coordinate q along axis a, clamped to [-1, dim] (a cast beyond int64's range is undefined).
   [[nodiscard]] std::int64_t cell(double q, int a) const {
-    const double c = cell_coordinate(q, lo_[a], inv_cell_m_);  // as build() bins
-    return static_cast<std::int64_t>(std::clamp(c, -1.0, static_cast<double>(dim_[a])));
+    return cell_clamped(q, lo_[a], inv_cell_m_, dim_[a]);  // as build() bins
   }
 
   /// The cell a particle at coordinate q is binned in along axis a (build's expression; its queries use cell()).
   [[nodiscard]] std::int64_t bin(double q, int a) const {
-    return std::min<std::int64_t>(dim_[a] - 1, static_cast<std::int64_t>(cell_coordinate(q, lo_[a], inv_cell_m_)));
+    return std::min<std::int64_t>(dim_[a] - 1, cell_clamped(q, lo_[a], inv_cell_m_, dim_[a]));
   }
   void pairs_half_stencil(std::vector<std::uint64_t>& keys, std::size_t q_begin, std::size_t q_end) const;
 
