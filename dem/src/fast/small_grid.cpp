@@ -41,15 +41,30 @@ void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, co
     const std::uint32_t i = ids[k];
     const std::int64_t c = (coord(z[i], 2) * dim_[1] + coord(y[i], 1)) * dim_[0] + coord(x[i], 0);
     cell_of_[k] = static_cast<std::uint32_t>(c);
-    ++start_[static_cast<std::size_t>(c) + 1];
+    ++start_[static_cast<std::size_t>(c)];
   }
-  // The running sum in a register: `start[c + 1] += start[c]` waits on the store of the step before (a
-  // store-to-load round trip per cell; the grid has up to ~60 cells per particle).
+  // Counts in start_[c], summed in place to each cell's end (the running sum in a register: `start[c + 1] +=
+  // start[c]` waits on the store of the step before), then every entry placed from the last particle back,
+  // each cell's end counted down to its beginning: the CSR offsets and the order within a cell (ids order)
+  // of a forward placement with a cursor copy, without the copy. Blocks of 16 empty cells (most of them: the
+  // grid has up to ~60 cells per particle, ~30 at d_b = 15 d_s) are filled with the running sum at once
+  // instead of summed one by one (the sum and the copy were ~4 % of a one-thread d_b = 15 d_s run).
+  constexpr std::size_t kBlock = 16;
   std::uint32_t running = 0;
-  for (std::size_t c = 1; c <= ncell; ++c) { running += start_[c]; start_[c] = running; }
+  std::size_t c = 0;
+  for (; c + kBlock <= ncell; c += kBlock) {
+    std::uint32_t any = 0;
+    for (std::size_t b = 0; b < kBlock; ++b) any |= start_[c + b];
+    if (any == 0) {
+      for (std::size_t b = 0; b < kBlock; ++b) start_[c + b] = running;
+    } else {
+      for (std::size_t b = 0; b < kBlock; ++b) { running += start_[c + b]; start_[c + b] = running; }
+    }
+  }
+  for (; c < ncell; ++c) { running += start_[c]; start_[c] = running; }
+  start_[ncell] = static_cast<std::uint32_t>(n);
   items_.resize(n);
-  cursor_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) items_[cursor_[cell_of_[k]]++] = ids[k];
+  for (std::size_t k = n; k-- > 0;) items_[--start_[cell_of_[k]]] = ids[k];
   x_.resize(n); y_.resize(n); z_.resize(n); r_.resize(n); h_.resize(n);
   h_top_ = 0.0;
   for (std::size_t e = 0; e < n; ++e) {

@@ -70,7 +70,7 @@ class SmallGrid {
   std::int64_t dim_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, items_;   ///< CSR by cell; particle per entry
   std::vector<double> x_, y_, z_, r_, h_;      ///< per entry, in cell order
-  std::vector<std::uint32_t> cell_of_, cursor_;  ///< build scratch
+  std::vector<std::uint32_t> cell_of_;  ///< build scratch
 };
 
 }  // namespace ssdrag::dem::fast
