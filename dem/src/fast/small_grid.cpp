@@ -26,7 +26,13 @@ void SmallGrid::build(const std::vector<std::uint32_t>& ids, const double* x, co
     for (int a = 0; a < 3; ++a) c *= std::floor((hi[a] - lo[a]) / hc) + 1.0;
     return c;
   };
-  while (count_cells() > 64.0 * static_cast<double>(n) + 65536.0) hc *= 1.5;
+  // At most ~16 cells per particle: the non-cruisers of a build fill a small part of their box (d_b = 15 d_s:
+  // ~3,000 in ~10^5 cells of the 64 n + 65,536 allowed until session 18), and the offsets of such a sparse grid
+  // cost more to clear, sum and read (two per row of a query) than the few more candidates of wider cells:
+  // one-thread d_b = 15 d_s, SmallGrid::build and ::pairs ~1,730 -> ~1,440 perf samples; d_b = 5 and 10 d_s
+  // stay below the cap, the dense db15_f25 run the same. The cells only change the order in which pairs and
+  // re-reference candidates are found (both sorted before use).
+  while (count_cells() > 16.0 * static_cast<double>(n) + 4096.0) hc *= 1.5;
   cell_m_ = hc;
   inv_cell_m_ = 1.0 / hc;  // binning and queries: cell_clamped (dense_grid.hpp)
   for (int a = 0; a < 3; ++a) {
