@@ -10,6 +10,10 @@
 
 #include "dense_grid.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ssdrag::dem::fast {
 
 struct CruiserGridView {
@@ -93,9 +97,28 @@ inline std::uint64_t exit_step_from(const double x[3], const double v[3], std::u
   double t = 1e300;
   for (int a = 0; a < 3; ++a) {
     if (!(x[a] >= lo[a] && x[a] <= hi[a])) return s;
+  }
+#if defined(__SSE2__)
+  // Branch-free (the signs of a deflected stream's velocities are a coin toss per particle, and the compiler
+  // turns selects into branches): the face ahead and whether the axis counts (v > 0 or v < 0; not 0, -0 or
+  // NaN) as bit masks, min_sd(ta, t) = ta < t ? ta : t = std::min(t, ta). The same quotients and minima.
+  __m128d tt = _mm_set_sd(t);
+  const __m128d zero = _mm_setzero_pd(), dtv = _mm_set_sd(dt_s);
+  for (int a = 0; a < 3; ++a) {
+    const __m128d va = _mm_set_sd(v[a]), xa = _mm_set_sd(x[a]);
+    const __m128d pos = _mm_cmpgt_sd(va, zero), neg = _mm_cmplt_sd(va, zero);
+    const __m128d face = _mm_or_pd(_mm_and_pd(pos, _mm_set_sd(hi[a])), _mm_andnot_pd(pos, _mm_set_sd(lo[a])));
+    const __m128d ta = _mm_div_sd(_mm_sub_sd(face, xa), _mm_mul_sd(va, dtv));
+    const __m128d use = _mm_or_pd(pos, neg);
+    tt = _mm_or_pd(_mm_and_pd(use, _mm_min_sd(ta, tt)), _mm_andnot_pd(use, tt));
+  }
+  t = _mm_cvtsd_f64(tt);
+#else
+  for (int a = 0; a < 3; ++a) {
     if (v[a] > 0.0) t = std::min(t, (hi[a] - x[a]) / (v[a] * dt_s));
     if (v[a] < 0.0) t = std::min(t, (lo[a] - x[a]) / (v[a] * dt_s));
   }
+#endif
   if (t > 1e18) return UINT64_MAX / 2;
   const auto k_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t)));
   return s + (k_steps > 2 ? k_steps - 2 : 0);
