@@ -6,6 +6,7 @@
 #include "calibrate/run_file.hpp"
 
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -22,6 +23,7 @@
 
 #include "calibrate/error.hpp"
 #include "calibrate/hash.hpp"
+#include "ssdrag/detail/atomic_file.hpp"
 #include "ssdrag/detail/number_text.hpp"
 
 namespace ssdrag::calibrate {
@@ -467,14 +469,12 @@ RunData read_run_file(const std::filesystem::path& path) {
   return run;
 }
 
-void write_run_file(const RunData& run, const std::filesystem::path& path, const RunWriteOptions& options) {
-  SilenceHdf5 silence;
+namespace {
+
+/// The run's datasets and attributes into the open file `f`.
+void write_run_contents(hid_t f, const RunData& run, const RunWriteOptions& options) {
   const std::size_t m = run.edges();
   const std::size_t w = run.windows();
-  if (run.omega.size() != w * m) throw DataError(path.string() + ": omega must have windows x edges entries");
-  Handle file(H5Fcreate(path.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) throw DataError(path.string() + ": cannot create the HDF5 file");
-  const hid_t f = file.get();
   const std::vector<hsize_t> dm{m}, dw{w}, dwm{w, m}, dwm3{w, m, 3};
   write_dataset(f, kEdge, run.edge_m, dm, "m");
   write_int_dataset(f, kSteady, run.steady);
@@ -512,6 +512,34 @@ void write_run_file(const RunData& run, const std::filesystem::path& path, const
   }
   if (!run.case_text.empty()) write_string_attribute(f, "case", run.case_text);
   if (!options.note.empty()) write_string_attribute(f, "synthetic", options.note);
+}
+
+}  // namespace
+
+void write_run_file(const RunData& run, const std::filesystem::path& path, const RunWriteOptions& options) {
+  SilenceHdf5 silence;
+  if (run.omega.size() != run.windows() * run.edges()) {
+    throw DataError(path.string() + ": omega must have windows x edges entries");
+  }
+  // Written as PATH.tmp.PID and renamed over PATH (the closure's rule for outputs: a link written through, a
+  // device or a file its user may not write refused), so a failed or killed write leaves no half run file.
+  const ssdrag::detail::OutputTarget target = ssdrag::detail::output_target(path);
+  if (!target.refusal.empty()) throw DataError(path.string() + " " + target.refusal);
+  const std::filesystem::path tmp = target.path.string() + ".tmp." + std::to_string(::getpid());
+  try {
+    Handle file(H5Fcreate(tmp.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw DataError(path.string() + ": cannot create the HDF5 file " + tmp.string());
+    write_run_contents(file.get(), run, options);
+    if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0) throw DataError(path.string() + ": cannot flush " + tmp.string());
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  if (const std::string why = ssdrag::detail::rename_into_place_or_say_why(tmp, target.path, path, "run file");
+      !why.empty()) {
+    throw DataError(why);
+  }
 }
 
 }  // namespace ssdrag::calibrate

@@ -72,10 +72,26 @@ std::string run_file_name(double r, std::size_t rep) {
   return name.str();
 }
 
+/// Two ratios whose run files have the same name (the same ratio twice, or two that print alike) would write
+/// one file twice, the second run replacing the first.
+void refuse_ratios_of_one_name(const SyntheticSpec& spec) {
+  for (std::size_t i = 0; i < spec.ratios.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (run_file_name(spec.ratios[i], 0) == run_file_name(spec.ratios[j], 0)) {
+        throw SpecError("synthetic: ratios " + number(spec.ratios[j]) + " and " + number(spec.ratios[i]) +
+                        " (entries " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " of " +
+                        std::to_string(spec.ratios.size()) + ") give the same run files (" +
+                        run_file_name(spec.ratios[i], 0) + ", ...): give each ratio once");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> synthetic_run_files(const SyntheticSpec& spec,
                                                        const std::filesystem::path& directory) {
+  refuse_ratios_of_one_name(spec);
   std::vector<std::filesystem::path> files;
   for (const double r : spec.ratios) {
     for (std::size_t rep = 0; rep < spec.replicates; ++rep) files.push_back(directory / run_file_name(r, rep));
@@ -92,6 +108,7 @@ std::vector<RunData> make_synthetic_runs(const SyntheticSpec& spec) {
                     " parameters, " + std::to_string(theta.size()) + " given");
   }
   if (spec.ratios.empty() || spec.delta_star.empty()) throw SpecError("synthetic: need at least one ratio and one edge");
+  refuse_ratios_of_one_name(spec);
   if (spec.windows <= spec.transient_windows + 1) throw SpecError("synthetic: need at least two steady windows");
   if (!(spec.phi > -1.0 && spec.phi < 1.0)) throw SpecError("synthetic: phi must lie in (-1, 1)");
   if (spec.stream_fraction.empty()) throw SpecError("synthetic: stream_fraction is empty");

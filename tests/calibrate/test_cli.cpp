@@ -301,6 +301,21 @@ TEST(CommandLine, SyntheticRefusesARunFileThatIsNoFileBeforeWritingAny) {
   EXPECT_FALSE(fs::exists(dir / "f/synthetic_r10_0.h5"));
 }
 
+// The same ratio twice (or two that name the same files) would write one run file twice: refused before any
+// is written, naming both entries.
+TEST(CommandLine, SyntheticRefusesARatioGivenTwice) {
+  const fs::path dir = test::scratch("cli_synthetic_ratio_twice");
+  const Result r = run(dir, "synthetic -o out --ratios 5 10 5");
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("synthetic: ratios 5 and 5 (entries 1 and 3 of 3) give the same run files "
+                          "(synthetic_r5_0.h5, ...): give each ratio once"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out/synthetic_r5_0.h5"));
+  EXPECT_FALSE(fs::exists(dir / "out/synthetic_r10_0.h5"));
+  EXPECT_EQ(run(dir, "synthetic -o out --ratios 5 10").code, 0);
+}
+
 // A run file of synthetic -o its user may not write is refused before any is written, as the other outputs
 // are. Run as nobody (root may write anything): skipped unless the test runs as root with setpriv.
 TEST(CommandLine, SyntheticRefusesARunFileItsUserMayNotWriteBeforeWritingAny) {

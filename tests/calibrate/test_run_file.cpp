@@ -242,3 +242,43 @@ TEST(RunFile, MaterialTextComparesValuesNotSpellings) {
   const std::string quoted = materials_of("a\\\"b", "density = 2500.0");  // TOML a\"b: the name a"b
   EXPECT_NE(quoted.find("big=\"a\\\"b\"{\"density\":2500}"), std::string::npos) << quoted;
 }
+
+// A run file is written as PATH.tmp.PID and renamed over PATH: an existing file is replaced whole, a link is
+// written through, a refused write (a directory, a device where the file goes) leaves no temporary, and the
+// device is not written (before, /dev/null was opened and truncated as the run file).
+TEST(RunFile, WrittenAtomicallyThroughLinksAndNeverHalf) {
+  namespace fs = std::filesystem;
+  const auto dir = test::scratch("atomic_run_file");
+  const RunData run = one_run();
+  const fs::path path = dir / "run.h5";
+  { std::ofstream(path) << "not an HDF5 file"; }
+  write_run_file(run, path);
+  EXPECT_EQ(read_run_file(path.string()).omega, run.omega);
+  const fs::path link = dir / "link.h5";
+  fs::create_symlink("run.h5", link);
+  RunData other = run;
+  other.omega[0] *= 2.0;
+  write_run_file(other, link);
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(read_run_file(path.string()).omega[0], other.omega[0]);  // through the link, into its target
+  // a directory where the file goes: refused, naming the file; the directory as it was, no temporary left
+  const fs::path blocked = dir / "blocked.h5";
+  fs::create_directories(blocked / "inside");
+  try {
+    write_run_file(run, blocked);
+    FAIL() << "wrote over a directory";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("blocked.h5"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(blocked / "inside"));
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path() << " left behind";
+  }
+  try {
+    write_run_file(run, "/dev/null");
+    FAIL() << "replaced /dev/null";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/null is a character device"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
