@@ -41,7 +41,7 @@ add_dependencies(test_closure_cli ssdrag-closure)
 
 # The batched kernels' helpers are inlined (a call in their loops is a silent 10x slow-down).
 add_test(NAME closure.kernels_inlined COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:ssdrag_closure>)
-# ... and the check itself finds an out-of-line functor (must fail on this library)
+# ... and the check itself finds an out-of-line functor (it must refuse this library, naming the functor)
 add_library(kernels_inlined_fixture SHARED kernels_inlined_fixture.cpp)
 add_test(NAME closure.kernels_inlined_fixture
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_inlined.sh $<TARGET_FILE:kernels_inlined_fixture>)
