@@ -6,7 +6,6 @@
 #include "calibrate/run_file.hpp"
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -525,7 +524,7 @@ void write_run_file(const RunData& run, const std::filesystem::path& path, const
   // device or a file its user may not write refused), so a failed or killed write leaves no half run file.
   const ssdrag::detail::OutputTarget target = ssdrag::detail::output_target(path);
   if (!target.refusal.empty()) throw DataError(path.string() + " " + target.refusal);
-  const std::filesystem::path tmp = target.path.string() + ".tmp." + std::to_string(::getpid());
+  const std::filesystem::path tmp = ssdrag::detail::temporary_path_for(target.path);
   try {
     Handle file(H5Fcreate(tmp.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!file.valid()) throw DataError(path.string() + ": cannot create the HDF5 file " + tmp.string());

@@ -119,14 +119,17 @@ std::string rename_into_place_or_say_why(const std::filesystem::path& tmp, const
          ": " + std::strerror(err);
 }
 
+std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
+  return path.string() + ".tmp." + std::to_string(::getpid());
+}
+
 std::string write_file_atomically_or_say_why(const std::filesystem::path& requested,
                                              std::span<const std::byte> bytes, std::string_view what) {
   const std::string failed = cannot_write(what, requested);
   const OutputTarget target = output_target(requested);
   if (!target.refusal.empty()) return failed + "it " + target.refusal;
   const std::filesystem::path& path = target.path;
-  // Same directory as the target, so the rename cannot cross file systems.
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const std::filesystem::path tmp = temporary_path_for(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) {
     const int err = errno;  // before anything else can change it

@@ -45,6 +45,12 @@ struct OutputTarget {
                                                            std::span<const std::byte> bytes,
                                                            std::string_view what = "file");
 
+/// The temporary a writer of `path` writes first: PATH.tmp.PID in the same directory (so the rename cannot cross
+/// file systems and two processes do not share one; the name write_file_atomically_or_say_why cleans up after
+/// dead writers by). For writers that cannot hand over bytes (an HDF5 file): write it, then
+/// rename_into_place_or_say_why.
+[[nodiscard]] std::filesystem::path temporary_path_for(const std::filesystem::path& path);
+
 /// The last step of write_file_atomically_or_say_why, on its own so that its failure can be tested: renames the
 /// written temporary `tmp` over `path` (output_target(requested).path). On failure the temporary is removed and
 /// the reason returned, naming `requested`, the temporary, `path` and the OS reason, e.g. "cannot write file
