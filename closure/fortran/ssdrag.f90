@@ -259,6 +259,16 @@ contains
     call finish(c_set_error(SSDRAG_ERR_INVALID_ARGUMENT, msg // c_null_char), ierr)
   end subroutine
 
+  !> .true. when an optional per-cell array (`name`, `m` entries) has the cells' size `n`; else the module's
+  !> size-mismatch failure, naming it beside alpha_s.
+  logical function fits_cells(routine, name, n, m, ierr)
+    character(len=*), intent(in) :: routine, name
+    integer(c_size_t), intent(in) :: n, m
+    integer(c_int), intent(out), optional :: ierr
+    fits_cells = m == n
+    if (.not. fits_cells) call size_mismatch(routine, [character(len=7) :: "alpha_s", name], [n, m], ierr)
+  end function
+
   function ssdrag_last_error() result(msg)
     character(len=:), allocatable :: msg
     msg = from_c_string(c_last_error())
@@ -433,18 +443,10 @@ contains
     end if
     n = sizes(1)
     if (present(omega)) then
-      if (size(omega, kind=c_size_t) /= n) then
-        call size_mismatch("ssdrag_corrected_n", [character(len=7) :: "alpha_s", "omega"], &
-                           [n, size(omega, kind=c_size_t)], ierr)
-        return
-      end if
+      if (.not. fits_cells("ssdrag_corrected_n", "omega", n, size(omega, kind=c_size_t), ierr)) return
     end if
     if (present(clamped)) then
-      if (size(clamped, kind=c_size_t) /= n) then
-        call size_mismatch("ssdrag_corrected_n", [character(len=7) :: "alpha_s", "clamped"], &
-                           [n, size(clamped, kind=c_size_t)], ierr)
-        return
-      end if
+      if (.not. fits_cells("ssdrag_corrected_n", "clamped", n, size(clamped, kind=c_size_t), ierr)) return
     end if
     c = 0
     if (.not. (present(omega) .or. present(clamped))) then
@@ -531,11 +533,7 @@ contains
     end if
     n = sizes(1)
     if (present(covered)) then
-      if (size(covered, kind=c_size_t) /= n) then
-        call size_mismatch("ssdrag_covered_n", [character(len=7) :: "alpha_s", "covered"], &
-                           [n, size(covered, kind=c_size_t)], ierr)
-        return
-      end if
+      if (.not. fits_cells("ssdrag_covered_n", "covered", n, size(covered, kind=c_size_t), ierr)) return
     end if
     c = 0
     if (present(covered)) then
