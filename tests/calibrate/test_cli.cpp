@@ -62,6 +62,10 @@ const std::string quick = " --form constant --no-cv --bootstrap 0 --no-figures -
 /// The work has not started: the data were not even read.
 void expect_no_work(const Result& r) { EXPECT_EQ(r.output.find("points from"), std::string::npos) << r.output; }
 
+/// run()'s env prefix that runs ssdrag-calibrate as nobody (root may write anything), and when it cannot.
+const std::string kAsNobody = "setpriv --reuid=65534 --regid=65534 --clear-groups";
+bool cannot_run_as_nobody() { return ::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0; }
+
 }  // namespace
 
 // D7: command-line errors exit with 2 (README: bad usage), with CLI11's message or (an unknown command) ours;
@@ -245,9 +249,7 @@ TEST(CommandLine, OutputDirectoriesAreCreatedOrRefusedEarly) {
 // it): -o, a form's file in --models-dir and a file of --report alike. Run as nobody (root may write anything):
 // skipped unless the test runs as root with setpriv.
 TEST(CommandLine, OutputsItsUserMayNotWriteAreRefusedBeforeTheFit) {
-  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
-    GTEST_SKIP() << "needs root and setpriv to run ssdrag-calibrate as an unprivileged user";
-  }
+  if (cannot_run_as_nobody()) GTEST_SKIP() << "needs root and setpriv to run ssdrag-calibrate as an unprivileged user";
   const fs::path dir = test::scratch("cli_read_only");
   write_runs(dir);
   fs::create_directories(dir / "models");
@@ -258,14 +260,13 @@ TEST(CommandLine, OutputsItsUserMayNotWriteAreRefusedBeforeTheFit) {
     fs::permissions(dir / p, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
   };
   for (const char* p : {"ro.toml", "models/constant.toml", "rep/summary.md"}) read_only(p);
-  const std::string nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups";
   const std::string why = ": is not writable: Permission denied: it would be replaced; make it writable or choose "
                           "another output";
   for (const auto& [args, message] :
        {std::pair<std::string, std::string>{" -o ro.toml", "-o 'ro.toml'" + why},
         {" -o m.toml --models-dir models", "--models-dir 'models/constant.toml'" + why},
         {" -o m.toml --report rep", "--report 'rep/summary.md'" + why}}) {
-    const Result r = run(dir, "fit " + runs + quick + args, nobody);
+    const Result r = run(dir, "fit " + runs + quick + args, kAsNobody);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
     expect_no_work(r);
@@ -276,7 +277,7 @@ TEST(CommandLine, OutputsItsUserMayNotWriteAreRefusedBeforeTheFit) {
   EXPECT_FALSE(fs::exists(dir / "m.toml"));
   // The same outputs made writable are replaced (nobody may write them now).
   for (const char* p : {"ro.toml", "models/constant.toml", "rep/summary.md"}) fs::permissions(dir / p, fs::perms::all);
-  const Result ok = run(dir, "fit " + runs + quick + " -o ro.toml --models-dir models --report rep", nobody);
+  const Result ok = run(dir, "fit " + runs + quick + " -o ro.toml --models-dir models --report rep", kAsNobody);
   EXPECT_EQ(ok.code, 0) << ok.output;
   EXPECT_EQ(ssdrag::load_model(dir / "models/constant.toml").form().name(), "constant");
 }
@@ -319,17 +320,14 @@ TEST(CommandLine, SyntheticRefusesARatioGivenTwice) {
 // A run file of synthetic -o its user may not write is refused before any is written, as the other outputs
 // are. Run as nobody (root may write anything): skipped unless the test runs as root with setpriv.
 TEST(CommandLine, SyntheticRefusesARunFileItsUserMayNotWriteBeforeWritingAny) {
-  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
-    GTEST_SKIP() << "needs root and setpriv to run ssdrag-calibrate as an unprivileged user";
-  }
+  if (cannot_run_as_nobody()) GTEST_SKIP() << "needs root and setpriv to run ssdrag-calibrate as an unprivileged user";
   const fs::path dir = test::scratch("cli_synthetic_read_only");
   fs::create_directories(dir / "out");
   for (const fs::path& d : {dir, dir / "out"}) fs::permissions(d, fs::perms::all);  // for nobody
   std::ofstream(dir / "out/synthetic_r10_0.h5") << "the user's file";
   fs::permissions(dir / "out/synthetic_r10_0.h5",
                   fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
-  const std::string nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups";
-  const Result r = run(dir, "synthetic -o out", nobody);
+  const Result r = run(dir, "synthetic -o out", kAsNobody);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("-o 'out/synthetic_r10_0.h5': is not writable: Permission denied: it would be replaced; "
                           "make it writable or choose another output"),
@@ -339,7 +337,7 @@ TEST(CommandLine, SyntheticRefusesARunFileItsUserMayNotWriteBeforeWritingAny) {
   EXPECT_EQ(slurp(dir / "out/synthetic_r10_0.h5"), "the user's file");
   // Made writable, it is replaced by the run file (nobody may write it now).
   fs::permissions(dir / "out/synthetic_r10_0.h5", fs::perms::all);
-  const Result ok = run(dir, "synthetic -o out", nobody);
+  const Result ok = run(dir, "synthetic -o out", kAsNobody);
   EXPECT_EQ(ok.code, 0) << ok.output;
   EXPECT_NE(slurp(dir / "out/synthetic_r10_0.h5"), "the user's file");
   EXPECT_TRUE(fs::exists(dir / "out/synthetic_r15_0.h5"));
