@@ -11,6 +11,8 @@
 namespace ssdrag::dem::averaging {
 namespace {
 
+using detail::cap_volume;
+
 constexpr double pi = std::numbers::pi;
 
 /// H(x) = int_0^x sqrt(rho^2 - t^2) dt for x in [-rho, rho] (x is clamped).
@@ -49,12 +51,6 @@ double quadrant_area(double a, double b, double rho) {
   area += inner(-xb, std::min(amax, xb));
   area += outer(xb, amax);
   return area;
-}
-
-/// Volume of a spherical cap of height h in [0, 2R].
-double cap_volume(double h, double radius) {
-  h = std::clamp(h, 0.0, 2.0 * radius);
-  return pi * h * h * (3.0 * radius - h) / 3.0;
 }
 
 /// Gauss-Legendre nodes and weights on [0, 1], computed once by Newton's method on P_n.
@@ -301,8 +297,6 @@ double three_axis_volume(const std::array<double, 3>& lo, const std::array<doubl
 
 }  // namespace
 
-double sphere_volume(double radius_m) { return 4.0 / 3.0 * pi * radius_m * radius_m * radius_m; }
-
 double disc_rectangle_area(double rho, double x0, double x1, double y0, double y1) {
   if (rho <= 0.0) return 0.0;
   x0 = std::max(x0, -rho);
@@ -316,27 +310,11 @@ double disc_rectangle_area(double rho, double x0, double x1, double y0, double y
   return std::clamp(a, 0.0, pi * rho * rho);
 }
 
-double sphere_box_volume(const Vec3& c, double R, const Box& box) {
-  if (!(R > 0.0)) return 0.0;
-  // Box relative to the sphere centre.
-  const std::array<double, 3> lo{box.lo.x - c.x, box.lo.y - c.y, box.lo.z - c.z};
-  const std::array<double, 3> hi{box.hi.x - c.x, box.hi.y - c.y, box.hi.z - c.z};
-  int cut_axes = 0;
-  std::array<std::size_t, 3> cut{};
-  for (std::size_t a = 0; a < 3; ++a) {
-    if (lo[a] >= R || hi[a] <= -R || hi[a] <= lo[a]) return 0.0;  // disjoint slabs
-    if (lo[a] > -R || hi[a] < R) cut[static_cast<std::size_t>(cut_axes++)] = a;
-  }
+namespace detail {
+
+double edge_or_corner_volume(const std::array<double, 3>& lo, const std::array<double, 3>& hi, std::size_t cut_axes,
+                             const std::array<std::size_t, 3>& cut, double R) {
   const double full = sphere_volume(R);
-  if (cut_axes == 0) return full;
-  if (cut_axes == 1) {
-    // Only the two planes of one axis cut the sphere: the sphere minus one or two disjoint caps.
-    const std::size_t a = cut[0];
-    double v = full;
-    if (lo[a] > -R) v -= cap_volume(lo[a] + R, R);
-    if (hi[a] < R) v -= cap_volume(R - hi[a], R);
-    return std::clamp(v, 0.0, full);
-  }
   if (cut_axes == 2) {
     // A particle at a CV edge (the common case after a face cut): closed form.
     const std::size_t u = cut[0], v = cut[1];
@@ -345,6 +323,8 @@ double sphere_box_volume(const Vec3& c, double R, const Box& box) {
   // A particle at a CV corner: closed form.
   return std::clamp(three_axis_volume(lo, hi, R), 0.0, full);
 }
+
+}  // namespace detail
 
 namespace detail {
 

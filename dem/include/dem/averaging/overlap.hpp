@@ -20,7 +20,10 @@
 /// near the centre and the surface, the corner point or an edge line near the sphere) within 3.2e-16; 300
 /// random edge cuts within 4.2e-16 of a finer long-double integration (tests/dem/averaging/test_overlap.cpp).
 /// The slicing along z that corners took before (detail::sliced_along_z) is kept as an independent check.
+#include <algorithm>
 #include <array>
+#include <cstddef>
+#include <numbers>
 
 #include "dem/vec3.hpp"
 
@@ -42,13 +45,55 @@ struct Box {
 /// Exact (closed form). rho >= 0, x0 <= x1, y0 <= y1.
 [[nodiscard]] double disc_rectangle_area(double rho_m, double x0, double x1, double y0, double y1);
 
+/// Volume of a sphere [m^3], 4/3 pi R^3.
+[[nodiscard]] inline double sphere_volume(double radius_m) {
+  return 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m;
+}
+
+namespace detail {
+/// Volume of a spherical cap of height h in [0, 2R] (h clamped into it).
+[[nodiscard]] inline double cap_volume(double h, double radius) {
+  h = std::clamp(h, 0.0, 2.0 * radius);
+  return std::numbers::pi * h * h * (3.0 * radius - h) / 3.0;
+}
+/// sphere_box_volume where the planes of two or three axes cut the sphere (CV edges and corners: rare, long,
+/// out of line): the box relative to the sphere centre, the cut axes `cut[0 .. cut_axes)`.
+[[nodiscard]] double edge_or_corner_volume(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                                           std::size_t cut_axes, const std::array<std::size_t, 3>& cut, double R);
+}  // namespace detail
+
 /// \brief Volume [m^3] of the sphere (centre, radius) inside the box.
 /// \param centre_m sphere centre [m]
 /// \param radius_m sphere radius [m], >= 0
 /// \param box axis-aligned box with lo <= hi componentwise
 /// \return a value in [0, 4/3 pi R^3]; exact for spheres inside, outside, cut by one face; otherwise within
 /// ~5e-16 x 4/3 pi R^3 of the exact value (measured, see above).
-[[nodiscard]] double sphere_box_volume(const Vec3& centre_m, double radius_m, const Box& box);
+/// Inline up to the cut by one axis' planes (a CV sample's ~3,000 face cuts: as a call, with the spills around
+/// it, they were half of ControlVolumes::accumulate); edges and corners out of line.
+[[nodiscard]] inline double sphere_box_volume(const Vec3& centre_m, double radius_m, const Box& box) {
+  const double R = radius_m;
+  if (!(R > 0.0)) return 0.0;
+  // Box relative to the sphere centre.
+  const std::array<double, 3> lo{box.lo.x - centre_m.x, box.lo.y - centre_m.y, box.lo.z - centre_m.z};
+  const std::array<double, 3> hi{box.hi.x - centre_m.x, box.hi.y - centre_m.y, box.hi.z - centre_m.z};
+  std::size_t cut_axes = 0;
+  std::array<std::size_t, 3> cut{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (lo[a] >= R || hi[a] <= -R || hi[a] <= lo[a]) return 0.0;  // disjoint slabs
+    if (lo[a] > -R || hi[a] < R) cut[cut_axes++] = a;
+  }
+  const double full = sphere_volume(R);
+  if (cut_axes == 0) return full;
+  if (cut_axes == 1) {
+    // Only the two planes of one axis cut the sphere: the sphere minus one or two disjoint caps.
+    const std::size_t a = cut[0];
+    double v = full;
+    if (lo[a] > -R) v -= detail::cap_volume(lo[a] + R, R);
+    if (hi[a] < R) v -= detail::cap_volume(R - hi[a], R);
+    return std::clamp(v, 0.0, full);
+  }
+  return detail::edge_or_corner_volume(lo, hi, cut_axes, cut, R);
+}
 
 namespace detail {
 /// The former path of sphere_box_volume for corners, valid for any cut: slices along z, each slice a disc
@@ -58,8 +103,5 @@ namespace detail {
 /// near the sphere. Kept as an independent check of the closed forms (tests/dem/averaging/test_overlap.cpp).
 [[nodiscard]] double sliced_along_z(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double R);
 }  // namespace detail
-
-/// Volume of a sphere [m^3], 4/3 pi R^3.
-[[nodiscard]] double sphere_volume(double radius_m);
 
 }  // namespace ssdrag::dem::averaging
