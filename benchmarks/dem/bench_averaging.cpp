@@ -1,12 +1,12 @@
 /// \file bench_averaging.cpp
 /// \brief The on-the-fly averaging's per-sample cost: ControlVolumes::accumulate on real samples of a case.
 ///
-/// A `ssdrag-dem run` of the paper's cases spends as much time summing its control-volume samples (every 100
-/// steps, ~7,000 particles in the largest CV at d_b = 10 d_s, ~30,000 in the dense campaign cases) as the
-/// engine spends stepping; this times that sum alone. The samples are the run's own: the case is built
-/// with build_case, the fast engine runs to `SSDRAG_BENCH_STEPS` (default 120,000, past the stream's
-/// arrival at the big sphere), and 16 samples 100 steps apart are taken as the run takes them
-/// (FastSimulation::particles_near around the big sphere, the largest CV's half-edge).
+/// A one-thread `ssdrag-dem run` of the paper's cases spent a quarter of its time summing its control-volume
+/// samples (every 100 steps, ~8,000 particles in the largest CV at d_b = 10 d_s, ~30,000 in the dense campaign
+/// cases; docs/PERFORMANCE.md, "The command-line run"); this times that sum alone. The samples are the run's
+/// own: the case is built with build_case, the fast engine runs to `SSDRAG_BENCH_STEPS` (default 400,000 =
+/// 0.1 s, mid-run: the stream surrounds every CV), and 16 samples 100 steps apart are taken as the run takes
+/// them (FastSimulation::particles_near around the big sphere, the largest CV's half-edge).
 ///
 ///   build/benchmarks/dem/bench_dem_averaging                       # data/cases/paper_db10.toml
 ///   SSDRAG_BENCH_CASE=data/campaigns/reference/db15_f16.toml build/benchmarks/dem/bench_dem_averaging
@@ -40,7 +40,7 @@ const Samples& samples() {
     const char* path = std::getenv("SSDRAG_BENCH_CASE");
     const std::string file = path != nullptr ? path : SSDRAG_SOURCE_DIR "/data/cases/paper_db10.toml";
     const char* steps_env = std::getenv("SSDRAG_BENCH_STEPS");
-    const std::uint64_t steps = steps_env != nullptr ? std::strtoull(steps_env, nullptr, 10) : 120000;
+    const std::uint64_t steps = steps_env != nullptr ? std::strtoull(steps_env, nullptr, 10) : 400000;
     const CaseSpec spec = load_case(file);
     const BuiltCase bc = build_case(spec, 1);
     const std::optional<averaging::Config> cfg = averaging::config_from_case(spec, true);
