@@ -3,6 +3,7 @@
 #include "dem/averaging/control_volumes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 
@@ -26,6 +27,57 @@ void ControlVolumes::accumulate(const ParticleState& p, std::span<double> out) c
   accumulate(p.position_m, p.velocity_m_s, p.diameter_m, p.density_kg_m3, p.fixed, out);
 }
 
+namespace {
+
+/// ControlVolumes::accumulate for M CVs known at compile time (the loop over them unrolled): the small phase's
+/// 5 M sums stay in registers over the particles instead of being loaded and stored for each one (1.3x faster
+/// on the paper cases' samples, bench_dem_averaging). The same additions in the same order as the general
+/// loop below, hence the same bits; the big phase (the fixed particles, one in a stream case) adds in place.
+template <std::size_t M>
+void accumulate_unrolled(const Vec3& centre, const std::vector<double>& edges, std::span<const Vec3> pos,
+                         std::span<const Vec3> vel, std::span<const double> diam, std::span<const double> rho,
+                         std::span<const std::uint8_t> fixed, std::span<double> out) {
+  std::array<double, M> half;
+  std::array<Box, M> box;
+  for (std::size_t j = 0; j < M; ++j) {
+    half[j] = 0.5 * edges[j];
+    box[j] = cube(centre, edges[j]);
+  }
+  std::array<std::array<double, 5>, M> s;  // per CV: volume_s, mass_s, px_s, py_s, pz_s
+  for (std::size_t j = 0; j < M; ++j)
+    for (std::size_t f = 0; f < 5; ++f) s[j][f] = out[j * sample_fields + volume_s + f];
+  const double outer_half = half[M - 1];
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const double r = 0.5 * diam[i];
+    const Vec3 d = pos[i] - centre;
+    const double dmax = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    if (dmax >= outer_half + r) continue;  // outside every CV: the common case, one test
+    const double full = sphere_volume(r);
+    const double rho_i = rho[i];
+    const Vec3 v_i = vel[i];
+    const bool big = fixed[i] != 0;
+    bool inside = false;  // wholly inside a smaller CV, hence inside this one
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j < M; ++j) {
+      if (!inside && dmax >= half[j] + r) continue;  // outside this CV, maybe inside a larger one
+      double v = full;
+      if (!inside && dmax + r > half[j]) v = sphere_box_volume(pos[i], r, box[j]);
+      inside = v == full;
+      const double mass = rho_i * v;
+      if (big) [[unlikely]] {
+        double* o = out.data() + j * sample_fields + volume_b;
+        o[0] += v; o[1] += mass; o[2] += mass * v_i.x; o[3] += mass * v_i.y; o[4] += mass * v_i.z;
+      } else {
+        s[j][0] += v; s[j][1] += mass; s[j][2] += mass * v_i.x; s[j][3] += mass * v_i.y; s[j][4] += mass * v_i.z;
+      }
+    }
+  }
+  for (std::size_t j = 0; j < M; ++j)
+    for (std::size_t f = 0; f < 5; ++f) out[j * sample_fields + volume_s + f] = s[j][f];
+}
+
+}  // namespace
+
 void ControlVolumes::accumulate(std::span<const Vec3> pos, std::span<const Vec3> vel, std::span<const double> diam,
                                 std::span<const double> rho, std::span<const std::uint8_t> fixed,
                                 std::span<double> out) const {
@@ -33,6 +85,14 @@ void ControlVolumes::accumulate(std::span<const Vec3> pos, std::span<const Vec3>
   assert(vel.size() == n && diam.size() == n && rho.size() == n && fixed.size() == n);
   assert(out.size() == edges_.size() * sample_fields);
   const std::size_t m = edges_.size();
+  switch (m) {  // the usual counts of CVs (the paper's case files have 6)
+    case 4: return accumulate_unrolled<4>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 5: return accumulate_unrolled<5>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 6: return accumulate_unrolled<6>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 7: return accumulate_unrolled<7>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 8: return accumulate_unrolled<8>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    default: break;
+  }
   const double outer_half = 0.5 * edges_.back();
   for (std::size_t i = 0; i < n; ++i) {
     const double r = 0.5 * diam[i];

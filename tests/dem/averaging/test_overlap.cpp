@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -533,5 +535,42 @@ TEST(ControlVolumes, LatticeGivesItsKnownSolidFraction) {
     EXPECT_NEAR(o[av::volume_s] / (L * L * L), expected, 1e-11) << j;
     EXPECT_NEAR(o[av::pz_s] / o[av::mass_s], -0.5, 1e-14);
     EXPECT_EQ(o[av::volume_b], 0.0);
+  }
+}
+
+// 4 to 8 CVs are summed by an unrolled loop (sums in registers), other counts by the general one: both must
+// give the same bits. The sums of a CV do not depend on the larger CVs beside it, so the first m CVs of a
+// 9-CV set (general loop) must equal an m-CV set's (unrolled) exactly: a sample of particles of two radii
+// inside, outside and across faces, edges and corners (some exactly on a face), with the big particle fixed.
+TEST(ControlVolumes, UnrolledSumsAreTheGeneralLoopsBitForBit) {
+  const Vec3 centre{1.0e-4, -2.0e-4, 3.0e-4};
+  const std::vector<double> edges9{2.0e-3, 2.5e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 7.0e-3, 8.5e-3, 1.0e-2};
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> u(-6.0e-3, 6.0e-3), w(-0.8, 0.8);
+  std::vector<Vec3> pos{centre}, vel{{0.0, 0.0, 0.0}};
+  std::vector<double> diam{1.5e-3}, rho{800.0};
+  std::vector<std::uint8_t> fixed{1};
+  for (int i = 0; i < 4000; ++i) {
+    Vec3 x{centre.x + u(rng), centre.y + u(rng), centre.z + u(rng)};
+    if (i % 50 == 0) x.x = centre.x + 0.5 * edges9[static_cast<std::size_t>(i / 50) % 9];  // on a face
+    pos.push_back(x);
+    vel.push_back({w(rng), w(rng), w(rng) - 0.5});
+    diam.push_back(i % 7 == 0 ? 3.0e-4 : 5.0e-4);
+    rho.push_back(i % 7 == 0 ? 2650.0 : 2500.0);
+    fixed.push_back(0);
+  }
+  const av::ControlVolumes general(centre, edges9);
+  std::vector<double> g(general.size() * av::sample_fields, 0.0);
+  general.accumulate(pos, vel, diam, rho, fixed, g);
+  for (std::size_t m = 1; m <= 8; ++m) {
+    const av::ControlVolumes cvs(centre, std::vector<double>(edges9.begin(), edges9.begin() + static_cast<long>(m)));
+    std::vector<double> s(m * av::sample_fields, 0.0);
+    cvs.accumulate(pos, vel, diam, rho, fixed, s);
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(s[k]), std::bit_cast<std::uint64_t>(g[k]))
+          << m << " CVs, CV " << k / av::sample_fields << " field " << k % av::sample_fields << ": " << s[k]
+          << " vs " << g[k];
+    }
+    EXPECT_GT(s[(m - 1) * av::sample_fields + av::volume_b], 0.0) << "the big particle is in every CV";
   }
 }
