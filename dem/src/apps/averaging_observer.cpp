@@ -60,11 +60,11 @@ void AveragingObserver::after_step(std::uint64_t step, const io::EngineView& sim
       worker_->add_sample_later(step, sim.particles_near_later(cfg.centre_m, half));
       return;
     }
-    ParticleState near = sim.particles_near(cfg.centre_m, half);
     if (worker_) {
-      worker_->add_sample(step, std::move(near));
+      worker_->add_sample(step, sim.particles_near(cfg.centre_m, half));  // the worker keeps it
     } else {
-      averager_->add_sample(step, near);
+      sim.particles_near(cfg.centre_m, half, near_);  // into the last sample's buffers
+      averager_->add_sample(step, near_);
     }
   }
 }

@@ -49,6 +49,7 @@ class AveragingObserver final : public io::RunObserver {
   std::unique_ptr<averaging::Averager> averager_;
   static constexpr std::size_t kLaterSamples = 8;
   bool pipelined_ = false;
+  ParticleState near_;  ///< the last sample (one thread): its buffers take the next one
   std::unique_ptr<averaging::AveragingWorker> worker_;  ///< declared last: joins before averager_ goes
 };
 

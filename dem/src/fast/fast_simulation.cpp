@@ -74,6 +74,8 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
+/// Candidates of a sample caught up, tested and copied per chunk (a few of the catch-up's lane blocks).
+constexpr std::size_t kNearChunk = 256;
 
 using detail::sphere_mass;
 
@@ -133,7 +135,7 @@ struct FastSimulation::Impl {
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
-  double r_max_all = 0.0;  ///< the largest radius of all particles (setup): the samples' candidate reach
+  std::vector<double> density_of;  ///< density by material [kg/m^3] (what a sample reports)
   double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};  ///< setup.bounds as arrays (exit estimates)
   std::vector<std::uint32_t> exit_order;  ///< the cruisers of the last regrid by exit estimate (exit_est)
   std::vector<std::uint64_t> exit_est;
@@ -245,6 +247,7 @@ struct FastSimulation::Impl {
     skin = kSkinPerMinDiameter * d_min;
     margin = kMarginPerMinDiameter * d_min;
     lazy_ok = equal(s.body_acceleration_m_s2, Vec3{});
+    for (const auto& m : s.materials) density_of.push_back(m.density_kg_m3);
   }
 
   void init_flags(std::size_t n) {
@@ -1475,7 +1478,6 @@ struct FastSimulation::Impl {
   }
 
   void finish_setup() {
-    for (const double r : p.radius_m) r_max_all = std::max(r_max_all, r);
     cruiser_bits.assign((p.size() + 63) / 64, 0);
     for (std::uint32_t i = 0; i < p.size(); ++i) {
       if (p.fixed[i] != 0) continue;
@@ -1534,17 +1536,45 @@ struct FastSimulation::Impl {
     return state_of(ids);
   }
 
-  /// See FastSimulation::particles_near: the candidates brought up to date exactly and tested on their exact
-  /// positions.
-  [[nodiscard]] ParticleState export_near(const Vec3& c, double half) {
+  /// See FastSimulation::particles_near: the candidates brought up to date exactly, tested on their exact
+  /// positions and copied into `out` (its capacity kept), chunk by chunk: each chunk's arrays are read by the
+  /// catch-up and read again by the test and the copy while still in cache.
+  void export_near(const Vec3& c, double half, ParticleState& out) {
     near_candidates(c, half, true);
-    catch_up(near_ids, step);
+    const std::size_t n = near_ids.size();
+    resize_sample(out, n);
     std::size_t kept = 0;
-    for (const std::uint32_t i : near_ids) {
-      if (cube_distance(pos(i), c) < half + p.radius_m[i]) near_ids[kept++] = i;
+    for (std::size_t first = 0; first < n; first += kNearChunk) {
+      const std::uint32_t* ids = near_ids.data() + first;
+      const std::size_t m = std::min(kNearChunk, n - first);
+      scratch.clear();
+      for (std::size_t k = 0; k < m; ++k) {
+        if (slot[ids[k]] == kNone && tp[ids[k]] < step) scratch.push_back(ids[k]);
+      }
+      st.caught_up_steps += advance_free_flight(free_flight(), scratch.data(), scratch.size(), step, dt);
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::uint32_t i = ids[k], a = slot[i];
+        const double r = p.radius_m[i];
+        if (a == kNone) {  // lazy: p holds its state at this step
+          if (!(cube_distance(p.x[i], p.y[i], p.z[i], c) < half + r)) continue;
+          out.position_m[kept] = p.position(i);
+          out.velocity_m_s[kept] = p.velocity(i);
+          out.angular_velocity_rad_s[kept] = p.angular_velocity(i);
+        } else {
+          if (!(cube_distance(act.x[a], act.y[a], act.z[a], c) < half + r)) continue;
+          out.position_m[kept] = act.position(a);
+          out.velocity_m_s[kept] = vel(i);
+          out.angular_velocity_rad_s[kept] = ang(i);
+        }
+        out.id[kept] = p.id[i];
+        out.material[kept] = p.material[i];
+        out.diameter_m[kept] = 2.0 * r;
+        out.density_kg_m3[kept] = density_of[p.material[i]];
+        out.fixed[kept] = p.fixed[i];
+        ++kept;
+      }
     }
-    near_ids.resize(kept);
-    return state_of(near_ids);
+    resize_sample(out, kept);
   }
 
   /// See FastSimulation::particles_near_later: the active particles near the cube and copies of the lazy
@@ -1628,25 +1658,29 @@ struct FastSimulation::Impl {
   /// non-cruisers by their free-flight position, and (if `lazy_cruisers`) lazy cruisers from the co-moving
   /// grid.
   void near_candidates(const Vec3& c, double half, bool lazy_cruisers) {
-    // The largest radius of the setup bounds every candidate's (no scan of the radii per sample; a larger
-    // reach only adds candidates, which are tested exactly); margin: extrapolation and grid rounding.
-    const double reach = half + r_max_all + 2.0 * margin;
-    auto near = [&](double x, double y, double z) { return cube_distance(x, y, z, c) < reach; };
+    // Each candidate by its own radius (the largest one, the big sphere's, would double a paper case's
+    // candidates); 2 margin: the extrapolation's and the co-moving grid's rounding (both far below it).
+    const double slack = 2.0 * margin;
     near_ids.clear();
     for (std::size_t k = 0; k < act_idx.size(); ++k) {
-      if (alive[act_idx[k]] != 0 && near(act.x[k], act.y[k], act.z[k])) near_ids.push_back(act_idx[k]);
+      if (alive[act_idx[k]] != 0 && cube_distance(act.x[k], act.y[k], act.z[k], c) < half + act.radius_m[k] + slack)
+        near_ids.push_back(act_idx[k]);
     }
     for (const std::uint32_t i : nc) {
       if (alive[i] == 0 || slot[i] != kNone) continue;
       const double t = dt * static_cast<double>(step - tp[i]);
-      if (near(p.x[i] + p.vx[i] * t, p.y[i] + p.vy[i] * t, p.z[i] + p.vz[i] * t)) near_ids.push_back(i);
+      if (cube_distance(p.x[i] + p.vx[i] * t, p.y[i] + p.vy[i] * t, p.z[i] + p.vz[i] * t, c) <
+          half + p.radius_m[i] + slack)
+        near_ids.push_back(i);
     }
     if (lazy_cruisers) {
+      // By their co-moving grid positions (q = x - v0 dt s, off by the rounding bound at most).
       const Vec3 shift = v0 * (dt * static_cast<double>(step));
-      for_cruisers_near(c.x - shift.x, c.y - shift.y, c.z - shift.z, reach + rounding_bound(step),
-                        [&](std::uint32_t j, double, double, double, double) {
-                          if (slot[j] == kNone) near_ids.push_back(j);
-                        });
+      const Vec3 q = c - shift;
+      const double cut = half + slack + rounding_bound(step);
+      for_cruisers_near(q.x, q.y, q.z, cut + r_cruiser_max, [&](std::uint32_t j, double x, double y, double z, double r) {
+        if (cube_distance(x, y, z, q) < cut + r && slot[j] == kNone) near_ids.push_back(j);
+      });
     }
     // Ascending setup index (the order of particles()), without sorting: a bit per particle.
     near_bits.assign((p.size() + 63) / 64, 0);
@@ -1754,7 +1788,12 @@ std::uint64_t FastSimulation::removed_count() const { return impl_->removed; }
 Vec3 FastSimulation::removed_momentum_kg_m_s() const { return impl_->removed_momentum; }
 ParticleState FastSimulation::particles() const { return impl_->export_particles(); }
 ParticleState FastSimulation::particles_near(const Vec3& centre, double half_m) const {
-  return impl_->export_near(centre, half_m);
+  ParticleState s;
+  impl_->export_near(centre, half_m, s);
+  return s;
+}
+void FastSimulation::particles_near(const Vec3& centre, double half_m, ParticleState& out) const {
+  impl_->export_near(centre, half_m, out);
 }
 std::function<ParticleState()> FastSimulation::particles_near_later(const Vec3& centre, double half_m) const {
   return impl_->export_near_later(centre, half_m);

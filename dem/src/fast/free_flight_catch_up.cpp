@@ -148,11 +148,16 @@ void repeated_add_lanes(double* x, const double* c, const std::uint64_t* n, std:
 
 std::uint64_t advance_free_flight(const FreeFlightArrays& p, const std::vector<std::uint32_t>& ids, std::uint64_t s,
                                   double dt) {
+  return advance_free_flight(p, ids.data(), ids.size(), s, dt);
+}
+
+std::uint64_t advance_free_flight(const FreeFlightArrays& p, const std::uint32_t* ids, std::size_t n, std::uint64_t s,
+                                  double dt) {
   std::uint64_t total = 0;
-  for (const std::uint32_t i : ids) total += s - p.tp[i];
-  for (std::size_t first = 0; first < ids.size(); first += kLanes) {
-    const int m = static_cast<int>(std::min<std::size_t>(kLanes, ids.size() - first));
-    catch_up_chunk(p, ids.data() + first, m, s, dt);
+  for (std::size_t k = 0; k < n; ++k) total += s - p.tp[ids[k]];
+  for (std::size_t first = 0; first < n; first += kLanes) {
+    const int m = static_cast<int>(std::min<std::size_t>(kLanes, n - first));
+    catch_up_chunk(p, ids + first, m, s, dt);
   }
   return total;
 }

@@ -27,5 +27,8 @@ void repeated_add_lanes(double* x, const double* c, const std::uint64_t* n, std:
 /// Returns the particle-steps advanced.
 std::uint64_t advance_free_flight(const FreeFlightArrays& a, const std::vector<std::uint32_t>& ids, std::uint64_t s,
                                   double dt_s);
+/// The same for ids[0, n) (a chunk of a longer list: caught up while its particles are in cache).
+std::uint64_t advance_free_flight(const FreeFlightArrays& a, const std::uint32_t* ids, std::size_t n, std::uint64_t s,
+                                  double dt_s);
 
 }  // namespace ssdrag::dem::fast

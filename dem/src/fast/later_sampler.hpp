@@ -32,6 +32,13 @@ inline double cube_distance(double x, double y, double z, const Vec3& c) {
 }
 inline double cube_distance(const Vec3& x, const Vec3& c) { return cube_distance(x.x, x.y, x.z, c); }
 
+/// Every array of a sample resized to n: a sample filled by index into the buffers of an earlier one (capacity
+/// kept, no allocation once the buffers hold the largest sample).
+inline void resize_sample(ParticleState& s, std::size_t n) {
+  s.id.resize(n); s.material.resize(n); s.diameter_m.resize(n); s.density_kg_m3.resize(n); s.fixed.resize(n);
+  s.position_m.resize(n); s.velocity_m_s.resize(n); s.angular_velocity_rad_s.resize(n);
+}
+
 /// Particles in free flight by position in these arrays: state valid at step tp, with their engine (setup)
 /// index and what a sample reports of them.
 struct FreeFlightCopies {

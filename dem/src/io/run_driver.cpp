@@ -175,6 +175,13 @@ class View final : public EngineView {
       return near_subset(sim_.particles(), centre, half_m);
     }
   }
+  void particles_near(const Vec3& centre, double half_m, ParticleState& out) const override {
+    if constexpr (requires { sim_.particles_near(centre, half_m, out); }) {
+      sim_.particles_near(centre, half_m, out);
+    } else {
+      out = particles_near(centre, half_m);
+    }
+  }
   std::function<ParticleState()> particles_near_later(const Vec3& centre, double half_m) const override {
     if constexpr (requires { sim_.particles_near_later(centre, half_m); }) {
       return sim_.particles_near_later(centre, half_m);

@@ -515,9 +515,10 @@ void expect_same_sample(const ParticleState& a, const ParticleState& b, const st
   }
 }
 
-/// Three engines in lockstep: the reference, a fast one sampled now (particles_near) and a fast one sampled
+/// Three engines in lockstep: the reference, a fast one sampled now (particles_near, both forms: the one into
+/// buffers that hold the last sample, of another cube, is called first every other time) and a fast one sampled
 /// later (particles_near_later, each function called `lag` samples after it was made, while its engine steps
-/// on). Every `every` steps each cube is sampled; both samples must equal the reference's particles in the
+/// on). Every `every` steps each cube is sampled; every sample must equal the reference's particles in the
 /// cube bit for bit, and sampling must not change either engine's forces. Returns the particles sampled.
 std::size_t compare_samples(const SimulationSetup& s, std::uint64_t steps, std::uint64_t every, std::size_t lag,
                             const std::vector<std::pair<Vec3, double>>& cubes) {
@@ -529,6 +530,7 @@ std::size_t compare_samples(const SimulationSetup& s, std::uint64_t steps, std::
     std::string what;
   };
   std::deque<Pending> queue;
+  ParticleState into;  // reused: holds the previous sample (of the previous cube) when the next is taken
   std::size_t sampled = 0;
   const auto finish_one = [&]() {
     Pending& q = queue.front();
@@ -548,7 +550,15 @@ std::size_t compare_samples(const SimulationSetup& s, std::uint64_t steps, std::
       const auto& [c, half] = cubes[q];
       const std::string what = "step " + std::to_string(k) + ", cube " + std::to_string(q);
       ParticleState expected = in_cube(all, c, half);
-      expect_same_sample(now.particles_near(c, half), expected, what + " (now)");
+      if ((k / every) % 2 == 0) {
+        now.particles_near(c, half, into);
+        expect_same_sample(into, expected, what + " (now, into reused buffers)");
+        expect_same_sample(now.particles_near(c, half), expected, what + " (now)");
+      } else {
+        expect_same_sample(now.particles_near(c, half), expected, what + " (now)");
+        now.particles_near(c, half, into);
+        expect_same_sample(into, expected, what + " (now, into reused buffers)");
+      }
       queue.push_back({later.particles_near_later(c, half), std::move(expected), what});
     }
     while (queue.size() > lag * cubes.size()) finish_one();
@@ -568,6 +578,39 @@ TEST(FastPath, SamplesTakenLaterAreTheSamplesOfTheirStep) {
   // The paper's small case, the averaging's own cube (3 (d_s + d_b), around the big sphere).
   const SimulationSetup small = small_case();
   EXPECT_GT(compare_samples(small, 8000, 100, 4, {{{0.0, 0.0, 0.0}, 0.5 * 3.0 * 3.0e-3}}), 1000u);
+}
+
+TEST(FastPath, SampleIntoBuffersHoldingMoreIsTheSameSample) {
+  // Buffers of a larger, unrelated state (and sizes differing per array): the sample replaces all of it; an
+  // empty cube leaves them empty.
+  const SimulationSetup s = stress(216, 0.5, 1.5, 0, 5, 0.0);
+  FastSimulation a(s), b(s);
+  a.advance(200);
+  b.advance(200);
+  ParticleState junk;
+  junk.id.assign(5000, 7);
+  junk.material.assign(4000, 1);
+  junk.diameter_m.assign(5000, -1.0);
+  junk.density_kg_m3.assign(3000, -1.0);
+  junk.fixed.assign(5000, 1);
+  junk.position_m.assign(5000, Vec3{1.0, 2.0, 3.0});
+  junk.velocity_m_s.assign(6000, Vec3{4.0, 5.0, 6.0});
+  junk.angular_velocity_rad_s.assign(5000, Vec3{7.0, 8.0, 9.0});
+  ParticleState into = junk;
+  b.particles_near({0.0, 0.0, 0.0}, 3e-3, into);
+  const ParticleState expected = a.particles_near({0.0, 0.0, 0.0}, 3e-3);
+  ASSERT_FALSE(expected.id.empty());
+  expect_same_sample(into, expected, "into junk");
+  EXPECT_EQ(into.material.size(), expected.id.size());
+  EXPECT_EQ(into.density_kg_m3.size(), expected.id.size());
+  EXPECT_EQ(into.velocity_m_s.size(), expected.id.size());
+  EXPECT_EQ(into.angular_velocity_rad_s.size(), expected.id.size());
+  EXPECT_EQ(into.fixed, expected.fixed);
+  EXPECT_EQ(into.material, expected.material);
+  into = junk;
+  b.particles_near({1.0, 1.0, 1.0}, 1e-4, into);  // far from every particle
+  expect_same_sample(into, a.particles_near({1.0, 1.0, 1.0}, 1e-4), "empty cube");
+  EXPECT_TRUE(into.id.empty() && into.position_m.empty() && into.velocity_m_s.empty() && into.material.empty());
 }
 
 TEST(FastPath, SamplesTakenLaterMustBeFinishedInOrder) {

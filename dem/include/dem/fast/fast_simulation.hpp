@@ -108,6 +108,9 @@ class FastSimulation {
   /// half_m + R), in the order of particles(). Only those are brought up to date: a control-volume sampler
   /// costs what the cube holds, not the whole stream.
   [[nodiscard]] ParticleState particles_near(const Vec3& centre, double half_m) const;
+  /// The same into `out`, whatever it held (its arrays are resized: a sampler that passes the same buffers
+  /// every time allocates nothing once they hold its largest sample).
+  void particles_near(const Vec3& centre, double half_m, ParticleState& out) const;
   /// particles_near in two parts, for a sampler on another thread: what only the engine can give (active
   /// particles, lazy non-cruisers) is copied now; the stream's lazy cruisers, most of a large cube's particles
   /// and of its cost, are left to the returned function, which gives exactly what particles_near gives now

@@ -37,6 +37,10 @@ class EngineView {
   /// max |x - centre| < half_m + R, possibly a few more), in the order of particles(). What a sampler of
   /// control volumes needs; the fast engine finds them without bringing the whole stream up to date.
   [[nodiscard]] virtual ParticleState particles_near(const Vec3& centre, double half_m) const = 0;
+  /// The same into `out` (its arrays resized; the fast engine keeps their capacity: no allocation per sample).
+  virtual void particles_near(const Vec3& centre, double half_m, ParticleState& out) const {
+    out = particles_near(centre, half_m);
+  }
   /// The same sample for another thread: a function that gives what particles_near gives now, when called
   /// later, while the run goes on (call each once, in the order they were made, one at a time). By default the
   /// sample is taken now; the fast engine leaves most of a large cube's work to the function
