@@ -1547,11 +1547,17 @@ struct FastSimulation::Impl {
     for (std::size_t first = 0; first < n; first += kNearChunk) {
       const std::uint32_t* ids = near_ids.data() + first;
       const std::size_t m = std::min(kNearChunk, n - first);
-      scratch.clear();
+      // The lazy ones behind, cruisers apart: their blocks skip the axes along which v0 is zero.
+      std::uint32_t behind[2][kNearChunk];
+      std::size_t nb[2] = {0, 0};
       for (std::size_t k = 0; k < m; ++k) {
-        if (slot[ids[k]] == kNone && tp[ids[k]] < step) scratch.push_back(ids[k]);
+        const std::uint32_t i = ids[k];
+        if (slot[i] == kNone && tp[i] < step) {
+          const int b = cruiser[i] != 0 ? 1 : 0;
+          behind[b][nb[b]++] = i;
+        }
       }
-      st.caught_up_steps += advance_free_flight(free_flight(), scratch.data(), scratch.size(), step, dt);
+      for (int b = 0; b < 2; ++b) st.caught_up_steps += advance_free_flight(free_flight(), behind[b], nb[b], step, dt);
       for (std::size_t k = 0; k < m; ++k) {
         const std::uint32_t i = ids[k], a = slot[i];
         const double r = p.radius_m[i];
@@ -1661,17 +1667,19 @@ struct FastSimulation::Impl {
     // Each candidate by its own radius (the largest one, the big sphere's, would double a paper case's
     // candidates); 2 margin: the extrapolation's and the co-moving grid's rounding (both far below it).
     const double slack = 2.0 * margin;
-    near_ids.clear();
+    // Ascending setup index (the order of particles()) without sorting: a bit per particle, read out at the end.
+    near_bits.assign((p.size() + 63) / 64, 0);
+    const auto take = [this](std::uint32_t i) { near_bits[i >> 6] |= std::uint64_t{1} << (i & 63); };
     for (std::size_t k = 0; k < act_idx.size(); ++k) {
       if (alive[act_idx[k]] != 0 && cube_distance(act.x[k], act.y[k], act.z[k], c) < half + act.radius_m[k] + slack)
-        near_ids.push_back(act_idx[k]);
+        take(act_idx[k]);
     }
     for (const std::uint32_t i : nc) {
       if (alive[i] == 0 || slot[i] != kNone) continue;
       const double t = dt * static_cast<double>(step - tp[i]);
       if (cube_distance(p.x[i] + p.vx[i] * t, p.y[i] + p.vy[i] * t, p.z[i] + p.vz[i] * t, c) <
           half + p.radius_m[i] + slack)
-        near_ids.push_back(i);
+        take(i);
     }
     if (lazy_cruisers) {
       // By their co-moving grid positions (q = x - v0 dt s, off by the rounding bound at most).
@@ -1679,16 +1687,16 @@ struct FastSimulation::Impl {
       const Vec3 q = c - shift;
       const double cut = half + slack + rounding_bound(step);
       for_cruisers_near(q.x, q.y, q.z, cut + r_cruiser_max, [&](std::uint32_t j, double x, double y, double z, double r) {
-        if (cube_distance(x, y, z, q) < cut + r && slot[j] == kNone) near_ids.push_back(j);
+        if (cube_distance(x, y, z, q) < cut + r && slot[j] == kNone) take(j);
       });
     }
-    // Ascending setup index (the order of particles()), without sorting: a bit per particle.
-    near_bits.assign((p.size() + 63) / 64, 0);
-    for (const std::uint32_t i : near_ids) near_bits[i >> 6] |= std::uint64_t{1} << (i & 63);
-    near_ids.clear();
+    std::size_t n = 0;
+    for (const std::uint64_t w : near_bits) n += static_cast<std::size_t>(std::popcount(w));
+    near_ids.resize(n);
+    std::size_t k = 0;
     for (std::size_t w = 0; w < near_bits.size(); ++w) {
       for (std::uint64_t b = near_bits[w]; b != 0; b &= b - 1)
-        near_ids.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(b))));
+        near_ids[k++] = static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(b)));
     }
   }
 
