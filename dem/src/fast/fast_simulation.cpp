@@ -1664,8 +1664,8 @@ struct FastSimulation::Impl {
   /// non-cruisers by their free-flight position, and (if `lazy_cruisers`) lazy cruisers from the co-moving
   /// grid.
   void near_candidates(const Vec3& c, double half, bool lazy_cruisers) {
-    // Each candidate by its own radius (the largest one, the big sphere's, would double a paper case's
-    // candidates); 2 margin: the extrapolation's and the co-moving grid's rounding (both far below it).
+    // Each candidate by its own radius (the largest one, the big sphere's, gave paper_db10's samples 1.5x the
+    // candidates they keep); 2 margin: the extrapolation's and the co-moving grid's rounding (far below it).
     const double slack = 2.0 * margin;
     // Ascending setup index (the order of particles()) without sorting: a bit per particle, read out at the end.
     near_bits.assign((p.size() + 63) / 64, 0);
