@@ -58,6 +58,15 @@ LaterSampler::LaterSampler(FreeFlightCopies cr, std::size_t particles, const Vec
     c_.tp[e] = cr.tp[k];
     entry_of_[cr.index[k]] = static_cast<std::uint32_t>(e);
   }
+  cross_[0] = axis_ == 0 ? 1 : 0;
+  cross_[1] = axis_ == 2 ? 1 : 2;
+  for (int t = 0; t < 2; ++t) {
+    const int a = cross_[t];
+    const double* x = a == 0 ? c_.x.data() : (a == 1 ? c_.y.data() : c_.z.data());
+    const double vb = along(v0, a);
+    u_[t].resize(n);
+    for (std::size_t e = 0; e < n; ++e) u_[t][e] = x[e] - vb * (dt * static_cast<double>(c_.tp[e]));
+  }
 }
 
 void LaterSampler::near_cruisers(std::uint64_t s, const Vec3& c, double half, const std::vector<std::uint64_t>& lazy) {
@@ -71,9 +80,15 @@ void LaterSampler::near_cruisers(std::uint64_t s, const Vec3& c, double half, co
   const double qc = along(c, axis_) - along(v0_, axis_) * (dt_ * static_cast<double>(s));
   const auto first = std::lower_bound(q_.begin(), q_.end(), qc - reach - err) - q_.begin();
   const auto last = std::upper_bound(q_.begin(), q_.end(), qc + reach + err) - q_.begin();
+  // Across the stream by u (the extrapolation of u differs from the extrapolated position by rounding, far
+  // below err): an entry further than reach + err from the cube along either axis cannot be in it.
+  const auto across = [&](int t) { return along(c, cross_[t]) - along(v0_, cross_[t]) * (dt_ * static_cast<double>(s)); };
+  const double u0 = across(0), u1 = across(1), u_reach = reach + err;
+  const double *ua = u_[0].data(), *ub = u_[1].data();
   candidates_.clear();
   behind_.clear();
   for (auto e = static_cast<std::size_t>(first); e < static_cast<std::size_t>(last); ++e) {
+    if (!(std::max(std::abs(ua[e] - u0), std::abs(ub[e] - u1)) < u_reach)) continue;
     const std::uint32_t i = c_.index[e];
     if (((lazy[i >> 6] >> (i & 63)) & 1u) == 0) continue;  // active, dropped or removed now: not the copy's
     const double t = dt_ * static_cast<double>(s - c_.tp[e]);

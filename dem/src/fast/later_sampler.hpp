@@ -99,6 +99,10 @@ class LaterSampler {
   std::uint64_t last_step_ = 0;
   FreeFlightCopies c_;         ///< the cruisers, by their co-moving coordinate q along axis_
   std::vector<double> q_;      ///< q = x_axis - v0_axis dt tp at the copy (ascending)
+  /// The same across the stream: u_[t] along axis cross_[t] (the other two), by entry. A cube narrower than the
+  /// stream skips most of its slab's entries on these two arrays alone.
+  int cross_[2] = {0, 1};
+  std::vector<double> u_[2];
   std::vector<std::uint32_t> entry_of_;  ///< setup index -> entry of c_
   // The lazy non-cruisers handed over so far, by setup index through seen_of_: the step of the engine state
   // handed over (ref_tp_) and where this copy got it to (seen_).
