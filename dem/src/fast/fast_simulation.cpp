@@ -74,8 +74,9 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
 /// Deflected cruisers are handled by a partial build (promote) instead of a full one.
 constexpr bool kPromote = true;
-/// Candidates of a sample caught up, tested and copied per chunk (a few of the catch-up's lane blocks).
-constexpr std::size_t kNearChunk = 256;
+/// Candidates of a sample caught up, tested and copied per chunk: its arrays are still in cache for the test
+/// and the copy, and the catch-up's 64-lane blocks mostly full (256: 2-4 % slower samples for paper_db10).
+constexpr std::size_t kNearChunk = 1024;
 
 using detail::sphere_mass;
 
