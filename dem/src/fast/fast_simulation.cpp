@@ -1597,16 +1597,24 @@ struct FastSimulation::Impl {
     ho->step = step;
     ho->centre_m = c;
     ho->half_m = half;
-    std::size_t n_new = 0;
+    // Filled by index, then cut to size (push_back per particle was a call per particle here).
+    std::size_t n_new = 0, n_lazy = 0, n_active = 0;
+    ho->lazy_index.resize(near_ids.size());
+    ho->lazy_tp.resize(near_ids.size());
+    ho->active_index.resize(near_ids.size());
     for (const std::uint32_t i : near_ids) {
-      if (slot[i] == kNone) {
-        ho->lazy_index.push_back(i);
-        ho->lazy_tp.push_back(tp[i]);
-        if (handed_tp[i] != tp[i]) ++n_new;
-      } else if (cube_distance(pos(i), c) < half + p.radius_m[i]) {
-        ho->active_index.push_back(i);
+      const std::uint32_t a = slot[i];
+      if (a == kNone) {
+        ho->lazy_index[n_lazy] = i;
+        ho->lazy_tp[n_lazy++] = tp[i];
+        n_new += handed_tp[i] != tp[i] ? 1 : 0;
+      } else if (cube_distance(act.x[a], act.y[a], act.z[a], c) < half + p.radius_m[i]) {
+        ho->active_index[n_active++] = i;
       }
     }
+    ho->lazy_index.resize(n_lazy);
+    ho->lazy_tp.resize(n_lazy);
+    ho->active_index.resize(n_active);
     ho->active = state_of(ho->active_index);
     // A lazy particle's state at its tp is its state at that step, whenever read: only new ones are copied.
     ho->lazy_new.resize(n_new);
