@@ -1,5 +1,6 @@
 /// \file bench_averaging.cpp
-/// \brief The on-the-fly averaging's per-sample cost: ControlVolumes::accumulate on real samples of a case.
+/// \brief The on-the-fly averaging's per-sample cost on real samples of a case: the engine's side
+/// (FastSimulation::particles_near, particles_near_later) and the sum (ControlVolumes::accumulate).
 ///
 /// A one-thread `ssdrag-dem run` of the paper's cases spent a quarter of its time summing its control-volume
 /// samples (every 100 steps, ~8,000 particles in the largest CV at d_b = 10 d_s, ~30,000 in the dense campaign
@@ -12,9 +13,11 @@
 ///   SSDRAG_BENCH_CASE=data/campaigns/reference/db15_f16.toml build/benchmarks/dem/bench_dem_averaging
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,30 @@ namespace {
 
 using namespace ssdrag::dem;
 
+/// The case (SSDRAG_BENCH_CASE, default paper_db10) and the step the samples start at (SSDRAG_BENCH_STEPS).
+struct Case {
+  CaseSpec spec;
+  BuiltCase built;
+  averaging::Config cfg;
+  std::string file;
+  std::uint64_t steps = 0;
+  [[nodiscard]] double half_m() const { return 0.5 * cfg.edges_m().back(); }
+};
+
+const Case& the_case() {
+  static const Case c = [] {
+    const char* path = std::getenv("SSDRAG_BENCH_CASE");
+    const std::string file = path != nullptr ? path : SSDRAG_SOURCE_DIR "/data/cases/paper_db10.toml";
+    const char* steps_env = std::getenv("SSDRAG_BENCH_STEPS");
+    const std::uint64_t steps = steps_env != nullptr ? std::strtoull(steps_env, nullptr, 10) : 400000;
+    CaseSpec spec = load_case(file);
+    BuiltCase built = build_case(spec, 1);
+    averaging::Config cfg = *averaging::config_from_case(spec, true);
+    return Case{std::move(spec), std::move(built), std::move(cfg), file, steps};
+  }();
+  return c;
+}
+
 struct Samples {
   std::vector<ParticleState> states;
   averaging::ControlVolumes cvs;
@@ -37,28 +64,69 @@ struct Samples {
 
 const Samples& samples() {
   static const Samples s = [] {
-    const char* path = std::getenv("SSDRAG_BENCH_CASE");
-    const std::string file = path != nullptr ? path : SSDRAG_SOURCE_DIR "/data/cases/paper_db10.toml";
-    const char* steps_env = std::getenv("SSDRAG_BENCH_STEPS");
-    const std::uint64_t steps = steps_env != nullptr ? std::strtoull(steps_env, nullptr, 10) : 400000;
-    const CaseSpec spec = load_case(file);
-    const BuiltCase bc = build_case(spec, 1);
-    const std::optional<averaging::Config> cfg = averaging::config_from_case(spec, true);
-    Samples out{{}, averaging::ControlVolumes(cfg->centre_m, cfg->edges_m()), 0};
-    fast::FastSimulation sim(bc.setup);
-    sim.advance(steps);
-    const double half = 0.5 * cfg->edges_m().back();
+    const Case& c = the_case();
+    Samples out{{}, averaging::ControlVolumes(c.cfg.centre_m, c.cfg.edges_m()), 0};
+    fast::FastSimulation sim(c.built.setup);
+    sim.advance(c.steps);
     for (int k = 0; k < 16; ++k) {
       sim.advance(100);
-      out.states.push_back(sim.particles_near(cfg->centre_m, half));
+      out.states.push_back(sim.particles_near(c.cfg.centre_m, c.half_m()));
       out.particles += out.states.back().position_m.size();
     }
-    std::printf("%s at step %llu: 16 samples, %zu particles each on average, %zu CVs\n", file.c_str(),
-                static_cast<unsigned long long>(steps), out.particles / 16, out.cvs.size());
+    std::printf("%s at step %llu: 16 samples, %zu particles each on average, %zu CVs\n", c.file.c_str(),
+                static_cast<unsigned long long>(c.steps), out.particles / 16, out.cvs.size());
     return out;
   }();
   return s;
 }
+
+/// The engine's side of a one-thread run's sample: FastSimulation::particles_near into the last sample's
+/// buffers, every 100 steps from SSDRAG_BENCH_STEPS on (the steps in between untimed; each iteration one
+/// sample, so the samples move on through the run as the benchmark repeats).
+void BM_ParticlesNear(benchmark::State& state) {
+  const Case& c = the_case();
+  fast::FastSimulation sim(c.built.setup);
+  sim.advance(c.steps);
+  ParticleState buffer;
+  std::size_t particles = 0;
+  for (auto _ : state) {
+    sim.advance(100);
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.particles_near(c.cfg.centre_m, c.half_m(), buffer);
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    particles += buffer.position_m.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(particles));  // particles sampled
+}
+BENCHMARK(BM_ParticlesNear)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+
+/// The same for a two-thread run: the engine's part (particles_near_later) and the part the averaging worker
+/// does (calling the returned function), both timed here, each also as a counter [us per sample].
+void BM_ParticlesNearLater(benchmark::State& state) {
+  const Case& c = the_case();
+  fast::FastSimulation sim(c.built.setup);
+  sim.advance(c.steps);
+  double engine_s = 0.0, worker_s = 0.0;
+  std::size_t particles = 0;
+  for (auto _ : state) {
+    sim.advance(100);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::function<ParticleState()> later = sim.particles_near_later(c.cfg.centre_m, c.half_m());
+    const auto t1 = std::chrono::steady_clock::now();
+    const ParticleState p = later();
+    const auto t2 = std::chrono::steady_clock::now();
+    engine_s += std::chrono::duration<double>(t1 - t0).count();
+    worker_s += std::chrono::duration<double>(t2 - t1).count();
+    state.SetIterationTime(std::chrono::duration<double>(t2 - t0).count());
+    particles += p.position_m.size();
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["engine_us"] = 1e6 * engine_s / n;
+  state.counters["worker_us"] = 1e6 * worker_s / n;
+  state.SetItemsProcessed(static_cast<std::int64_t>(particles));  // particles sampled
+}
+BENCHMARK(BM_ParticlesNearLater)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
 
 /// The samples' sums, each into zeroed sums as Averager::add_sample does: the 16 samples in turn (~0.5 MB
 /// each at d_b = 10 d_s, so mostly from memory), or (argument 1) the first one 16 times (from cache, as in a
