@@ -5,7 +5,8 @@ list(APPEND SSDRAG_DEM_FAST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/fast_si
      ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/free_flight_catch_up.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/later_sampler.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/small_grid.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_ahead.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_ahead.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_kernels.cpp)
 # The per-step kernels are compiled for AVX-512, AVX2 and baseline (target_clones); without FMA contraction
 # (the whole library: dem/CMakeLists.txt) all three do the reference engine's roundings.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/fast/active_kernels.cpp
@@ -14,4 +15,5 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/fast/active_kernels.
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/later_sampler.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/small_grid.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_ahead.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/fast/build_kernels.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -44,6 +44,12 @@ struct CruiserGridView {
       c1[a] = std::min<std::int64_t>(dim[a] - 1, cell(q[a] + cut, a));
       if (c0[a] > c1[a]) return;
     }
+    for_in_cells(c0, c1, f);
+  }
+
+  /// for_near's visit of the cells c0..c1 (inclusive, per axis, all within the grid; for_near's range).
+  template <class F>
+  void for_in_cells(const std::int64_t c0[3], const std::int64_t c1[3], F&& f) const {
     if (live_cells == nullptr) {
       for_entries_in_cells(start, dim, c0, c1, [&](std::uint32_t e) {
         if (live == nullptr || live[e] != 0) f(items[e], x[e], y[e], z[e], r[e]);
@@ -90,6 +96,26 @@ void cruiser_pairs_of(const CruiserGridView& g, const double q[3], double r_a, d
   });
 }
 
+/// The epoch build's pairs of non-cruiser a with the cruisers in the cells c0..c1 (cruiser_pairs_of's cells for
+/// a's query, all within the grid, found beforehand): cruiser_pairs_of's test and calls.
+template <class Add>
+void cruiser_pairs_in_cells(const CruiserGridView& g, const std::int64_t c0[3], const std::int64_t c1[3],
+                            const double q[3], double r_a, double h_a, double skin_m, double margin_m, Add&& add) {
+  const double skin_a = h_a + 0.5 * skin_m;
+  g.for_in_cells(c0, c1, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
+    const double ex = q[0] - jx, ey = q[1] - jy, ez = q[2] - jz;
+    const double c2 = r_a + rj + skin_a + margin_m;
+    if (ex * ex + ey * ey + ez * ez < c2 * c2) add(j);
+  });
+}
+
+/// exit_step_from's step from its time t [steps] (negative: outside now, the step s itself).
+inline std::uint64_t exit_step_of_time(double t, std::uint64_t s) {
+  if (t > 1e18) return UINT64_MAX / 2;
+  const auto k_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t)));
+  return s + (k_steps > 2 ? k_steps - 2 : 0);
+}
+
 /// Conservative: the first step at or after which a centre at x (step s) moving with constant velocity v
 /// could be outside the box [lo, hi], minus a safety of 2 steps (s itself if it is outside now).
 inline std::uint64_t exit_step_from(const double x[3], const double v[3], std::uint64_t s, const double lo[3],
@@ -119,9 +145,7 @@ inline std::uint64_t exit_step_from(const double x[3], const double v[3], std::u
     if (v[a] < 0.0) t = std::min(t, (lo[a] - x[a]) / (v[a] * dt_s));
   }
 #endif
-  if (t > 1e18) return UINT64_MAX / 2;
-  const auto k_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t)));
-  return s + (k_steps > 2 ? k_steps - 2 : 0);
+  return exit_step_of_time(t, s);
 }
 
 }  // namespace ssdrag::dem::fast

@@ -2,6 +2,7 @@
 
 #include "active_kernels.hpp"
 #include "build_ahead.hpp"
+#include "build_kernels.hpp"
 #include "cruiser_grid_view.hpp"
 #include "dense_grid.hpp"
 #include "free_flight_catch_up.hpp"
@@ -210,6 +211,14 @@ struct FastSimulation::Impl {
   std::vector<std::uint32_t> large_nc;  ///< the other non-cruisers of the last build (large or fixed)
   std::vector<std::uint32_t> far_slots;
   std::vector<std::uint8_t> hit;        ///< rereference: per active particle, moved far / within reach
+  // The build's non-cruisers' data in nc order, packed once per build (pack_non_cruisers): the build's passes
+  // over them read these contiguously instead of gathering by index, and the batched kernels
+  // (build_kernels.hpp) vectorise over them.
+  std::vector<double> nc_x, nc_y, nc_z, nc_vx, nc_vy, nc_vz, nc_u;
+  std::vector<double> bq_x, bq_y, bq_z, bq_vx, bq_vy, bq_vz, bq_cut, bq_t;  ///< batched queries / exits (scratch)
+  std::vector<std::int32_t> bq_c0, bq_c1;
+  std::vector<std::uint8_t> bq_meets;
+  std::vector<std::uint32_t> bq_k;  ///< per batched entry: its index in nc
   std::vector<double> act_h;            ///< rereference: per active particle, half-skin
   std::vector<std::uint64_t> near_bits;  ///< candidates of near_candidates by setup index (bit set)
   std::vector<std::uint64_t> cruiser_bits;  ///< cruiser[i] as a bit per particle (what export_near_later copies)
@@ -487,12 +496,34 @@ struct FastSimulation::Impl {
     new_keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
   }
 
+  /// sx, sy, sz of the non-cruisers at step s (set_build_positions' expressions), and their positions,
+  /// velocities and co-moving speeds |v - v0| packed in nc order.
+  void pack_non_cruisers(std::uint64_t s) {
+    const std::size_t n = nc.size();
+    nc_x.resize(n); nc_y.resize(n); nc_z.resize(n); nc_vx.resize(n); nc_vy.resize(n); nc_vz.resize(n);
+    nc_u.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = nc[k];
+      const double t = dt * static_cast<double>(s - tp[i]);
+      const double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
+      const double x = p.x[i] + vx * t, y = p.y[i] + vy * t, z = p.z[i] + vz * t;
+      sx[i] = x; sy[i] = y; sz[i] = z;
+      nc_x[k] = x; nc_y[k] = y; nc_z[k] = z; nc_vx[k] = vx; nc_vy[k] = vy; nc_vz[k] = vz;
+    }
+    kernels::speeds_relative(n, nc_vx.data(), nc_vy.data(), nc_vz.data(), v0.x, v0.y, v0.z, nc_u.data());
+  }
+
   /// h_i (see kEpochTargetSteps); the co-moving displacement allowed in an epoch is h_i - margin.
   [[nodiscard]] double hskin(std::uint32_t i) const { return cruiser[i] != 0 ? 0.5 * skin : half_skin[i]; }
   /// A non-cruiser's h from its velocity at the build.
   [[nodiscard]] double half_skin_for(std::uint32_t i) const {
     if (p.fixed[i] != 0) return kFixedHalfSkinInSkins * skin;
-    const double h_speed = norm(p.velocity(i) - v0) * dt * kEpochTargetSteps;
+    return half_skin_for(i, norm(p.velocity(i) - v0));
+  }
+  /// The same from u = norm(p.velocity(i) - v0).
+  [[nodiscard]] double half_skin_for(std::uint32_t i, double u) const {
+    if (p.fixed[i] != 0) return kFixedHalfSkinInSkins * skin;
+    const double h_speed = u * dt * kEpochTargetSteps;
     return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
   }
 
@@ -507,6 +538,53 @@ struct FastSimulation::Impl {
     }
     nc_grid.build(scratch2, sx.data(), sy.data(), sz.data(), p.radius_m.data(), half_skin.data(), r_small_max, skin);
     nc_grid.pairs(new_keys, found_ahead, h_small_max);
+  }
+
+  /// The build's pairs of the non-cruisers (but the ones settled ahead, with use_ahead) with the cruisers:
+  /// cruiser_pairs_of for each, its query's cells found for all of them at once (kernels::query_cells: most
+  /// queries of a scattered cloud miss the stream's block, and the branches of the cell computations and that
+  /// test were ~15 % of a one-thread d_b = 15 d_s run), then the cells of the queries that meet the grid read.
+  void cruiser_pairs_of_non_cruisers(const CruiserGridView& grid, const Vec3& shift, bool use_ahead) {
+    if (grid.empty) return;
+    constexpr std::int64_t kMaxDim = std::numeric_limits<std::int32_t>::max() - 1;
+    if (grid.dim[0] > kMaxDim || grid.dim[1] > kMaxDim || grid.dim[2] > kMaxDim) {
+      for (const std::uint32_t a : nc) {  // beyond int32 cells: one query at a time
+        if (use_ahead && settled[a] != 0) continue;
+        const double q[3] = {sx[a] - shift.x, sy[a] - shift.y, sz[a] - shift.z};
+        cruiser_pairs_of(grid, q, p.radius_m[a], half_skin[a], skin, margin, r_cruiser_max,
+                         [&](std::uint32_t j) { add_pair(a, j); });
+      }
+      return;
+    }
+    bq_k.clear();
+    for (std::size_t k = 0; k < nc.size(); ++k) {
+      if (use_ahead && settled[nc[k]] != 0) continue;
+      bq_k.push_back(static_cast<std::uint32_t>(k));
+    }
+    const std::size_t m = bq_k.size();
+    bq_x.resize(m); bq_y.resize(m); bq_z.resize(m); bq_cut.resize(m);
+    bq_c0.resize(3 * m); bq_c1.resize(3 * m); bq_meets.resize(m);
+    for (std::size_t e = 0; e < m; ++e) {
+      const std::uint32_t k = bq_k[e], a = nc[k];
+      bq_x[e] = nc_x[k] - shift.x; bq_y[e] = nc_y[k] - shift.y; bq_z[e] = nc_z[k] - shift.z;
+      // cruiser_pairs_of's reach, summed as there.
+      const double skin_a = half_skin[a] + 0.5 * skin;
+      bq_cut[e] = p.radius_m[a] + r_cruiser_max + skin_a + margin;
+    }
+    kernels::QueryGrid g;
+    for (int a = 0; a < 3; ++a) { g.lo[a] = grid.lo[a]; g.dim[a] = grid.dim[a]; }
+    g.inv_cell_m = grid.inv_cell_m;
+    kernels::query_cells(m, bq_x.data(), bq_y.data(), bq_z.data(), bq_cut.data(), g, bq_c0.data(), bq_c1.data(),
+                         bq_meets.data());
+    for (std::size_t e = 0; e < m; ++e) {
+      if (bq_meets[e] == 0) continue;
+      const std::uint32_t a = nc[bq_k[e]];
+      const std::int64_t c0[3] = {bq_c0[3 * e], bq_c0[3 * e + 1], bq_c0[3 * e + 2]};
+      const std::int64_t c1[3] = {bq_c1[3 * e], bq_c1[3 * e + 1], bq_c1[3 * e + 2]};
+      const double q[3] = {bq_x[e], bq_y[e], bq_z[e]};
+      cruiser_pairs_in_cells(grid, c0, c1, q, p.radius_m[a], half_skin[a], skin, margin,
+                             [&](std::uint32_t j) { add_pair(a, j); });
+    }
   }
 
   /// Epoch build at step s (all active particles at step s). Lists every pair with a non-cruiser within
@@ -539,10 +617,11 @@ struct FastSimulation::Impl {
     nc.erase(std::unique(nc.begin(), nc.end()), nc.end());
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
     nc_sorted = nc.size();
-    set_build_positions(nc, s);
+    pack_non_cruisers(s);
     h_small_max = 0.5 * skin;
-    for (const std::uint32_t i : nc) {
-      half_skin[i] = half_skin_for(i);
+    for (std::size_t k = 0; k < nc.size(); ++k) {
+      const std::uint32_t i = nc[k];
+      half_skin[i] = half_skin_for(i, nc_u[k]);
       if (p.fixed[i] == 0) h_small_max = std::max(h_small_max, half_skin[i]);
     }
 
@@ -583,12 +662,7 @@ struct FastSimulation::Impl {
     // Non-cruisers against cruisers, in the co-moving frame (approximate cruiser positions: + margin).
     const Vec3 shift = v0 * (dt * static_cast<double>(s));
     const CruiserGridView grid = cruiser_view();
-    for (const std::uint32_t a : nc) {
-      if (use_ahead && settled[a] != 0) continue;
-      const double q[3] = {sx[a] - shift.x, sy[a] - shift.y, sz[a] - shift.z};
-      cruiser_pairs_of(grid, q, p.radius_m[a], half_skin[a], skin, margin, r_cruiser_max,
-                       [&](std::uint32_t j) { add_pair(a, j); });
-    }
+    cruiser_pairs_of_non_cruisers(grid, shift, use_ahead);
     if (use_ahead) {
       const auto& lazy = ahead->with_cruiser_lazy();
       const auto& cr = ahead->with_cruiser_cruiser();
@@ -614,10 +688,30 @@ struct FastSimulation::Impl {
           exit_queue.emplace_back(exit - kExitLeadSteps, i);
         }
       };
-      for (const std::uint32_t i : nc) {
+      // Exit estimates of the non-cruisers (exit_step's positions and velocities), batched.
+      bq_k.clear();
+      for (std::size_t k = 0; k < nc.size(); ++k) {
+        const std::uint32_t i = nc[k];
         if (use_ahead && settled[i] != 0) continue;
-        if (p.fixed[i] == 0 && forced[i] == 0) schedule(i, exit_step(i, s));
+        if (p.fixed[i] == 0 && forced[i] == 0) bq_k.push_back(static_cast<std::uint32_t>(k));
       }
+      const std::size_t m = bq_k.size();
+      bq_x.resize(m); bq_y.resize(m); bq_z.resize(m); bq_vx.resize(m); bq_vy.resize(m); bq_vz.resize(m);
+      bq_t.resize(m);
+      // exit_step's state: act's for an active particle (its velocity there is p's after scatter_active),
+      // else the free-flight position at s (sx's expression, as exit_step's).
+      for (std::size_t e = 0; e < m; ++e) {
+        const std::uint32_t k = bq_k[e], a = slot[nc[k]];
+        bq_x[e] = a == kNone ? nc_x[k] : act.x[a];
+        bq_y[e] = a == kNone ? nc_y[k] : act.y[a];
+        bq_z[e] = a == kNone ? nc_z[k] : act.z[a];
+        bq_vx[e] = a == kNone ? nc_vx[k] : act.vx[a];
+        bq_vy[e] = a == kNone ? nc_vy[k] : act.vy[a];
+        bq_vz[e] = a == kNone ? nc_vz[k] : act.vz[a];
+      }
+      kernels::exit_times(m, bq_x.data(), bq_y.data(), bq_z.data(), bq_vx.data(), bq_vy.data(), bq_vz.data(),
+                          bounds_lo, bounds_hi, dt, bq_t.data());
+      for (std::size_t e = 0; e < m; ++e) schedule(nc[bq_k[e]], exit_step_of_time(bq_t[e], s));
       if (use_ahead) {
         const auto& lazy = ahead->lazy();
         for (std::size_t k = 0; k < lazy.size(); ++k) {
@@ -666,9 +760,10 @@ struct FastSimulation::Impl {
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
-    for (const std::uint32_t i : nc) {
+    for (std::size_t q = 0; q < nc.size(); ++q) {
+      const std::uint32_t i = nc[q];
       if (slot[i] != kNone) continue;
-      const double u = norm(p.velocity(i) - v0);
+      const double u = nc_u[q];  // norm(p.velocity(i) - v0): a lazy particle's velocity is the build's
       if (u > 0.0) {
         const double k = std::floor((half_skin[i] - margin) / (u * dt));
         const std::uint64_t ks = k >= 1.0 ? static_cast<std::uint64_t>(std::min(k, 1e15)) : 1;
