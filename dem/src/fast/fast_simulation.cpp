@@ -214,7 +214,8 @@ struct FastSimulation::Impl {
   // The build's non-cruisers' data in nc order, packed once per build (pack_non_cruisers): the build's passes
   // over them read these contiguously instead of gathering by index, and the batched kernels
   // (build_kernels.hpp) vectorise over them.
-  std::vector<double> nc_x, nc_y, nc_z, nc_vx, nc_vy, nc_vz, nc_u;
+  std::vector<double> nc_x, nc_y, nc_z, nc_vx, nc_vy, nc_vz, nc_u, nc_r, nc_h;
+  std::vector<std::uint8_t> nc_fixed;
   std::vector<double> bq_x, bq_y, bq_z, bq_vx, bq_vy, bq_vz, bq_cut, bq_t;  ///< batched queries / exits (scratch)
   std::vector<std::int32_t> bq_c0, bq_c1;
   std::vector<std::uint8_t> bq_meets;
@@ -501,9 +502,11 @@ struct FastSimulation::Impl {
   void pack_non_cruisers(std::uint64_t s) {
     const std::size_t n = nc.size();
     nc_x.resize(n); nc_y.resize(n); nc_z.resize(n); nc_vx.resize(n); nc_vy.resize(n); nc_vz.resize(n);
-    nc_u.resize(n);
+    nc_u.resize(n); nc_r.resize(n); nc_h.resize(n); nc_fixed.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = nc[k];
+      nc_r[k] = p.radius_m[i];
+      nc_fixed[k] = p.fixed[i];
       const double t = dt * static_cast<double>(s - tp[i]);
       const double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
       const double x = p.x[i] + vx * t, y = p.y[i] + vy * t, z = p.z[i] + vz * t;
@@ -515,27 +518,18 @@ struct FastSimulation::Impl {
 
   /// h_i (see kEpochTargetSteps); the co-moving displacement allowed in an epoch is h_i - margin.
   [[nodiscard]] double hskin(std::uint32_t i) const { return cruiser[i] != 0 ? 0.5 * skin : half_skin[i]; }
-  /// A non-cruiser's h from its velocity at the build.
-  [[nodiscard]] double half_skin_for(std::uint32_t i) const {
-    if (p.fixed[i] != 0) return kFixedHalfSkinInSkins * skin;
-    return half_skin_for(i, norm(p.velocity(i) - v0));
-  }
-  /// The same from u = norm(p.velocity(i) - v0).
-  [[nodiscard]] double half_skin_for(std::uint32_t i, double u) const {
-    if (p.fixed[i] != 0) return kFixedHalfSkinInSkins * skin;
+  /// A non-cruiser's h from its co-moving speed u = norm(velocity - v0) at the build (a fixed one: a constant).
+  [[nodiscard]] double half_skin_for(bool fixed, double u) const {
+    if (fixed) return kFixedHalfSkinInSkins * skin;
     const double h_speed = u * dt * kEpochTargetSteps;
     return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
   }
 
   /// Pairs among the small free non-cruisers (radius <= 2 r_min) with a gap below h_i + h_j (positions sx,
   /// sy, sz), from the grid kept for the epoch's re-references. `found_ahead` (may be null): by particle, the
-  /// lazy ones whose pairs among themselves were found ahead (build_ahead.hpp).
-  void small_nc_pairs(double r_min, double r_small_max, const std::uint8_t* found_ahead) {
-    scratch2.clear();
-    for (const std::uint32_t i : nc) {
-      if (p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0) continue;
-      scratch2.push_back(i);
-    }
+  /// lazy ones whose pairs among themselves were found ahead (build_ahead.hpp). The particles: scratch2, listed
+  /// by rebuild.
+  void small_nc_pairs(double r_small_max, const std::uint8_t* found_ahead) {
     nc_grid.build(scratch2, sx.data(), sy.data(), sz.data(), p.radius_m.data(), half_skin.data(), r_small_max, skin);
     nc_grid.pairs(new_keys, found_ahead, h_small_max);
   }
@@ -565,11 +559,11 @@ struct FastSimulation::Impl {
     bq_x.resize(m); bq_y.resize(m); bq_z.resize(m); bq_cut.resize(m);
     bq_c0.resize(3 * m); bq_c1.resize(3 * m); bq_meets.resize(m);
     for (std::size_t e = 0; e < m; ++e) {
-      const std::uint32_t k = bq_k[e], a = nc[k];
+      const std::uint32_t k = bq_k[e];
       bq_x[e] = nc_x[k] - shift.x; bq_y[e] = nc_y[k] - shift.y; bq_z[e] = nc_z[k] - shift.z;
       // cruiser_pairs_of's reach, summed as there.
-      const double skin_a = half_skin[a] + 0.5 * skin;
-      bq_cut[e] = p.radius_m[a] + r_cruiser_max + skin_a + margin;
+      const double skin_a = nc_h[k] + 0.5 * skin;
+      bq_cut[e] = nc_r[k] + r_cruiser_max + skin_a + margin;
     }
     kernels::QueryGrid g;
     for (int a = 0; a < 3; ++a) { g.lo[a] = grid.lo[a]; g.dim[a] = grid.dim[a]; }
@@ -578,11 +572,11 @@ struct FastSimulation::Impl {
                          bq_meets.data());
     for (std::size_t e = 0; e < m; ++e) {
       if (bq_meets[e] == 0) continue;
-      const std::uint32_t a = nc[bq_k[e]];
+      const std::uint32_t k = bq_k[e], a = nc[k];
       const std::int64_t c0[3] = {bq_c0[3 * e], bq_c0[3 * e + 1], bq_c0[3 * e + 2]};
       const std::int64_t c1[3] = {bq_c1[3 * e], bq_c1[3 * e + 1], bq_c1[3 * e + 2]};
       const double q[3] = {bq_x[e], bq_y[e], bq_z[e]};
-      cruiser_pairs_in_cells(grid, c0, c1, q, p.radius_m[a], half_skin[a], skin, margin,
+      cruiser_pairs_in_cells(grid, c0, c1, q, nc_r[k], nc_h[k], skin, margin,
                              [&](std::uint32_t j) { add_pair(a, j); });
     }
   }
@@ -620,28 +614,36 @@ struct FastSimulation::Impl {
     pack_non_cruisers(s);
     h_small_max = 0.5 * skin;
     for (std::size_t k = 0; k < nc.size(); ++k) {
-      const std::uint32_t i = nc[k];
-      half_skin[i] = half_skin_for(i, nc_u[k]);
-      if (p.fixed[i] == 0) h_small_max = std::max(h_small_max, half_skin[i]);
+      const double hk = half_skin_for(nc_fixed[k] != 0, nc_u[k]);
+      nc_h[k] = hk;
+      half_skin[nc[k]] = hk;
+      if (nc_fixed[k] == 0) h_small_max = std::max(h_small_max, hk);
     }
 
     // Pairs among non-cruisers: a dense grid for the small ones, large ones against all.
     new_keys.clear();
     double r_min = 1e300;
-    for (const std::uint32_t i : nc) r_min = std::min(r_min, p.radius_m[i]);
+    for (const double r : nc_r) r_min = std::min(r_min, r);
     double r_small_max = 0.0;
     scratch.clear();  // large non-cruisers
-    auto large = [&](std::uint32_t i) { return p.radius_m[i] > 2.0 * r_min || p.fixed[i] != 0; };
-    for (const std::uint32_t i : nc) {
-      if (large(i)) scratch.push_back(i);
-      else r_small_max = std::max(r_small_max, p.radius_m[i]);
+    scratch2.clear();  // the small free ones (small_nc_pairs)
+    std::vector<std::uint32_t>& large_k = bq_k;  // the large ones' places in nc
+    large_k.clear();
+    for (std::size_t k = 0; k < nc.size(); ++k) {
+      if (nc_r[k] > 2.0 * r_min || nc_fixed[k] != 0) {
+        scratch.push_back(nc[k]);
+        large_k.push_back(static_cast<std::uint32_t>(k));
+      } else {
+        r_small_max = std::max(r_small_max, nc_r[k]);
+        scratch2.push_back(nc[k]);
+      }
     }
     const bool use_ahead = ahead && lazy_ok && ahead->ready_for(s, r_min) && st.regrids == ahead_regrids;
     if (use_ahead) {
       settle_lazy_found_ahead();
       ++st.builds_ahead;
     }
-    small_nc_pairs(r_min, r_small_max, use_ahead ? settled.data() : nullptr);
+    small_nc_pairs(r_small_max, use_ahead ? settled.data() : nullptr);
     if (use_ahead) {
       for (const std::uint64_t key : ahead->lazy_pairs()) {
         if (settled[contact::key_first(key)] != 0 && settled[contact::key_second(key)] != 0) {
@@ -651,12 +653,18 @@ struct FastSimulation::Impl {
       }
     }
     large_nc = scratch;
-    for (const std::uint32_t l : scratch) {
-      for (const std::uint32_t k : nc) {
-        if (k == l || (large(k) && k < l)) continue;
-        const double ex = sx[l] - sx[k], ey = sy[l] - sy[k], ez = sz[l] - sz[k];
-        const double cut = p.radius_m[l] + p.radius_m[k] + half_skin[l] + half_skin[k];
-        if (ex * ex + ey * ey + ez * ez < cut * cut) add_pair(l, k);
+    // Each large one against every other non-cruiser (a large partner only once: from the larger index).
+    for (const std::uint32_t kl : large_k) {
+      const std::uint32_t l = nc[kl];
+      const double xl = nc_x[kl], yl = nc_y[kl], zl = nc_z[kl], rl = nc_r[kl], hl = nc_h[kl];
+      for (std::size_t k = 0; k < nc.size(); ++k) {
+        const double ex = xl - nc_x[k], ey = yl - nc_y[k], ez = zl - nc_z[k];
+        const double cut = rl + nc_r[k] + hl + nc_h[k];
+        if (ex * ex + ey * ey + ez * ez < cut * cut) {
+          const std::uint32_t j = nc[k];
+          if (j == l || ((nc_r[k] > 2.0 * r_min || nc_fixed[k] != 0) && j < l)) continue;
+          add_pair(l, j);
+        }
       }
     }
     // Non-cruisers against cruisers, in the co-moving frame (approximate cruiser positions: + margin).
