@@ -1,6 +1,7 @@
 #include "build_kernels.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "active_kernels.hpp"  // SSDRAG_DEM_CLONES
 
@@ -72,6 +73,79 @@ void speeds_relative(std::size_t n, const double* __restrict vx, const double* _
     const double dx = vx[k] - v0x, dy = vy[k] - v0y, dz = vz[k] - v0z;
     u[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
   }
+}
+
+namespace {
+constexpr std::size_t kLanes = 8;
+}  // namespace
+
+SSDRAG_DEM_CLONES
+double min_value(std::size_t n, const double* __restrict x) {
+  double m[kLanes];
+  for (double& v : m) v = std::numeric_limits<double>::infinity();
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (std::size_t j = 0; j < kLanes; ++j) m[j] = x[k + j] < m[j] ? x[k + j] : m[j];
+  }
+  for (; k < n; ++k) m[0] = x[k] < m[0] ? x[k] : m[0];
+  double r = m[0];
+  for (std::size_t j = 1; j < kLanes; ++j) r = m[j] < r ? m[j] : r;
+  return r;
+}
+
+SSDRAG_DEM_CLONES
+double half_skins(std::size_t n, const double* __restrict u, const std::uint8_t* __restrict fixed, double dt_s,
+                  double target_steps, double h_lo, double h_hi, double h_fixed, double h_start,
+                  double* __restrict h) {
+  double m[kLanes];
+  for (double& v : m) v = h_start;
+  const auto one = [&](std::size_t k) {
+    const double v = u[k] * dt_s * target_steps;
+    const double c = v < h_lo ? h_lo : (h_hi < v ? h_hi : v);  // std::clamp
+    h[k] = fixed[k] != 0 ? h_fixed : c;
+    return fixed[k] != 0 ? h_start : c;  // a fixed one does not count
+  };
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (std::size_t j = 0; j < kLanes; ++j) {
+      const double c = one(k + j);
+      m[j] = m[j] < c ? c : m[j];  // std::max(m, c)
+    }
+  }
+  for (; k < n; ++k) {
+    const double c = one(k);
+    m[0] = m[0] < c ? c : m[0];
+  }
+  double r = m[0];
+  for (std::size_t j = 1; j < kLanes; ++j) r = r < m[j] ? m[j] : r;
+  return r;
+}
+
+SSDRAG_DEM_CLONES
+double min_deadline_steps(std::size_t n, const double* __restrict h, const double* __restrict u,
+                          const std::uint8_t* __restrict use, double margin_m, double dt_s) {
+  double m[kLanes];
+  for (double& v : m) v = std::numeric_limits<double>::infinity();
+  const auto one = [&](std::size_t k) {
+    const double kf = std::floor((h[k] - margin_m) / (u[k] * dt_s));
+    const double k1 = kf >= 1.0 ? kf : 1.0;
+    const double kk = 1e15 < k1 ? 1e15 : k1;  // std::min(k, 1e15)
+    return use[k] != 0 && u[k] > 0.0 ? kk : std::numeric_limits<double>::infinity();
+  };
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (std::size_t j = 0; j < kLanes; ++j) {
+      const double c = one(k + j);
+      m[j] = c < m[j] ? c : m[j];
+    }
+  }
+  for (; k < n; ++k) {
+    const double c = one(k);
+    m[0] = c < m[0] ? c : m[0];
+  }
+  double r = m[0];
+  for (std::size_t j = 1; j < kLanes; ++j) r = m[j] < r ? m[j] : r;
+  return r;
 }
 
 }  // namespace ssdrag::dem::fast::kernels

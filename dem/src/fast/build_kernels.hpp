@@ -33,4 +33,20 @@ void exit_times(std::size_t n, const double* x, const double* y, const double* z
 void speeds_relative(std::size_t n, const double* vx, const double* vy, const double* vz, double v0x, double v0y,
                      double v0z, double* u);
 
+/// The smallest of x[0, n) (std::min's value; +inf for n = 0). Non-NaN values without signed zeros of both
+/// signs (radii, half-skins): the minimum does not depend on the order, so it is taken in independent lanes.
+double min_value(std::size_t n, const double* x);
+
+/// The build's half-skins: h[k] = h_fixed where fixed[k], else std::clamp(u[k] * dt * target_steps, h_lo,
+/// h_hi) (the engine's half_skin_for); returns std::max of h_start and the free particles' h.
+double half_skins(std::size_t n, const double* u, const std::uint8_t* fixed, double dt_s, double target_steps,
+                  double h_lo, double h_hi, double h_fixed, double h_start, double* h);
+
+/// The epoch deadline's term: over the k with use[k] != 0 and u[k] > 0, the smallest
+/// kk = min(max_or_1(floor((h[k] - margin) / (u[k] dt))), 1e15), where max_or_1(k) = k >= 1 ? k : 1 (the
+/// engine's steps to the deadline, as a double: its conversion is monotone, so the minimum of the steps is
+/// that of kk); +inf where no k counts.
+double min_deadline_steps(std::size_t n, const double* h, const double* u, const std::uint8_t* use, double margin_m,
+                          double dt_s);
+
 }  // namespace ssdrag::dem::fast::kernels

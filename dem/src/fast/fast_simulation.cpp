@@ -518,13 +518,6 @@ struct FastSimulation::Impl {
 
   /// h_i (see kEpochTargetSteps); the co-moving displacement allowed in an epoch is h_i - margin.
   [[nodiscard]] double hskin(std::uint32_t i) const { return cruiser[i] != 0 ? 0.5 * skin : half_skin[i]; }
-  /// A non-cruiser's h from its co-moving speed u = norm(velocity - v0) at the build (a fixed one: a constant).
-  [[nodiscard]] double half_skin_for(bool fixed, double u) const {
-    if (fixed) return kFixedHalfSkinInSkins * skin;
-    const double h_speed = u * dt * kEpochTargetSteps;
-    return std::clamp(h_speed, 0.5 * skin, kMaxHalfSkinInSkins * skin);
-  }
-
   /// Pairs among the small free non-cruisers (radius <= 2 r_min) with a gap below h_i + h_j (positions sx,
   /// sy, sz), from the grid kept for the epoch's re-references. `found_ahead` (may be null): by particle, the
   /// lazy ones whose pairs among themselves were found ahead (build_ahead.hpp). The particles: scratch2, listed
@@ -612,18 +605,17 @@ struct FastSimulation::Impl {
     nc.erase(std::remove_if(nc.begin(), nc.end(), [&](std::uint32_t i) { return alive[i] == 0; }), nc.end());
     nc_sorted = nc.size();
     pack_non_cruisers(s);
-    h_small_max = 0.5 * skin;
-    for (std::size_t k = 0; k < nc.size(); ++k) {
-      const double hk = half_skin_for(nc_fixed[k] != 0, nc_u[k]);
-      nc_h[k] = hk;
-      half_skin[nc[k]] = hk;
-      if (nc_fixed[k] == 0) h_small_max = std::max(h_small_max, hk);
-    }
+    // A non-cruiser's h from its co-moving speed at the build (a fixed one: a constant), and h_small_max =
+    // std::max of 0.5 skin and the free ones' h.
+    h_small_max = kernels::half_skins(nc.size(), nc_u.data(), nc_fixed.data(), dt, kEpochTargetSteps, 0.5 * skin,
+                                      kMaxHalfSkinInSkins * skin, kFixedHalfSkinInSkins * skin, 0.5 * skin,
+                                      nc_h.data());
+    for (std::size_t k = 0; k < nc.size(); ++k) half_skin[nc[k]] = nc_h[k];
 
     // Pairs among non-cruisers: a dense grid for the small ones, large ones against all.
     new_keys.clear();
     double r_min = 1e300;
-    for (const double r : nc_r) r_min = std::min(r_min, r);
+    if (!nc_r.empty()) r_min = std::min(r_min, kernels::min_value(nc_r.size(), nc_r.data()));
     double r_small_max = 0.0;
     scratch.clear();  // large non-cruisers
     scratch2.clear();  // the small free ones (small_nc_pairs)
@@ -768,16 +760,12 @@ struct FastSimulation::Impl {
 
     // Deadline: the epoch cap and the lazy non-cruisers' constant co-moving speeds.
     deadline = s + kMaxEpochSteps;
-    for (std::size_t q = 0; q < nc.size(); ++q) {
-      const std::uint32_t i = nc[q];
-      if (slot[i] != kNone) continue;
-      const double u = nc_u[q];  // norm(p.velocity(i) - v0): a lazy particle's velocity is the build's
-      if (u > 0.0) {
-        const double k = std::floor((half_skin[i] - margin) / (u * dt));
-        const std::uint64_t ks = k >= 1.0 ? static_cast<std::uint64_t>(std::min(k, 1e15)) : 1;
-        deadline = std::min(deadline, s + ks);
-      }
-    }
+    // Per lazy one with u = norm(p.velocity(i) - v0) > 0 (its velocity and h are the build's, nc_u and nc_h):
+    // k = floor((h_i - margin) / (u dt)), k >= 1 ? min(k, 1e15) : 1 steps.
+    bq_meets.resize(nc.size());
+    for (std::size_t q = 0; q < nc.size(); ++q) bq_meets[q] = slot[nc[q]] == kNone ? 1 : 0;
+    const double ks = kernels::min_deadline_steps(nc.size(), nc_h.data(), nc_u.data(), bq_meets.data(), margin, dt);
+    if (ks <= 1e15) deadline = std::min(deadline, s + static_cast<std::uint64_t>(ks));
     set_next_activation();
     next_wake = wake_queue.empty() ? kNever : wake_queue.front().first;
     st.non_cruisers = nc.size();
