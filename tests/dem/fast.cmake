@@ -19,3 +19,8 @@ ssdrag_add_gtest(test_dem_build_ahead
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fast/test_build_ahead.cpp
   LIBS ssdrag::dem)
 target_include_directories(test_dem_build_ahead PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/fast)
+# The epoch build's batched kernels against the scalar expressions they replace (dem/src/fast/build_kernels.hpp).
+ssdrag_add_gtest(test_dem_build_kernels
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fast/test_build_kernels.cpp
+  LIBS ssdrag::dem)
+target_include_directories(test_dem_build_kernels PRIVATE ${PROJECT_SOURCE_DIR}/dem/src/fast)
