@@ -528,9 +528,9 @@ struct FastSimulation::Impl {
   }
 
   /// The build's pairs of the non-cruisers (but the ones settled ahead, with use_ahead) with the cruisers:
-  /// cruiser_pairs_of for each, its query's cells found for all of them at once (kernels::query_cells: most
-  /// queries of a scattered cloud miss the stream's block, and the branches of the cell computations and that
-  /// test were ~15 % of a one-thread d_b = 15 d_s run), then the cells of the queries that meet the grid read.
+  /// cruiser_pairs_of for each, its query's cells found for all of them at once (kernels::query_cells, branch
+  /// free: one query at a time, the six cell computations and for_near's early return were ~16 % of a one-thread
+  /// d_b = 15 d_s run by perf's source lines), then the cells of the queries that meet the grid read.
   void cruiser_pairs_of_non_cruisers(const CruiserGridView& grid, const Vec3& shift, bool use_ahead) {
     if (grid.empty) return;
     constexpr std::int64_t kMaxDim = std::numeric_limits<std::int32_t>::max() - 1;
