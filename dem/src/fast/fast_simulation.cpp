@@ -95,6 +95,30 @@ void gather(const A& src, A& dst, const std::vector<std::uint32_t>& idx) {
   for (std::size_t k = 0; k < idx.size(); ++k) dst[k] = src[idx[k]];
 }
 
+/// Sorts pair keys (contact::pair_key of indices below n) ascending: an LSD radix sort of 11-bit digits over
+/// the bits the two halves can hold (keys are integers, so the order is std::sort's).
+void sort_pair_keys(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& tmp, std::size_t n) {
+  if (keys.size() < 256) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  constexpr int kDigit = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigit;
+  const int half_bits = std::max(1, static_cast<int>(std::bit_width(n)));
+  tmp.resize(keys.size());
+  std::uint32_t count[kBuckets];
+  for (const int base : {0, 32}) {
+    for (int shift = base; shift < base + half_bits; shift += kDigit) {
+      std::fill(count, count + kBuckets, 0u);
+      for (const std::uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
+      std::uint32_t sum = 0;
+      for (std::uint32_t& c : count) { const std::uint32_t v = c; c = sum; sum += v; }
+      for (const std::uint64_t k : keys) tmp[count[(k >> shift) & (kBuckets - 1)]++] = k;
+      keys.swap(tmp);
+    }
+  }
+}
+
 }  // namespace
 
 struct FastSimulation::Impl {
@@ -203,6 +227,7 @@ struct FastSimulation::Impl {
   std::size_t n_alive = 0;
   std::vector<std::uint8_t> mark;
   std::vector<std::uint64_t> new_keys;
+  std::vector<std::uint64_t> sort_tmp;  ///< sort_pair_keys' scratch
   std::vector<Vec3> new_spring;
   std::vector<std::uint32_t> scratch2;
   double h_small_max = 0.0;  ///< largest h among the free non-cruisers at the build
@@ -673,7 +698,7 @@ struct FastSimulation::Impl {
         }
       }
     }
-    std::sort(new_keys.begin(), new_keys.end());
+    sort_pair_keys(new_keys, sort_tmp, p.size());
 
     // Forced-active particles (active until removed): about to leave the bounds (or everything, with a body
     // force). The non-cruisers that leave within the next epoch are queued, to be made active just before.
