@@ -36,15 +36,21 @@ struct CruiserGridView {
   /// f(j, x_j, y_j, z_j, r_j) for every (live) entry in the cells that the box (x, y, z) +- cut touches.
   template <class F>
   void for_near(double qx, double qy, double qz, double cut, F&& f) const {
-    if (empty) return;
     const double q[3] = {qx, qy, qz};
     std::int64_t c0[3], c1[3];
+    if (cells_near(q, cut, c0, c1)) for_in_cells(c0, c1, f);
+  }
+
+  /// The cells c0..c1 (inclusive, per axis, clamped into the grid) that the box q +- cut touches; false when it
+  /// touches none (or the grid is empty).
+  bool cells_near(const double q[3], double cut, std::int64_t c0[3], std::int64_t c1[3]) const {
+    if (empty) return false;
     for (int a = 0; a < 3; ++a) {
       c0[a] = std::max<std::int64_t>(0, cell(q[a] - cut, a));
       c1[a] = std::min<std::int64_t>(dim[a] - 1, cell(q[a] + cut, a));
-      if (c0[a] > c1[a]) return;
+      if (c0[a] > c1[a]) return false;
     }
-    for_in_cells(c0, c1, f);
+    return true;
   }
 
   /// for_near's visit of the cells c0..c1 (inclusive, per axis, all within the grid; for_near's range).
@@ -82,22 +88,8 @@ struct CruiserGridView {
   }
 };
 
-/// The epoch build's pairs of non-cruiser a (co-moving position q [m], radius r_a, half-skin h_a) with the
-/// cruisers (h = skin/2; their grid positions are approximate: + margin): add(j) for each.
-template <class Add>
-void cruiser_pairs_of(const CruiserGridView& g, const double q[3], double r_a, double h_a, double skin_m,
-                      double margin_m, double r_cruiser_max_m, Add&& add) {
-  const double skin_a = h_a + 0.5 * skin_m;
-  const double cut = r_a + r_cruiser_max_m + skin_a + margin_m;
-  g.for_near(q[0], q[1], q[2], cut, [&](std::uint32_t j, double jx, double jy, double jz, double rj) {
-    const double ex = q[0] - jx, ey = q[1] - jy, ez = q[2] - jz;
-    const double c2 = r_a + rj + skin_a + margin_m;
-    if (ex * ex + ey * ey + ez * ez < c2 * c2) add(j);
-  });
-}
-
 /// The epoch build's pairs of non-cruiser a with the cruisers in the cells c0..c1 (cruiser_pairs_of's cells for
-/// a's query, all within the grid, found beforehand): cruiser_pairs_of's test and calls.
+/// a's query, all within the grid: found here or beforehand, kernels::query_cells): the pair test and calls.
 template <class Add>
 void cruiser_pairs_in_cells(const CruiserGridView& g, const std::int64_t c0[3], const std::int64_t c1[3],
                             const double q[3], double r_a, double h_a, double skin_m, double margin_m, Add&& add) {
@@ -107,6 +99,16 @@ void cruiser_pairs_in_cells(const CruiserGridView& g, const std::int64_t c0[3], 
     const double c2 = r_a + rj + skin_a + margin_m;
     if (ex * ex + ey * ey + ez * ez < c2 * c2) add(j);
   });
+}
+
+/// The epoch build's pairs of non-cruiser a (co-moving position q [m], radius r_a, half-skin h_a) with the
+/// cruisers (h = skin/2; their grid positions are approximate: + margin): add(j) for each.
+template <class Add>
+void cruiser_pairs_of(const CruiserGridView& g, const double q[3], double r_a, double h_a, double skin_m,
+                      double margin_m, double r_cruiser_max_m, Add&& add) {
+  const double cut = r_a + r_cruiser_max_m + (h_a + 0.5 * skin_m) + margin_m;
+  std::int64_t c0[3], c1[3];
+  if (g.cells_near(q, cut, c0, c1)) cruiser_pairs_in_cells(g, c0, c1, q, r_a, h_a, skin_m, margin_m, add);
 }
 
 /// exit_step_from's step from its time t [steps] (negative: outside now, the step s itself).
