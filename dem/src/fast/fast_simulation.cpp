@@ -161,7 +161,6 @@ struct FastSimulation::Impl {
   std::uint64_t grid_step = 0;
   double grid_L = 0.0;
   double r_cruiser_max = 0.0;
-  std::vector<double> density_of;  ///< density by material [kg/m^3] (what a sample reports)
   double bounds_lo[3] = {0, 0, 0}, bounds_hi[3] = {0, 0, 0};  ///< setup.bounds as arrays (exit estimates)
   std::vector<std::uint32_t> exit_order;  ///< the cruisers of the last regrid by exit estimate (exit_est)
   std::vector<std::uint64_t> exit_est;
@@ -283,7 +282,6 @@ struct FastSimulation::Impl {
     skin = kSkinPerMinDiameter * d_min;
     margin = kMarginPerMinDiameter * d_min;
     lazy_ok = equal(s.body_acceleration_m_s2, Vec3{});
-    for (const auto& m : s.materials) density_of.push_back(m.density_kg_m3);
   }
 
   void init_flags(std::size_t n) {
@@ -1692,7 +1690,7 @@ struct FastSimulation::Impl {
         out.id[kept] = p.id[i];
         out.material[kept] = p.material[i];
         out.diameter_m[kept] = 2.0 * r;
-        out.density_kg_m3[kept] = density_of[p.material[i]];
+        out.density_kg_m3[kept] = setup.materials[p.material[i]].density_kg_m3;
         out.fixed[kept] = p.fixed[i];
         ++kept;
       }
@@ -1829,8 +1827,7 @@ struct FastSimulation::Impl {
   [[nodiscard]] ParticleState state_of(const std::vector<std::uint32_t>& ids) const {
     const std::size_t n = ids.size();
     ParticleState s;
-    s.id.resize(n); s.material.resize(n); s.diameter_m.resize(n); s.density_kg_m3.resize(n); s.fixed.resize(n);
-    s.position_m.resize(n); s.velocity_m_s.resize(n); s.angular_velocity_rad_s.resize(n);
+    resize_sample(s, n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = ids[k];
       s.id[k] = p.id[i];

@@ -155,8 +155,7 @@ ParticleState LaterSampler::finish(const NearHandover& h) {
   std::size_t n = h.active_index.size() + lazy_kept_.size();
   for (const std::uint64_t w : kept_) n += static_cast<std::size_t>(std::popcount(w));
   ParticleState m;
-  m.id.resize(n); m.material.resize(n); m.diameter_m.resize(n); m.density_kg_m3.resize(n); m.fixed.resize(n);
-  m.position_m.resize(n); m.velocity_m_s.resize(n); m.angular_velocity_rad_s.resize(n);
+  resize_sample(m, n);
   const auto put_copy = [&m](std::size_t k, const FreeFlightCopies& f, std::size_t e) {
     m.id[k] = f.id[e];
     m.material[k] = f.material[e];
