@@ -29,24 +29,37 @@ void ControlVolumes::accumulate(const ParticleState& p, std::span<double> out) c
 
 namespace {
 
-/// ControlVolumes::accumulate for M CVs known at compile time (the loop over them unrolled): the small phase's
-/// 5 M sums stay in registers over the particles instead of being loaded and stored for each one (1.3x faster
-/// on the paper cases' samples, bench_dem_averaging). The same additions in the same order as the general
-/// loop below, hence the same bits; the big phase (the fixed particles, one in a stream case) adds in place.
+/// Per CV, a T: in a std::array for M CVs known at compile time, else (M = 0) in a vector of m.
+template <std::size_t M, class T>
+auto per_cv(std::size_t m) {
+  if constexpr (M > 0) {
+    return std::array<T, M>{};
+  } else {
+    return std::vector<T>(m);
+  }
+}
+
+/// ControlVolumes::accumulate over the CVs `edges` (M of them, or edges.size() for M = 0). With M known at
+/// compile time (4-8: the usual counts) the loop over the CVs is unrolled and the small phase's 5 M sums stay in
+/// registers over the particles instead of being loaded and stored for each one (1.3x faster on the paper
+/// cases' samples, bench_dem_averaging). The sums start from `out` and get the same additions in the same
+/// order (particle order) whatever M, hence the same bits; the big phase (the fixed particles, one in a stream
+/// case) adds in place.
 template <std::size_t M>
-void accumulate_unrolled(const Vec3& centre, const std::vector<double>& edges, std::span<const Vec3> pos,
-                         std::span<const Vec3> vel, std::span<const double> diam, std::span<const double> rho,
-                         std::span<const std::uint8_t> fixed, std::span<double> out) {
-  std::array<double, M> half;
-  std::array<Box, M> box;
-  for (std::size_t j = 0; j < M; ++j) {
+void accumulate_cvs(const Vec3& centre, const std::vector<double>& edges, std::span<const Vec3> pos,
+                    std::span<const Vec3> vel, std::span<const double> diam, std::span<const double> rho,
+                    std::span<const std::uint8_t> fixed, std::span<double> out) {
+  const std::size_t m = M > 0 ? M : edges.size();
+  auto half = per_cv<M, double>(m);
+  auto box = per_cv<M, Box>(m);
+  for (std::size_t j = 0; j < m; ++j) {
     half[j] = 0.5 * edges[j];
     box[j] = cube(centre, edges[j]);
   }
-  std::array<std::array<double, 5>, M> s;  // per CV: volume_s, mass_s, px_s, py_s, pz_s
-  for (std::size_t j = 0; j < M; ++j)
+  auto s = per_cv<M, std::array<double, 5>>(m);  // per CV: volume_s, mass_s, px_s, py_s, pz_s
+  for (std::size_t j = 0; j < m; ++j)
     for (std::size_t f = 0; f < 5; ++f) s[j][f] = out[j * sample_fields + volume_s + f];
-  const double outer_half = half[M - 1];
+  const double outer_half = half[m - 1];
   for (std::size_t i = 0; i < pos.size(); ++i) {
     const double r = 0.5 * diam[i];
     const Vec3 d = pos[i] - centre;
@@ -58,7 +71,7 @@ void accumulate_unrolled(const Vec3& centre, const std::vector<double>& edges, s
     const bool big = fixed[i] != 0;
     bool inside = false;  // wholly inside a smaller CV, hence inside this one
 #pragma GCC unroll 16
-    for (std::size_t j = 0; j < M; ++j) {
+    for (std::size_t j = 0; j < m; ++j) {
       if (!inside && dmax >= half[j] + r) continue;  // outside this CV, maybe inside a larger one
       double v = full;
       if (!inside && dmax + r > half[j]) v = sphere_box_volume(pos[i], r, box[j]);
@@ -72,7 +85,7 @@ void accumulate_unrolled(const Vec3& centre, const std::vector<double>& edges, s
       }
     }
   }
-  for (std::size_t j = 0; j < M; ++j)
+  for (std::size_t j = 0; j < m; ++j)
     for (std::size_t f = 0; f < 5; ++f) out[j * sample_fields + volume_s + f] = s[j][f];
 }
 
@@ -81,47 +94,16 @@ void accumulate_unrolled(const Vec3& centre, const std::vector<double>& edges, s
 void ControlVolumes::accumulate(std::span<const Vec3> pos, std::span<const Vec3> vel, std::span<const double> diam,
                                 std::span<const double> rho, std::span<const std::uint8_t> fixed,
                                 std::span<double> out) const {
-  const std::size_t n = pos.size();
-  assert(vel.size() == n && diam.size() == n && rho.size() == n && fixed.size() == n);
+  assert(vel.size() == pos.size() && diam.size() == pos.size() && rho.size() == pos.size() &&
+         fixed.size() == pos.size());
   assert(out.size() == edges_.size() * sample_fields);
-  const std::size_t m = edges_.size();
-  switch (m) {  // the usual counts of CVs (the paper's case files have 6)
-    case 4: return accumulate_unrolled<4>(centre_, edges_, pos, vel, diam, rho, fixed, out);
-    case 5: return accumulate_unrolled<5>(centre_, edges_, pos, vel, diam, rho, fixed, out);
-    case 6: return accumulate_unrolled<6>(centre_, edges_, pos, vel, diam, rho, fixed, out);
-    case 7: return accumulate_unrolled<7>(centre_, edges_, pos, vel, diam, rho, fixed, out);
-    case 8: return accumulate_unrolled<8>(centre_, edges_, pos, vel, diam, rho, fixed, out);
-    default: break;
-  }
-  const double outer_half = 0.5 * edges_.back();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = 0.5 * diam[i];
-    const Vec3 d = pos[i] - centre_;
-    const double dmax = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
-    if (dmax >= outer_half + r) continue;  // outside every CV: the common case, one test
-    const double full = sphere_volume(r);
-    const std::size_t base = fixed[i] != 0 ? volume_b : volume_s;
-    for (std::size_t j = 0; j < m; ++j) {
-      const double h = 0.5 * edges_[j];
-      if (dmax >= h + r) continue;  // outside this CV, maybe inside a larger one
-      double v = full;
-      if (dmax + r > h) v = sphere_box_volume(pos[i], r, cube(centre_, edges_[j]));
-      const auto add = [&](std::size_t cv, double vol) {
-        double* o = out.data() + cv * sample_fields + base;
-        const double mass = rho[i] * vol;
-        o[0] += vol;
-        o[1] += mass;
-        o[2] += mass * vel[i].x;
-        o[3] += mass * vel[i].y;
-        o[4] += mass * vel[i].z;
-      };
-      if (v == full) {
-        // Wholly inside this CV, hence inside every larger one.
-        for (std::size_t k = j; k < m; ++k) add(k, full);
-        break;
-      }
-      add(j, v);
-    }
+  switch (edges_.size()) {  // the usual counts of CVs (the paper's case files have 6) unrolled
+    case 4: return accumulate_cvs<4>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 5: return accumulate_cvs<5>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 6: return accumulate_cvs<6>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 7: return accumulate_cvs<7>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    case 8: return accumulate_cvs<8>(centre_, edges_, pos, vel, diam, rho, fixed, out);
+    default: return accumulate_cvs<0>(centre_, edges_, pos, vel, diam, rho, fixed, out);
   }
 }
 
